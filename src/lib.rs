@@ -1,3 +1,8 @@
 //! cgcm: the coarse-grained contact model of Sauer (2010) for nanoscale adhesion.
 
+pub mod error;
+pub mod model;
 pub mod potential;
+pub mod solve;
+
+pub use error::{Error, Result};

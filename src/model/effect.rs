@@ -1,0 +1,96 @@
+//! The one interface through which physics reaches the numerics.
+//!
+//! The global residual is `R(u, v, a) = sum over effects of r_e(u, v, a)`, with the sign convention
+//! *internal minus external*: an elastic rod adds `f_int(u)`, inertia adds `M a`, damping adds `C v`,
+//! adhesion adds `f_c(u)` (paper eq. 9: `M a + f_int + f_c - f_ext = 0`), a dead load adds `-f_ext`.
+//! Equilibrium (static or dynamic) is `R = 0` on the free dofs. On a constrained dof, `R_i` is the
+//! force the support or actuator applies to the structure to impose its motion: at the pulled end of
+//! a spatula it is the pull-off force P of the paper (positive = pulling away from the substrate).
+//!
+//! Time integrators express `v` and `a` as affine functions of `u` (Newmark: `a = c_a (u - u*)`,
+//! `v = v* + c_v (u - u*)`), so each effect returns the *total* tangent
+//! `dR/du = dR/du|_{v,a} + c_v dR/dv + c_a dR/da`, with `c_v`, `c_a` in [`State`]. In statics
+//! `c_v = c_a = 0` and `v = a = 0`.
+
+use super::MatrixSink;
+use crate::Result;
+
+/// What an effect's stored energy counts as, for the energy bookkeeping.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EnergyKind {
+    /// Elastic strain energy.
+    Strain,
+    /// Adhesion (interaction) potential.
+    Adhesion,
+    /// Kinetic energy.
+    Kinetic,
+    /// Potential of dead external loads (`-f_ext . u`).
+    LoadPotential,
+}
+
+/// The state at which effects are evaluated. Slices are global, `3 * n_nodes` long.
+#[derive(Debug, Clone, Copy)]
+pub struct State<'a> {
+    /// Displacements and rotation increments `(u_x, u_y, theta)` per node [m, m, rad].
+    pub u: &'a [f64],
+    /// Velocities [m/s, m/s, rad/s] (zero in statics).
+    pub v: &'a [f64],
+    /// Accelerations (zero in statics).
+    pub a: &'a [f64],
+    /// Time [s] (0 in statics).
+    pub time: f64,
+    /// Load factor: scales dead loads in statics; 1 in dynamics.
+    pub load_factor: f64,
+    /// `dv/du` of the integrator (0 in statics).
+    pub c_v: f64,
+    /// `da/du` of the integrator (0 in statics).
+    pub c_a: f64,
+}
+
+/// One physical contribution to the discrete equations (elastic rod, inertia, damping, adhesion,
+/// tip law, dead load, ...). Assembly and solvers only ever see this trait.
+pub trait Effect: Send + Sync + std::fmt::Debug {
+    /// Short name, for reports and errors.
+    fn name(&self) -> &str;
+
+    /// Push every group of global dofs this effect couples (an element's dofs), for the pattern.
+    fn connectivity(&self, groups: &mut Vec<Vec<usize>>);
+
+    /// Add this effect's residual contribution to `r` and, if `k` is given, its total tangent.
+    fn assemble(&self, s: &State, r: &mut [f64], k: Option<&mut MatrixSink>) -> Result<()>;
+
+    /// Stored energy at `s` and what kind it is, if the effect has one.
+    fn energy(&self, _s: &State) -> Option<(EnergyKind, f64)> {
+        None
+    }
+
+    /// Power dissipated at `s` [W] (damping effects), used for the energy balance.
+    fn dissipation_power(&self, _s: &State) -> f64 {
+        0.0
+    }
+
+    /// Add the (constant) consistent mass matrix of this effect, if it carries mass. Returns
+    /// whether it did. Only called when the scene asks for inertia.
+    fn add_mass(&self, _m: &mut MatrixSink) -> bool {
+        false
+    }
+
+    /// True for the elastic effects whose reference tangent forms `K_el,0` of Rayleigh damping.
+    fn is_elastic(&self) -> bool {
+        false
+    }
+
+    /// Called when a step is accepted (history-dependent effects update their state here).
+    fn commit(&mut self, _s: &State) {}
+
+    /// A one-line description of the effect's internal state for reports (e.g. "12 tips attached").
+    fn status(&self) -> Option<String> {
+        None
+    }
+
+    /// Number of elements or points actually evaluated in the last `assemble` (cutoff statistics).
+    fn active_count(&self) -> Option<usize> {
+        None
+    }
+}

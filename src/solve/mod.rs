@@ -1,0 +1,11 @@
+//! Solvers: sparse linear solves, Newton, quasi-static load stepping, modal analysis.
+
+pub mod linear;
+pub mod modal;
+pub mod newton;
+pub mod statics;
+
+pub use linear::LinearSolver;
+pub use modal::{modal_analysis, Modes};
+pub use newton::{newton, Kinematics, NewtonReport, NewtonSettings, StepInfo, Workspace};
+pub use statics::{solve_static, StaticPath, StaticSettings, StaticStep};

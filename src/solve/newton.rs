@@ -1,0 +1,242 @@
+//! Newton's method on the model's residual, shared by statics and every time integrator.
+//!
+//! The unknowns are all dofs `u`; constrained dofs are set to their prescribed values before the
+//! iteration and never change in it. Convergence: `||R_free||_inf <= rel_tol * f_scale` with
+//! `f_scale = max(||R_constrained||_inf, ||R_free||_inf at iteration 0, force_floor)`, or an
+//! increment `||du||_inf <= increment_tol * L` (round-off level, `L` the model's length scale).
+
+use super::LinearSolver;
+use crate::model::{Model, State};
+use crate::{Error, Result};
+
+/// Newton settings.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct NewtonSettings {
+    /// Maximum iterations per solve.
+    pub max_iterations: usize,
+    /// Relative residual tolerance (see module docs).
+    pub rel_tol: f64,
+    /// Absolute force floor of the residual scale [N].
+    pub force_floor: f64,
+    /// Increment tolerance relative to the model's length scale.
+    pub increment_tol: f64,
+    /// Largest allowed `||du||_inf` of one iteration [m]; longer increments are scaled down (a
+    /// trust region against overshooting into the steep LJ repulsion). `None`: no limit.
+    pub max_increment: Option<f64>,
+}
+
+impl Default for NewtonSettings {
+    fn default() -> Self {
+        NewtonSettings {
+            max_iterations: 30,
+            rel_tol: 1e-9,
+            force_floor: 1e-30,
+            increment_tol: 1e-13,
+            max_increment: None,
+        }
+    }
+}
+
+/// What one Newton solve did.
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]
+pub struct NewtonReport {
+    /// Iterations (tangent solves) done.
+    pub iterations: usize,
+    /// `||R_free||_inf` before each iteration and at the end [N].
+    pub residuals: Vec<f64>,
+    /// The residual scale `f_scale` used [N].
+    pub force_scale: f64,
+}
+
+/// The time-integration context of a solve: `v` and `a` as affine functions of `u`,
+/// `v = v0 + c_v (u - u0)` and `a = a0 + c_a (u - u0)`. Statics: all zero.
+#[derive(Debug, Clone)]
+pub struct Kinematics<'a> {
+    /// `u` at which `v = v0`, `a = a0`.
+    pub u0: &'a [f64],
+    /// Velocity at `u0`.
+    pub v0: &'a [f64],
+    /// Acceleration at `u0`.
+    pub a0: &'a [f64],
+    /// `dv/du`.
+    pub c_v: f64,
+    /// `da/du`.
+    pub c_a: f64,
+}
+
+/// Buffers reused across Newton solves.
+#[derive(Debug)]
+pub struct Workspace {
+    /// Residual.
+    pub r: Vec<f64>,
+    /// Tangent values on the pattern.
+    pub k: Vec<f64>,
+    /// Velocity buffer.
+    pub v: Vec<f64>,
+    /// Acceleration buffer.
+    pub a: Vec<f64>,
+    du: Vec<f64>,
+    /// The linear solver (symbolic factorisation reused).
+    pub linear: LinearSolver,
+}
+
+impl Workspace {
+    /// Buffers for `model`.
+    pub fn new(model: &Model) -> Result<Self> {
+        let n = model.n_dofs();
+        let linear =
+            LinearSolver::new(model.pattern(), model.constrained_mask()).map_err(|detail| {
+                Error::SingularTangent {
+                    step: 0,
+                    time: 0.0,
+                    iteration: 0,
+                    detail,
+                }
+            })?;
+        Ok(Workspace {
+            r: vec![0.0; n],
+            k: vec![0.0; model.pattern().nnz()],
+            v: vec![0.0; n],
+            a: vec![0.0; n],
+            du: vec![0.0; n],
+            linear,
+        })
+    }
+
+    /// Fill `v`, `a` from `u` and the kinematics.
+    pub fn update_rates(&mut self, u: &[f64], kin: Option<&Kinematics>) {
+        match kin {
+            None => {
+                self.v.iter_mut().for_each(|x| *x = 0.0);
+                self.a.iter_mut().for_each(|x| *x = 0.0);
+            }
+            Some(k) => {
+                for i in 0..u.len() {
+                    let d = u[i] - k.u0[i];
+                    self.v[i] = k.v0[i] + k.c_v * d;
+                    self.a[i] = k.a0[i] + k.c_a * d;
+                }
+            }
+        }
+    }
+}
+
+/// Where a solve happens, for error reports.
+#[derive(Debug, Clone, Copy)]
+pub struct StepInfo {
+    /// Step number.
+    pub step: usize,
+    /// Time [s].
+    pub time: f64,
+    /// Load factor.
+    pub load_factor: f64,
+}
+
+fn norm_inf_masked(x: &[f64], mask: &[bool], want: bool) -> f64 {
+    x.iter()
+        .zip(mask)
+        .filter(|(_, &m)| m == want)
+        .fold(0.0f64, |m, (v, _)| m.max(v.abs()))
+}
+
+/// Solve `R(u) = 0` for the free dofs of `u` (constrained dofs already hold their values). On
+/// success `ws.r` holds the converged residual (reactions on constrained dofs) and `ws.v`, `ws.a`
+/// the rates.
+pub fn newton(
+    model: &Model,
+    ws: &mut Workspace,
+    u: &mut [f64],
+    kin: Option<&Kinematics>,
+    settings: &NewtonSettings,
+    at: StepInfo,
+) -> Result<NewtonReport> {
+    let mask = model.constrained_mask();
+    let (c_v, c_a) = kin.map_or((0.0, 0.0), |k| (k.c_v, k.c_a));
+    let length = model.length_scale();
+    let mut report = NewtonReport::default();
+    for it in 0..=settings.max_iterations {
+        ws.update_rates(u, kin);
+        let s = State {
+            u,
+            v: &ws.v,
+            a: &ws.a,
+            time: at.time,
+            load_factor: at.load_factor,
+            c_v,
+            c_a,
+        };
+        model.assemble(&s, &mut ws.r, Some(&mut ws.k))?;
+        let r_free = norm_inf_masked(&ws.r, mask, false);
+        if !r_free.is_finite() || ws.r.iter().any(|x| !x.is_finite()) {
+            return Err(Error::NonFinite {
+                what: "residual".into(),
+                step: at.step,
+                time: at.time,
+                iteration: it,
+            });
+        }
+        if it == 0 {
+            report.force_scale = norm_inf_masked(&ws.r, mask, true)
+                .max(r_free)
+                .max(settings.force_floor);
+        } else {
+            report.force_scale = report.force_scale.max(norm_inf_masked(&ws.r, mask, true));
+        }
+        report.residuals.push(r_free);
+        let tol = settings.rel_tol * report.force_scale;
+        if r_free <= tol {
+            return Ok(report);
+        }
+        if it == settings.max_iterations {
+            return Err(Error::NewtonDiverged {
+                step: at.step,
+                time: at.time,
+                load_factor: at.load_factor,
+                residual: r_free,
+                tolerance: tol,
+                iterations: it,
+            });
+        }
+        for (d, r) in ws.du.iter_mut().zip(&ws.r) {
+            *d = -r;
+        }
+        ws.linear
+            .solve(&ws.k, &mut ws.du)
+            .map_err(|detail| Error::SingularTangent {
+                step: at.step,
+                time: at.time,
+                iteration: it,
+                detail,
+            })?;
+        let mut du_max = ws.du.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        if let Some(max) = settings.max_increment {
+            if du_max > max {
+                let f = max / du_max;
+                ws.du.iter_mut().for_each(|d| *d *= f);
+                du_max = max;
+            }
+        }
+        for (x, d) in u.iter_mut().zip(&ws.du) {
+            *x += d;
+        }
+        report.iterations = it + 1;
+        if du_max <= settings.increment_tol * length {
+            // Round-off level update: evaluate once more so that r, v, a match u.
+            ws.update_rates(u, kin);
+            let s = State {
+                u,
+                v: &ws.v,
+                a: &ws.a,
+                time: at.time,
+                load_factor: at.load_factor,
+                c_v,
+                c_a,
+            };
+            model.assemble(&s, &mut ws.r, None)?;
+            report.residuals.push(norm_inf_masked(&ws.r, mask, false));
+            return Ok(report);
+        }
+    }
+    unreachable!("the loop returns")
+}

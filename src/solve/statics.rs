@@ -1,0 +1,140 @@
+//! Quasi-static load stepping: the load factor `lambda` goes from 0 to 1, scaling dead loads and
+//! prescribed values, with Newton at each step and cut-back on failure.
+
+use super::newton::{newton, NewtonReport, NewtonSettings, StepInfo, Workspace};
+use crate::model::{Model, State};
+use crate::{Error, Result};
+
+/// Load-stepping settings.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct StaticSettings {
+    /// Number of equal load steps planned.
+    pub steps: usize,
+    /// Smallest load-factor increment before giving up.
+    pub min_increment: f64,
+    /// Newton settings.
+    pub newton: NewtonSettings,
+}
+
+impl Default for StaticSettings {
+    fn default() -> Self {
+        StaticSettings {
+            steps: 10,
+            min_increment: 1e-6,
+            newton: NewtonSettings::default(),
+        }
+    }
+}
+
+/// One accepted load step.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct StaticStep {
+    /// Load factor reached.
+    pub load_factor: f64,
+    /// Newton statistics.
+    pub newton: NewtonReport,
+    /// Displacements after the step.
+    pub u: Vec<f64>,
+    /// Residual after the step: reactions on constrained dofs, ~0 on free ones.
+    pub reactions: Vec<f64>,
+}
+
+/// The whole static path.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct StaticPath {
+    /// Accepted steps, in order (the state at lambda = 0 is not included).
+    pub steps: Vec<StaticStep>,
+    /// Rejected (cut back) attempts.
+    pub rejected: usize,
+}
+
+impl StaticPath {
+    /// The final state.
+    pub fn last(&self) -> &StaticStep {
+        self.steps
+            .last()
+            .expect("a static path has at least one step")
+    }
+}
+
+/// Apply the prescribed values at load factor `lambda` to `u`.
+pub fn impose_static(model: &Model, u: &mut [f64], lambda: f64) {
+    for c in model.constraints() {
+        u[c.dof] = c.motion.at_load_factor(lambda);
+    }
+}
+
+/// Follow the load factor from 0 to 1 starting at `u0` (or zero).
+pub fn solve_static(
+    model: &mut Model,
+    u0: Option<&[f64]>,
+    settings: &StaticSettings,
+) -> Result<StaticPath> {
+    if settings.steps == 0 {
+        return Err(Error::invalid("analysis.steps", 0, "must be at least 1"));
+    }
+    let n = model.n_dofs();
+    let mut ws = Workspace::new(model)?;
+    let mut u = u0.map_or_else(|| vec![0.0; n], <[f64]>::to_vec);
+    let mut lambda = 0.0;
+    let mut dl = 1.0 / settings.steps as f64;
+    let mut path = StaticPath {
+        steps: Vec::new(),
+        rejected: 0,
+    };
+    let mut step = 0;
+    while lambda < 1.0 - 1e-12 {
+        let target = (lambda + dl).min(1.0);
+        let mut trial = u.clone();
+        impose_static(model, &mut trial, target);
+        let at = StepInfo {
+            step: step + 1,
+            time: 0.0,
+            load_factor: target,
+        };
+        match newton(model, &mut ws, &mut trial, None, &settings.newton, at) {
+            Ok(report) => {
+                step += 1;
+                lambda = target;
+                u = trial;
+                let z = vec![0.0; n];
+                let s = State {
+                    u: &u,
+                    v: &z,
+                    a: &z,
+                    time: 0.0,
+                    load_factor: lambda,
+                    c_v: 0.0,
+                    c_a: 0.0,
+                };
+                model.commit(&s);
+                path.steps.push(StaticStep {
+                    load_factor: lambda,
+                    newton: report,
+                    u: u.clone(),
+                    reactions: ws.r.clone(),
+                });
+            }
+            Err(e) => {
+                path.rejected += 1;
+                dl *= 0.5;
+                if dl < settings.min_increment {
+                    let residual = match e {
+                        Error::NewtonDiverged { residual, .. } => residual,
+                        _ => f64::NAN,
+                    };
+                    return Err(Error::StepTooSmall {
+                        step: step + 1,
+                        time: 0.0,
+                        load_factor: lambda,
+                        dt: dl,
+                        dt_min: settings.min_increment,
+                        residual,
+                    });
+                }
+            }
+        }
+    }
+    Ok(path)
+}
