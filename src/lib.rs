@@ -3,6 +3,7 @@
 pub mod error;
 pub mod model;
 pub mod potential;
+pub mod rod;
 pub mod solve;
 
 pub use error::{Error, Result};

@@ -1,0 +1,3 @@
+//! Planar geometrically exact rods (Reissner; Simo and Vu-Quoc): sections, elements, mass.
+
+pub mod shape;
