@@ -9,3 +9,8 @@ pub use linear::LinearSolver;
 pub use modal::{modal_analysis, Modes};
 pub use newton::{newton, Kinematics, NewtonReport, NewtonSettings, StepInfo, Workspace};
 pub use statics::{solve_static, StaticPath, StaticSettings, StaticStep};
+pub mod dynamics;
+pub use dynamics::{
+    Control, DynamicSettings, Dynamics, Energies, Integrator, Observer, RunStats, StepRecord,
+    Termination,
+};

@@ -1,0 +1,708 @@
+//! Implicit time integration: Newmark and generalized-alpha, with Newton, adaptive steps and energy
+//! bookkeeping. One driver loops; an [`Observer`] listens to every accepted step.
+//!
+//! **Newmark** (paper Sec. 5, [23]): `u1 = u0 + dt v0 + dt^2 [(1/2 - beta) a0 + beta a1]`,
+//! `v1 = v0 + dt [(1 - gamma) a0 + gamma a1]`; `beta = 1/4, gamma = 1/2` (average acceleration) is
+//! second order and conserves energy exactly for linear undamped systems.
+//!
+//! **Generalized-alpha** (Chung and Hulbert 1993, J. Appl. Mech. 60:371): the equation of motion is
+//! enforced at `t_{n+1-alpha}`, with inertia at `a_{n+1-alpha_m}` and every other effect at
+//! `u, v_{n+1-alpha_f}`; for a spectral radius at infinity `rho_inf`:
+//! `alpha_m = (2 rho - 1)/(rho + 1)`, `alpha_f = rho/(rho + 1)`, `gamma = 1/2 - alpha_m + alpha_f`,
+//! `beta = (1 - alpha_m + alpha_f)^2 / 4`. Newton's unknown is `w = u_{n+1-alpha_f}`; `v` and `a` at
+//! the alpha levels are affine in `w`, which is what [`Kinematics`] expresses, so every effect is
+//! evaluated through the same [`Effect::assemble`](crate::model::Effect::assemble). `rho_inf = 1` is
+//! Newmark's average acceleration.
+//!
+//! **Step control**: a step whose Newton fails is cut back (halved); a step that converged in few
+//! iterations lets the next one grow. Optionally the local error estimate of Zienkiewicz and Xie
+//! (1991), `e = dt^2 (beta - 1/6)(a_{n+1} - a_n)`, is held below a displacement tolerance.
+//! Requested output times are hit exactly.
+//!
+//! **Energy**: kinetic `1/2 v^T M v`, strain, adhesion and load potentials from the effects; the work
+//! of the imposed motions `W_ext = sum R_i du_i` and the dissipated energy `D = sum dt vbar^T C vbar`
+//! accumulate with the trapezoidal rule (exact for Newmark's average acceleration on linear systems).
+
+use super::newton::{newton, Kinematics, NewtonSettings, StepInfo, Workspace};
+use crate::model::{EnergyKind, Model, State};
+use crate::{Error, Result};
+
+/// The time integrator.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Integrator {
+    /// Newmark with parameters beta and gamma (default 1/4, 1/2).
+    Newmark {
+        /// beta
+        beta: f64,
+        /// gamma
+        gamma: f64,
+    },
+    /// Generalized-alpha with spectral radius at infinity rho_inf in [0, 1].
+    GeneralizedAlpha {
+        /// rho_inf
+        rho_inf: f64,
+    },
+}
+
+impl Default for Integrator {
+    fn default() -> Self {
+        Integrator::Newmark {
+            beta: 0.25,
+            gamma: 0.5,
+        }
+    }
+}
+
+/// The integrator's coefficients.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Coefficients {
+    /// beta
+    pub beta: f64,
+    /// gamma
+    pub gamma: f64,
+    /// alpha_m
+    pub alpha_m: f64,
+    /// alpha_f
+    pub alpha_f: f64,
+}
+
+impl Integrator {
+    /// Coefficients (validated).
+    pub fn coefficients(&self) -> Result<Coefficients> {
+        match *self {
+            Integrator::Newmark { beta, gamma } => {
+                if !(beta > 0.0 && beta.is_finite()) {
+                    return Err(Error::invalid(
+                        "integrator.beta",
+                        beta,
+                        "must be positive (implicit Newmark)",
+                    ));
+                }
+                if !(gamma >= 0.5 && gamma.is_finite()) {
+                    return Err(Error::invalid(
+                        "integrator.gamma",
+                        gamma,
+                        "must be >= 1/2 (stability)",
+                    ));
+                }
+                Ok(Coefficients {
+                    beta,
+                    gamma,
+                    alpha_m: 0.0,
+                    alpha_f: 0.0,
+                })
+            }
+            Integrator::GeneralizedAlpha { rho_inf } => {
+                if !(0.0..=1.0).contains(&rho_inf) {
+                    return Err(Error::invalid(
+                        "integrator.rho_inf",
+                        rho_inf,
+                        "must lie in [0, 1]",
+                    ));
+                }
+                let alpha_m = (2.0 * rho_inf - 1.0) / (rho_inf + 1.0);
+                let alpha_f = rho_inf / (rho_inf + 1.0);
+                let gamma = 0.5 - alpha_m + alpha_f;
+                let beta = 0.25 * (1.0 - alpha_m + alpha_f).powi(2);
+                Ok(Coefficients {
+                    beta,
+                    gamma,
+                    alpha_m,
+                    alpha_f,
+                })
+            }
+        }
+    }
+}
+
+/// Time-stepping settings.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct DynamicSettings {
+    /// The integrator.
+    pub integrator: Integrator,
+    /// First step size [s].
+    pub dt_initial: f64,
+    /// Largest step size [s].
+    pub dt_max: f64,
+    /// Smallest step size before giving up [s].
+    pub dt_min: f64,
+    /// A step that converged in at most this many iterations lets the next one grow.
+    pub easy_iterations: usize,
+    /// Growth factor of the step size after an easy step.
+    pub growth: f64,
+    /// Optional local error tolerance on displacements [m] (Zienkiewicz-Xie estimate).
+    pub displacement_tol: Option<f64>,
+    /// Newton settings.
+    pub newton: NewtonSettings,
+}
+
+impl Default for DynamicSettings {
+    fn default() -> Self {
+        DynamicSettings {
+            integrator: Integrator::default(),
+            dt_initial: 1e-10,
+            dt_max: 1e-9,
+            dt_min: 1e-16,
+            easy_iterations: 4,
+            growth: 1.5,
+            displacement_tol: None,
+            newton: NewtonSettings::default(),
+        }
+    }
+}
+
+/// Energies at one instant [J].
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+pub struct Energies {
+    /// Kinetic energy.
+    pub kinetic: f64,
+    /// Elastic strain energy.
+    pub strain: f64,
+    /// Adhesion potential.
+    pub adhesion: f64,
+    /// Potential of dead loads.
+    pub load_potential: f64,
+    /// Energy dissipated by damping since the start.
+    pub dissipated: f64,
+    /// Work done by the imposed motions since the start.
+    pub external_work: f64,
+}
+
+impl Energies {
+    /// `kinetic + strain + adhesion + load_potential + dissipated - external_work`: constant in an
+    /// exact integration (its change is the balance error).
+    pub fn balance(&self) -> f64 {
+        self.kinetic + self.strain + self.adhesion + self.load_potential + self.dissipated
+            - self.external_work
+    }
+
+    /// The mechanical energy `kinetic + strain + adhesion + load_potential`.
+    pub fn mechanical(&self) -> f64 {
+        self.kinetic + self.strain + self.adhesion + self.load_potential
+    }
+}
+
+/// One accepted time step, as the observer sees it.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct StepRecord {
+    /// Step number (1-based).
+    pub step: usize,
+    /// Time at the end of the step [s].
+    pub time: f64,
+    /// Step size [s].
+    pub dt: f64,
+    /// Newton iterations of the accepted attempt.
+    pub iterations: usize,
+    /// Attempts rejected before this one was accepted.
+    pub rejected: usize,
+    /// Energies at the end of the step.
+    pub energies: Energies,
+}
+
+/// What the observer wants after a step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Control {
+    /// Go on.
+    Continue,
+    /// Stop the run here (a normal end, recorded as such).
+    Stop,
+}
+
+/// Listens to the driver: called with the initial state and after every accepted step.
+pub trait Observer {
+    /// Called once with the initial state (step 0).
+    fn initial(&mut self, _model: &Model, _u: &[f64], _reactions: &[f64]) {}
+    /// Called after each accepted step with the state and the reactions (residual) at its end.
+    fn step(
+        &mut self,
+        record: &StepRecord,
+        model: &Model,
+        u: &[f64],
+        v: &[f64],
+        reactions: &[f64],
+    ) -> Control;
+}
+
+/// Why a run ended (data, not an error).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Termination {
+    /// Reached the end time.
+    EndTime,
+    /// The observer stopped the run.
+    Observer,
+}
+
+/// Statistics of a run.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct RunStats {
+    /// Why it ended.
+    pub termination: Termination,
+    /// Accepted steps.
+    pub steps: usize,
+    /// Rejected attempts.
+    pub rejected: usize,
+    /// Newton iterations in accepted steps.
+    pub newton_iterations: usize,
+    /// Newton iterations spent in rejected attempts.
+    pub wasted_iterations: usize,
+    /// Smallest and largest accepted step [s].
+    pub dt_range: (f64, f64),
+    /// Energies at the end.
+    pub energies: Energies,
+    /// Largest |balance - initial balance| seen [J].
+    pub max_balance_error: f64,
+    /// Final time [s].
+    pub time: f64,
+}
+
+/// The state of a dynamic run, advanced step by step.
+pub struct Dynamics<'m> {
+    model: &'m mut Model,
+    settings: DynamicSettings,
+    coef: Coefficients,
+    ws: Workspace,
+    /// Displacements at the current time.
+    pub u: Vec<f64>,
+    /// Velocities.
+    pub v: Vec<f64>,
+    /// Accelerations.
+    pub a: Vec<f64>,
+    /// Reactions (residual) at the current time.
+    pub reactions: Vec<f64>,
+    /// Current time [s].
+    pub time: f64,
+    dt: f64,
+    energies: Energies,
+    initial_balance: f64,
+    stats: RunStats,
+}
+
+impl<'m> Dynamics<'m> {
+    /// Start from `u0` (e.g. a static equilibrium) at rest at `t = 0`. The initial acceleration is
+    /// solved from the equation of motion with the imposed accelerations.
+    pub fn new(model: &'m mut Model, u0: Vec<f64>, settings: DynamicSettings) -> Result<Self> {
+        let coef = settings.integrator.coefficients()?;
+        crate::error::require_positive("dynamics.dt_initial", settings.dt_initial, "s")?;
+        crate::error::require_positive("dynamics.dt_max", settings.dt_max, "s")?;
+        crate::error::require_positive("dynamics.dt_min", settings.dt_min, "s")?;
+        if !(settings.growth >= 1.0) {
+            return Err(Error::invalid(
+                "dynamics.growth",
+                settings.growth,
+                "must be >= 1",
+            ));
+        }
+        let n = model.n_dofs();
+        if u0.len() != n {
+            return Err(Error::invalid(
+                "initial state",
+                u0.len(),
+                format!("must have {n} dofs"),
+            ));
+        }
+        let ws = Workspace::new(model)?;
+        let mut d = Dynamics {
+            coef,
+            ws,
+            u: u0,
+            v: vec![0.0; n],
+            a: vec![0.0; n],
+            reactions: vec![0.0; n],
+            time: 0.0,
+            dt: settings.dt_initial.min(settings.dt_max),
+            settings,
+            energies: Energies::default(),
+            initial_balance: 0.0,
+            stats: RunStats {
+                termination: Termination::EndTime,
+                steps: 0,
+                rejected: 0,
+                newton_iterations: 0,
+                wasted_iterations: 0,
+                dt_range: (f64::INFINITY, 0.0),
+                energies: Energies::default(),
+                max_balance_error: 0.0,
+                time: 0.0,
+            },
+            model,
+        };
+        d.impose(0.0);
+        for c in d.model.constraints() {
+            let (_, v, a) = c.motion.at_time(0.0);
+            d.v[c.dof] = v;
+            d.a[c.dof] = a;
+        }
+        d.initial_acceleration()?;
+        d.energies = d.stored_energies(&d.u.clone(), &d.v.clone());
+        d.initial_balance = d.energies.balance();
+        Ok(d)
+    }
+
+    fn impose(&mut self, t: f64) {
+        for c in self.model.constraints() {
+            self.u[c.dof] = c.motion.at_time(t).0;
+        }
+    }
+
+    /// Solve `M a0 = -R(u0, v0, a=0)` on the free dofs (linear in `a`): one Newton step in `a`.
+    fn initial_acceleration(&mut self) -> Result<()> {
+        let n = self.model.n_dofs();
+        let zero = vec![0.0; n];
+        let mut a = self.a.clone();
+        // Residual with a = imposed accelerations on constrained dofs only.
+        for (i, &c) in self.model.constrained_mask().iter().enumerate() {
+            if !c {
+                a[i] = 0.0;
+            }
+        }
+        let s = State {
+            u: &self.u,
+            v: &self.v,
+            a: &a,
+            time: 0.0,
+            load_factor: 1.0,
+            c_v: 0.0,
+            c_a: 0.0,
+        };
+        let mut r = vec![0.0; n];
+        self.model.assemble(&s, &mut r, None)?;
+        if let Some(m) = self.model.mass_values() {
+            let mut rhs: Vec<f64> = r.iter().map(|x| -x).collect();
+            self.ws
+                .linear
+                .solve(&m, &mut rhs)
+                .map_err(|detail| Error::SingularTangent {
+                    step: 0,
+                    time: 0.0,
+                    iteration: 0,
+                    detail,
+                })?;
+            for (i, &c) in self.model.constrained_mask().iter().enumerate() {
+                if !c {
+                    a[i] = rhs[i];
+                }
+            }
+        }
+        self.a = a;
+        let s = State {
+            u: &self.u,
+            v: &self.v,
+            a: &self.a,
+            time: 0.0,
+            load_factor: 1.0,
+            c_v: 0.0,
+            c_a: 0.0,
+        };
+        self.model.assemble(&s, &mut self.reactions, None)?;
+        let _ = zero;
+        Ok(())
+    }
+
+    fn stored_energies(&self, u: &[f64], v: &[f64]) -> Energies {
+        let z = vec![0.0; u.len()];
+        let s = State {
+            u,
+            v,
+            a: &z,
+            time: self.time,
+            load_factor: 1.0,
+            c_v: 0.0,
+            c_a: 0.0,
+        };
+        let e = self.model.energies(&s);
+        let get = |k| e.get(&k).copied().unwrap_or(0.0);
+        Energies {
+            kinetic: get(EnergyKind::Kinetic),
+            strain: get(EnergyKind::Strain),
+            adhesion: get(EnergyKind::Adhesion),
+            load_potential: get(EnergyKind::LoadPotential),
+            dissipated: self.energies.dissipated,
+            external_work: self.energies.external_work,
+        }
+    }
+
+    /// The model being integrated.
+    pub fn model(&self) -> &Model {
+        self.model
+    }
+
+    /// The energies now.
+    pub fn energies(&self) -> Energies {
+        self.energies
+    }
+
+    /// The step size the next step will try.
+    pub fn next_dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// Attempt one step of size `dt` from the current state; on success returns the new state
+    /// `(u, v, a, iterations)` without committing it.
+    fn attempt(&mut self, dt: f64, step: usize) -> Result<(Vec<f64>, Vec<f64>, Vec<f64>, usize)> {
+        let Coefficients {
+            beta,
+            gamma,
+            alpha_m,
+            alpha_f,
+        } = self.coef;
+        let n = self.u.len();
+        let t1 = self.time + dt;
+        // Values at w0 = u_n (i.e. u_{n+1} = u_n).
+        let mut a_star = vec![0.0; n];
+        let mut v_star = vec![0.0; n];
+        let mut a0 = vec![0.0; n];
+        let mut v0 = vec![0.0; n];
+        for i in 0..n {
+            a_star[i] = (-dt * self.v[i] - dt * dt * (0.5 - beta) * self.a[i]) / (beta * dt * dt);
+            v_star[i] = self.v[i] + dt * ((1.0 - gamma) * self.a[i] + gamma * a_star[i]);
+            a0[i] = (1.0 - alpha_m) * a_star[i] + alpha_m * self.a[i];
+            v0[i] = (1.0 - alpha_f) * v_star[i] + alpha_f * self.v[i];
+        }
+        let c_a = (1.0 - alpha_m) / ((1.0 - alpha_f) * beta * dt * dt);
+        let c_v = gamma / (beta * dt);
+        // Predictor: constant-acceleration guess for u_{n+1}, then w = (1-af) u1 + af un.
+        let mut w = vec![0.0; n];
+        for i in 0..n {
+            let u1 = self.u[i] + dt * self.v[i] + 0.5 * dt * dt * self.a[i];
+            w[i] = (1.0 - alpha_f) * u1 + alpha_f * self.u[i];
+        }
+        for c in self.model.constraints() {
+            let u1 = c.motion.at_time(t1).0;
+            w[c.dof] = (1.0 - alpha_f) * u1 + alpha_f * self.u[c.dof];
+        }
+        let kin = Kinematics {
+            u0: &self.u,
+            v0: &v0,
+            a0: &a0,
+            c_v,
+            c_a,
+        };
+        let at = StepInfo {
+            step,
+            time: t1 - alpha_f * dt,
+            load_factor: 1.0,
+        };
+        let report = newton(
+            self.model,
+            &mut self.ws,
+            &mut w,
+            Some(&kin),
+            &self.settings.newton,
+            at,
+        )?;
+        let mut u1 = vec![0.0; n];
+        let mut a1 = vec![0.0; n];
+        let mut v1 = vec![0.0; n];
+        for i in 0..n {
+            u1[i] = (w[i] - alpha_f * self.u[i]) / (1.0 - alpha_f);
+            a1[i] = (u1[i] - self.u[i] - dt * self.v[i] - dt * dt * (0.5 - beta) * self.a[i])
+                / (beta * dt * dt);
+            v1[i] = self.v[i] + dt * ((1.0 - gamma) * self.a[i] + gamma * a1[i]);
+        }
+        if u1.iter().chain(&v1).chain(&a1).any(|x| !x.is_finite()) {
+            return Err(Error::NonFinite {
+                what: "state".into(),
+                step,
+                time: t1,
+                iteration: report.iterations,
+            });
+        }
+        Ok((u1, v1, a1, report.iterations))
+    }
+
+    /// Advance by one accepted step, not beyond `t_limit`. Returns the record.
+    pub fn step(&mut self, t_limit: f64) -> Result<StepRecord> {
+        let step = self.stats.steps + 1;
+        let mut rejected = 0;
+        loop {
+            let mut dt = self.dt.min(self.settings.dt_max);
+            let remaining = t_limit - self.time;
+            if remaining <= dt * (1.0 + 1e-9) {
+                dt = remaining;
+            } else if remaining < 2.0 * dt {
+                dt = 0.5 * remaining; // avoid a sliver step before the limit
+            }
+            match self.attempt(dt, step) {
+                Ok((u1, v1, a1, iterations)) => {
+                    // Optional accuracy control.
+                    let mut factor = if iterations <= self.settings.easy_iterations {
+                        self.settings.growth
+                    } else {
+                        1.0
+                    };
+                    if let Some(tol) = self.settings.displacement_tol {
+                        let c = dt * dt * (self.coef.beta - 1.0 / 6.0).abs();
+                        let mask = self.model.constrained_mask();
+                        let e = (0..u1.len())
+                            .filter(|&i| !mask[i] && i % 3 != 2)
+                            .fold(0.0f64, |m, i| m.max(c * (a1[i] - self.a[i]).abs()));
+                        let eta = e / tol;
+                        if eta > 1.0 && dt > self.settings.dt_min * 2.0 {
+                            self.dt = (dt * (0.9 / eta.cbrt()).max(0.2)).max(self.settings.dt_min);
+                            rejected += 1;
+                            self.stats.rejected += 1;
+                            self.stats.wasted_iterations += iterations;
+                            continue;
+                        }
+                        factor = factor.min((0.9 / eta.max(1e-12).cbrt()).max(1.0));
+                    }
+                    self.accept(dt, u1, v1, a1)?;
+                    self.stats.steps = step;
+                    self.stats.newton_iterations += iterations;
+                    self.stats.dt_range.0 = self.stats.dt_range.0.min(dt);
+                    self.stats.dt_range.1 = self.stats.dt_range.1.max(dt);
+                    // Only grow from a full-size step (not from a step clipped to an output time).
+                    if dt >= self.dt * (1.0 - 1e-9) {
+                        self.dt = (self.dt * factor).min(self.settings.dt_max);
+                    }
+                    return Ok(StepRecord {
+                        step,
+                        time: self.time,
+                        dt,
+                        iterations,
+                        rejected,
+                        energies: self.energies,
+                    });
+                }
+                Err(e) => {
+                    let failed_iterations = match &e {
+                        Error::NewtonDiverged { iterations, .. } => *iterations,
+                        _ => 0,
+                    };
+                    match e {
+                        Error::NewtonDiverged { .. }
+                        | Error::NonFinite { .. }
+                        | Error::SingularTangent { .. } => {}
+                        other => return Err(other),
+                    }
+                    rejected += 1;
+                    self.stats.rejected += 1;
+                    self.stats.wasted_iterations += failed_iterations;
+                    let residual = match &e {
+                        Error::NewtonDiverged { residual, .. } => *residual,
+                        _ => f64::NAN,
+                    };
+                    let new_dt = 0.5 * dt;
+                    if new_dt < self.settings.dt_min {
+                        return Err(Error::StepTooSmall {
+                            step,
+                            time: self.time,
+                            load_factor: 1.0,
+                            dt: new_dt,
+                            dt_min: self.settings.dt_min,
+                            residual,
+                        });
+                    }
+                    self.dt = new_dt;
+                }
+            }
+        }
+    }
+
+    fn accept(&mut self, dt: f64, u1: Vec<f64>, v1: Vec<f64>, a1: Vec<f64>) -> Result<()> {
+        let n = u1.len();
+        // Reactions at t_{n+1} from the end-of-step state.
+        let t1 = self.time + dt;
+        let mut r1 = vec![0.0; n];
+        {
+            let s = State {
+                u: &u1,
+                v: &v1,
+                a: &a1,
+                time: t1,
+                load_factor: 1.0,
+                c_v: 0.0,
+                c_a: 0.0,
+            };
+            self.model.assemble(&s, &mut r1, None)?;
+        }
+        // External work of imposed motions (trapezoid) and dissipation at the mean velocity.
+        let mut w_ext = 0.0;
+        for c in self.model.constraints() {
+            let du = u1[c.dof] - self.u[c.dof];
+            w_ext += 0.5 * (self.reactions[c.dof] + r1[c.dof]) * du;
+        }
+        let vbar: Vec<f64> = self.v.iter().zip(&v1).map(|(a, b)| 0.5 * (a + b)).collect();
+        let zero = vec![0.0; n];
+        let dissipated = {
+            let s = State {
+                u: &u1,
+                v: &vbar,
+                a: &zero,
+                time: t1,
+                load_factor: 1.0,
+                c_v: 0.0,
+                c_a: 0.0,
+            };
+            dt * self.model.dissipation_power(&s)
+        };
+        self.energies.external_work += w_ext;
+        self.energies.dissipated += dissipated;
+        self.time = t1;
+        self.u = u1;
+        self.v = v1;
+        self.a = a1;
+        self.reactions = r1;
+        let s = State {
+            u: &self.u,
+            v: &self.v,
+            a: &self.a,
+            time: self.time,
+            load_factor: 1.0,
+            c_v: 0.0,
+            c_a: 0.0,
+        };
+        self.model.commit(&s);
+        let e = self.stored_energies(&self.u.clone(), &self.v.clone());
+        self.energies = e;
+        let err = (e.balance() - self.initial_balance).abs();
+        self.stats.max_balance_error = self.stats.max_balance_error.max(err);
+        Ok(())
+    }
+
+    /// Run until `t_end`, landing exactly on every time in `output_times` (sorted), calling the
+    /// observer after every accepted step. Returns the statistics.
+    pub fn run(
+        &mut self,
+        t_end: f64,
+        output_times: &[f64],
+        observer: &mut dyn Observer,
+    ) -> Result<RunStats> {
+        observer.initial(self.model, &self.u, &self.reactions);
+        let t0 = self.time;
+        let mut next_output = output_times
+            .iter()
+            .copied()
+            .filter(move |&t| t > t0)
+            .peekable();
+        let mut termination = Termination::EndTime;
+        while self.time < t_end * (1.0 - 1e-12) {
+            while next_output
+                .peek()
+                .is_some_and(|&t| t <= self.time * (1.0 + 1e-12))
+            {
+                next_output.next();
+            }
+            let limit = next_output.peek().copied().unwrap_or(t_end).min(t_end);
+            let record = self.step(limit)?;
+            if observer.step(&record, self.model, &self.u, &self.v, &self.reactions)
+                == Control::Stop
+            {
+                termination = Termination::Observer;
+                break;
+            }
+        }
+        self.stats.termination = termination;
+        self.stats.energies = self.energies;
+        self.stats.time = self.time;
+        Ok(self.stats.clone())
+    }
+
+    /// Statistics so far.
+    pub fn stats(&self) -> &RunStats {
+        &self.stats
+    }
+}
