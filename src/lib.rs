@@ -1,6 +1,7 @@
 //! cgcm: the coarse-grained contact model of Sauer (2010) for nanoscale adhesion.
 
 pub mod error;
+pub mod geometry;
 pub mod model;
 pub mod potential;
 pub mod rod;
