@@ -1,5 +1,6 @@
 //! cgcm: the coarse-grained contact model of Sauer (2010) for nanoscale adhesion.
 
+pub mod adhesion;
 pub mod error;
 pub mod geometry;
 pub mod model;
