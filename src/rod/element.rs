@@ -393,12 +393,18 @@ impl RodElement {
         me[..nd * nd].iter_mut().for_each(|x| *x = 0.0);
         for q in &self.mass_points {
             for i in 0..m {
-                for j in 0..m {
+                for j in i..m {
                     let w = q.ds * q.n[i] * q.n[j];
                     me[(3 * i) * nd + 3 * j] += w * q.props.rho_a;
                     me[(3 * i + 1) * nd + 3 * j + 1] += w * q.props.rho_a;
                     me[(3 * i + 2) * nd + 3 * j + 2] += w * q.props.rho_i;
                 }
+            }
+        }
+        // mirror the upper triangle: exactly symmetric
+        for a in 0..nd {
+            for b in 0..a {
+                me[a * nd + b] = me[b * nd + a];
             }
         }
     }

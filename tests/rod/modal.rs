@@ -1,0 +1,1 @@
+//! Modal reference cases (PHYSICS.md Sec. 4).

@@ -1,0 +1,1 @@
+//! Static reference cases (PHYSICS.md Sec. 4).
