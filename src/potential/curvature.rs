@@ -54,6 +54,12 @@
 //! body k's surface (1 for a rigid or undeformed body). `theta_k` is negative on faces turned away
 //! from the neighbour; over a closed surface they belong to the exact balance (they are usually
 //! beyond the cutoff).
+//!
+//! Measured (`verification/tests/coarse_graining/curvature.rs`, D = r0, R = 10..1000 r0): the projected
+//! form is exact (1e-13) for a sphere over a half-space; for a flat body or a sphere facing a sphere of
+//! radius R it errs by about 1.0 D/R with the flat law and 2.0 D/R with f1, f2 (rate 1 in both):
+//! the projection error is of the same order as the curvature correction, so f1, f2 pay off only with
+//! the exact surface density `-T n_k`, which is exact with f1, f2 (1e-13).
 
 use super::HamakerLaw;
 
