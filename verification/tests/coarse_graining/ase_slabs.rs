@@ -1,0 +1,1 @@
+//! Continuum law against the ase pair sums (filled in by the next commit).
