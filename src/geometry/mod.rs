@@ -4,3 +4,5 @@
 pub mod rod_mesh;
 
 pub use rod_mesh::{mesh_segments, CircularArc, RodMesh, Segment};
+/// The point type of the geometry API (re-exported so users need not depend on nalgebra).
+pub use nalgebra::Vector2;
