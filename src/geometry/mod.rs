@@ -2,6 +2,7 @@
 //! and elements ([`rod_mesh`]). The spatula and seta builders use these.
 
 pub mod rod_mesh;
+pub mod seta;
 
 pub use rod_mesh::{mesh_segments, CircularArc, RodMesh, Segment};
 /// The point type of the geometry API (re-exported so users need not depend on nalgebra).
