@@ -41,8 +41,17 @@ const MAX_DOFS: usize = 3 * MAX_NODES;
 /// the module docs of `adhesion`).
 pub const DEFAULT_CUTOFF_R0: f64 = 40.0;
 
-/// Default number of Gauss points per element (see the quadrature convergence test).
-pub const DEFAULT_GAUSS_POINTS: usize = 12;
+/// Default quadrature: [`LineLoadQuadrature::Adaptive`] with 8 points per sub-interval, gap ratio
+/// 1 and at most 64 sub-intervals. Measured (tests/adhesion.rs, `quadrature_convergence`) on
+/// quadratic pad elements 2-10 nm long, inclined 2-60 deg, lowest gap 0.3 nm: element force error
+/// <= 2.1e-9 relative, rate 2 ln(3 + sqrt 8) per point as the Bernstein-ellipse bound predicts. Plain
+/// Gauss with 12 points reaches 3e-16 on flat elements but only 2e-2 on a 10 nm element at 60 deg;
+/// flat elements cost 8 evaluations either way.
+pub const DEFAULT_QUADRATURE: LineLoadQuadrature = LineLoadQuadrature::Adaptive {
+    points: 8,
+    gap_ratio: 1.0,
+    max_subintervals: 64,
+};
 
 /// Largest number of Gauss points per element or sub-interval accepted.
 pub const MAX_GAUSS_POINTS: usize = 64;
@@ -94,9 +103,7 @@ pub enum LineLoadQuadrature {
 
 impl Default for LineLoadQuadrature {
     fn default() -> Self {
-        LineLoadQuadrature::Gauss {
-            points: DEFAULT_GAUSS_POINTS,
-        }
+        DEFAULT_QUADRATURE
     }
 }
 
@@ -274,7 +281,7 @@ struct Local {
 }
 
 impl AdhesionLineLoad {
-    /// A line load with the default quadrature ([`DEFAULT_GAUSS_POINTS`] Gauss points) and cutoff
+    /// A line load with the default quadrature ([`DEFAULT_QUADRATURE`]) and cutoff
     /// ([`DEFAULT_CUTOFF_R0`] `r0`). Validates the elements and the law.
     pub fn new(
         elements: Vec<LineLoadElement>,
@@ -324,7 +331,7 @@ impl AdhesionLineLoad {
     pub fn validate(&self) -> Result<()> {
         crate::error::require_positive("adhesion.law.hamaker", self.law.hamaker, "J")?;
         crate::error::require_positive("adhesion.law.r0", self.law.r0, "m")?;
-        if !(self.cutoff > 0.0) {
+        if self.cutoff.is_nan() || self.cutoff <= 0.0 {
             return Err(Error::invalid(
                 "adhesion.cutoff",
                 self.cutoff,
@@ -474,10 +481,10 @@ impl AdhesionLineLoad {
                 let e_r = -w * q.g_t;
                 let e_th = -s * w * q.h_w;
                 out.energy += e_val * ds;
-                for a in 0..m {
-                    out.r[3 * a + 1] += nf[a] * e_r * ds;
+                for (a, &na) in nf.iter().enumerate().take(m) {
+                    out.r[3 * a + 1] += na * e_r * ds;
                     if consistent {
-                        out.r[3 * a + 2] += nf[a] * e_th * ds;
+                        out.r[3 * a + 2] += na * e_th * ds;
                     }
                 }
                 if want_k {

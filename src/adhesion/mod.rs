@@ -60,16 +60,20 @@
 //!
 //! # Quadrature
 //!
-//! The law varies on the scale of `r0` while elements are nanometres long. Gauss with
-//! [`DEFAULT_GAUSS_POINTS`] points per element is the default; [`LineLoadQuadrature::Adaptive`]
-//! subdivides elements whose gap varies strongly relative to its smallest value. Measured accuracy
-//! (tests/adhesion.rs, `quadrature_convergence`): see the constants' docs.
+//! The law varies on the scale of `r0` while elements are nanometres long, and near the peeling
+//! front an element's gap changes by many times its smallest value. [`LineLoadQuadrature::Gauss`]
+//! with n points per element converges exponentially but with a rate set by that ratio (12 points:
+//! 3e-16 on a flat element, 2e-2 on a 10 nm element at 60 deg with 0.3 nm gap).
+//! [`LineLoadQuadrature::Adaptive`] (the default, [`DEFAULT_QUADRATURE`]) splits an element into
+//! sub-intervals each spanning a gap change of at most its smallest gap, which keeps the law's pole
+//! (gap 0) at least one sub-interval away: the Bernstein-ellipse bound gives an error rate
+//! `(3 + sqrt 8)^(-2n)` per sub-interval, and 8 points give <= 2.1e-9 relative (measured, tests).
 
 pub mod line_load;
 pub mod section;
 
 pub use line_load::{
     AdhesionLineLoad, FlatSubstrate, LineLoadElement, LineLoadQuadrature, MomentTreatment,
-    DEFAULT_CUTOFF_R0, DEFAULT_GAUSS_POINTS,
+    DEFAULT_CUTOFF_R0, DEFAULT_QUADRATURE,
 };
 pub use section::{section_integrals, SectionIntegrals, SERIES_THRESHOLD};

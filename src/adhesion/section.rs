@@ -108,7 +108,8 @@ pub fn section_integrals(
     h: f64,
 ) -> Option<SectionIntegrals> {
     let c = cos_theta;
-    if !(lowest_height(r_m, c, h) > 0.0) {
+    let lowest = lowest_height(r_m, c, h);
+    if lowest.is_nan() || lowest <= 0.0 {
         return None;
     }
     if (h * c).abs() < SERIES_THRESHOLD * r_m {
