@@ -68,6 +68,19 @@
 //! sub-intervals each spanning a gap change of at most its smallest gap, which keeps the law's pole
 //! (gap 0) at least one sub-interval away: the Bernstein-ellipse bound gives an error rate
 //! `(3 + sqrt 8)^(-2n)` per sub-interval, and 8 points give <= 2.1e-9 relative (measured, tests).
+//!
+//! # Verification (tests/adhesion.rs)
+//!
+//! - Finite differences at random near-contact states (gaps 0.2-3 nm, angles up to 60 deg, orders
+//!   1-3, single elements and meshes through [`crate::model::Model`]): residual = `dPi/du`
+//!   (Consistent) worst 1.4e-7, tangent = `dR/du` (both variants) worst 5e-8 relative (FD
+//!   truncation level); Consistent tangent symmetric to 1e-14, Neglected has empty moment rows.
+//! - Closed forms vs double-exponential integration through the thickness (h = 0.5-100 nm,
+//!   theta = 0-120 deg incl. 90 deg): worst 1.2e-10 relative, at the series threshold; jump across
+//!   the threshold <= 3.5e-10.
+//! - Flat strip: force `L w [T(g) - T(g + h)]` to 1e-12; -123.570 MPa, zero force at `g0` and
+//!   `Delta gamma = 30.6648 mJ/m^2` to the 6 digits of PHYSICS.md Sec. 2.
+//! - Cutoff: only elements within it are evaluated; truncation within the stated bound.
 
 pub mod line_load;
 pub mod section;
