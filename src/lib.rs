@@ -5,7 +5,9 @@ pub mod error;
 pub mod geometry;
 pub mod model;
 pub mod potential;
+pub mod pulloff;
 pub mod rod;
+pub mod scene;
 pub mod solve;
 
 pub use error::{Error, Result};

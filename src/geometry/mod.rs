@@ -4,6 +4,7 @@
 pub mod rod_mesh;
 pub mod seta;
 
-pub use rod_mesh::{mesh_segments, CircularArc, RodMesh, Segment};
 /// The point type of the geometry API (re-exported so users need not depend on nalgebra).
 pub use nalgebra::Vector2;
+pub use rod_mesh::{mesh_segments, CircularArc, RodMesh, Segment};
+pub mod spatula;

@@ -21,8 +21,9 @@ pub struct NewtonSettings {
     pub force_floor: f64,
     /// Increment tolerance relative to the model's length scale.
     pub increment_tol: f64,
-    /// Largest allowed `||du||_inf` of one iteration [m]; longer increments are scaled down (a
-    /// trust region against overshooting into the steep LJ repulsion). `None`: no limit.
+    /// Largest allowed `||du||_inf` over the translational dofs in one iteration [m]; longer
+    /// increments are scaled down (a trust region against overshooting into the steep LJ
+    /// repulsion). `None`: no limit.
     pub max_increment: Option<f64>,
 }
 
@@ -209,7 +210,13 @@ pub fn newton(
                 iteration: it,
                 detail,
             })?;
-        let mut du_max = ws.du.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        // Translations only: rotation increments are in radians, not metres.
+        let mut du_max = ws
+            .du
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| i % crate::model::DOFS_PER_NODE != 2)
+            .fold(0.0f64, |m, (_, v)| m.max(v.abs()));
         if let Some(max) = settings.max_increment {
             if du_max > max {
                 let f = max / du_max;

@@ -1,0 +1,440 @@
+//! Velocity-controlled pull-off of a spatula (paper Sec. 5, Fig. 2-3).
+//!
+//! The protocol: the spatula starts in static equilibrium with its pad adhering to the rigid flat
+//! substrate; its shaft end is then moved vertically with the velocity ramp of paper Sec. 5
+//! (`T_ramp = 10 nm / v`, see [`crate::model::Motion::VelocityRamp`]) while its rotation and
+//! horizontal displacement stay fixed. The pull-off force `P` is the vertical reaction at the shaft
+//! end. Damping is stiffness-proportional Rayleigh damping, `c_m = 0` and `c_s = 2 zeta / omega_1`
+//! with `zeta = 5 %` of the first mode from a modal analysis (paper Sec. 5). The run continues past
+//! jump-off to the end displacement (Fig. 3a shows the curve to 250 nm).
+//!
+//! Jump-off is data: [`PullOffCurve::analyse`] finds `P_max`, the displacement where it occurs and
+//! the jump-off displacement `u_jump`, defined as the first pull displacement at which the lowest
+//! point of the pad is farther than [`DETACHED_GAP_R0`] `r0` from the substrate (the traction there
+//! is below 5 % of its maximum), i.e. the last adhering point has let go.
+
+use crate::adhesion::{
+    AdhesionLineLoad, FlatSubstrate, LineLoadElement, LineLoadQuadrature, MomentTreatment,
+};
+use crate::geometry::spatula::{SpatulaGeometry, SpatulaMesh};
+use crate::model::{dof, Constraint, Effect, Model, Motion};
+use crate::potential::HamakerLaw;
+use crate::solve::{
+    modal_analysis, solve_static, Control, DynamicSettings, Dynamics, Energies, NewtonSettings,
+    Observer, RunStats, StaticSettings, StepRecord,
+};
+use crate::{Error, Result};
+use nalgebra::Vector2;
+
+/// Gap (in units of r0) beyond which a pad point counts as detached.
+pub const DETACHED_GAP_R0: f64 = 2.5;
+
+/// Settings of a spatula pull-off run.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PullOffSettings {
+    /// Pull-off velocity v [m/s] (paper Sec. 5: 0.01 ... 1 m/s).
+    pub velocity: f64,
+    /// Distance over which the velocity ramps up, T_ramp = ramp_distance / v [m] (paper: 10 nm).
+    pub ramp_distance: f64,
+    /// Pull displacement at which the run ends [m] (paper Fig. 3a: 250 nm).
+    pub end_displacement: f64,
+    /// Damping ratio of mode 1 (paper Sec. 5: 5 %).
+    pub damping_ratio: f64,
+    /// The adhesion law (paper Sec. 4: A_H = 1e-19 J, r0 = 0.4 nm).
+    pub law: HamakerLaw,
+    /// Moment treatment of the line load (paper: neglected).
+    pub moment: MomentTreatment,
+    /// Quadrature of the line load.
+    pub quadrature: LineLoadQuadrature,
+    /// Largest pull displacement per time step [m] (sets dt_max = this / v).
+    pub max_displacement_step: f64,
+    /// Largest Newton increment of a translation [m] (trust region near the LJ wall).
+    pub max_newton_increment: f64,
+    /// Time stepping (dt_max is overridden by `max_displacement_step / v` if smaller).
+    pub dynamics: DynamicSettings,
+    /// Pull displacements at which the deformed shape is recorded [m] (paper Fig. 2).
+    pub snapshots: Vec<f64>,
+}
+
+impl Default for PullOffSettings {
+    fn default() -> Self {
+        PullOffSettings {
+            velocity: 0.1,
+            ramp_distance: 10e-9,
+            end_displacement: 250e-9,
+            damping_ratio: 0.05,
+            law: HamakerLaw::PAPER,
+            moment: MomentTreatment::Neglected,
+            quadrature: LineLoadQuadrature::default(),
+            max_displacement_step: 0.5e-9,
+            max_newton_increment: 0.1e-9,
+            dynamics: DynamicSettings {
+                dt_initial: 1e-10,
+                dt_max: 1e-8,
+                dt_min: 1e-17,
+                easy_iterations: 5,
+                growth: 1.5,
+                newton: NewtonSettings {
+                    max_iterations: 40,
+                    rel_tol: 1e-8,
+                    ..NewtonSettings::default()
+                },
+                ..DynamicSettings::default()
+            },
+            snapshots: vec![],
+        }
+    }
+}
+
+impl PullOffSettings {
+    /// Check the settings.
+    pub fn validate(&self) -> Result<()> {
+        use crate::error::require_positive as pos;
+        pos("pulloff.velocity", self.velocity, "m/s")?;
+        pos("pulloff.ramp_distance", self.ramp_distance, "m")?;
+        pos("pulloff.end_displacement", self.end_displacement, "m")?;
+        pos(
+            "pulloff.max_displacement_step",
+            self.max_displacement_step,
+            "m",
+        )?;
+        pos(
+            "pulloff.max_newton_increment",
+            self.max_newton_increment,
+            "m",
+        )?;
+        crate::error::require_non_negative("pulloff.damping_ratio", self.damping_ratio, "1")?;
+        if self.damping_ratio >= 1.0 {
+            return Err(Error::invalid(
+                "pulloff.damping_ratio",
+                self.damping_ratio,
+                "must be below 1",
+            ));
+        }
+        Ok(())
+    }
+
+    /// The velocity ramp of paper Sec. 5.
+    pub fn motion(&self) -> Motion {
+        Motion::VelocityRamp {
+            velocity: self.velocity,
+            ramp_time: self.ramp_distance / self.velocity,
+        }
+    }
+}
+
+/// One recorded instant of a pull-off.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct PullOffSample {
+    /// Time [s].
+    pub time: f64,
+    /// Pull displacement of the shaft end [m].
+    pub u: f64,
+    /// Pull-off force P: the vertical reaction at the shaft end [N].
+    pub p: f64,
+    /// Lowest gap between the pad and the substrate [m].
+    pub min_gap: f64,
+    /// Energies [J].
+    pub energies: Energies,
+    /// Newton iterations of the step.
+    pub iterations: usize,
+    /// Step size [s].
+    pub dt: f64,
+}
+
+/// The deformed centreline at one pull displacement.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Snapshot {
+    /// Pull displacement [m].
+    pub u: f64,
+    /// Node positions [m], per segment in order along it (shaft, neck, pad).
+    pub segments: Vec<Vec<[f64; 2]>>,
+}
+
+/// A recorded pull-off curve and its analysis.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct PullOffCurve {
+    /// Samples, the initial equilibrium first.
+    pub samples: Vec<PullOffSample>,
+}
+
+/// Headline numbers of a pull-off curve.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct PullOffAnalysis {
+    /// Maximum pull-off force [N].
+    pub p_max: f64,
+    /// Pull displacement at P_max [m].
+    pub u_at_p_max: f64,
+    /// Jump-off displacement [m] (NaN if the pad never detached).
+    pub u_jump: f64,
+}
+
+impl PullOffCurve {
+    /// P_max, where it is, and the jump-off displacement (see the module docs).
+    pub fn analyse(&self, law: &HamakerLaw) -> PullOffAnalysis {
+        let (mut p_max, mut u_at) = (f64::NEG_INFINITY, f64::NAN);
+        for s in &self.samples {
+            if s.p > p_max {
+                p_max = s.p;
+                u_at = s.u;
+            }
+        }
+        let u_jump = self
+            .samples
+            .iter()
+            .find(|s| s.min_gap > DETACHED_GAP_R0 * law.r0)
+            .map_or(f64::NAN, |s| s.u);
+        PullOffAnalysis {
+            p_max,
+            u_at_p_max: u_at,
+            u_jump,
+        }
+    }
+}
+
+/// Everything a pull-off run produces.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct PullOffResult {
+    /// First angular frequency of the spatula (shaft end clamped, no adhesion) [rad/s].
+    pub omega1: f64,
+    /// Stiffness-proportional damping coefficient c_s [s].
+    pub c_s: f64,
+    /// The recorded curve.
+    pub curve: PullOffCurve,
+    /// Its analysis.
+    pub analysis: PullOffAnalysis,
+    /// Deformed shapes at the requested displacements (and the initial state first).
+    pub snapshots: Vec<Snapshot>,
+    /// Time-stepping statistics.
+    pub stats: RunStats,
+    /// Newton iterations of the initial static equilibrium.
+    pub initial_iterations: usize,
+}
+
+/// The adhesion line load over every element of a mesh (the cutoff skips the far ones).
+pub fn line_load_for(mesh: &SpatulaMesh, settings: &PullOffSettings) -> Result<AdhesionLineLoad> {
+    let elements = mesh
+        .mesh
+        .elements
+        .iter()
+        .map(|e| {
+            LineLoadElement::new(
+                e.nodes().to_vec(),
+                e.reference_positions().to_vec(),
+                e.reference_angles().to_vec(),
+                [e.width_at(-1.0), e.width_at(1.0)],
+                [e.thickness_at(-1.0), e.thickness_at(1.0)],
+            )
+        })
+        .collect::<Result<Vec<_>>>()?;
+    AdhesionLineLoad::new(
+        elements,
+        settings.law,
+        FlatSubstrate { height: 0.0 },
+        settings.moment,
+    )?
+    .with_quadrature(settings.quadrature)
+}
+
+/// First angular frequency of the spatula with its shaft end clamped and no adhesion (the modal
+/// boundary conditions of [`crate::geometry::spatula`]).
+pub fn first_frequency(geometry: &SpatulaGeometry) -> Result<f64> {
+    let mesh = geometry.build()?;
+    let constraints = (0..3)
+        .map(|c| Constraint {
+            dof: dof(mesh.top, c),
+            motion: Motion::Fixed,
+        })
+        .collect();
+    let effects: Vec<Box<dyn Effect>> = vec![Box::new(mesh.mesh.elastic_rod())];
+    let mut model = Model::new(mesh.mesh.nodes.clone(), effects, constraints)?;
+    model.add_inertia();
+    let modes = modal_analysis(&model, &vec![0.0; model.n_dofs()], 1)?;
+    Ok(modes.omega[0])
+}
+
+/// Observer recording the pull-off curve.
+struct Recorder<'a> {
+    mesh: &'a SpatulaMesh,
+    top_y: usize,
+    substrate: f64,
+    curve: Vec<PullOffSample>,
+    snapshot_targets: Vec<f64>,
+    snapshots: Vec<Snapshot>,
+    progress: &'a mut dyn FnMut(f64),
+    end: f64,
+}
+
+impl Recorder<'_> {
+    fn min_gap(&self, model: &Model, u: &[f64]) -> f64 {
+        let mut g = f64::INFINITY;
+        for e in &self.mesh.mesh.elements[self.mesh.pad_elements.clone()] {
+            for (k, &n) in e.nodes().iter().enumerate() {
+                let y = model.nodes()[n].y + u[dof(n, 1)];
+                let theta = e.reference_angles()[k] + u[dof(n, 2)];
+                let xi = crate::rod::shape::node_coordinates(e.order())[k];
+                let h = e.thickness_at(xi);
+                g = g.min(y - 0.5 * h * theta.cos().abs() - self.substrate);
+            }
+        }
+        g
+    }
+
+    fn snapshot(&self, model: &Model, u: &[f64], u_pull: f64) -> Snapshot {
+        let segments = self
+            .mesh
+            .mesh
+            .segment_nodes
+            .iter()
+            .map(|nodes| {
+                nodes
+                    .iter()
+                    .map(|&n| {
+                        let x: Vector2<f64> = model.nodes()[n];
+                        [x.x + u[dof(n, 0)], x.y + u[dof(n, 1)]]
+                    })
+                    .collect()
+            })
+            .collect();
+        Snapshot {
+            u: u_pull,
+            segments,
+        }
+    }
+}
+
+impl Observer for Recorder<'_> {
+    fn initial(&mut self, model: &Model, u: &[f64], reactions: &[f64]) {
+        let s = PullOffSample {
+            time: 0.0,
+            u: u[self.top_y],
+            p: reactions[self.top_y],
+            min_gap: self.min_gap(model, u),
+            energies: Energies::default(),
+            iterations: 0,
+            dt: 0.0,
+        };
+        self.curve.push(s);
+        self.snapshots.push(self.snapshot(model, u, 0.0));
+    }
+
+    fn step(
+        &mut self,
+        rec: &StepRecord,
+        model: &Model,
+        u: &[f64],
+        _v: &[f64],
+        reactions: &[f64],
+    ) -> Control {
+        let u_pull = u[self.top_y];
+        self.curve.push(PullOffSample {
+            time: rec.time,
+            u: u_pull,
+            p: reactions[self.top_y],
+            min_gap: self.min_gap(model, u),
+            energies: rec.energies,
+            iterations: rec.iterations,
+            dt: rec.dt,
+        });
+        let tol = 1e-6 * self.end;
+        if let Some(&target) = self
+            .snapshot_targets
+            .iter()
+            .find(|&&t| (t - u_pull).abs() < tol)
+        {
+            self.snapshots.push(self.snapshot(model, u, target));
+        }
+        (self.progress)(u_pull / self.end);
+        Control::Continue
+    }
+}
+
+/// Run a pull-off. `progress` is called with the fraction of the end displacement reached.
+pub fn run_pulloff(
+    geometry: &SpatulaGeometry,
+    settings: &PullOffSettings,
+    progress: &mut dyn FnMut(f64),
+) -> Result<PullOffResult> {
+    settings.validate()?;
+    let mesh = geometry.build()?;
+    let omega1 = first_frequency(geometry)?;
+    let c_s = 2.0 * settings.damping_ratio / omega1;
+
+    let top_y = dof(mesh.top, 1);
+    let motion = settings.motion();
+    let constraints = vec![
+        Constraint {
+            dof: dof(mesh.top, 0),
+            motion: Motion::Fixed,
+        },
+        Constraint { dof: top_y, motion },
+        Constraint {
+            dof: dof(mesh.top, 2),
+            motion: Motion::Fixed,
+        },
+    ];
+    let effects: Vec<Box<dyn Effect>> = vec![
+        Box::new(mesh.mesh.elastic_rod()),
+        Box::new(line_load_for(&mesh, settings)?),
+    ];
+    let mut model = Model::new(mesh.mesh.nodes.clone(), effects, constraints)?;
+
+    // The initial state: static equilibrium with the pad adhering and the shaft end in place.
+    let mut static_settings = StaticSettings {
+        steps: 1,
+        ..StaticSettings::default()
+    };
+    static_settings.newton.max_increment = Some(settings.max_newton_increment);
+    static_settings.newton.max_iterations = 100;
+    let equilibrium = solve_static(&mut model, None, &static_settings)?;
+    let u0 = equilibrium.last().u.clone();
+    let initial_iterations = equilibrium.last().newton.iterations;
+
+    model.add_inertia();
+    model.add_rayleigh_damping(0.0, c_s)?;
+
+    let mut dynamics_settings = settings.dynamics.clone();
+    dynamics_settings.dt_max = dynamics_settings
+        .dt_max
+        .min(settings.max_displacement_step / settings.velocity);
+    dynamics_settings.dt_initial = dynamics_settings.dt_initial.min(dynamics_settings.dt_max);
+    dynamics_settings.newton.max_increment = Some(settings.max_newton_increment);
+
+    let t_end = motion
+        .time_of_displacement(settings.end_displacement)
+        .expect("a velocity ramp reaches every displacement");
+    let mut output_times: Vec<f64> = settings
+        .snapshots
+        .iter()
+        .filter(|&&s| s > 0.0 && s <= settings.end_displacement)
+        .filter_map(|&s| motion.time_of_displacement(s))
+        .collect();
+    output_times.sort_by(f64::total_cmp);
+
+    let mut recorder = Recorder {
+        mesh: &mesh,
+        top_y,
+        substrate: 0.0,
+        curve: Vec::new(),
+        snapshot_targets: settings.snapshots.clone(),
+        snapshots: Vec::new(),
+        progress,
+        end: settings.end_displacement,
+    };
+    let mut dynamics = Dynamics::new(&mut model, u0, dynamics_settings)?;
+    let stats = dynamics.run(t_end, &output_times, &mut recorder)?;
+    let curve = PullOffCurve {
+        samples: recorder.curve,
+    };
+    let analysis = curve.analyse(&settings.law);
+    Ok(PullOffResult {
+        omega1,
+        c_s,
+        curve,
+        analysis,
+        snapshots: recorder.snapshots,
+        stats,
+        initial_iterations,
+    })
+}
