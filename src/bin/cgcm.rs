@@ -1,1 +1,274 @@
-fn main() {}
+//! `cgcm`: run, check and analyse scenes from the command line.
+//!
+//! - `cgcm run SCENE --out DIR` runs the scene's analysis and writes `probes.csv`, `nodes.csv`,
+//!   `summary.json`, `scene.resolved.toml`, and `modes.csv` (modal) or `frames/*.vtk` with the
+//!   ParaView series `frames.pvd` (dynamic). A failed run writes what it had as `*.partial.*`.
+//! - `cgcm modal SCENE [--modes N] [--out DIR]` prints the angular frequencies.
+//! - `cgcm validate SCENE` checks the scene only.
+//!
+//! Every error exits with status 1 and a message naming what failed (for bad input: the field,
+//! its value and the rule).
+
+#[path = "cgcm/output.rs"]
+mod output;
+
+use anyhow::{Context, Result};
+use cgcm::scene::{run_with, AnalysisKind, BuiltScene, History, Progress, Scene};
+use clap::{Parser, Subcommand};
+use indicatif::{ProgressBar, ProgressStyle};
+use output::{write_atomic, Failure, Summary};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+#[derive(Parser)]
+#[command(
+    name = "cgcm",
+    version,
+    about = "Coarse-grained contact model (Sauer 2010): rod scenes"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run the scene's analysis and write its results into DIR.
+    Run {
+        /// The scene file (TOML).
+        scene: PathBuf,
+        /// Output directory (created if missing; earlier cgcm outputs in it are replaced).
+        #[arg(long)]
+        out: PathBuf,
+        /// Do not draw a progress bar (it is never drawn when stderr is not a terminal).
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Modal analysis about the reference state (or the scene's own modal settings): print the
+    /// angular frequencies.
+    Modal {
+        /// The scene file (TOML).
+        scene: PathBuf,
+        /// Number of modes (default: the scene's `analysis.modes`, else 5).
+        #[arg(long)]
+        modes: Option<usize>,
+        /// Also write `modes.csv` into this directory.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Check the scene (parse, every validation rule, meshing and probe snapping); run nothing.
+    Validate {
+        /// The scene file (TOML).
+        scene: PathBuf,
+    },
+}
+
+fn main() {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Run { scene, out, quiet } => cmd_run(&scene, &out, quiet),
+        Command::Modal { scene, modes, out } => cmd_modal(&scene, modes, out.as_deref()),
+        Command::Validate { scene } => cmd_validate(&scene),
+    };
+    if let Err(e) = result {
+        eprintln!("error: {e:#}");
+        std::process::exit(1);
+    }
+}
+
+fn load(path: &Path) -> Result<Scene> {
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("reading scene {}", path.display()))?;
+    Scene::from_toml_str(&text).with_context(|| format!("scene {}", path.display()))
+}
+
+fn load_built(path: &Path) -> Result<BuiltScene> {
+    let scene = load(path)?;
+    scene
+        .build()
+        .with_context(|| format!("scene {}", path.display()))
+}
+
+fn cmd_validate(path: &Path) -> Result<()> {
+    let scene = load(path)?;
+    scene
+        .validate()
+        .with_context(|| format!("scene {}", path.display()))?;
+    println!(
+        "ok: {} ({} analysis, {} segment(s), {} probe(s))",
+        scene.title,
+        scene.analysis_kind().name(),
+        scene.segments.len(),
+        scene.probes.len()
+    );
+    Ok(())
+}
+
+fn cmd_modal(path: &Path, modes: Option<usize>, out: Option<&Path>) -> Result<()> {
+    let mut built = load_built(path)?;
+    let omega = match (&built.scene.analysis, modes) {
+        (cgcm::scene::Analysis::Modal(_), None) => {
+            let history = run_with(&mut built, &mut |_| {})
+                .map_err(|f| anyhow::anyhow!("{f}"))
+                .context("modal analysis")?;
+            history.omega
+        }
+        (analysis, n) => {
+            let n = n
+                .or(match analysis {
+                    cgcm::scene::Analysis::Modal(m) => m.modes,
+                    _ => None,
+                })
+                .unwrap_or(5);
+            anyhow::ensure!(n >= 1, "--modes must be at least 1");
+            let zero = vec![0.0; built.model.n_dofs()];
+            cgcm::solve::modal_analysis(&built.model, &zero, n)
+                .context("modal analysis about the reference state")?
+                .omega
+        }
+    };
+    println!("{:>4}  {:>16}  {:>16}", "mode", "omega [rad/s]", "f [Hz]");
+    for (i, w) in omega.iter().enumerate() {
+        println!(
+            "{:>4}  {:>16.9e}  {:>16.9e}",
+            i + 1,
+            w,
+            w / (2.0 * std::f64::consts::PI)
+        );
+    }
+    if let Some(dir) = out {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        write_atomic(&dir.join("modes.csv"), &output::modes_csv(&omega)?)?;
+    }
+    Ok(())
+}
+
+fn cmd_run(path: &Path, out: &Path, quiet: bool) -> Result<()> {
+    let start = Instant::now();
+    let mut built = load_built(path)?;
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    output::remove_stale(out)?;
+    let resolved = built.scene.resolved_toml()?;
+    write_atomic(&out.join("scene.resolved.toml"), resolved.as_bytes())?;
+
+    let kind = built.scene.analysis_kind();
+    let bar = (kind == AnalysisKind::Dynamic && !quiet).then(|| {
+        let bar = ProgressBar::new(1000);
+        bar.set_style(
+            ProgressStyle::with_template(
+                "{bar:40.cyan/blue} {percent:>3}% {msg} [{elapsed_precise} < {eta_precise}]",
+            )
+            .expect("a valid template"),
+        );
+        bar
+    });
+    let mut on_step = |p: &Progress| {
+        if let Some(bar) = &bar {
+            if p.end_time > 0.0 {
+                bar.set_position((1000.0 * p.time / p.end_time).round() as u64);
+            }
+            bar.set_message(format!("step {} t = {:.4e} s", p.step, p.time));
+        }
+    };
+    let result = run_with(&mut built, &mut on_step);
+    if let Some(bar) = &bar {
+        bar.finish_and_clear();
+    }
+    let solve_time = start.elapsed();
+    match result {
+        Ok(history) => {
+            write_results(out, &built, &history, None)?;
+            report(&built, &history);
+            eprintln!(
+                "wrote {} in {:.2} s (build and solve {:.2} s)",
+                out.display(),
+                start.elapsed().as_secs_f64(),
+                solve_time.as_secs_f64()
+            );
+            Ok(())
+        }
+        Err(failure) => {
+            let h = &failure.history;
+            let last = h.last();
+            let info = Failure {
+                error: failure.error.to_string(),
+                last_step: last.map(|s| s.step),
+                last_time: last.map(|s| s.time),
+                last_load_factor: last.map(|s| s.load_factor),
+            };
+            write_results(out, &built, h, Some(info))
+                .context("writing the partial results of the failed run")?;
+            Err(anyhow::anyhow!("{failure}")).with_context(|| {
+                format!(
+                    "run of {} failed; the history up to the last accepted step is in {}",
+                    path.display(),
+                    out.join("probes.partial.csv").display()
+                )
+            })
+        }
+    }
+}
+
+/// Write the results; with `failure`, under the `.partial` names.
+fn write_results(
+    out: &Path,
+    built: &BuiltScene,
+    history: &History,
+    failure: Option<Failure>,
+) -> Result<()> {
+    let partial = failure.is_some();
+    let name = |stem: &str, ext: &str| {
+        if partial {
+            out.join(format!("{stem}.partial.{ext}"))
+        } else {
+            out.join(format!("{stem}.{ext}"))
+        }
+    };
+    if !history.steps.is_empty() {
+        write_atomic(&name("probes", "csv"), &output::probes_csv(history)?)?;
+        write_atomic(
+            &name("nodes", "csv"),
+            &output::nodes_csv(built, &history.u)?,
+        )?;
+    }
+    if !history.omega.is_empty() {
+        write_atomic(&out.join("modes.csv"), &output::modes_csv(&history.omega)?)?;
+    }
+    if !history.frames.is_empty() {
+        let pvd = if partial {
+            "frames.partial.pvd"
+        } else {
+            "frames.pvd"
+        };
+        output::write_frames(out, built, &history.frames, pvd)?;
+    }
+    // The summary goes last: its presence says every other file of the run is in place.
+    let summary = Summary::new(built, history, failure);
+    write_atomic(&name("summary", "json"), &summary.to_json()?)?;
+    Ok(())
+}
+
+fn report(built: &BuiltScene, history: &History) {
+    println!(
+        "{}: {} analysis, {} step(s), {} Newton iteration(s), {} rejected",
+        built.scene.title,
+        history.kind.name(),
+        history.steps.len().saturating_sub(1),
+        history.newton_iterations(),
+        history.rejected()
+    );
+    if let Some(last) = history.last() {
+        for (name, p) in history.probe_names.iter().zip(&last.probes) {
+            println!(
+                "  {name}: u_x = {:.6e} m, u_y = {:.6e} m, rotation = {:.6e} rad",
+                p[0], p[1], p[2]
+            );
+        }
+        for (c, r) in history.reaction_columns.iter().zip(&last.reactions) {
+            println!("  {c} = {r:.6e}");
+        }
+    }
+    for (i, w) in history.omega.iter().enumerate() {
+        println!("  mode {}: omega = {w:.9e} rad/s", i + 1);
+    }
+}

@@ -1,0 +1,365 @@
+//! Everything the CLI writes: atomic files, the probe CSV, nodal results, the summary, VTK frames.
+//!
+//! Every file is written to a temporary file in its target directory and renamed into place, so a
+//! file with the final name is always complete. No timestamps or timings go into files: two
+//! identical runs give identical bytes.
+
+use anyhow::{Context, Result};
+use cgcm::scene::{AnalysisKind, BuiltScene, Frame, History};
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+
+/// Write `bytes` to `path` atomically: a temporary file in the same directory, flushed to disk,
+/// then renamed over `path`.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    let dir = path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let name = path
+        .file_name()
+        .with_context(|| format!("{} has no file name", path.display()))?
+        .to_string_lossy();
+    let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
+    let result = (|| -> std::io::Result<()> {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        std::fs::rename(&tmp, path)
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result.with_context(|| format!("writing {}", path.display()))
+}
+
+/// The names of everything `cgcm run` may write into its output directory.
+pub const OUTPUTS: &[&str] = &[
+    "probes.csv",
+    "probes.partial.csv",
+    "nodes.csv",
+    "nodes.partial.csv",
+    "summary.json",
+    "summary.partial.json",
+    "modes.csv",
+    "frames.pvd",
+    "frames.partial.pvd",
+    "scene.resolved.toml",
+];
+
+/// Remove the outputs of an earlier run in `dir` (only the files `cgcm run` writes), so that a
+/// failed run cannot leave an older complete-looking file beside its partial ones.
+pub fn remove_stale(dir: &Path) -> Result<()> {
+    for name in OUTPUTS {
+        let p = dir.join(name);
+        if p.exists() {
+            std::fs::remove_file(&p).with_context(|| format!("removing {}", p.display()))?;
+        }
+    }
+    let frames = dir.join("frames");
+    if frames.is_dir() {
+        for entry in std::fs::read_dir(&frames)? {
+            let p = entry?.path();
+            let n = p.file_name().map(|n| n.to_string_lossy().into_owned());
+            if n.is_some_and(|n| n.starts_with("frame_") && n.ends_with(".vtk")) {
+                std::fs::remove_file(&p).with_context(|| format!("removing {}", p.display()))?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The probe history as CSV: one row per recorded step.
+pub fn probes_csv(history: &History) -> Result<Vec<u8>> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let mut head = vec![
+        "step".to_string(),
+        match history.kind {
+            AnalysisKind::Dynamic => "time".to_string(),
+            _ => "load_factor".to_string(),
+        },
+        "iterations".into(),
+        "rejected".into(),
+    ];
+    for p in &history.probe_names {
+        head.extend([
+            format!("{p}.u_x"),
+            format!("{p}.u_y"),
+            format!("{p}.rotation"),
+        ]);
+    }
+    head.extend(history.reaction_columns.iter().cloned());
+    head.extend(
+        [
+            "kinetic",
+            "strain",
+            "adhesion",
+            "load_potential",
+            "dissipated",
+            "external_work",
+        ]
+        .map(String::from),
+    );
+    w.write_record(&head)?;
+    for s in &history.steps {
+        let mut row = vec![
+            s.step.to_string(),
+            match history.kind {
+                AnalysisKind::Dynamic => num(s.time),
+                _ => num(s.load_factor),
+            },
+            s.iterations.to_string(),
+            s.rejected.to_string(),
+        ];
+        for p in &s.probes {
+            row.extend(p.iter().map(|&x| num(x)));
+        }
+        row.extend(s.reactions.iter().map(|&x| num(x)));
+        let e = &s.energies;
+        row.extend(
+            [
+                e.kinetic,
+                e.strain,
+                e.adhesion,
+                e.load_potential,
+                e.dissipated,
+                e.external_work,
+            ]
+            .map(num),
+        );
+        w.write_record(&row)?;
+    }
+    Ok(w.into_inner()?)
+}
+
+/// Nodal results: reference position, displacement, rotation and current position per node.
+pub fn nodes_csv(built: &BuiltScene, u: &[f64]) -> Result<Vec<u8>> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(["node", "x_ref", "y_ref", "u_x", "u_y", "rotation", "x", "y"])?;
+    for (i, x) in built.mesh.nodes.iter().enumerate() {
+        let (ux, uy, th) = (u[3 * i], u[3 * i + 1], u[3 * i + 2]);
+        w.write_record([
+            i.to_string(),
+            num(x.x),
+            num(x.y),
+            num(ux),
+            num(uy),
+            num(th),
+            num(x.x + ux),
+            num(x.y + uy),
+        ])?;
+    }
+    Ok(w.into_inner()?)
+}
+
+/// Angular frequencies as CSV.
+pub fn modes_csv(omega: &[f64]) -> Result<Vec<u8>> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(["mode", "omega_rad_s", "frequency_hz"])?;
+    for (i, &o) in omega.iter().enumerate() {
+        w.write_record([
+            (i + 1).to_string(),
+            num(o),
+            num(o / (2.0 * std::f64::consts::PI)),
+        ])?;
+    }
+    Ok(w.into_inner()?)
+}
+
+/// Shortest round-trip decimal form of a number (deterministic).
+fn num(x: f64) -> String {
+    format!("{x:?}")
+}
+
+/// A probe's final values.
+#[derive(Serialize)]
+pub struct ProbeValues {
+    u_x: f64,
+    u_y: f64,
+    rotation: f64,
+}
+
+/// How far a failed run got.
+#[derive(Serialize)]
+pub struct Failure {
+    /// The error message.
+    pub error: String,
+    /// The last accepted step.
+    pub last_step: Option<usize>,
+    /// Its time [s].
+    pub last_time: Option<f64>,
+    /// Its load factor.
+    pub last_load_factor: Option<f64>,
+}
+
+/// `summary.json`.
+#[derive(Serialize)]
+pub struct Summary {
+    title: String,
+    analysis: &'static str,
+    status: &'static str,
+    nodes: usize,
+    elements: usize,
+    dofs: usize,
+    effects: Vec<String>,
+    steps: usize,
+    equilibrium_steps: usize,
+    newton_iterations: usize,
+    rejected: usize,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    end_time: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    final_time: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    termination: Option<cgcm::solve::Termination>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    max_balance_error_j: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    damping: Option<BTreeMap<&'static str, f64>>,
+    final_probes: BTreeMap<String, ProbeValues>,
+    final_reactions: BTreeMap<String, f64>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    omega_rad_s: Vec<f64>,
+    frames: usize,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    failure: Option<Failure>,
+}
+
+impl Summary {
+    /// The summary of a run (complete if `failure` is `None`).
+    pub fn new(built: &BuiltScene, history: &History, failure: Option<Failure>) -> Self {
+        let last = history.last();
+        let final_probes = history
+            .probe_names
+            .iter()
+            .enumerate()
+            .filter_map(|(i, n)| {
+                last.map(|s| {
+                    let [u_x, u_y, rotation] = s.probes[i];
+                    (n.clone(), ProbeValues { u_x, u_y, rotation })
+                })
+            })
+            .collect();
+        let final_reactions = history
+            .reaction_columns
+            .iter()
+            .enumerate()
+            .filter_map(|(i, c)| last.map(|s| (c.clone(), s.reactions[i])))
+            .collect();
+        let damping = built.damping.map(|(c_m, c_s)| {
+            let mut m = BTreeMap::from([("c_m_per_s", c_m), ("c_s_s", c_s)]);
+            if let Some(w) = built.damping_omega {
+                m.insert("omega_rad_s", w);
+            }
+            m
+        });
+        Summary {
+            title: built.scene.title.clone(),
+            analysis: history.kind.name(),
+            status: if failure.is_some() {
+                "failed"
+            } else {
+                "complete"
+            },
+            nodes: built.mesh.nodes.len(),
+            elements: built.mesh.elements.len(),
+            dofs: built.model.n_dofs(),
+            effects: built.effect_names.clone(),
+            steps: history.steps.len().saturating_sub(1),
+            equilibrium_steps: history.equilibrium_steps,
+            newton_iterations: history.newton_iterations(),
+            rejected: history.rejected(),
+            end_time: history.end_time,
+            final_time: (history.kind == AnalysisKind::Dynamic)
+                .then(|| last.map(|s| s.time))
+                .flatten(),
+            termination: history.termination,
+            max_balance_error_j: history.max_balance_error,
+            damping,
+            final_probes,
+            final_reactions,
+            omega_rad_s: history.omega.clone(),
+            frames: history.frames.len(),
+            failure,
+        }
+    }
+
+    /// Pretty JSON with a final newline.
+    pub fn to_json(&self) -> Result<Vec<u8>> {
+        let mut s = serde_json::to_string_pretty(self)?;
+        s.push('\n');
+        Ok(s.into_bytes())
+    }
+}
+
+/// One frame as legacy VTK polydata: the deformed centreline of each segment as a polyline, with
+/// the displacement vectors and rotations as point data.
+pub fn vtk_frame(built: &BuiltScene, frame: &Frame) -> String {
+    let nodes = &built.mesh.nodes;
+    let u = &frame.u;
+    let mut s = String::new();
+    let title: String = built
+        .scene
+        .title
+        .chars()
+        .filter(|c| !c.is_control())
+        .take(180)
+        .collect();
+    let _ = writeln!(s, "# vtk DataFile Version 3.0");
+    let _ = writeln!(s, "cgcm: {title}; t = {:?} s", frame.time);
+    let _ = writeln!(s, "ASCII\nDATASET POLYDATA");
+    let _ = writeln!(s, "POINTS {} double", nodes.len());
+    for (i, x) in nodes.iter().enumerate() {
+        let _ = writeln!(s, "{:?} {:?} 0", x.x + u[3 * i], x.y + u[3 * i + 1]);
+    }
+    let lines = &built.mesh.segment_nodes;
+    let size: usize = lines.iter().map(|l| l.len() + 1).sum();
+    let _ = writeln!(s, "LINES {} {size}", lines.len());
+    for l in lines {
+        let ids: Vec<String> = l.iter().map(usize::to_string).collect();
+        let _ = writeln!(s, "{} {}", l.len(), ids.join(" "));
+    }
+    let _ = writeln!(s, "POINT_DATA {}", nodes.len());
+    let _ = writeln!(s, "VECTORS displacement double");
+    for i in 0..nodes.len() {
+        let _ = writeln!(s, "{:?} {:?} 0", u[3 * i], u[3 * i + 1]);
+    }
+    let _ = writeln!(s, "SCALARS rotation double 1\nLOOKUP_TABLE default");
+    for i in 0..nodes.len() {
+        let _ = writeln!(s, "{:?}", u[3 * i + 2]);
+    }
+    s
+}
+
+/// Write every frame into `dir/frames/` and the ParaView series `dir/<pvd_name>` (last, so an
+/// existing `.pvd` only ever lists complete frames). Returns the frame paths.
+pub fn write_frames(
+    dir: &Path,
+    built: &BuiltScene,
+    frames: &[Frame],
+    pvd_name: &str,
+) -> Result<Vec<PathBuf>> {
+    let fdir = dir.join("frames");
+    std::fs::create_dir_all(&fdir).with_context(|| format!("creating {}", fdir.display()))?;
+    let mut pvd = String::from(
+        "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n",
+    );
+    let mut paths = Vec::with_capacity(frames.len());
+    for (k, f) in frames.iter().enumerate() {
+        let name = format!("frame_{k:05}.vtk");
+        let p = fdir.join(&name);
+        write_atomic(&p, vtk_frame(built, f).as_bytes())?;
+        let _ = writeln!(
+            pvd,
+            "    <DataSet timestep=\"{:?}\" part=\"0\" file=\"frames/{name}\"/>",
+            f.time
+        );
+        paths.push(p);
+    }
+    pvd.push_str("  </Collection>\n</VTKFile>\n");
+    write_atomic(&dir.join(pvd_name), pvd.as_bytes())?;
+    Ok(paths)
+}

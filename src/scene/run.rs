@@ -1,0 +1,552 @@
+//! Running a built scene's analysis and recording what happened, as data.
+//!
+//! The [`History`] holds, per accepted step (step 0 is the starting state): the time or load
+//! factor, every probe's `(u_x, u_y, rotation)` [m, m, rad], every reaction column's force [N] or
+//! moment [N m] (the force the support applies to the structure), the energies [J] and the Newton
+//! iterations. Dynamic runs also keep the full displacement vector at each output time (frames).
+//! A failed run returns the history up to the last accepted step with the structured error
+//! ([`RunFailure`]), so nothing computed is lost.
+
+use super::{Analysis, BuiltScene, DynamicSpec};
+use crate::model::{EnergyKind, Model, State};
+use crate::solve::newton::{newton, StepInfo, Workspace};
+use crate::solve::statics::impose_static;
+use crate::solve::{
+    modal_analysis, Control, DynamicSettings, Dynamics, Energies, Observer, StaticSettings,
+    StepRecord, Termination,
+};
+use crate::{Error, Result};
+use serde::Serialize;
+
+/// The kind of analysis.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AnalysisKind {
+    /// Quasi-static load stepping.
+    Static,
+    /// Modal analysis.
+    Modal,
+    /// Time integration.
+    Dynamic,
+}
+
+impl AnalysisKind {
+    /// `static`, `modal` or `dynamic`.
+    pub fn name(self) -> &'static str {
+        match self {
+            AnalysisKind::Static => "static",
+            AnalysisKind::Modal => "modal",
+            AnalysisKind::Dynamic => "dynamic",
+        }
+    }
+}
+
+/// One recorded step.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct HistoryStep {
+    /// Step number; 0 is the starting state.
+    pub step: usize,
+    /// Time [s] (0 in statics).
+    pub time: f64,
+    /// Load factor (1 in dynamics).
+    pub load_factor: f64,
+    /// Newton iterations of the accepted attempt.
+    pub iterations: usize,
+    /// Attempts rejected (cut back) before it was accepted.
+    pub rejected: usize,
+    /// Per probe (in [`History::probe_names`] order): `[u_x, u_y, rotation]` [m, m, rad].
+    pub probes: Vec<[f64; 3]>,
+    /// Per reaction column (in [`History::reaction_columns`] order) [N or N m].
+    pub reactions: Vec<f64>,
+    /// Energies [J]; `dissipated` and `external_work` are accumulated in dynamics only.
+    pub energies: Energies,
+}
+
+/// The displacement field at one output time (dynamics) or the final state.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Frame {
+    /// Time [s].
+    pub time: f64,
+    /// Global displacements `(u_x, u_y, theta)` per node.
+    pub u: Vec<f64>,
+}
+
+/// What a run recorded.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct History {
+    /// The analysis kind.
+    pub kind: AnalysisKind,
+    /// Probe names (column order of [`HistoryStep::probes`]).
+    pub probe_names: Vec<String>,
+    /// Reaction column names (`<name>.R_x`, `<name>.R_y`, `<name>.M`).
+    pub reaction_columns: Vec<String>,
+    /// Recorded steps: the static path, or every accepted time step (step 0 = start).
+    pub steps: Vec<HistoryStep>,
+    /// Dynamics: the state at t = 0 and at every output time reached.
+    pub frames: Vec<Frame>,
+    /// The last accepted displacement vector.
+    pub u: Vec<f64>,
+    /// Modal analysis: angular frequencies [rad/s], ascending.
+    pub omega: Vec<f64>,
+    /// Modal analysis: mass-normalised mode shapes (global dof vectors).
+    pub mode_shapes: Vec<Vec<f64>>,
+    /// Load steps of the static equilibrium a modal or dynamic analysis started from (0 if none).
+    pub equilibrium_steps: usize,
+    /// Planned end time [s] of a dynamic run.
+    pub end_time: Option<f64>,
+    /// Why a dynamic run ended.
+    pub termination: Option<Termination>,
+    /// Dynamics: the largest |energy balance - initial balance| seen [J].
+    pub max_balance_error: Option<f64>,
+}
+
+impl History {
+    /// Total Newton iterations of the recorded steps.
+    pub fn newton_iterations(&self) -> usize {
+        self.steps.iter().map(|s| s.iterations).sum()
+    }
+
+    /// Total rejected attempts of the recorded steps.
+    pub fn rejected(&self) -> usize {
+        self.steps.iter().map(|s| s.rejected).sum()
+    }
+
+    /// The last recorded step.
+    pub fn last(&self) -> Option<&HistoryStep> {
+        self.steps.last()
+    }
+
+    /// The final value of probe `name`, `[u_x, u_y, rotation]`.
+    pub fn final_probe(&self, name: &str) -> Option<[f64; 3]> {
+        let i = self.probe_names.iter().position(|p| p == name)?;
+        self.last().map(|s| s.probes[i])
+    }
+}
+
+/// A failed run: the structured error and the history up to the last accepted step.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunFailure {
+    /// What went wrong (with step, time, residual).
+    pub error: Error,
+    /// Everything recorded before it (boxed: a history is large).
+    pub history: Box<History>,
+}
+
+impl std::fmt::Display for RunFailure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.history.last() {
+            Some(s) => write!(
+                f,
+                "{} (last accepted: step {}, t = {:e} s, load factor {})",
+                self.error, s.step, s.time, s.load_factor
+            ),
+            None => write!(f, "{}", self.error),
+        }
+    }
+}
+
+impl std::error::Error for RunFailure {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        Some(&self.error)
+    }
+}
+
+/// Where a run is, for a progress display.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Progress {
+    /// The kind of analysis.
+    pub kind: AnalysisKind,
+    /// Steps accepted so far.
+    pub step: usize,
+    /// Time reached [s].
+    pub time: f64,
+    /// Planned end time [s] (dynamics; 0 otherwise).
+    pub end_time: f64,
+    /// Load factor reached.
+    pub load_factor: f64,
+}
+
+/// Run the scene's analysis. See [`run_with`].
+pub fn run(built: &mut BuiltScene) -> std::result::Result<History, RunFailure> {
+    run_with(built, &mut |_| {})
+}
+
+/// Run the scene's analysis, calling `progress` after every accepted step.
+pub fn run_with(
+    built: &mut BuiltScene,
+    progress: &mut dyn FnMut(&Progress),
+) -> std::result::Result<History, RunFailure> {
+    let kind = built.scene.analysis_kind();
+    let mut history = History {
+        kind,
+        probe_names: built.probe_names.clone(),
+        reaction_columns: built.reactions.iter().map(|r| r.column()).collect(),
+        steps: Vec::new(),
+        frames: Vec::new(),
+        u: vec![0.0; built.model.n_dofs()],
+        omega: Vec::new(),
+        mode_shapes: Vec::new(),
+        equilibrium_steps: 0,
+        end_time: None,
+        termination: None,
+        max_balance_error: None,
+    };
+    let result = match built.scene.analysis.clone() {
+        Analysis::Static(s) => {
+            let rec = Recorder::new(built);
+            static_path(&mut built.model, &s, &rec, &mut history, true, &mut |p| {
+                progress(p)
+            })
+            .map(|_| ())
+        }
+        Analysis::Modal(m) => {
+            let rec = Recorder::new(built);
+            (|| -> Result<()> {
+                let u0 = match &m.equilibrium {
+                    Some(s) => {
+                        static_path(&mut built.model, s, &rec, &mut history, true, progress)?;
+                        history.equilibrium_steps = history.steps.len().saturating_sub(1);
+                        history.u.clone()
+                    }
+                    None => vec![0.0; built.model.n_dofs()],
+                };
+                let modes = modal_analysis(&built.model, &u0, m.modes.unwrap_or(5))?;
+                history.omega = modes.omega;
+                history.mode_shapes = modes.shapes;
+                Ok(())
+            })()
+        }
+        Analysis::Dynamic(d) => dynamic(built, &d, &mut history, progress),
+    };
+    match result {
+        Ok(()) => Ok(history),
+        Err(error) => Err(RunFailure {
+            error,
+            history: Box::new(history),
+        }),
+    }
+}
+
+/// Reads probes, reactions and energies off a state.
+struct Recorder {
+    probe_nodes: Vec<usize>,
+    reaction_dofs: Vec<usize>,
+}
+
+impl Recorder {
+    fn new(built: &BuiltScene) -> Self {
+        Recorder {
+            probe_nodes: built.probe_names.iter().map(|n| built.probes[n]).collect(),
+            reaction_dofs: built.reactions.iter().map(|r| r.dof).collect(),
+        }
+    }
+
+    fn probes(&self, u: &[f64]) -> Vec<[f64; 3]> {
+        self.probe_nodes
+            .iter()
+            .map(|&n| [u[3 * n], u[3 * n + 1], u[3 * n + 2]])
+            .collect()
+    }
+
+    fn reactions(&self, r: &[f64]) -> Vec<f64> {
+        self.reaction_dofs.iter().map(|&d| r[d]).collect()
+    }
+}
+
+fn stored_energies(model: &Model, s: &State) -> Energies {
+    let e = model.energies(s);
+    let get = |k| e.get(&k).copied().unwrap_or(0.0);
+    Energies {
+        kinetic: get(EnergyKind::Kinetic),
+        strain: get(EnergyKind::Strain),
+        adhesion: get(EnergyKind::Adhesion),
+        load_potential: get(EnergyKind::LoadPotential),
+        dissipated: 0.0,
+        external_work: 0.0,
+    }
+}
+
+/// Quasi-static load stepping from `u = 0`, recording every accepted step.
+///
+/// This is the loop of [`crate::solve::solve_static`] (equal steps, halved on failure down to
+/// `min_increment`), driven here step by step so that a failure keeps the path recorded so far;
+/// it must stay in step with that function.
+fn static_path(
+    model: &mut Model,
+    settings: &StaticSettings,
+    rec: &Recorder,
+    history: &mut History,
+    record_start: bool,
+    progress: &mut dyn FnMut(&Progress),
+) -> Result<()> {
+    let n = model.n_dofs();
+    let zero = vec![0.0; n];
+    let mut u = vec![0.0; n];
+    if record_start {
+        let mut r = vec![0.0; n];
+        let s = state(&u, &zero, 0.0);
+        model.assemble(&s, &mut r, None)?;
+        history.steps.push(HistoryStep {
+            step: 0,
+            time: 0.0,
+            load_factor: 0.0,
+            iterations: 0,
+            rejected: 0,
+            probes: rec.probes(&u),
+            reactions: rec.reactions(&r),
+            energies: stored_energies(model, &s),
+        });
+    }
+    let mut ws = Workspace::new(model)?;
+    let (mut lambda, mut dl, mut step, mut rejected) = (0.0, 1.0 / settings.steps as f64, 0, 0);
+    while lambda < 1.0 - 1e-12 {
+        let target = (lambda + dl).min(1.0);
+        let mut trial = u.clone();
+        impose_static(model, &mut trial, target);
+        let at = StepInfo {
+            step: step + 1,
+            time: 0.0,
+            load_factor: target,
+        };
+        match newton(model, &mut ws, &mut trial, None, &settings.newton, at) {
+            Ok(report) => {
+                step += 1;
+                lambda = target;
+                u = trial;
+                let s = state(&u, &zero, lambda);
+                model.commit(&s);
+                history.steps.push(HistoryStep {
+                    step,
+                    time: 0.0,
+                    load_factor: lambda,
+                    iterations: report.iterations,
+                    rejected,
+                    probes: rec.probes(&u),
+                    reactions: rec.reactions(&ws.r),
+                    energies: stored_energies(model, &s),
+                });
+                history.u.clone_from(&u);
+                rejected = 0;
+                progress(&Progress {
+                    kind: history.kind,
+                    step,
+                    time: 0.0,
+                    end_time: 0.0,
+                    load_factor: lambda,
+                });
+            }
+            Err(e) => {
+                rejected += 1;
+                dl *= 0.5;
+                if dl < settings.min_increment {
+                    let residual = match e {
+                        Error::NewtonDiverged { residual, .. } => residual,
+                        _ => f64::NAN,
+                    };
+                    return Err(Error::StepTooSmall {
+                        step: step + 1,
+                        time: 0.0,
+                        load_factor: lambda,
+                        dt: dl,
+                        dt_min: settings.min_increment,
+                        residual,
+                    });
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+fn state<'a>(u: &'a [f64], zero: &'a [f64], load_factor: f64) -> State<'a> {
+    State {
+        u,
+        v: zero,
+        a: zero,
+        time: 0.0,
+        load_factor,
+        c_v: 0.0,
+        c_a: 0.0,
+    }
+}
+
+/// The planned end time and the output times of a dynamic analysis.
+fn schedule(built: &BuiltScene, d: &DynamicSpec) -> Result<(f64, Vec<f64>)> {
+    let t_end = match (&d.end_time, &d.end_displacement) {
+        (Some(t), _) => *t,
+        (None, Some(e)) => {
+            let node = built.probes[&e.probe];
+            let motion = built
+                .model
+                .constraints()
+                .iter()
+                .find(|c| {
+                    c.dof / 3 == node
+                        && matches!(c.motion, crate::model::Motion::VelocityRamp { .. })
+                })
+                .map(|c| c.motion)
+                .ok_or_else(|| {
+                    Error::invalid(
+                        "analysis.end_displacement.probe",
+                        &e.probe,
+                        "has no velocity motion",
+                    )
+                })?;
+            motion.time_of_displacement(e.value).ok_or_else(|| {
+                Error::invalid(
+                    "analysis.end_displacement.value",
+                    e.value,
+                    "is never reached by the prescribed motion",
+                )
+            })?
+        }
+        (None, None) => {
+            return Err(Error::invalid(
+                "analysis.end_time",
+                "(missing)",
+                "a dynamic analysis needs `end_time` or `end_displacement`",
+            ))
+        }
+    };
+    let outputs = match d.output_interval {
+        Some(dt) => {
+            let n = (t_end / dt * (1.0 + 1e-12)).floor() as usize;
+            let mut t: Vec<f64> = (1..=n).map(|k| k as f64 * dt).collect();
+            if t.last().is_none_or(|&l| l < t_end * (1.0 - 1e-12)) {
+                t.push(t_end);
+            }
+            t
+        }
+        None => {
+            let n = d.output_count.unwrap_or(super::DEFAULT_OUTPUT_COUNT);
+            (1..=n).map(|k| t_end * k as f64 / n as f64).collect()
+        }
+    };
+    Ok((t_end, outputs))
+}
+
+fn dynamic(
+    built: &mut BuiltScene,
+    d: &DynamicSpec,
+    history: &mut History,
+    progress: &mut dyn FnMut(&Progress),
+) -> Result<()> {
+    let (t_end, outputs) = schedule(built, d)?;
+    history.end_time = Some(t_end);
+    let rec = Recorder::new(built);
+    let u0 = match &d.equilibrium {
+        Some(s) => {
+            let mut eq = History {
+                steps: Vec::new(),
+                ..history.clone()
+            };
+            static_path(&mut built.model, s, &rec, &mut eq, false, &mut |_| {})?;
+            history.equilibrium_steps = eq.steps.len();
+            eq.u
+        }
+        None => vec![0.0; built.model.n_dofs()],
+    };
+    let settings = DynamicSettings {
+        integrator: d.integrator.unwrap_or_default(),
+        dt_initial: d.dt,
+        dt_max: d.dt_max.unwrap_or(d.dt),
+        dt_min: d.dt_min.unwrap_or(1e-6 * d.dt),
+        easy_iterations: d.easy_iterations.unwrap_or(4),
+        growth: d.growth.unwrap_or(1.5),
+        displacement_tol: d.displacement_tol,
+        newton: d.newton,
+    };
+    let mut dynamics = Dynamics::new(&mut built.model, u0, settings)?;
+    let mut obs = DynamicObserver {
+        rec: &rec,
+        history,
+        outputs: &outputs,
+        next_output: 0,
+        t_end,
+        progress,
+    };
+    let stats = dynamics.run(t_end, &outputs, &mut obs)?;
+    history.termination = Some(stats.termination);
+    history.max_balance_error = Some(stats.max_balance_error);
+    Ok(())
+}
+
+struct DynamicObserver<'a> {
+    rec: &'a Recorder,
+    history: &'a mut History,
+    outputs: &'a [f64],
+    next_output: usize,
+    t_end: f64,
+    progress: &'a mut dyn FnMut(&Progress),
+}
+
+impl Observer for DynamicObserver<'_> {
+    fn initial(&mut self, model: &Model, u: &[f64], reactions: &[f64]) {
+        let zero = vec![0.0; u.len()];
+        let s = State {
+            u,
+            v: &zero,
+            a: &zero,
+            time: 0.0,
+            load_factor: 1.0,
+            c_v: 0.0,
+            c_a: 0.0,
+        };
+        self.history.steps.push(HistoryStep {
+            step: 0,
+            time: 0.0,
+            load_factor: 1.0,
+            iterations: 0,
+            rejected: 0,
+            probes: self.rec.probes(u),
+            reactions: self.rec.reactions(reactions),
+            energies: stored_energies(model, &s),
+        });
+        self.history.frames.push(Frame {
+            time: 0.0,
+            u: u.to_vec(),
+        });
+        self.history.u = u.to_vec();
+    }
+
+    fn step(
+        &mut self,
+        record: &StepRecord,
+        _model: &Model,
+        u: &[f64],
+        _v: &[f64],
+        reactions: &[f64],
+    ) -> Control {
+        self.history.steps.push(HistoryStep {
+            step: record.step,
+            time: record.time,
+            load_factor: 1.0,
+            iterations: record.iterations,
+            rejected: record.rejected,
+            probes: self.rec.probes(u),
+            reactions: self.rec.reactions(reactions),
+            energies: record.energies,
+        });
+        self.history.u.clear();
+        self.history.u.extend_from_slice(u);
+        let passed = self.outputs[self.next_output..]
+            .iter()
+            .take_while(|&&t| record.time >= t * (1.0 - 1e-12))
+            .count();
+        if passed > 0 {
+            self.history.frames.push(Frame {
+                time: record.time,
+                u: u.to_vec(),
+            });
+            self.next_output += passed;
+        }
+        (self.progress)(&Progress {
+            kind: AnalysisKind::Dynamic,
+            step: record.step,
+            time: record.time,
+            end_time: self.t_end,
+            load_factor: 1.0,
+        });
+        Control::Continue
+    }
+}
