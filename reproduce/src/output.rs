@@ -1,0 +1,59 @@
+//! Writing figure folders: every file is written atomically (a temporary file in the same folder,
+//! then a rename), so an interrupted run never leaves a file that looks complete.
+
+use anyhow::Context;
+use std::path::{Path, PathBuf};
+
+/// The workspace's `figures/` folder.
+pub fn figures_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join("figures")
+}
+
+/// Write `bytes` to `path` atomically, creating the parent folder.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
+    let dir = path.parent().context("path has no parent")?;
+    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    let tmp = dir.join(format!(
+        ".{}.tmp{}",
+        path.file_name().and_then(|s| s.to_str()).unwrap_or("out"),
+        std::process::id()
+    ));
+    std::fs::write(&tmp, bytes).with_context(|| format!("writing {}", tmp.display()))?;
+    std::fs::rename(&tmp, path).with_context(|| format!("renaming to {}", path.display()))?;
+    Ok(())
+}
+
+/// A CSV table as text: a header line then rows, numbers in shortest round-trip form.
+pub fn csv_text(header: &[&str], rows: &[Vec<f64>]) -> String {
+    let mut s = header.join(",");
+    s.push('\n');
+    for r in rows {
+        let line: Vec<String> = r.iter().map(|v| format!("{v:e}")).collect();
+        s.push_str(&line.join(","));
+        s.push('\n');
+    }
+    s
+}
+
+/// Write an SVG atomically via a temporary file drawn by `draw`.
+pub fn write_svg_atomic(
+    path: &Path,
+    draw: impl FnOnce(&Path) -> anyhow::Result<()>,
+) -> anyhow::Result<()> {
+    let dir = path.parent().context("path has no parent")?;
+    std::fs::create_dir_all(dir)?;
+    let tmp = dir.join(format!(".{}.tmp.svg", path.file_name().and_then(|s| s.to_str()).unwrap_or("plot")));
+    draw(&tmp)?;
+    std::fs::rename(&tmp, path)?;
+    Ok(())
+}
+
+/// Round to `digits` significant digits (for snapshots that must not flap on round-off).
+pub fn sig(x: f64, digits: i32) -> f64 {
+    if x == 0.0 || !x.is_finite() {
+        return x;
+    }
+    let e = x.abs().log10().floor() as i32;
+    let f = 10f64.powi(digits - 1 - e);
+    (x * f).round() / f
+}

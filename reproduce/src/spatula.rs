@@ -1,0 +1,325 @@
+//! Figures 2 and 3 of the paper: the spatula pull-off (compute, then render from the data).
+
+use crate::output::{csv_text, write_atomic, write_svg_atomic};
+use crate::svg::{write_svg, Chart, Series};
+use cgcm::geometry::spatula::SpatulaGeometry;
+use cgcm::pulloff::{run_pulloff, PullOffResult, PullOffSettings};
+use rayon::prelude::*;
+use std::path::Path;
+
+/// The paper's pull-off velocities [m/s] (Sec. 5).
+pub const VELOCITIES: [f64; 7] = [0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0];
+
+/// The paper's Fig. 2 pull displacements [m].
+pub const FIG2_DISPLACEMENTS: [f64; 6] = [0.0, 75e-9, 152e-9, 191e-9, 195e-9, 250e-9];
+
+/// The settings the figures use at velocity `v` (the library defaults: paper parameters and the
+/// default fidelity).
+pub fn settings(v: f64) -> PullOffSettings {
+    PullOffSettings {
+        velocity: v,
+        snapshots: FIG2_DISPLACEMENTS[1..].to_vec(),
+        ..PullOffSettings::default()
+    }
+}
+
+/// Run the pull-off at every velocity, in parallel across cores (each run is independent and
+/// deterministic, so the results equal the serial ones).
+pub fn run_all(geometry: &SpatulaGeometry, velocities: &[f64]) -> anyhow::Result<Vec<PullOffResult>> {
+    velocities
+        .par_iter()
+        .map(|&v| {
+            run_pulloff(geometry, &settings(v), &mut |_| {})
+                .map_err(|e| anyhow::anyhow!("pull-off at v = {v} m/s failed: {e}"))
+        })
+        .collect()
+}
+
+/// Least-squares polynomial of `degree` through `(x, y)`: coefficients c0, c1, ...
+pub fn polyfit(x: &[f64], y: &[f64], degree: usize) -> Vec<f64> {
+    let m = degree + 1;
+    let a = nalgebra::DMatrix::from_fn(x.len(), m, |i, j| x[i].powi(j as i32));
+    let b = nalgebra::DVector::from_column_slice(y);
+    let svd = a.svd(true, true);
+    svd.solve(&b, 1e-14).expect("least squares").iter().copied().collect()
+}
+
+/// The Fig. 3 headline numbers.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Fig3Summary {
+    /// First angular frequency [rad/s] (paper: 1.61e8).
+    pub omega1_rad_s: f64,
+    /// Stiffness-proportional damping coefficient [s] (paper: 0.621 ns).
+    pub c_s_s: f64,
+    /// Quadratic fit P_max = c0 + c1 v + c2 v^2 [N, N s/m, N s^2/m^2].
+    pub fit_coefficients: Vec<f64>,
+    /// RMS residual of the fit [N].
+    pub fit_rms_n: f64,
+    /// Per velocity: v, P_max, u at P_max, u_jump, steps, rejected steps, Newton iterations.
+    pub runs: Vec<RunRow>,
+}
+
+/// One velocity's numbers.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct RunRow {
+    /// v [m/s]
+    pub v_m_s: f64,
+    /// P_max [N]
+    pub p_max_n: f64,
+    /// u at P_max [m]
+    pub u_at_p_max_m: f64,
+    /// u_jump [m]
+    pub u_jump_m: f64,
+    /// accepted steps
+    pub steps: usize,
+    /// rejected steps
+    pub rejected: usize,
+    /// Newton iterations
+    pub newton_iterations: usize,
+}
+
+/// Reduce the runs to the Fig. 3 summary.
+pub fn summarize(results: &[PullOffResult]) -> Fig3Summary {
+    let runs: Vec<RunRow> = results
+        .iter()
+        .map(|r| RunRow {
+            v_m_s: velocity_of(r),
+            p_max_n: r.analysis.p_max,
+            u_at_p_max_m: r.analysis.u_at_p_max,
+            u_jump_m: r.analysis.u_jump,
+            steps: r.stats.steps,
+            rejected: r.stats.rejected,
+            newton_iterations: r.stats.newton_iterations,
+        })
+        .collect();
+    let v: Vec<f64> = runs.iter().map(|r| r.v_m_s).collect();
+    let p: Vec<f64> = runs.iter().map(|r| r.p_max_n).collect();
+    let fit = polyfit(&v, &p, 2);
+    let rms = (v
+        .iter()
+        .zip(&p)
+        .map(|(v, p)| (fit[0] + fit[1] * v + fit[2] * v * v - p).powi(2))
+        .sum::<f64>()
+        / v.len() as f64)
+        .sqrt();
+    Fig3Summary {
+        omega1_rad_s: results[0].omega1,
+        c_s_s: results[0].c_s,
+        fit_coefficients: fit,
+        fit_rms_n: rms,
+        runs,
+    }
+}
+
+fn velocity_of(r: &PullOffResult) -> f64 {
+    // v from the end of the ramp: the last two samples move at v.
+    let s = &r.curve.samples;
+    let (a, b) = (s[s.len() - 2], s[s.len() - 1]);
+    let v = (b.u - a.u) / (b.time - a.time);
+    // snap to the paper's list (the ramp makes the measured value exact to round-off)
+    *VELOCITIES
+        .iter()
+        .min_by(|x, y| ((*x - v).abs()).total_cmp(&(*y - v).abs()))
+        .unwrap()
+}
+
+/// P(u) of a run sampled at the pull displacements `at` by linear interpolation.
+pub fn resample(r: &PullOffResult, at: &[f64]) -> Vec<f64> {
+    let s = &r.curve.samples;
+    at.iter()
+        .map(|&u| {
+            match s.windows(2).find(|w| w[0].u <= u && u <= w[1].u) {
+                Some(w) if w[1].u > w[0].u => {
+                    let t = (u - w[0].u) / (w[1].u - w[0].u);
+                    w[0].p + t * (w[1].p - w[0].p)
+                }
+                Some(w) => w[0].p,
+                None => f64::NAN,
+            }
+        })
+        .collect()
+}
+
+/// Write `figures/fig3/`: data, plot, resolved settings and caption.
+pub fn write_fig3(dir: &Path, geometry: &SpatulaGeometry, results: &[PullOffResult]) -> anyhow::Result<Fig3Summary> {
+    let summary = summarize(results);
+    let rows: Vec<Vec<f64>> = summary
+        .runs
+        .iter()
+        .map(|r| vec![r.v_m_s, r.p_max_n, r.u_at_p_max_m, r.u_jump_m])
+        .collect();
+    write_atomic(&dir.join("pmax.csv"), csv_text(&["v_m_s", "p_max_n", "u_at_p_max_m", "u_jump_m"], &rows).as_bytes())?;
+    let mut curve_rows = Vec::new();
+    for (r, row) in results.iter().zip(&summary.runs) {
+        for s in &r.curve.samples {
+            curve_rows.push(vec![row.v_m_s, s.time, s.u, s.p, s.min_gap]);
+        }
+    }
+    write_atomic(
+        &dir.join("curves.csv"),
+        csv_text(&["v_m_s", "t_s", "u_m", "p_n", "min_gap_m"], &curve_rows).as_bytes(),
+    )?;
+    write_atomic(&dir.join("summary.json"), serde_json::to_string_pretty(&summary)?.as_bytes())?;
+    #[derive(serde::Serialize)]
+    struct Resolved<'a> {
+        geometry: &'a SpatulaGeometry,
+        settings: PullOffSettings,
+        velocities: &'a [f64],
+    }
+    let resolved = Resolved {
+        geometry,
+        settings: settings(0.1),
+        velocities: &VELOCITIES,
+    };
+    write_atomic(&dir.join("scene.toml"), toml::to_string(&resolved)?.as_bytes())?;
+    // Plot: a) P(u), whole curve at 0.1 m/s, others up to jump-off; b) P_max(v) and the fit.
+    let mut a = Chart {
+        title: "a. spatula pull-off force P(u)".into(),
+        x_label: "pull displacement u [nm]".into(),
+        y_label: "P [nN]".into(),
+        ..Chart::default()
+    };
+    for (r, row) in results.iter().zip(&summary.runs) {
+        let whole = (row.v_m_s - 0.1).abs() < 1e-12;
+        let u_stop = if whole || !row.u_jump_m.is_finite() { f64::INFINITY } else { row.u_jump_m };
+        let pts = r
+            .curve
+            .samples
+            .iter()
+            .filter(|s| s.u <= u_stop)
+            .map(|s| (s.u * 1e9, s.p * 1e9))
+            .collect();
+        a.series.push(Series::line(format!("v = {} m/s", row.v_m_s), pts));
+    }
+    let fit = &summary.fit_coefficients;
+    let b = Chart {
+        title: "b. maximum pull-off force".into(),
+        x_label: "v [m/s]".into(),
+        y_label: "P_max [nN]".into(),
+        series: vec![
+            Series::markers("computed", summary.runs.iter().map(|r| (r.v_m_s, r.p_max_n * 1e9)).collect()),
+            Series::line(
+                "quadratic fit",
+                (0..=50)
+                    .map(|i| {
+                        let v = i as f64 / 50.0;
+                        (v, (fit[0] + fit[1] * v + fit[2] * v * v) * 1e9)
+                    })
+                    .collect(),
+            ),
+        ],
+        ..Chart::default()
+    };
+    write_svg_atomic(&dir.join("fig3.svg"), |p| write_svg(p, &[a, b], 560, 420))?;
+    write_atomic(&dir.join("README.md"), fig3_caption(&summary).as_bytes())?;
+    Ok(summary)
+}
+
+fn fig3_caption(s: &Fig3Summary) -> String {
+    let mut t = String::new();
+    t.push_str("# Figure 3: spatula pull-off forces\n\n");
+    t.push_str("Regenerate: `cargo run --release -p reproduce --bin fig3`. Files: `pmax.csv` (v, P_max, u at P_max, u_jump),\n");
+    t.push_str("`curves.csv` (every recorded step of every velocity), `summary.json`, `scene.toml` (the resolved geometry and\n");
+    t.push_str("settings), `fig3.svg` (a: P(u), the whole curve at 0.1 m/s and the others up to jump-off; b: P_max(v) with a\n");
+    t.push_str("least-squares quadratic).\n\n");
+    t.push_str(&format!(
+        "Modal analysis (shaft end clamped, no adhesion): omega_1 = {:.4e} rad/s (paper: 1.61e8, calibrated on it);\nc_s = 2 (0.05) / omega_1 = {:.4} ns (paper: 0.621 ns).\n\n",
+        s.omega1_rad_s,
+        s.c_s_s * 1e9
+    ));
+    t.push_str("| v [m/s] | P_max [nN] | u at P_max [nm] | u_jump [nm] | steps | rejected | Newton iterations |\n|---|---|---|---|---|---|---|\n");
+    for r in &s.runs {
+        t.push_str(&format!(
+            "| {} | {:.3} | {:.1} | {:.1} | {} | {} | {} |\n",
+            r.v_m_s,
+            r.p_max_n * 1e9,
+            r.u_at_p_max_m * 1e9,
+            r.u_jump_m * 1e9,
+            r.steps,
+            r.rejected,
+            r.newton_iterations
+        ));
+    }
+    let c = &s.fit_coefficients;
+    t.push_str(&format!(
+        "\nQuadratic fit: P_max = {:.4} nN + {:.4} nN/(m/s) v + {:.4} nN/(m/s)^2 v^2 (RMS residual {:.3} nN).\n\n",
+        c[0] * 1e9,
+        c[1] * 1e9,
+        c[2] * 1e9,
+        s.fit_rms_n * 1e9
+    ));
+    let pm: Vec<f64> = s.runs.iter().map(|r| r.p_max_n * 1e9).collect();
+    let lo = pm.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = pm.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    t.push_str(&format!(
+        "## Against the paper\n\n\
+         - P_max over 0.01-1 m/s: {lo:.1}-{hi:.1} nN here; the paper reports 8-17 nN (experiments: about 10 nN per spatula,\n  \
+         Huber et al. 2005). P_max grows with v, as in the paper.\n\
+         - Jump-off at 0.1 m/s: the shaft angle was calibrated so that u_jump falls in the paper's 191-195 nm\n  \
+         (see `src/geometry/spatula.rs`); this is the one further paper number used.\n\
+         - Shape of P(u): here P rises to its maximum when the pad's heel starts to peel, falls to a peeling plateau,\n  \
+         and drops to zero at jump-off; in the paper P rises up to P_max shortly before jump-off. The likely cause is\n  \
+         the geometry, which the paper does not give (Sauer 2009 holds it): a heel with a thick neck needs a high force\n  \
+         to start peeling. The peeling plateau (about 7-8 nN at 0.1 m/s) lies inside the Kendall band of PHYSICS.md\n  \
+         Sec. 6 (6.1 nN at 90 deg, 12.2 nN at 60 deg) and in the paper's 8-17 nN range.\n"
+    ));
+    t
+}
+
+/// Write `figures/fig2/`: the deformed spatula at the paper's pull displacements (v = 0.1 m/s).
+pub fn write_fig2(dir: &Path, geometry: &SpatulaGeometry, result: &PullOffResult) -> anyhow::Result<()> {
+    let mut rows = Vec::new();
+    for s in &result.snapshots {
+        for (seg, pts) in s.segments.iter().enumerate() {
+            for p in pts {
+                rows.push(vec![s.u, seg as f64, p[0], p[1]]);
+            }
+        }
+    }
+    write_atomic(&dir.join("shapes.csv"), csv_text(&["u_m", "segment", "x_m", "y_m"], &rows).as_bytes())?;
+    #[derive(serde::Serialize)]
+    struct Resolved<'a> {
+        geometry: &'a SpatulaGeometry,
+        settings: PullOffSettings,
+    }
+    write_atomic(
+        &dir.join("scene.toml"),
+        toml::to_string(&Resolved {
+            geometry,
+            settings: settings(0.1),
+        })?
+        .as_bytes(),
+    )?;
+    let panels: Vec<Chart> = result
+        .snapshots
+        .iter()
+        .map(|s| Chart {
+            title: format!("u = {:.0} nm", s.u * 1e9),
+            x_label: "x [nm]".into(),
+            y_label: "y [nm]".into(),
+            series: vec![
+                Series::line("", s.segments.iter().flatten().map(|p| (p[0] * 1e9, p[1] * 1e9)).collect()),
+                Series::line("", vec![(-900.0, 0.0), (300.0, 0.0)]),
+            ],
+            equal_aspect: true,
+        })
+        .collect();
+    let (top, bottom) = panels.split_at(panels.len().div_ceil(2));
+    write_svg_atomic(&dir.join("fig2_top.svg"), |p| write_svg(p, top, 380, 360))?;
+    write_svg_atomic(&dir.join("fig2_bottom.svg"), |p| write_svg(p, bottom, 380, 360))?;
+    let a = result.analysis;
+    let caption = format!(
+        "# Figure 2: pull-off of a gecko spatula, v = 0.1 m/s\n\n\
+         Regenerate: `cargo run --release -p reproduce --bin fig2`. `shapes.csv` holds the deformed centreline (node\n\
+         positions per segment: 0 shaft, 1 neck, 2 pad) at u = 0, 75, 152, 191, 195 and 250 nm, the paper's\n\
+         displacements; `fig2_top.svg` and `fig2_bottom.svg` draw them (the substrate is the line y = 0).\n\n\
+         Here P_max = {:.2} nN at u = {:.1} nm and the pad jumps off at u = {:.1} nm (paper: between 191 and 195 nm,\n\
+         the shaft angle was calibrated on it). The pad peels from its heel towards its tip, then the spatula snaps\n\
+         free and rings, damped, as in the paper's last two frames.\n",
+        a.p_max * 1e9,
+        a.u_at_p_max * 1e9,
+        a.u_jump * 1e9
+    );
+    write_atomic(&dir.join("README.md"), caption.as_bytes())?;
+    Ok(())
+}

@@ -1,0 +1,111 @@
+//! Snapshot tests of the paper's figures: they recompute the figure data through the same code path
+//! as `cargo run -p reproduce --bin figN` and hold it in insta snapshots (rounded to significant
+//! digits, so that round-off does not flap them), so `cargo insta review` shows any change in a
+//! regenerated curve. They also assert each figure's headline numbers and that the committed figure
+//! data in `figures/` are the regenerated ones.
+
+use reproduce::output::{figures_dir, sig};
+use reproduce::spatula;
+use std::fmt::Write;
+
+fn read_csv(path: &std::path::Path) -> Vec<Vec<f64>> {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    text.lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect()
+}
+
+// Goal: Fig. 2 and Fig. 3 of the paper (spatula pull-off at the seven velocities).
+// Setup: the default spatula (src/geometry/spatula.rs) and settings (reproduce::spatula::settings).
+// References: paper Sec. 5 (omega_1 = 1.61e8 rad/s, c_s = 0.621 ns, jump-off at 191-195 nm for
+// v = 0.1 m/s — the two numbers the geometry is calibrated on); P_max grows with v (paper Fig. 3b).
+// Tolerances: 1 % on omega_1 and c_s (the calibration target); the jump-off interval is the
+// paper's. The snapshots hold P_max to 4 significant digits and the curves to 3.
+#[test]
+fn fig2_fig3_spatula_pulloff() {
+    let geometry = cgcm::geometry::spatula::SpatulaGeometry::default();
+    let results = spatula::run_all(&geometry, &spatula::VELOCITIES).unwrap();
+    let s = spatula::summarize(&results);
+
+    assert!((s.omega1_rad_s / 1.61e8 - 1.0).abs() < 0.01, "omega1 = {:e}", s.omega1_rad_s);
+    assert!((s.c_s_s / 0.621e-9 - 1.0).abs() < 0.01, "c_s = {:e}", s.c_s_s);
+    let at01 = s.runs.iter().find(|r| r.v_m_s == 0.1).unwrap();
+    assert!(
+        (191e-9..=195e-9).contains(&at01.u_jump_m),
+        "u_jump(0.1 m/s) = {:e}",
+        at01.u_jump_m
+    );
+    for w in s.runs.windows(2) {
+        assert!(w[1].p_max_n > w[0].p_max_n, "P_max must grow with v: {:?}", s.runs);
+    }
+    for r in &s.runs {
+        assert!(r.u_jump_m.is_finite(), "v = {}: the pad never detached", r.v_m_s);
+    }
+
+    // The committed figure data are the regenerated ones (4 significant digits).
+    let committed = read_csv(&figures_dir().join("fig3/pmax.csv"));
+    assert_eq!(committed.len(), s.runs.len());
+    for (row, r) in committed.iter().zip(&s.runs) {
+        for (a, b) in row.iter().zip([r.v_m_s, r.p_max_n, r.u_at_p_max_m, r.u_jump_m]) {
+            assert_eq!(sig(*a, 4), sig(b, 4), "figures/fig3/pmax.csv is stale: rerun fig3");
+        }
+    }
+
+    let mut table = String::from("v_m_s,p_max_n,u_at_p_max_m,u_jump_m,steps,rejected,newton_iterations\n");
+    for r in &s.runs {
+        writeln!(
+            table,
+            "{},{:e},{:e},{:e},{},{},{}",
+            r.v_m_s,
+            sig(r.p_max_n, 4),
+            sig(r.u_at_p_max_m, 4),
+            sig(r.u_jump_m, 4),
+            r.steps,
+            r.rejected,
+            r.newton_iterations
+        )
+        .unwrap();
+    }
+    let c = &s.fit_coefficients;
+    writeln!(table, "fit: c0={:e} c1={:e} c2={:e}", sig(c[0], 3), sig(c[1], 3), sig(c[2], 3)).unwrap();
+    writeln!(table, "omega1_rad_s={:e} c_s_s={:e}", sig(s.omega1_rad_s, 4), sig(s.c_s_s, 4)).unwrap();
+    insta::assert_snapshot!("fig3_pmax", table);
+
+    // Fig. 3a: every curve resampled every 5 nm (3 significant digits).
+    let at: Vec<f64> = (0..=50).map(|i| i as f64 * 5e-9).collect();
+    let mut curves = String::from("u_nm");
+    for r in &s.runs {
+        write!(curves, ",p_n(v={})", r.v_m_s).unwrap();
+    }
+    curves.push('\n');
+    let sampled: Vec<Vec<f64>> = results.iter().map(|r| spatula::resample(r, &at)).collect();
+    for (i, u) in at.iter().enumerate() {
+        write!(curves, "{}", (u * 1e9).round()).unwrap();
+        for c in &sampled {
+            write!(curves, ",{:e}", sig(c[i], 3)).unwrap();
+        }
+        curves.push('\n');
+    }
+    insta::assert_snapshot!("fig3_curves", curves);
+
+    // Fig. 2: the deformed shapes at v = 0.1 m/s, every fourth node (3 significant digits, nm).
+    let r01 = results.iter().zip(&s.runs).find(|(_, r)| r.v_m_s == 0.1).unwrap().0;
+    assert_eq!(r01.snapshots.len(), spatula::FIG2_DISPLACEMENTS.len());
+    let mut shapes = String::from("u_nm,segment,x_nm,y_nm\n");
+    for snap in &r01.snapshots {
+        for (seg, pts) in snap.segments.iter().enumerate() {
+            for p in pts.iter().step_by(4) {
+                writeln!(
+                    shapes,
+                    "{},{seg},{:e},{:e}",
+                    (snap.u * 1e9).round(),
+                    sig(p[0] * 1e9, 3),
+                    sig(p[1] * 1e9, 3)
+                )
+                .unwrap();
+            }
+        }
+    }
+    insta::assert_snapshot!("fig2_shapes", shapes);
+}
