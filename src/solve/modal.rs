@@ -88,7 +88,7 @@ pub fn modal_analysis(model: &Model, u: &[f64], count: usize) -> Result<Modes> {
         for m in 0..count {
             let j = nf - 1 - m;
             let mu = s_vals[j];
-            if !(mu > 0.0) {
+            if mu.is_nan() || mu <= 0.0 {
                 return Err(Error::Modal(format!(
                     "non-positive eigenvalue {mu:.3e} of K^-1 M in mode {m}: the mass matrix is not \
                      positive definite"
