@@ -1,0 +1,291 @@
+//! A small SVG plotting helper on `plotters`, shared by the figure binaries.
+//!
+//! A figure is a grid of [`Chart`] panels, each with any number of [`Series`] (lines and/or markers),
+//! optional logarithmic axes and a legend. [`line_chart`] draws one panel, [`panels`] a grid.
+//!
+//! Fonts: plotters is built with `default-features = false` and the features `svg_backend`,
+//! `line_series`, `point_series` only. Without the `ttf` or `ab_glyph` features plotters uses its
+//! "naive" font module, which estimates text extents and lets the SVG backend emit `<text>` elements;
+//! the viewer renders them with its own sans-serif font. So titles, labels and legends work without
+//! any system font library (checked: the SVGs written by `verify_potential` contain their labels).
+//!
+//! Logarithmic axes are drawn by plotting `log10` of the data on a linear axis and labelling the
+//! ticks with `10^k` values; non-positive values are dropped from log-scaled series.
+
+use std::path::Path;
+
+use anyhow::{anyhow, Context, Result};
+use plotters::prelude::*;
+
+/// How a series is drawn.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Style {
+    /// RGB colour.
+    pub color: (u8, u8, u8),
+    /// Draw a polyline through the points.
+    pub line: bool,
+    /// Draw a circle marker at each point.
+    pub markers: bool,
+    /// Line width in pixels.
+    pub width: u32,
+}
+
+impl Style {
+    /// A solid line in colour number `i` of [`PALETTE`].
+    pub fn line(i: usize) -> Self {
+        Self {
+            color: PALETTE[i % PALETTE.len()],
+            line: true,
+            markers: false,
+            width: 2,
+        }
+    }
+
+    /// Markers only, colour `i`.
+    pub fn markers(i: usize) -> Self {
+        Self {
+            line: false,
+            markers: true,
+            ..Self::line(i)
+        }
+    }
+
+    /// Line and markers, colour `i`.
+    pub fn line_markers(i: usize) -> Self {
+        Self {
+            markers: true,
+            ..Self::line(i)
+        }
+    }
+}
+
+/// A colour-blind-friendly palette (Okabe-Ito).
+pub const PALETTE: [(u8, u8, u8); 8] = [
+    (0, 114, 178),
+    (213, 94, 0),
+    (0, 158, 115),
+    (204, 121, 167),
+    (230, 159, 0),
+    (86, 180, 233),
+    (0, 0, 0),
+    (240, 228, 66),
+];
+
+/// One data series of a panel.
+#[derive(Debug, Clone)]
+pub struct Series {
+    /// Legend entry (empty: no legend entry).
+    pub name: String,
+    /// `(x, y)` points in drawing order.
+    pub points: Vec<(f64, f64)>,
+    pub style: Style,
+}
+
+impl Series {
+    pub fn new(name: impl Into<String>, points: Vec<(f64, f64)>, style: Style) -> Self {
+        Self {
+            name: name.into(),
+            points,
+            style,
+        }
+    }
+}
+
+/// One panel.
+#[derive(Debug, Clone, Default)]
+pub struct Chart {
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub log_x: bool,
+    pub log_y: bool,
+    /// Axis ranges in data units; `None`: from the data with a 5 % margin (a decade fraction on log axes).
+    pub x_range: Option<(f64, f64)>,
+    pub y_range: Option<(f64, f64)>,
+    pub series: Vec<Series>,
+}
+
+fn transform(v: f64, log: bool) -> Option<f64> {
+    if log {
+        (v > 0.0 && v.is_finite()).then(|| v.log10())
+    } else {
+        v.is_finite().then_some(v)
+    }
+}
+
+fn range(chart: &Chart, axis: usize) -> Result<(f64, f64)> {
+    let (log, fixed) = if axis == 0 {
+        (chart.log_x, chart.x_range)
+    } else {
+        (chart.log_y, chart.y_range)
+    };
+    if let Some((a, b)) = fixed {
+        let (a, b) = (transform(a, log), transform(b, log));
+        return a
+            .zip(b)
+            .ok_or_else(|| anyhow!("invalid fixed range for a log axis"));
+    }
+    let values: Vec<f64> = chart
+        .series
+        .iter()
+        .flat_map(|s| s.points.iter())
+        .filter_map(|p| transform(if axis == 0 { p.0 } else { p.1 }, log))
+        .collect();
+    let lo = values.iter().cloned().fold(f64::INFINITY, f64::min);
+    let hi = values.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+    if !lo.is_finite() || !hi.is_finite() {
+        return Err(anyhow!("panel `{}` has no drawable points", chart.title));
+    }
+    let pad = if hi > lo {
+        0.05 * (hi - lo)
+    } else {
+        0.5 * lo.abs().max(1.0)
+    };
+    Ok((lo - pad, hi + pad))
+}
+
+fn tick_label(v: f64, log: bool) -> String {
+    if log {
+        format!("1e{}", v.round() as i64)
+    } else if v != 0.0 && (v.abs() < 1e-2 || v.abs() >= 1e4) {
+        format!("{v:.1e}")
+    } else {
+        let s = format!("{v:.3}");
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    }
+}
+
+fn draw<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    chart: &Chart,
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let (x0, x1) = range(chart, 0)?;
+    let (y0, y1) = range(chart, 1)?;
+    let mut ctx = ChartBuilder::on(area)
+        .caption(&chart.title, ("sans-serif", 18))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(64)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(|e| anyhow!("{e:?}"))?;
+    let (lx, ly) = (chart.log_x, chart.log_y);
+    let fx = move |v: &f64| tick_label(*v, lx);
+    let fy = move |v: &f64| tick_label(*v, ly);
+    let nx = if lx {
+        ((x1 - x0).ceil() as usize + 1).max(2)
+    } else {
+        8
+    };
+    let ny = if ly {
+        ((y1 - y0).ceil() as usize + 1).max(2)
+    } else {
+        8
+    };
+    ctx.configure_mesh()
+        .x_desc(chart.x_label.as_str())
+        .y_desc(chart.y_label.as_str())
+        .x_labels(nx)
+        .y_labels(ny)
+        .x_label_formatter(&fx)
+        .y_label_formatter(&fy)
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()
+        .map_err(|e| anyhow!("{e:?}"))?;
+    let mut any_legend = false;
+    for s in &chart.series {
+        let pts: Vec<(f64, f64)> = s
+            .points
+            .iter()
+            .filter_map(|&(x, y)| Some((transform(x, lx)?, transform(y, ly)?)))
+            .collect();
+        let color = RGBColor(s.style.color.0, s.style.color.1, s.style.color.2);
+        let stroke = color.stroke_width(s.style.width);
+        let mut legend_drawn = false;
+        if s.style.line {
+            let ann = ctx
+                .draw_series(LineSeries::new(pts.clone(), stroke))
+                .map_err(|e| anyhow!("{e:?}"))?;
+            if !s.name.is_empty() {
+                ann.label(s.name.as_str()).legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                });
+                legend_drawn = true;
+            }
+        }
+        if s.style.markers {
+            let ann = ctx
+                .draw_series(pts.iter().map(|&p| Circle::new(p, 3, color.filled())))
+                .map_err(|e| anyhow!("{e:?}"))?;
+            if !s.name.is_empty() && !legend_drawn {
+                ann.label(s.name.as_str())
+                    .legend(move |(x, y)| Circle::new((x + 10, y), 3, color.filled()));
+                legend_drawn = true;
+            }
+        }
+        any_legend |= legend_drawn;
+    }
+    if any_legend {
+        ctx.configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(RGBColor(180, 180, 180))
+            .label_font(("sans-serif", 13))
+            .position(SeriesLabelPosition::UpperRight)
+            .draw()
+            .map_err(|e| anyhow!("{e:?}"))?;
+    }
+    Ok(())
+}
+
+/// Draw one panel into the SVG file `path` (`size` in pixels).
+pub fn line_chart(path: &Path, chart: &Chart, size: (u32, u32)) -> Result<()> {
+    panels(path, std::slice::from_ref(chart), 1, size)
+}
+
+/// Draw `charts` as a grid with `columns` columns into the SVG file `path`; `panel_size` is the size
+/// of one panel in pixels.
+pub fn panels(path: &Path, charts: &[Chart], columns: usize, panel_size: (u32, u32)) -> Result<()> {
+    if charts.is_empty() || columns == 0 {
+        return Err(anyhow!("no panels to draw"));
+    }
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    }
+    let rows = charts.len().div_ceil(columns);
+    let size = (panel_size.0 * columns as u32, panel_size.1 * rows as u32);
+    let root = SVGBackend::new(path, size).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| anyhow!("{e:?}"))?;
+    let areas = root.split_evenly((rows, columns));
+    for (chart, area) in charts.iter().zip(areas.iter()) {
+        draw(area, chart).with_context(|| format!("panel `{}`", chart.title))?;
+    }
+    root.present()
+        .map_err(|e| anyhow!("{e:?}"))
+        .with_context(|| format!("writing {}", path.display()))?;
+    Ok(())
+}
+
+/// Write a CSV file with `#` comment lines, a header and numeric rows (figure data next to its plot).
+pub fn write_csv(
+    path: &Path,
+    comments: &[&str],
+    columns: &[&str],
+    rows: &[Vec<f64>],
+) -> Result<()> {
+    use std::fmt::Write as _;
+    let mut s = String::new();
+    for c in comments {
+        writeln!(s, "# {c}")?;
+    }
+    writeln!(s, "{}", columns.join(","))?;
+    for r in rows {
+        let line: Vec<String> = r.iter().map(|v| format!("{v:.9e}")).collect();
+        writeln!(s, "{}", line.join(","))?;
+    }
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir)?;
+    }
+    std::fs::write(path, s).with_context(|| format!("writing {}", path.display()))
+}
