@@ -75,7 +75,8 @@ fn geometry_invariants() {
 /// Goal: bad inputs are refused with the field, its value and the rule.
 #[test]
 fn validation_names_field_and_rule() {
-    let cases: Vec<(Box<dyn Fn(&mut SetaGeometry)>, &str)> = vec![
+    type Edit = Box<dyn Fn(&mut SetaGeometry)>;
+    let cases: Vec<(Edit, &str)> = vec![
         (Box::new(|g| g.stalk_length = -1.0), "seta.stalk_length"),
         (Box::new(|g| g.stalk_diameter = 0.0), "seta.stalk_diameter"),
         (Box::new(|g| g.inclination = 2.0), "seta.inclination"),

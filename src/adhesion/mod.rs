@@ -84,9 +84,13 @@
 
 pub mod line_load;
 pub mod section;
+pub mod tip_law;
 
 pub use line_load::{
     AdhesionLineLoad, FlatSubstrate, LineLoadElement, LineLoadQuadrature, MomentTreatment,
     DEFAULT_CUTOFF_R0, DEFAULT_QUADRATURE,
 };
 pub use section::{section_integrals, SectionIntegrals, SERIES_THRESHOLD};
+pub use tip_law::{
+    FitReport, FitSettings, PullOffCurve, SpatulaLaw, SpatulaTipLaw, TipNode, VelocityAxis,
+};
