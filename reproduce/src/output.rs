@@ -6,7 +6,9 @@ use std::path::{Path, PathBuf};
 
 /// The workspace's `figures/` folder.
 pub fn figures_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join("figures")
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("..")
+        .join("figures")
 }
 
 /// Write `bytes` to `path` atomically, creating the parent folder.
@@ -42,7 +44,10 @@ pub fn write_svg_atomic(
 ) -> anyhow::Result<()> {
     let dir = path.parent().context("path has no parent")?;
     std::fs::create_dir_all(dir)?;
-    let tmp = dir.join(format!(".{}.tmp.svg", path.file_name().and_then(|s| s.to_str()).unwrap_or("plot")));
+    let tmp = dir.join(format!(
+        ".{}.tmp.svg",
+        path.file_name().and_then(|s| s.to_str()).unwrap_or("plot")
+    ));
     draw(&tmp)?;
     std::fs::rename(&tmp, path)?;
     Ok(())

@@ -25,7 +25,10 @@ pub fn settings(v: f64) -> PullOffSettings {
 
 /// Run the pull-off at every velocity, in parallel across cores (each run is independent and
 /// deterministic, so the results equal the serial ones).
-pub fn run_all(geometry: &SpatulaGeometry, velocities: &[f64]) -> anyhow::Result<Vec<PullOffResult>> {
+pub fn run_all(
+    geometry: &SpatulaGeometry,
+    velocities: &[f64],
+) -> anyhow::Result<Vec<PullOffResult>> {
     velocities
         .par_iter()
         .map(|&v| {
@@ -41,7 +44,11 @@ pub fn polyfit(x: &[f64], y: &[f64], degree: usize) -> Vec<f64> {
     let a = nalgebra::DMatrix::from_fn(x.len(), m, |i, j| x[i].powi(j as i32));
     let b = nalgebra::DVector::from_column_slice(y);
     let svd = a.svd(true, true);
-    svd.solve(&b, 1e-14).expect("least squares").iter().copied().collect()
+    svd.solve(&b, 1e-14)
+        .expect("least squares")
+        .iter()
+        .copied()
+        .collect()
 }
 
 /// The Fig. 3 headline numbers.
@@ -127,28 +134,35 @@ fn velocity_of(r: &PullOffResult) -> f64 {
 pub fn resample(r: &PullOffResult, at: &[f64]) -> Vec<f64> {
     let s = &r.curve.samples;
     at.iter()
-        .map(|&u| {
-            match s.windows(2).find(|w| w[0].u <= u && u <= w[1].u) {
+        .map(
+            |&u| match s.windows(2).find(|w| w[0].u <= u && u <= w[1].u) {
                 Some(w) if w[1].u > w[0].u => {
                     let t = (u - w[0].u) / (w[1].u - w[0].u);
                     w[0].p + t * (w[1].p - w[0].p)
                 }
                 Some(w) => w[0].p,
                 None => f64::NAN,
-            }
-        })
+            },
+        )
         .collect()
 }
 
 /// Write `figures/fig3/`: data, plot, resolved settings and caption.
-pub fn write_fig3(dir: &Path, geometry: &SpatulaGeometry, results: &[PullOffResult]) -> anyhow::Result<Fig3Summary> {
+pub fn write_fig3(
+    dir: &Path,
+    geometry: &SpatulaGeometry,
+    results: &[PullOffResult],
+) -> anyhow::Result<Fig3Summary> {
     let summary = summarize(results);
     let rows: Vec<Vec<f64>> = summary
         .runs
         .iter()
         .map(|r| vec![r.v_m_s, r.p_max_n, r.u_at_p_max_m, r.u_jump_m])
         .collect();
-    write_atomic(&dir.join("pmax.csv"), csv_text(&["v_m_s", "p_max_n", "u_at_p_max_m", "u_jump_m"], &rows).as_bytes())?;
+    write_atomic(
+        &dir.join("pmax.csv"),
+        csv_text(&["v_m_s", "p_max_n", "u_at_p_max_m", "u_jump_m"], &rows).as_bytes(),
+    )?;
     let mut curve_rows = Vec::new();
     for (r, row) in results.iter().zip(&summary.runs) {
         for s in &r.curve.samples {
@@ -159,7 +173,10 @@ pub fn write_fig3(dir: &Path, geometry: &SpatulaGeometry, results: &[PullOffResu
         &dir.join("curves.csv"),
         csv_text(&["v_m_s", "t_s", "u_m", "p_n", "min_gap_m"], &curve_rows).as_bytes(),
     )?;
-    write_atomic(&dir.join("summary.json"), serde_json::to_string_pretty(&summary)?.as_bytes())?;
+    write_atomic(
+        &dir.join("summary.json"),
+        serde_json::to_string_pretty(&summary)?.as_bytes(),
+    )?;
     #[derive(serde::Serialize)]
     struct Resolved<'a> {
         geometry: &'a SpatulaGeometry,
@@ -171,7 +188,10 @@ pub fn write_fig3(dir: &Path, geometry: &SpatulaGeometry, results: &[PullOffResu
         settings: settings(0.1),
         velocities: &VELOCITIES,
     };
-    write_atomic(&dir.join("scene.toml"), toml::to_string(&resolved)?.as_bytes())?;
+    write_atomic(
+        &dir.join("scene.toml"),
+        toml::to_string(&resolved)?.as_bytes(),
+    )?;
     // Plot: a) P(u), whole curve at 0.1 m/s, others up to jump-off; b) P_max(v) and the fit.
     let mut a = Chart {
         title: "a. spatula pull-off force P(u)".into(),
@@ -181,7 +201,11 @@ pub fn write_fig3(dir: &Path, geometry: &SpatulaGeometry, results: &[PullOffResu
     };
     for (r, row) in results.iter().zip(&summary.runs) {
         let whole = (row.v_m_s - 0.1).abs() < 1e-12;
-        let u_stop = if whole || !row.u_jump_m.is_finite() { f64::INFINITY } else { row.u_jump_m };
+        let u_stop = if whole || !row.u_jump_m.is_finite() {
+            f64::INFINITY
+        } else {
+            row.u_jump_m
+        };
         let pts = r
             .curve
             .samples
@@ -189,7 +213,8 @@ pub fn write_fig3(dir: &Path, geometry: &SpatulaGeometry, results: &[PullOffResu
             .filter(|s| s.u <= u_stop)
             .map(|s| (s.u * 1e9, s.p * 1e9))
             .collect();
-        a.series.push(Series::line(format!("v = {} m/s", row.v_m_s), pts));
+        a.series
+            .push(Series::line(format!("v = {} m/s", row.v_m_s), pts));
     }
     let fit = &summary.fit_coefficients;
     let b = Chart {
@@ -197,7 +222,14 @@ pub fn write_fig3(dir: &Path, geometry: &SpatulaGeometry, results: &[PullOffResu
         x_label: "v [m/s]".into(),
         y_label: "P_max [nN]".into(),
         series: vec![
-            Series::markers("computed", summary.runs.iter().map(|r| (r.v_m_s, r.p_max_n * 1e9)).collect()),
+            Series::markers(
+                "computed",
+                summary
+                    .runs
+                    .iter()
+                    .map(|r| (r.v_m_s, r.p_max_n * 1e9))
+                    .collect(),
+            ),
             Series::line(
                 "quadratic fit",
                 (0..=50)
@@ -267,7 +299,11 @@ fn fig3_caption(s: &Fig3Summary) -> String {
 }
 
 /// Write `figures/fig2/`: the deformed spatula at the paper's pull displacements (v = 0.1 m/s).
-pub fn write_fig2(dir: &Path, geometry: &SpatulaGeometry, result: &PullOffResult) -> anyhow::Result<()> {
+pub fn write_fig2(
+    dir: &Path,
+    geometry: &SpatulaGeometry,
+    result: &PullOffResult,
+) -> anyhow::Result<()> {
     let mut rows = Vec::new();
     for s in &result.snapshots {
         for (seg, pts) in s.segments.iter().enumerate() {
@@ -276,7 +312,10 @@ pub fn write_fig2(dir: &Path, geometry: &SpatulaGeometry, result: &PullOffResult
             }
         }
     }
-    write_atomic(&dir.join("shapes.csv"), csv_text(&["u_m", "segment", "x_m", "y_m"], &rows).as_bytes())?;
+    write_atomic(
+        &dir.join("shapes.csv"),
+        csv_text(&["u_m", "segment", "x_m", "y_m"], &rows).as_bytes(),
+    )?;
     #[derive(serde::Serialize)]
     struct Resolved<'a> {
         geometry: &'a SpatulaGeometry,
@@ -298,7 +337,14 @@ pub fn write_fig2(dir: &Path, geometry: &SpatulaGeometry, result: &PullOffResult
             x_label: "x [nm]".into(),
             y_label: "y [nm]".into(),
             series: vec![
-                Series::line("", s.segments.iter().flatten().map(|p| (p[0] * 1e9, p[1] * 1e9)).collect()),
+                Series::line(
+                    "",
+                    s.segments
+                        .iter()
+                        .flatten()
+                        .map(|p| (p[0] * 1e9, p[1] * 1e9))
+                        .collect(),
+                ),
                 Series::line("", vec![(-900.0, 0.0), (300.0, 0.0)]),
             ],
             equal_aspect: true,
@@ -306,7 +352,9 @@ pub fn write_fig2(dir: &Path, geometry: &SpatulaGeometry, result: &PullOffResult
         .collect();
     let (top, bottom) = panels.split_at(panels.len().div_ceil(2));
     write_svg_atomic(&dir.join("fig2_top.svg"), |p| write_svg(p, top, 380, 360))?;
-    write_svg_atomic(&dir.join("fig2_bottom.svg"), |p| write_svg(p, bottom, 380, 360))?;
+    write_svg_atomic(&dir.join("fig2_bottom.svg"), |p| {
+        write_svg(p, bottom, 380, 360)
+    })?;
     let a = result.analysis;
     let caption = format!(
         "# Figure 2: pull-off of a gecko spatula, v = 0.1 m/s\n\n\

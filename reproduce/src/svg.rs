@@ -61,7 +61,12 @@ const PALETTE: [RGBColor; 8] = [
 ];
 
 fn bounds(chart: &Chart) -> (f64, f64, f64, f64) {
-    let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+    let (mut x0, mut x1, mut y0, mut y1) = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
     for s in &chart.series {
         for &(x, y) in &s.points {
             if x.is_finite() && y.is_finite() {
@@ -109,7 +114,12 @@ pub fn write_svg(path: &Path, charts: &[Chart], width: u32, height: u32) -> anyh
             .draw()?;
         for (i, s) in chart.series.iter().enumerate() {
             let color = PALETTE[i % PALETTE.len()];
-            let pts: Vec<(f64, f64)> = s.points.iter().copied().filter(|(x, y)| x.is_finite() && y.is_finite()).collect();
+            let pts: Vec<(f64, f64)> = s
+                .points
+                .iter()
+                .copied()
+                .filter(|(x, y)| x.is_finite() && y.is_finite())
+                .collect();
             if s.markers {
                 ctx.draw_series(pts.iter().map(|&p| Circle::new(p, 3, color.filled())))?
                     .label(&s.label)
@@ -117,7 +127,9 @@ pub fn write_svg(path: &Path, charts: &[Chart], width: u32, height: u32) -> anyh
             } else {
                 ctx.draw_series(LineSeries::new(pts, color.stroke_width(2)))?
                     .label(&s.label)
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+                    .legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                    });
             }
         }
         if chart.series.iter().any(|s| !s.label.is_empty()) {

@@ -28,8 +28,16 @@ fn fig2_fig3_spatula_pulloff() {
     let results = spatula::run_all(&geometry, &spatula::VELOCITIES).unwrap();
     let s = spatula::summarize(&results);
 
-    assert!((s.omega1_rad_s / 1.61e8 - 1.0).abs() < 0.01, "omega1 = {:e}", s.omega1_rad_s);
-    assert!((s.c_s_s / 0.621e-9 - 1.0).abs() < 0.01, "c_s = {:e}", s.c_s_s);
+    assert!(
+        (s.omega1_rad_s / 1.61e8 - 1.0).abs() < 0.01,
+        "omega1 = {:e}",
+        s.omega1_rad_s
+    );
+    assert!(
+        (s.c_s_s / 0.621e-9 - 1.0).abs() < 0.01,
+        "c_s = {:e}",
+        s.c_s_s
+    );
     let at01 = s.runs.iter().find(|r| r.v_m_s == 0.1).unwrap();
     assert!(
         (191e-9..=195e-9).contains(&at01.u_jump_m),
@@ -37,22 +45,38 @@ fn fig2_fig3_spatula_pulloff() {
         at01.u_jump_m
     );
     for w in s.runs.windows(2) {
-        assert!(w[1].p_max_n > w[0].p_max_n, "P_max must grow with v: {:?}", s.runs);
+        assert!(
+            w[1].p_max_n > w[0].p_max_n,
+            "P_max must grow with v: {:?}",
+            s.runs
+        );
     }
     for r in &s.runs {
-        assert!(r.u_jump_m.is_finite(), "v = {}: the pad never detached", r.v_m_s);
+        assert!(
+            r.u_jump_m.is_finite(),
+            "v = {}: the pad never detached",
+            r.v_m_s
+        );
     }
 
     // The committed figure data are the regenerated ones (4 significant digits).
     let committed = read_csv(&figures_dir().join("fig3/pmax.csv"));
     assert_eq!(committed.len(), s.runs.len());
     for (row, r) in committed.iter().zip(&s.runs) {
-        for (a, b) in row.iter().zip([r.v_m_s, r.p_max_n, r.u_at_p_max_m, r.u_jump_m]) {
-            assert_eq!(sig(*a, 4), sig(b, 4), "figures/fig3/pmax.csv is stale: rerun fig3");
+        for (a, b) in row
+            .iter()
+            .zip([r.v_m_s, r.p_max_n, r.u_at_p_max_m, r.u_jump_m])
+        {
+            assert_eq!(
+                sig(*a, 4),
+                sig(b, 4),
+                "figures/fig3/pmax.csv is stale: rerun fig3"
+            );
         }
     }
 
-    let mut table = String::from("v_m_s,p_max_n,u_at_p_max_m,u_jump_m,steps,rejected,newton_iterations\n");
+    let mut table =
+        String::from("v_m_s,p_max_n,u_at_p_max_m,u_jump_m,steps,rejected,newton_iterations\n");
     for r in &s.runs {
         writeln!(
             table,
@@ -68,8 +92,21 @@ fn fig2_fig3_spatula_pulloff() {
         .unwrap();
     }
     let c = &s.fit_coefficients;
-    writeln!(table, "fit: c0={:e} c1={:e} c2={:e}", sig(c[0], 3), sig(c[1], 3), sig(c[2], 3)).unwrap();
-    writeln!(table, "omega1_rad_s={:e} c_s_s={:e}", sig(s.omega1_rad_s, 4), sig(s.c_s_s, 4)).unwrap();
+    writeln!(
+        table,
+        "fit: c0={:e} c1={:e} c2={:e}",
+        sig(c[0], 3),
+        sig(c[1], 3),
+        sig(c[2], 3)
+    )
+    .unwrap();
+    writeln!(
+        table,
+        "omega1_rad_s={:e} c_s_s={:e}",
+        sig(s.omega1_rad_s, 4),
+        sig(s.c_s_s, 4)
+    )
+    .unwrap();
     insta::assert_snapshot!("fig3_pmax", table);
 
     // Fig. 3a: every curve resampled every 5 nm (3 significant digits).
@@ -90,7 +127,12 @@ fn fig2_fig3_spatula_pulloff() {
     insta::assert_snapshot!("fig3_curves", curves);
 
     // Fig. 2: the deformed shapes at v = 0.1 m/s, every fourth node (3 significant digits, nm).
-    let r01 = results.iter().zip(&s.runs).find(|(_, r)| r.v_m_s == 0.1).unwrap().0;
+    let r01 = results
+        .iter()
+        .zip(&s.runs)
+        .find(|(_, r)| r.v_m_s == 0.1)
+        .unwrap()
+        .0;
     assert_eq!(r01.snapshots.len(), spatula::FIG2_DISPLACEMENTS.len());
     let mut shapes = String::from("u_nm,segment,x_nm,y_nm\n");
     for snap in &r01.snapshots {

@@ -258,6 +258,9 @@ pub struct RunStats {
     pub time: f64,
 }
 
+/// A converged but not yet accepted step: `(u, v, a, Newton iterations)`.
+type Attempt = (Vec<f64>, Vec<f64>, Vec<f64>, usize);
+
 /// The state of a dynamic run, advanced step by step.
 pub struct Dynamics<'m> {
     model: &'m mut Model,
@@ -288,7 +291,7 @@ impl<'m> Dynamics<'m> {
         crate::error::require_positive("dynamics.dt_initial", settings.dt_initial, "s")?;
         crate::error::require_positive("dynamics.dt_max", settings.dt_max, "s")?;
         crate::error::require_positive("dynamics.dt_min", settings.dt_min, "s")?;
-        if !(settings.growth >= 1.0) {
+        if settings.growth.is_nan() || settings.growth < 1.0 {
             return Err(Error::invalid(
                 "dynamics.growth",
                 settings.growth,
@@ -441,7 +444,7 @@ impl<'m> Dynamics<'m> {
 
     /// Attempt one step of size `dt` from the current state; on success returns the new state
     /// `(u, v, a, iterations)` without committing it.
-    fn attempt(&mut self, dt: f64, step: usize) -> Result<(Vec<f64>, Vec<f64>, Vec<f64>, usize)> {
+    fn attempt(&mut self, dt: f64, step: usize) -> Result<Attempt> {
         let Coefficients {
             beta,
             gamma,

@@ -7,9 +7,15 @@ fn main() -> anyhow::Result<()> {
     let t = std::time::Instant::now();
     let geometry = SpatulaGeometry::default();
     let bar = indicatif::ProgressBar::new(1000);
-    let result = run_pulloff(&geometry, &spatula::settings(0.1), &mut |f| bar.set_position((f * 1000.0) as u64))?;
+    let result = run_pulloff(&geometry, &spatula::settings(0.1), &mut |f| {
+        bar.set_position((f * 1000.0) as u64)
+    })?;
     bar.finish_and_clear();
     spatula::write_fig2(&figures_dir().join("fig2"), &geometry, &result)?;
-    eprintln!("fig2: u_jump = {:.1} nm; {:.1} s", result.analysis.u_jump * 1e9, t.elapsed().as_secs_f64());
+    eprintln!(
+        "fig2: u_jump = {:.1} nm; {:.1} s",
+        result.analysis.u_jump * 1e9,
+        t.elapsed().as_secs_f64()
+    );
     Ok(())
 }

@@ -5,7 +5,10 @@ use reproduce::{output::figures_dir, spatula};
 fn main() -> anyhow::Result<()> {
     let t = std::time::Instant::now();
     let geometry = SpatulaGeometry::default();
-    eprintln!("fig3: {} pull-off runs in parallel ...", spatula::VELOCITIES.len());
+    eprintln!(
+        "fig3: {} pull-off runs in parallel ...",
+        spatula::VELOCITIES.len()
+    );
     let results = spatula::run_all(&geometry, &spatula::VELOCITIES)?;
     let s = spatula::write_fig3(&figures_dir().join("fig3"), &geometry, &results)?;
     for r in &s.runs {
@@ -18,6 +21,11 @@ fn main() -> anyhow::Result<()> {
             r.steps
         );
     }
-    eprintln!("fig3: omega1 = {:.4e} rad/s, c_s = {:.4} ns; {:.1} s", s.omega1_rad_s, s.c_s_s * 1e9, t.elapsed().as_secs_f64());
+    eprintln!(
+        "fig3: omega1 = {:.4e} rad/s, c_s = {:.4} ns; {:.1} s",
+        s.omega1_rad_s,
+        s.c_s_s * 1e9,
+        t.elapsed().as_secs_f64()
+    );
     Ok(())
 }
