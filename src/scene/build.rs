@@ -110,8 +110,8 @@ impl Scene {
                     field,
                     format!("[{}, {}]", p[0], p[1]),
                     format!(
-                        "must lie within {tol:e} m of a node; the nearest, node {node} at \
-                         [{}, {}], is {distance:e} m away",
+                        "must lie within {tol:.3e} m of a node; the nearest, node {node} at \
+                         [{}, {}], is {distance:.3e} m away",
                         y.x, y.y
                     ),
                 ));
@@ -326,7 +326,7 @@ impl Scene {
 
 impl Scene {
     /// The adhesion line load on the listed segments' elements (all segments by default).
-    fn adhesion(&self, a: &AdhesionSpec, mesh: &RodMesh) -> Result<AdhesionLineLoad> {
+    pub(super) fn adhesion(&self, a: &AdhesionSpec, mesh: &RodMesh) -> Result<AdhesionLineLoad> {
         let f = "effects.adhesion";
         let law = HamakerLaw {
             hamaker: a.hamaker.unwrap_or(HamakerLaw::PAPER.hamaker),

@@ -312,8 +312,9 @@ pub struct DampingSpec {
     pub mode: Option<usize>,
 }
 
-/// The analysis, tagged by `kind`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// The analysis, tagged by `kind`, which must be the table's first key (so that errors inside
+/// the table can name their field: the rest of the table is read as the variant's fields).
+#[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum Analysis {
     /// Quasi-static load stepping of the load factor from 0 to 1: `steps` >= 1 equal steps,
@@ -323,6 +324,97 @@ pub enum Analysis {
     Modal(ModalSpec),
     /// Implicit time integration.
     Dynamic(Box<DynamicSpec>),
+}
+
+#[derive(Deserialize)]
+#[serde(rename_all = "snake_case")]
+enum AnalysisTag {
+    Static,
+    Modal,
+    Dynamic,
+}
+
+impl<'de> Deserialize<'de> for Analysis {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        d.deserialize_map(AnalysisVisitor)
+    }
+}
+
+/// Reads `kind` first, then hands the rest of the same map to the variant's own (derived)
+/// deserializer: no buffering, so field paths and source spans survive (serde's internally tagged
+/// enums buffer the table and lose both).
+struct AnalysisVisitor;
+
+impl<'de> serde::de::Visitor<'de> for AnalysisVisitor {
+    type Value = Analysis;
+
+    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str("a table whose first key is `kind` = \"static\", \"modal\" or \"dynamic\"")
+    }
+
+    fn visit_map<A: serde::de::MapAccess<'de>>(
+        self,
+        mut map: A,
+    ) -> std::result::Result<Analysis, A::Error> {
+        use serde::de::Error as _;
+        let key: Option<String> = map.next_key()?;
+        match key.as_deref() {
+            Some("kind") => {
+                let tag: AnalysisTag = map.next_value()?;
+                let rest = serde::de::value::MapAccessDeserializer::new(map);
+                Ok(match tag {
+                    AnalysisTag::Static => Analysis::Static(StaticSettings::deserialize(rest)?),
+                    AnalysisTag::Modal => Analysis::Modal(ModalSpec::deserialize(rest)?),
+                    AnalysisTag::Dynamic => {
+                        Analysis::Dynamic(Box::new(DynamicSpec::deserialize(rest)?))
+                    }
+                })
+            }
+            Some(first) => {
+                // `kind` comes later (e.g. a table built programmatically with sorted keys):
+                // buffer the table, and carry the inner field path in the message.
+                let mut table = toml::Table::new();
+                let v: toml::Value = map.next_value()?;
+                table.insert(first.to_string(), v);
+                while let Some(k) = map.next_key::<String>()? {
+                    let v: toml::Value = map.next_value()?;
+                    table.insert(k, v);
+                }
+                let kind = table
+                    .remove("kind")
+                    .ok_or_else(|| A::Error::missing_field("kind"))?;
+                let tag: AnalysisTag = buffered(kind, "kind")?;
+                let rest = toml::Value::Table(table);
+                Ok(match tag {
+                    AnalysisTag::Static => Analysis::Static(buffered(rest, "")?),
+                    AnalysisTag::Modal => Analysis::Modal(buffered(rest, "")?),
+                    AnalysisTag::Dynamic => Analysis::Dynamic(Box::new(buffered(rest, "")?)),
+                })
+            }
+            None => Err(A::Error::missing_field("kind")),
+        }
+    }
+}
+
+/// Marks a message that carries the field path inside a buffered table: "(at `path`) message".
+const AT_PREFIX: &str = "(at `";
+
+fn buffered<T: serde::de::DeserializeOwned, E: serde::de::Error>(
+    v: toml::Value,
+    prefix: &str,
+) -> std::result::Result<T, E> {
+    serde_path_to_error::deserialize(v).map_err(|e| {
+        let inner = e.path().to_string();
+        let path = match (prefix.is_empty(), inner == "." || inner.is_empty()) {
+            (true, _) => inner,
+            (false, true) => prefix.to_string(),
+            (false, false) => format!("{prefix}.{inner}"),
+        };
+        E::custom(format!(
+            "{AT_PREFIX}{path}`) {}",
+            e.inner().message().trim()
+        ))
+    })
 }
 
 /// Modal analysis settings.
@@ -413,18 +505,56 @@ impl Scene {
                 }
                 None => (String::new(), None),
             };
-            let field = if path == "." || path.is_empty() {
-                "(scene)".to_string()
-            } else {
-                path
+            let mut message = inner.message().trim().to_string();
+            let mut path = path;
+            if let Some(rest) = message.strip_prefix(AT_PREFIX) {
+                if let Some((sub, msg)) = rest.split_once("`) ") {
+                    if !sub.is_empty() && sub != "." {
+                        path = format!("{path}.{sub}");
+                    }
+                    message = msg.to_string();
+                }
+            }
+            // Inside a buffered (internally tagged) table the path ends at the table: the
+            // message still names an unknown key.
+            let unknown = message
+                .strip_prefix("unknown field `")
+                .and_then(|m| m.split_once('`'))
+                .map(|(k, _)| k.to_string());
+            let mut value = value;
+            if let Some(k) = &unknown {
+                if !(path == *k || path.ends_with(&format!(".{k}"))) {
+                    path = if path == "." || path.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{path}.{k}")
+                    };
+                }
+                value = k.clone();
+            }
+            let top = path == "." || path.is_empty();
+            // A missing field is named by the message, not the path (which ends at its table).
+            let missing = message
+                .strip_prefix("missing field `")
+                .and_then(|m| m.strip_suffix('`'))
+                .map(str::to_string);
+            let field = match (&missing, top) {
+                (Some(m), true) => m.clone(),
+                (Some(m), false) => format!("{path}.{m}"),
+                (None, true) => "(scene)".to_string(),
+                (None, false) => path,
             };
-            let message = inner.message().trim().to_string();
+            let value = if missing.is_some() {
+                String::new()
+            } else {
+                value
+            };
             let rule = match line {
                 Some(l) => format!("{message} (line {l})"),
                 None => message,
             };
             let value = if value.is_empty() {
-                "(missing or not a value)".into()
+                "(missing)".into()
             } else {
                 shorten(&value)
             };
@@ -531,6 +661,9 @@ impl Scene {
 
 fn shorten(s: &str) -> String {
     const MAX: usize = 60;
+    if let Some((first, _)) = s.split_once('\n') {
+        return format!("{} ...", shorten(first.trim()));
+    }
     if s.chars().count() <= MAX {
         s.to_string()
     } else {

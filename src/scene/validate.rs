@@ -15,7 +15,11 @@ impl Scene {
     /// dof constrained twice. Runs no analysis. The first broken rule is returned.
     pub fn validate(&self) -> Result<()> {
         self.check_fields()?;
-        self.prepare().map(|_| ())
+        let prep = self.prepare()?;
+        if let Some(a) = &self.effects.adhesion {
+            self.adhesion(a, &prep.mesh)?;
+        }
+        Ok(())
     }
 
     /// The rules that do not need the mesh.
@@ -119,7 +123,7 @@ impl Scene {
                 (Some(_), Some(_)) => {
                     return Err(Error::invalid(
                         format!("{f}.fix"),
-                        format!("{:?}", s.fix.as_deref().unwrap_or_default()),
+                        format_components(s.fix.as_deref().unwrap_or_default()),
                         "give either `kind` or `fix`, not both",
                     ))
                 }

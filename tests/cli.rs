@@ -1,0 +1,329 @@
+//! The `cgcm` binary: outputs, error messages and exit codes, partial results, reproducibility.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn cgcm(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_cgcm"))
+        .args(args)
+        .output()
+        .expect("the cgcm binary runs")
+}
+
+fn scene(name: &str) -> String {
+    format!("{}/reproduce/scenes/{name}", env!("CARGO_MANIFEST_DIR"))
+}
+
+fn text(b: &[u8]) -> String {
+    String::from_utf8_lossy(b).into_owned()
+}
+
+/// Every file under `dir`, relative path -> bytes.
+fn files(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
+    let mut out = BTreeMap::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                stack.push(p);
+            } else {
+                out.insert(
+                    p.strip_prefix(dir).unwrap().to_path_buf(),
+                    std::fs::read(&p).unwrap(),
+                );
+            }
+        }
+    }
+    out
+}
+
+/// Goal: `cgcm run` on the shipped elastica scene writes a parseable probe CSV, nodal results, a
+/// summary and the resolved scene, and its tip values are the elastica's.
+/// Setup: `reproduce/scenes/elastica.toml` (k = PL^2/EI = 5, L = 10 m) into a temporary dir.
+/// Reference: PHYSICS.md Sec. 4, k = 5: u/L = 0.38763, w/L = 0.71379, rotation 1.21537.
+/// Tolerance: 2e-3, as in `tests/scene.rs` (discretisation and the L/h = 1000 rod against the
+/// inextensible elastica; both far smaller).
+#[test]
+fn run_elastica_writes_csv_and_summary() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = cgcm(&[
+        "run",
+        &scene("elastica.toml"),
+        "--out",
+        dir.path().to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    for f in [
+        "probes.csv",
+        "nodes.csv",
+        "summary.json",
+        "scene.resolved.toml",
+    ] {
+        assert!(dir.path().join(f).is_file(), "{f} missing");
+    }
+    // No temporary files are left behind.
+    assert!(files(dir.path())
+        .keys()
+        .all(|p| !p.to_string_lossy().contains(".tmp-")));
+
+    let mut rd = csv::Reader::from_path(dir.path().join("probes.csv")).unwrap();
+    let head = rd.headers().unwrap().clone();
+    let col = |name: &str| {
+        head.iter()
+            .position(|h| h == name)
+            .unwrap_or_else(|| panic!("{name}"))
+    };
+    let rows: Vec<csv::StringRecord> = rd.records().map(Result::unwrap).collect();
+    assert_eq!(rows.len(), 18, "step 0 + 17 accepted steps (one cut-back)");
+    let last = rows.last().unwrap();
+    let get = |name: &str| last[col(name)].parse::<f64>().unwrap();
+    assert_eq!(get("load_factor"), 1.0);
+    assert!((-get("tip.u_x") / 10.0 - 0.38763).abs() < 2e-3);
+    assert!((-get("tip.u_y") / 10.0 - 0.71379).abs() < 2e-3);
+    assert!((-get("tip.rotation") - 1.21537).abs() < 2e-3);
+    assert!((get("clamp.R_y") - 0.05).abs() < 1e-10);
+
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["status"], "complete");
+    assert_eq!(summary["analysis"], "static");
+    assert_eq!(summary["steps"], 17);
+    assert_eq!(
+        summary["final_probes"]["tip"]["u_y"].as_f64(),
+        Some(get("tip.u_y"))
+    );
+
+    let nodes = csv::Reader::from_path(dir.path().join("nodes.csv"))
+        .unwrap()
+        .into_records()
+        .count();
+    assert_eq!(nodes, 81, "40 quadratic elements");
+    let resolved = std::fs::read_to_string(dir.path().join("scene.resolved.toml")).unwrap();
+    cgcm::scene::Scene::from_toml_str(&resolved)
+        .unwrap()
+        .validate()
+        .unwrap();
+}
+
+/// Goal: a malformed scene makes `cgcm run` and `cgcm validate` exit non-zero with a message that
+/// names the field, its value and the rule, and writes nothing.
+/// Setup: the elastica scene with a negative section thickness, and one with an unknown key.
+/// Reference: the validation rule of `SectionShape::validate`. Tolerance: exact substrings.
+#[test]
+fn malformed_scene_exits_nonzero_naming_the_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let good = std::fs::read_to_string(scene("elastica.toml")).unwrap();
+    let bad = dir.path().join("bad.toml");
+    std::fs::write(&bad, good.replace("thickness = 0.01", "thickness = -0.01")).unwrap();
+    let out_dir = dir.path().join("out");
+    for args in [
+        vec!["validate", bad.to_str().unwrap()],
+        vec![
+            "run",
+            bad.to_str().unwrap(),
+            "--out",
+            out_dir.to_str().unwrap(),
+        ],
+    ] {
+        let out = cgcm(&args);
+        assert_eq!(out.status.code(), Some(1), "{args:?}");
+        let err = text(&out.stderr);
+        assert!(
+            err.contains("`segments[0].section.start.thickness` = -0.01"),
+            "{err}"
+        );
+        assert!(
+            err.contains("must be a finite positive number [m]"),
+            "{err}"
+        );
+    }
+    assert!(!out_dir.exists(), "nothing is written for an invalid scene");
+
+    std::fs::write(&bad, good.replace("order = 2", "order = 2\nordre = 3")).unwrap();
+    let out = cgcm(&["validate", bad.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = text(&out.stderr);
+    assert!(
+        err.contains("`segments[0].ordre`") && err.contains("unknown field"),
+        "{err}"
+    );
+
+    let ok = cgcm(&["validate", &scene("elastica.toml")]);
+    assert!(ok.status.success());
+    assert!(text(&ok.stdout).starts_with("ok: "));
+}
+
+/// Goal: two identical runs give identical bytes in every file, for a static and a dynamic scene
+/// (the dynamic one also writes VTK frames and the .pvd series).
+/// Setup: `elastica.toml` and `pluck.toml`, each run twice into fresh directories.
+/// Reference: the first run. Tolerance: byte equality.
+#[test]
+fn identical_runs_give_identical_bytes() {
+    for name in ["elastica.toml", "pluck.toml"] {
+        let a = tempfile::tempdir().unwrap();
+        let b = tempfile::tempdir().unwrap();
+        for d in [&a, &b] {
+            let out = cgcm(&["run", &scene(name), "--out", d.path().to_str().unwrap()]);
+            assert!(out.status.success(), "{name}: {}", text(&out.stderr));
+        }
+        let (fa, fb) = (files(a.path()), files(b.path()));
+        assert_eq!(
+            fa.keys().collect::<Vec<_>>(),
+            fb.keys().collect::<Vec<_>>(),
+            "{name}"
+        );
+        for (k, v) in &fa {
+            assert!(v == &fb[k], "{name}: {} differs", k.display());
+        }
+        if name == "pluck.toml" {
+            // 50 output times + the initial state, listed in the ParaView series.
+            let pvd = text(&fa[Path::new("frames.pvd")]);
+            assert_eq!(pvd.matches("<DataSet").count(), 51);
+            let frame = text(&fa[Path::new("frames/frame_00001.vtk")]);
+            assert!(frame.starts_with("# vtk DataFile Version 3.0"));
+            assert!(frame.contains("DATASET POLYDATA") && frame.contains("LINES 1 34"));
+        }
+    }
+}
+
+/// Goal: a failed run exits non-zero, says how far it got, keeps the history up to the failure as
+/// `probes.partial.csv` / `summary.partial.json`, and leaves no complete-looking file behind,
+/// even where an earlier successful run had written one.
+/// Setup: a shallow arch with Newton limited to 3 iterations (the scene of
+/// `tests/scene.rs::FAILING_ARCH`, measured to fail at load factor 0.8 after 10 steps); its
+/// directory first holds the outputs of a successful elastica run.
+/// Reference: the structured `StepTooSmall` error. Tolerance: exact (file presence, counts).
+#[test]
+fn failed_run_keeps_partial_history_and_no_complete_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let out_dir = dir.path().join("out");
+    let ok = cgcm(&[
+        "run",
+        &scene("elastica.toml"),
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
+    assert!(ok.status.success());
+    let arch = dir.path().join("arch.toml");
+    std::fs::write(&arch, ARCH).unwrap();
+    let out = cgcm(&[
+        "run",
+        arch.to_str().unwrap(),
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = text(&out.stderr);
+    assert!(err.contains("fell below the minimum"), "{err}");
+    assert!(err.contains("last accepted: step 10"), "{err}");
+    assert!(err.contains("probes.partial.csv"), "{err}");
+    for f in ["probes.csv", "nodes.csv", "summary.json"] {
+        assert!(
+            !out_dir.join(f).exists(),
+            "{f} must not exist after a failed run"
+        );
+    }
+    let rows = csv::Reader::from_path(out_dir.join("probes.partial.csv"))
+        .unwrap()
+        .into_records()
+        .count();
+    assert_eq!(rows, 11, "step 0 and the 10 accepted steps");
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out_dir.join("summary.partial.json")).unwrap())
+            .unwrap();
+    assert_eq!(summary["status"], "failed");
+    assert_eq!(summary["failure"]["last_step"], 10);
+    assert!(summary["failure"]["error"]
+        .as_str()
+        .unwrap()
+        .contains("step 11"));
+}
+
+/// Goal: `cgcm modal` prints the requested number of angular frequencies, ascending, writes them
+/// with `--out`, and on the tapered scene gives the Euler-Bernoulli fundamental frequency.
+/// Setup: `tapered_modal.toml`: thickness 20 mm -> 10 mm linearly, L = 1 m, E = 200 GPa,
+/// rho = 7850 kg/m^3, 40 quadratic elements.
+/// Reference: scikit-fem, `verification/data/skfem/frequencies.csv`, mode 1 (extrapolated): the
+/// same taper h0 = 2 h1 gives omega_tapered / omega_uniform(h1) = 3.1221072539529655e7 /
+/// 1.4354072226881888e7 (a ratio that depends on h0/h1 only in Euler-Bernoulli theory), with
+/// omega_uniform(h1) = 3.516015 h1 sqrt(E/(12 rho)) / L^2 (PHYSICS.md Sec. 4).
+/// Tolerance: 2e-3 relative: rotary inertia and shear, absent from Euler-Bernoulli, lower omega_1
+/// by O((h/L)^2) at L/h = 50-100 (measured 4e-4).
+#[test]
+fn modal_prints_frequencies() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = cgcm(&[
+        "modal",
+        &scene("tapered_modal.toml"),
+        "--out",
+        dir.path().to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let stdout = text(&out.stdout);
+    let omega: Vec<f64> = stdout
+        .lines()
+        .skip(1)
+        .map(|l| l.split_whitespace().nth(1).unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(omega.len(), 5, "{stdout}");
+    assert!(omega.windows(2).all(|w| w[0] < w[1]));
+    let uniform = 3.516015 * 0.01 * (200e9f64 / (12.0 * 7850.0)).sqrt();
+    let expected = uniform * 3.1221072539529655e7 / 1.4354072226881888e7;
+    assert!(
+        (omega[0] / expected - 1.0).abs() < 2e-3,
+        "{} vs {expected}",
+        omega[0]
+    );
+    let csv_rows = csv::Reader::from_path(dir.path().join("modes.csv"))
+        .unwrap()
+        .into_records()
+        .count();
+    assert_eq!(csv_rows, 5);
+    let three = cgcm(&["modal", &scene("elastica.toml"), "--modes", "3"]);
+    assert!(three.status.success(), "{}", text(&three.stderr));
+    assert_eq!(text(&three.stdout).lines().count(), 4);
+}
+
+const ARCH: &str = r#"
+title = "arch that runs out of Newton iterations"
+
+[[segments]]
+name = "arch"
+points = [[0.0, 0.0], [0.5, 0.05], [1.0, 0.0]]
+elements = 8
+order = 2
+material = { youngs_modulus = 1e9, poisson_ratio = 0.3, density = 1000.0 }
+section.start = { shape = "rectangle", width = 0.01, thickness = 0.01 }
+
+[[probes]]
+name = "left"
+point = [0.0, 0.0]
+
+[[probes]]
+name = "right"
+point = [1.0, 0.0]
+
+[[probes]]
+name = "apex"
+point = [0.5, 0.05]
+
+[[supports]]
+at = "left"
+kind = "pinned"
+
+[[supports]]
+at = "right"
+kind = "pinned"
+
+[[loads]]
+at = "apex"
+force = [0.0, -10.0]
+
+[analysis]
+kind = "static"
+steps = 10
+min_increment = 0.05
+newton = { max_iterations = 3 }
+"#;
