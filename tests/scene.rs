@@ -545,7 +545,7 @@ fn resolved_scene_fills_defaults_and_round_trips() {
 /// Reference: PHYSICS.md Sec. 4 table, k = 5: u/L = 0.38763, w/L = 0.71379, rotation 1.21537.
 /// Tolerance: 2e-3 absolute on u/L, w/L and the rotation: the table has 5 digits, and at
 /// L/h = 1000 the extensible, shear-flexible rod differs from the inextensible elastica by
-/// O(P/EA, P/kGA) ~ 1e-6, far below; the remaining error is discretisation (measured ~1e-5).
+/// O(P/EA, P/kGA) ~ 1e-6, and discretisation with 40 quadratic elements is smaller still (total measured <= 2e-6).
 #[test]
 fn elastica_scene_matches_the_reference_table() {
     let path = concat!(
@@ -639,4 +639,44 @@ fn failed_run_keeps_the_history() {
         f.history.steps.len()
     );
     assert!(f.to_string().contains("last accepted: step"));
+}
+
+fn shipped(name: &str) -> Scene {
+    let path = format!("{}/reproduce/scenes/{name}", env!("CARGO_MANIFEST_DIR"));
+    Scene::from_toml_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+/// Goal: the shipped roll-up scene closes the cantilever into a circle.
+/// Setup: `reproduce/scenes/rollup.toml`: L = 1 m, end moment M = 2 pi EI / L, 32 quadratic
+/// elements, 20 load steps. Reference: PHYSICS.md Sec. 4: curvature M/EI, so the tip returns to
+/// the root (u_x = -L, u_y = 0) with rotation 2 pi. Tolerance: 1e-6 L and 1e-9 rad: the rod
+/// element represents a constant-curvature arc with N = Q = 0 to round-off in its reduced
+/// integration (measured: u_y ~ 1e-15 m); the axial strain is zero because N = 0.
+#[test]
+fn rollup_scene_closes_the_circle() {
+    let mut built = shipped("rollup.toml").build().unwrap();
+    let [ux, uy, rot] = run(&mut built).unwrap().final_probe("tip").unwrap();
+    assert!((ux + 1.0).abs() < 1e-6, "u_x = {ux}");
+    assert!(uy.abs() < 1e-6, "u_y = {uy}");
+    assert!(
+        (rot - 2.0 * std::f64::consts::PI).abs() < 1e-9,
+        "rotation = {rot}"
+    );
+}
+
+/// Goal: the shipped pluck scene's damping is set from its first mode as its description says.
+/// Setup: `reproduce/scenes/pluck.toml` (L = 1 m, 10 mm square steel section, 16 quadratic
+/// elements, `ratio = 0.01` of mode 1). Reference: omega_1 = 3.516015 sqrt(EI/(rho A L^4)) =
+/// 3.516015 h sqrt(E/(12 rho)) / L^2 (PHYSICS.md Sec. 4). Tolerance: 1e-3 relative: rotary
+/// inertia and shear lower omega_1 by O((h/L)^2) = O(1e-4) at L/h = 100.
+#[test]
+fn pluck_scene_damping_from_mode_one() {
+    let built = shipped("pluck.toml").build().unwrap();
+    let omega = built.damping_omega.unwrap();
+    let expected = 3.516015 * 0.01 * (200e9f64 / (12.0 * 7850.0)).sqrt();
+    assert!(
+        (omega / expected - 1.0).abs() < 1e-3,
+        "{omega} vs {expected}"
+    );
+    assert_eq!(built.damping, Some((0.0, 2.0 * 0.01 / omega)));
 }
