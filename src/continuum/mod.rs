@@ -1,0 +1,25 @@
+//! Deformable continua and the general finite-element CGCM (paper Sec. 3, eq. 1-8).
+//!
+//! - [`material`]: compressible neo-Hookean law (linear isotropic E, nu in the small-strain limit).
+//! - [`solid`]: nonlinear Q4 / Q9 quadrilaterals, plane strain and axisymmetric, as an `Effect`.
+//! - [`mesh`]: structured meshes of a rectangle and a sphere cap, graded toward the contact zone.
+//! - [`neighbour`]: rigid neighbours (flat, sphere), the closest-point projection and the
+//!   coarse-grained energy density `T(r)` with optional curvature factors.
+//! - [`adhesion`]: the two CGCM formulations, body force (paper eq. 3, 5) and surface traction
+//!   (paper eq. 4, 7), with consistent tangents and the cutoff.
+//! - [`path`]: displacement control of a far face with step cut-back, ending at the limit point.
+//!
+//! The solids use dofs 0 and 1 of the model's three dofs per node; dof 2 is fixed.
+
+pub mod adhesion;
+pub mod material;
+pub mod mesh;
+pub mod neighbour;
+pub mod path;
+pub mod solid;
+
+pub use adhesion::{BodyForceAdhesion, SurfaceAdhesion, SurfaceDensity};
+pub use material::NeoHookean;
+pub use mesh::QuadMesh;
+pub use neighbour::{Projection, RigidNeighbour};
+pub use solid::{Analysis, SolidBody};

@@ -1,0 +1,12 @@
+//! Tests of the continuum bodies and the general CGCM formulations (`cgcm::continuum`).
+//!
+//! One binary; modules hold one topic each. References: finite differences, exact homogeneous
+//! solutions (patch test), linear isotropic elasticity, the closed forms of
+//! `/work/shared/PHYSICS.md` Sec. 2, and the JKR / DMT / Maugis-Dugdale theories.
+
+#[path = "continuum/common.rs"]
+mod common;
+#[path = "continuum/elements.rs"]
+mod elements;
+#[path = "continuum/formulations.rs"]
+mod formulations;
