@@ -16,7 +16,9 @@ pub mod material;
 pub mod mesh;
 pub mod neighbour;
 pub mod path;
+pub mod scenario;
 pub mod solid;
+pub mod theory;
 
 pub use adhesion::{BodyForceAdhesion, SurfaceAdhesion, SurfaceDensity};
 pub use material::NeoHookean;

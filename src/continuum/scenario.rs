@@ -1,0 +1,189 @@
+//! The validation scene: an elastic sphere (axisymmetric) or cylinder (plane strain) above a rigid
+//! flat, held at its far side, in either CGCM formulation.
+//!
+//! Geometry: a cap of a ball (or cylinder) of radius `R`, lowest point at height `g0` (the
+//! zero-traction gap: the apex starts in contact, without load) above the flat `y = 0`; polar
+//! angles `0..psi_max`, depth `0..D` below the surface ([`super::mesh::QuadMesh::sphere_cap`]).
+//! Mesh: uniform elements of size `h` over the arc `fine_extent` of the contact zone, growing by
+//! `growth` beyond; in depth four layers of size `h`, then growing by `growth`.
+//! Supports: the inner face `|x - c| = R - D` is the rigid grip (`u_x = 0`, `u_y = delta`); the axis
+//! (or symmetry plane) `x = 0` has `u_x = 0`. The load `P` is the grip's reaction (positive =
+//! pulling the body off the flat).
+
+use super::adhesion::{AdhesionSettings, BodyForceAdhesion, SurfaceAdhesion, SurfaceDensity};
+use super::mesh::{two_zone, QuadMesh};
+use super::neighbour::RigidNeighbour;
+use super::solid::{Analysis, SolidBody};
+use super::NeoHookean;
+use crate::model::{dof, Constraint, Effect, Model, Motion};
+use crate::potential::HamakerLaw;
+use crate::Result;
+
+/// Which CGCM formulation carries the adhesion.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Formulation {
+    /// Body force over the volume elements within the cutoff (paper eq. 3, 5).
+    BodyForce,
+    /// Surface traction over the contact edges (paper eq. 4, 7) with the given density.
+    Surface(SurfaceDensity),
+}
+
+/// Parameters of the sphere (cylinder) on a flat.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct SphereOnFlat {
+    /// Radius R [m].
+    pub radius: f64,
+    /// Material.
+    pub material: NeoHookean,
+    /// The coarse-grained law.
+    pub law: HamakerLaw,
+    /// Axisymmetric (sphere) or plane strain (cylinder).
+    pub analysis: Analysis,
+    /// Formulation.
+    pub formulation: Formulation,
+    /// Element order (1 = Q4, 2 = Q9).
+    pub order: usize,
+    /// Arc length of the fine contact zone [m].
+    pub fine_extent: f64,
+    /// Element size in the fine zone [m].
+    pub fine_size: f64,
+    /// Cap thickness D [m].
+    pub depth: f64,
+    /// Polar extent of the cap [rad].
+    pub psi_max: f64,
+    /// Growth ratio of element sizes outside the fine zone.
+    pub growth: f64,
+    /// Adhesion cutoff [m].
+    pub cutoff: f64,
+    /// Gauss points per direction of the adhesion quadrature.
+    pub gauss: usize,
+}
+
+/// The built model and what the drivers need.
+#[derive(Debug)]
+pub struct SphereModel {
+    /// The model.
+    pub model: Model,
+    /// The mesh.
+    pub mesh: QuadMesh,
+    /// The grip's `u_y` dofs.
+    pub driven: Vec<usize>,
+    /// Surface nodes (row 0, ascending polar angle).
+    pub surface: Vec<usize>,
+}
+
+impl SphereOnFlat {
+    /// Build the model (see module docs).
+    pub fn build(&self) -> Result<SphereModel> {
+        crate::error::require_positive("sphere.radius", self.radius, "m")?;
+        crate::error::require_positive("sphere.fine_size", self.fine_size, "m")?;
+        let r = self.radius;
+        let n_fine = (self.fine_extent / self.fine_size).ceil().max(1.0) as usize;
+        let psis = two_zone(
+            n_fine as f64 * self.fine_size / r,
+            n_fine,
+            self.psi_max,
+            self.growth,
+        );
+        let depths = two_zone(4.0 * self.fine_size, 4, self.depth, self.growth);
+        let g0 = self.law.zero_traction_gap();
+        let mesh = QuadMesh::sphere_cap(r, g0, &psis, &depths, self.order);
+        let solid = SolidBody::new(
+            "solid",
+            self.material,
+            self.analysis,
+            self.order,
+            &mesh.nodes,
+            mesh.elements.clone(),
+        )?;
+        let settings = AdhesionSettings {
+            law: self.law,
+            neighbour: RigidNeighbour::Flat { height: 0.0 },
+            gauss: self.gauss,
+            cutoff: self.cutoff,
+            curvature_factors: false,
+        };
+        let adhesion: Box<dyn Effect> = match self.formulation {
+            Formulation::BodyForce => {
+                let layers = depths.iter().filter(|&&d| d < self.cutoff).count();
+                Box::new(BodyForceAdhesion::new(
+                    settings,
+                    self.analysis,
+                    self.order,
+                    &mesh.nodes,
+                    mesh.contact_layer_elements(layers),
+                )?)
+            }
+            Formulation::Surface(density) => Box::new(SurfaceAdhesion::new(
+                settings,
+                density,
+                self.analysis,
+                self.order,
+                &mesh.nodes,
+                mesh.contact_edges(),
+            )?),
+        };
+        let mut cons = mesh.fix_rotations();
+        let grip = mesh.row(mesh.nj - 1);
+        let mut driven = Vec::new();
+        for &a in &grip {
+            cons.push(Constraint {
+                dof: dof(a, 0),
+                motion: Motion::Fixed,
+            });
+            cons.push(Constraint {
+                dof: dof(a, 1),
+                motion: Motion::Fixed,
+            });
+            driven.push(dof(a, 1));
+        }
+        for a in mesh.column(0) {
+            if !grip.contains(&a) {
+                cons.push(Constraint {
+                    dof: dof(a, 0),
+                    motion: Motion::Fixed,
+                });
+            }
+        }
+        let surface = mesh.row(0);
+        let model = Model::new(mesh.nodes.clone(), vec![Box::new(solid), adhesion], cons)?;
+        Ok(SphereModel {
+            model,
+            mesh,
+            driven,
+            surface,
+        })
+    }
+}
+
+impl SphereModel {
+    /// Contact radius at displacements `u`: the outermost surface position (reference-order
+    /// interpolated in the current x) where the gap crosses `g0` (the repulsive zone, `T > 0`);
+    /// 0 if no surface point is closer than `g0`.
+    pub fn contact_radius(&self, u: &[f64], g0: f64) -> f64 {
+        let nodes = self.model.nodes();
+        let cur: Vec<(f64, f64)> = self
+            .surface
+            .iter()
+            .map(|&a| (nodes[a].x + u[dof(a, 0)], nodes[a].y + u[dof(a, 1)]))
+            .collect();
+        let mut a = 0.0;
+        for w in cur.windows(2) {
+            let ((x0, y0), (x1, y1)) = (w[0], w[1]);
+            if y0 <= g0 && y1 > g0 {
+                a = x0 + (x1 - x0) * (g0 - y0) / (y1 - y0);
+            }
+        }
+        a
+    }
+
+    /// Smallest gap over the surface nodes at `u` [m].
+    pub fn min_gap(&self, u: &[f64]) -> f64 {
+        let nodes = self.model.nodes();
+        self.surface
+            .iter()
+            .map(|&a| nodes[a].y + u[dof(a, 1)])
+            .fold(f64::INFINITY, f64::min)
+    }
+}
