@@ -14,3 +14,8 @@ pub use dynamics::{
     Control, DynamicSettings, Dynamics, Energies, Integrator, Observer, RunStats, StepRecord,
     Termination,
 };
+pub mod continuation;
+pub use continuation::{
+    continuation, ContinuationEnd, ContinuationPath, ContinuationPoint, ContinuationSettings,
+    LimitKind, LimitPoint,
+};
