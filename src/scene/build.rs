@@ -349,17 +349,21 @@ impl Scene {
                 )?;
                 // The reference configuration must not touch the substrate: the repulsion
                 // diverges at zero gap (see crate::adhesion, "Penetration").
-                let h = el.thickness[0].max(el.thickness[1]);
-                let lowest = el.x_ref.iter().map(|x| x.y).fold(f64::INFINITY, f64::min);
-                if lowest - 0.5 * h <= a.substrate_height {
+                // Lowest material point of each nodal section: y - (h/2) |cos theta0|.
+                let lowest = (0..el.nodes.len())
+                    .map(|k| {
+                        let xi = crate::rod::shape::node_coordinates(e.order())[k];
+                        el.x_ref[k].y - 0.5 * e.thickness_at(xi) * el.theta0[k].cos().abs()
+                    })
+                    .fold(f64::INFINITY, f64::min);
+                if lowest <= a.substrate_height {
                     return Err(Error::invalid(
                         format!("{f}.substrate_height"),
                         a.substrate_height,
                         format!(
                             "must lie below every adhesive section; segment {:?} reaches down \
                              to y = {:e} m",
-                            seg.name,
-                            lowest - 0.5 * h
+                            seg.name, lowest
                         ),
                     ));
                 }
