@@ -39,6 +39,12 @@
 //! gives the residuals per curve (RMS and max, absolute and relative to `P_max`), the fitted
 //! `P_max` and `u_jump`, and the totals.
 //!
+//! **Piecewise form** ([`SpatulaLaw::fit_piecewise`], module [`piecewise`]): curves that peak
+//! sharply and fall to a plateau (the spatula's heel peeling) are beyond a global polynomial; the
+//! piecewise form fits one cubic spline per data velocity on a coordinate with the peak at a fixed
+//! place and interpolates in `log10 v`. Both forms share [`SpatulaLaw`], [`FitReport`] and
+//! [`SpatulaTipLaw`].
+//!
 //! # Outside the data
 //! - Rate: `u_dot` is clamped to `[v_lo, v_max]` before evaluation (so `dP/du_dot = 0` outside),
 //!   with `v_max` the fastest data velocity and `v_lo = 0` on the linear axis (the polynomial is
@@ -67,6 +73,9 @@
 use crate::model::{Effect, MatrixSink, State};
 use crate::{Error, Result};
 use nalgebra::{DMatrix, DVector};
+
+pub mod piecewise;
+pub use piecewise::PiecewiseSettings;
 
 /// One spatula pull-off curve at a constant pull-off velocity (the data of paper Fig. 3a).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -137,6 +146,10 @@ pub struct SpatulaLaw {
     coef: Vec<f64>,
     /// d_j.
     jump_coef: Vec<f64>,
+    /// The piecewise form, if the law was fitted by [`SpatulaLaw::fit_piecewise`] (then the
+    /// polynomial fields above are unused).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    piecewise: Option<piecewise::PiecewiseLaw>,
 }
 
 /// The law and its derivatives at one point.
@@ -193,6 +206,9 @@ impl SpatulaLaw {
 
     /// The jump-off displacement u_jump(u_dot) [m] and its rate derivative.
     pub fn u_jump(&self, v: f64) -> (f64, f64) {
+        if let Some(p) = &self.piecewise {
+            return p.u_jump(v);
+        }
         let (eta, deta) = self.eta(v);
         let (f, df) = Self::poly_eta(&self.jump_coef, eta);
         (self.u_ref * f, self.u_ref * df * deta)
@@ -200,6 +216,9 @@ impl SpatulaLaw {
 
     /// The law of one spatula at displacement `u` [m] and rate `v` [m/s], with its derivatives.
     pub fn eval(&self, u: f64, v: f64) -> LawValue {
+        if let Some(p) = &self.piecewise {
+            return p.eval(u, v);
+        }
         let (eta, deta) = self.eta(v);
         let u_jump = self.u_ref * Self::poly_eta(&self.jump_coef, eta).0;
         if u >= u_jump {
@@ -244,6 +263,9 @@ impl SpatulaLaw {
 
     /// The rate clamp range `[v_lo, v_max]` [m/s].
     pub fn rate_range(&self) -> (f64, f64) {
+        if let Some(p) = &self.piecewise {
+            return p.rate_range();
+        }
         (self.v_lo, self.v_hi)
     }
 
@@ -296,6 +318,7 @@ impl SpatulaLaw {
             z_h: 0.5 * (z1 - z0),
             coef: vec![0.0; m * (n + 1)],
             jump_coef: vec![0.0; nj + 1],
+            piecewise: None,
         };
         // Force: weighted rows, weight = trapezoid share of the curve's u-span.
         let rows: usize = curves.iter().map(|c| c.points.len()).sum();

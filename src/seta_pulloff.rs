@@ -1,0 +1,473 @@
+//! The velocity-controlled pull-off of a seta (paper Sec. 5, Fig. 4 and 5).
+//!
+//! The seta ([`crate::geometry::seta`]) stands on the substrate `y = 0` with every tip attached:
+//! each tip carries `N` spatulae acting through the fitted spatula law `N P(u, u_dot)` along the
+//! substrate normal (paper eq. 15, [`crate::adhesion::tip_law`]), with `u` the tip's normal
+//! displacement and `u_dot` its rate. The tips are otherwise free (no friction: the paper neglects
+//! it, Sec. 4). Since `P(0, v) = 0` the undeformed seta is a static equilibrium; it is solved as
+//! such (one Newton solve, a check) before the dynamics start.
+//!
+//! The top of the stalk is moved vertically, `u(t)` with the velocity ramped from 0 to `v` over
+//! `T_ramp = 10 um / v` (paper Sec. 5, [`crate::model::Motion::VelocityRamp`]), while its rotation
+//! and horizontal displacement stay fixed. The pull-off force `P` is the vertical reaction there.
+//! Damping is stiffness-proportional Rayleigh damping, `c_m = 0` and `c_s = 2 zeta / omega_1` with
+//! `zeta = 5 %` of the first mode; `omega_1` comes from a modal analysis with the boundary
+//! conditions of the calibration in [`crate::geometry::seta`] (stalk top clamped, tips free), so a
+//! calibrated geometry gives the paper's 2.29e5 rad/s and `c_s = 0.437 us`. Newmark's average
+//! acceleration with the consistent mass (paper Sec. 4-5) integrates the motion.
+//!
+//! Tips detach one by one: a tip whose normal displacement reaches the law's `u_jump(u_dot)` in an
+//! accepted step lets go for good ([`SpatulaTipLaw`] commits it). The run continues past the last
+//! detachment to `end_displacement` (paper Fig. 4 shows the seta to u = 30 um), so the free seta's
+//! damped ringing is part of the record. Jump-off is data: [`SetaPullOffCurve::analyse`] gives
+//! `P_max`, where it occurs, the detach events and `u_jump`, the pull displacement at which the last
+//! tip detached.
+//!
+//! Units: SI (m, N, s).
+
+use crate::adhesion::{SpatulaLaw, SpatulaTipLaw, TipNode};
+use crate::geometry::seta::{
+    first_frequency, stiffness_damping_coefficient, Seta, SetaGeometry, TipSupport,
+};
+use crate::model::{dof, Constraint, Effect, Model, Motion};
+use crate::solve::{
+    solve_static, Control, DynamicSettings, Dynamics, NewtonSettings, Observer, RunStats,
+    StaticSettings, StepRecord,
+};
+use crate::{Error, Result};
+
+/// Settings of a seta pull-off run.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SetaPullOffSettings {
+    /// Pull-off velocity v [m/s] (paper Sec. 5: 0.01 ... 1 m/s).
+    pub velocity: f64,
+    /// Distance over which the velocity ramps up, T_ramp = ramp_distance / v [m] (paper Sec. 5:
+    /// 10 um for the seta).
+    pub ramp_distance: f64,
+    /// Pull displacement at which the run ends [m] (paper Fig. 4: 30 um).
+    pub end_displacement: f64,
+    /// Damping ratio of mode 1 (paper Sec. 5: 5 %).
+    pub damping_ratio: f64,
+    /// Largest pull displacement per time step [m] (sets dt_max = this / v).
+    pub max_displacement_step: f64,
+    /// Time stepping (dt_max is overridden by `max_displacement_step / v` if smaller).
+    pub dynamics: DynamicSettings,
+    /// Pull displacements at which the deformed shape is recorded [m] (paper Fig. 4).
+    pub snapshots: Vec<f64>,
+}
+
+impl Default for SetaPullOffSettings {
+    fn default() -> Self {
+        SetaPullOffSettings {
+            velocity: 0.1,
+            ramp_distance: 10e-6,    // paper Sec. 5
+            end_displacement: 32e-6, // past the paper's last frame, 30 um
+            damping_ratio: crate::geometry::seta::DAMPING_RATIO_PAPER,
+            max_displacement_step: 20e-9,
+            dynamics: DynamicSettings {
+                dt_initial: 1e-9,
+                dt_max: 1e-6,
+                dt_min: 1e-16,
+                easy_iterations: 5,
+                growth: 1.5,
+                newton: NewtonSettings {
+                    max_iterations: 30,
+                    rel_tol: 1e-9,
+                    ..NewtonSettings::default()
+                },
+                ..DynamicSettings::default()
+            },
+            snapshots: vec![],
+        }
+    }
+}
+
+impl SetaPullOffSettings {
+    /// Check the settings.
+    pub fn validate(&self) -> Result<()> {
+        use crate::error::require_positive as pos;
+        pos("seta_pulloff.velocity", self.velocity, "m/s")?;
+        pos("seta_pulloff.ramp_distance", self.ramp_distance, "m")?;
+        pos("seta_pulloff.end_displacement", self.end_displacement, "m")?;
+        pos(
+            "seta_pulloff.max_displacement_step",
+            self.max_displacement_step,
+            "m",
+        )?;
+        crate::error::require_non_negative("seta_pulloff.damping_ratio", self.damping_ratio, "1")?;
+        if self.damping_ratio >= 1.0 {
+            return Err(Error::invalid(
+                "seta_pulloff.damping_ratio",
+                self.damping_ratio,
+                "must be below 1",
+            ));
+        }
+        Ok(())
+    }
+
+    /// The velocity ramp of paper Sec. 5.
+    pub fn motion(&self) -> Motion {
+        Motion::VelocityRamp {
+            velocity: self.velocity,
+            ramp_time: self.ramp_distance / self.velocity,
+        }
+    }
+}
+
+/// One recorded instant of a seta pull-off.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct SetaSample {
+    /// Time [s].
+    pub time: f64,
+    /// Pull displacement of the stalk top [m].
+    pub u: f64,
+    /// Pull-off force P: the vertical reaction at the stalk top [N].
+    pub p: f64,
+    /// Sum of the tip adhesion forces `sum N P_tip` [N] (P less inertia and damping).
+    pub tip_force: f64,
+    /// Tips still attached.
+    pub attached: usize,
+    /// Largest normal displacement of an attached tip [m] (0 when none is attached).
+    pub max_tip_u: f64,
+    /// Newton iterations of the step.
+    pub iterations: usize,
+    /// Step size [s].
+    pub dt: f64,
+}
+
+/// A tip letting go.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct DetachEvent {
+    /// Index of the tip in [`Seta::tip_nodes`].
+    pub tip: usize,
+    /// Its mesh node.
+    pub node: usize,
+    /// Time of the accepted step at which it detached [s].
+    pub time: f64,
+    /// Pull displacement of the stalk top then [m].
+    pub u: f64,
+    /// The tip's normal displacement then [m].
+    pub tip_u: f64,
+    /// The tip's normal rate then [m/s].
+    pub tip_rate: f64,
+}
+
+/// The deformed seta at one pull displacement.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct SetaSnapshot {
+    /// Pull displacement [m].
+    pub u: f64,
+    /// Node positions [m] per branch (mesh segment), in order along it.
+    pub segments: Vec<Vec<[f64; 2]>>,
+    /// Per tip: still attached?
+    pub attached: Vec<bool>,
+}
+
+/// A recorded seta pull-off curve.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct SetaPullOffCurve {
+    /// Samples, the initial equilibrium first.
+    pub samples: Vec<SetaSample>,
+    /// Detach events in order.
+    pub detachments: Vec<DetachEvent>,
+    /// Number of tips.
+    pub tips: usize,
+}
+
+/// Headline numbers of a seta pull-off curve.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct SetaPullOffAnalysis {
+    /// Maximum pull-off force [N].
+    pub p_max: f64,
+    /// Pull displacement at P_max [m].
+    pub u_at_p_max: f64,
+    /// Pull displacement at which the first tip detached [m] (NaN if none did).
+    pub u_first_detach: f64,
+    /// Pull displacement at which the last tip detached [m] (NaN if some never did).
+    pub u_jump: f64,
+    /// Tips detached by the end of the run.
+    pub detached: usize,
+}
+
+impl SetaPullOffCurve {
+    /// P_max, where it is, and the first and last detachments.
+    pub fn analyse(&self) -> SetaPullOffAnalysis {
+        let (mut p_max, mut u_at) = (f64::NEG_INFINITY, f64::NAN);
+        for s in &self.samples {
+            if s.p > p_max {
+                p_max = s.p;
+                u_at = s.u;
+            }
+        }
+        let detached = self.detachments.len();
+        SetaPullOffAnalysis {
+            p_max,
+            u_at_p_max: u_at,
+            u_first_detach: self.detachments.first().map_or(f64::NAN, |d| d.u),
+            u_jump: if detached == self.tips {
+                self.detachments.last().map_or(f64::NAN, |d| d.u)
+            } else {
+                f64::NAN
+            },
+            detached,
+        }
+    }
+}
+
+/// Everything a seta pull-off run produces.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct SetaPullOffResult {
+    /// First angular frequency (stalk top clamped, tips free) [rad/s].
+    pub omega1: f64,
+    /// Stiffness-proportional damping coefficient c_s [s].
+    pub c_s: f64,
+    /// Number of tips and of spatulae the seta stands for.
+    pub tips: usize,
+    /// Spatulae per tip N.
+    pub group_size: f64,
+    /// The recorded curve.
+    pub curve: SetaPullOffCurve,
+    /// Its analysis.
+    pub analysis: SetaPullOffAnalysis,
+    /// Deformed shapes: the initial state, then the requested displacements.
+    pub snapshots: Vec<SetaSnapshot>,
+    /// Time-stepping statistics.
+    pub stats: RunStats,
+    /// Newton iterations of the initial static equilibrium.
+    pub initial_iterations: usize,
+}
+
+/// Observer recording the seta pull-off.
+struct Recorder<'a> {
+    seta: &'a Seta,
+    law: &'a SpatulaLaw,
+    top_y: usize,
+    attached: Vec<bool>,
+    samples: Vec<SetaSample>,
+    detachments: Vec<DetachEvent>,
+    snapshot_targets: Vec<f64>,
+    snapshots: Vec<SetaSnapshot>,
+    progress: &'a mut dyn FnMut(f64),
+    end: f64,
+}
+
+impl Recorder<'_> {
+    fn tip_state(&self, u: &[f64], v: &[f64]) -> (f64, f64) {
+        let (mut force, mut max_u) = (0.0, 0.0f64);
+        for (&n, &a) in self.seta.tip_nodes.iter().zip(&self.attached) {
+            if a {
+                let d = dof(n, 1);
+                force += self.seta.group_size * self.law.eval(u[d], v[d]).p;
+                max_u = max_u.max(u[d]);
+            }
+        }
+        (force, max_u)
+    }
+
+    fn snapshot(&self, model: &Model, u: &[f64], u_pull: f64) -> SetaSnapshot {
+        let segments = self
+            .seta
+            .mesh
+            .segment_nodes
+            .iter()
+            .map(|nodes| {
+                nodes
+                    .iter()
+                    .map(|&n| {
+                        let x = model.nodes()[n];
+                        [x.x + u[dof(n, 0)], x.y + u[dof(n, 1)]]
+                    })
+                    .collect()
+            })
+            .collect();
+        SetaSnapshot {
+            u: u_pull,
+            segments,
+            attached: self.attached.clone(),
+        }
+    }
+}
+
+impl Observer for Recorder<'_> {
+    fn initial(&mut self, model: &Model, u: &[f64], reactions: &[f64]) {
+        let zero = vec![0.0; u.len()];
+        let (tip_force, max_tip_u) = self.tip_state(u, &zero);
+        self.samples.push(SetaSample {
+            time: 0.0,
+            u: u[self.top_y],
+            p: reactions[self.top_y],
+            tip_force,
+            attached: self.attached.len(),
+            max_tip_u,
+            iterations: 0,
+            dt: 0.0,
+        });
+        self.snapshots.push(self.snapshot(model, u, 0.0));
+    }
+
+    fn step(
+        &mut self,
+        rec: &StepRecord,
+        model: &Model,
+        u: &[f64],
+        v: &[f64],
+        reactions: &[f64],
+    ) -> Control {
+        let u_pull = u[self.top_y];
+        // The tip law's commit rule on the same accepted state (SpatulaTipLaw::commit ran just
+        // before this call), to know which tip let go.
+        for (i, &n) in self.seta.tip_nodes.iter().enumerate() {
+            let d = dof(n, 1);
+            if self.attached[i] && u[d] >= self.law.u_jump(v[d]).0 {
+                self.attached[i] = false;
+                self.detachments.push(DetachEvent {
+                    tip: i,
+                    node: n,
+                    time: rec.time,
+                    u: u_pull,
+                    tip_u: u[d],
+                    tip_rate: v[d],
+                });
+            }
+        }
+        let (tip_force, max_tip_u) = self.tip_state(u, v);
+        self.samples.push(SetaSample {
+            time: rec.time,
+            u: u_pull,
+            p: reactions[self.top_y],
+            tip_force,
+            attached: self.attached.iter().filter(|&&a| a).count(),
+            max_tip_u,
+            iterations: rec.iterations,
+            dt: rec.dt,
+        });
+        let tol = 1e-6 * self.end;
+        if let Some(&target) = self
+            .snapshot_targets
+            .iter()
+            .find(|&&t| (t - u_pull).abs() < tol)
+        {
+            self.snapshots.push(self.snapshot(model, u, target));
+        }
+        (self.progress)(u_pull / self.end);
+        Control::Continue
+    }
+}
+
+/// Run a seta pull-off with the spatula `law` on every tip. `progress` is called with the fraction
+/// of the end displacement reached.
+pub fn run_seta_pulloff(
+    geometry: &SetaGeometry,
+    law: &SpatulaLaw,
+    settings: &SetaPullOffSettings,
+    progress: &mut dyn FnMut(f64),
+) -> Result<SetaPullOffResult> {
+    settings.validate()?;
+    let seta = geometry.build()?;
+    let omega1 = first_frequency(&seta, TipSupport::Free)?;
+    let c_s = stiffness_damping_coefficient(omega1, settings.damping_ratio);
+
+    let top_y = dof(seta.top_node, 1);
+    let motion = settings.motion();
+    let constraints = vec![
+        Constraint {
+            dof: dof(seta.top_node, 0),
+            motion: Motion::Fixed,
+        },
+        Constraint { dof: top_y, motion },
+        Constraint {
+            dof: dof(seta.top_node, 2),
+            motion: Motion::Fixed,
+        },
+    ];
+    let tips: Vec<TipNode> = seta
+        .tip_nodes
+        .iter()
+        .map(|&n| TipNode {
+            node: n,
+            normal_dof: dof(n, 1),
+            u0: 0.0, // the seta starts undeformed on the substrate
+        })
+        .collect();
+    let tip_law = SpatulaTipLaw::new(tips, law.clone(), seta.group_size)?;
+    let effects: Vec<Box<dyn Effect>> = vec![Box::new(seta.mesh.elastic_rod()), Box::new(tip_law)];
+    let mut model = Model::new(seta.mesh.nodes.clone(), effects, constraints)?;
+
+    // The initial state: static equilibrium with all tips attached and the top in place (P = 0 at
+    // u = 0, so it is the undeformed seta; solved as a check).
+    let static_settings = StaticSettings {
+        steps: 1,
+        ..StaticSettings::default()
+    };
+    let equilibrium = solve_static(&mut model, None, &static_settings)?;
+    let u0 = equilibrium.last().u.clone();
+    let initial_iterations = equilibrium.last().newton.iterations;
+
+    model.add_inertia();
+    model.add_rayleigh_damping(0.0, c_s)?;
+
+    let mut dynamics_settings = settings.dynamics.clone();
+    dynamics_settings.dt_max = dynamics_settings
+        .dt_max
+        .min(settings.max_displacement_step / settings.velocity);
+    dynamics_settings.dt_initial = dynamics_settings.dt_initial.min(dynamics_settings.dt_max);
+
+    let t_end = motion
+        .time_of_displacement(settings.end_displacement)
+        .expect("a velocity ramp reaches every displacement");
+    let mut output_times: Vec<f64> = settings
+        .snapshots
+        .iter()
+        .filter(|&&s| s > 0.0 && s <= settings.end_displacement)
+        .filter_map(|&s| motion.time_of_displacement(s))
+        .collect();
+    output_times.sort_by(f64::total_cmp);
+
+    let mut recorder = Recorder {
+        seta: &seta,
+        law,
+        top_y,
+        attached: vec![true; seta.tip_nodes.len()],
+        samples: Vec::new(),
+        detachments: Vec::new(),
+        snapshot_targets: settings.snapshots.clone(),
+        snapshots: Vec::new(),
+        progress,
+        end: settings.end_displacement,
+    };
+    let mut dynamics = Dynamics::new(&mut model, u0, dynamics_settings)?;
+    let stats = dynamics.run(t_end, &output_times, &mut recorder)?;
+    // The recorder's detachments must be the tip law's own (same rule, same accepted states).
+    let law_count = dynamics
+        .model()
+        .effects()
+        .iter()
+        .find(|e| e.name() == "spatula_tip_law")
+        .and_then(|e| e.active_count());
+    let recorded = recorder.attached.iter().filter(|&&a| a).count();
+    if law_count != Some(recorded) {
+        return Err(Error::invalid(
+            "seta_pulloff",
+            format!("{law_count:?} attached in the law, {recorded} recorded"),
+            "the recorded detachments must match the tip law's state",
+        ));
+    }
+    let curve = SetaPullOffCurve {
+        samples: recorder.samples,
+        detachments: recorder.detachments,
+        tips: seta.tip_nodes.len(),
+    };
+    let analysis = curve.analyse();
+    Ok(SetaPullOffResult {
+        omega1,
+        c_s,
+        tips: seta.tip_nodes.len(),
+        group_size: seta.group_size,
+        curve,
+        analysis,
+        snapshots: recorder.snapshots,
+        stats,
+        initial_iterations,
+    })
+}
