@@ -20,8 +20,8 @@ use crate::geometry::spatula::{SpatulaGeometry, SpatulaMesh};
 use crate::model::{dof, Constraint, Effect, Model, Motion};
 use crate::potential::HamakerLaw;
 use crate::solve::{
-    modal_analysis, solve_static, Control, DynamicSettings, Dynamics, Energies, NewtonSettings,
-    Observer, RunStats, StaticSettings, StepRecord,
+    modal_analysis, solve_static, Control, DynamicSettings, Dynamics, Energies, Integrator,
+    NewtonSettings, Observer, RunStats, StaticSettings, StepRecord,
 };
 use crate::{Error, Result};
 use nalgebra::Vector2;
@@ -70,6 +70,13 @@ impl Default for PullOffSettings {
             max_displacement_step: 0.5e-9,
             max_newton_increment: 0.1e-9,
             dynamics: DynamicSettings {
+                // Generalized-alpha with rho_inf = 0.9 rather than Newmark's average acceleration:
+                // the trapezoidal rule is not L-stable, so the shaft's stiff, heavily overdamped
+                // axial modes (zeta = c_s omega / 2 >> 1) ring at the Nyquist frequency instead of
+                // decaying, and the reaction P carries that ringing (measured: +-25 nN at 1 m/s,
+                // and a jump-off that depends on the step sequence at 0.1 m/s). rho_inf = 0.9
+                // damps only what the time step cannot resolve; P_max at 0.1 m/s moves by 1 %.
+                integrator: Integrator::GeneralizedAlpha { rho_inf: 0.9 },
                 dt_initial: 1e-10,
                 dt_max: 1e-8,
                 dt_min: 1e-17,

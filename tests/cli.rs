@@ -327,3 +327,46 @@ steps = 10
 min_increment = 0.05
 newton = { max_iterations = 3 }
 "#;
+
+// Goal: the user-facing spatula pull-off (paper Fig. 2-3) through the CLI: a progress-reporting
+// dynamic run writing the probe history, VTK frames with a .pvd series and a summary, whose pull-off
+// force agrees with the library's builder-based run of the same spatula (cgcm::pulloff).
+// Setup: reproduce/scenes/spatula.toml (SpatulaGeometry::default() written out as segments,
+// v = 0.1 m/s to 250 nm). Reference: cgcm::pulloff::run_pulloff on SpatulaGeometry::default() with
+// the default settings. Tolerance 3 % on P_max: the scene applies adhesion to the pad only (the
+// builder to every element, the neck's lower end included), takes c_s from a modal analysis with the
+// scene's supports, and lands on 50 output frames; each moves P_max by a fraction of a percent.
+#[test]
+fn spatula_scene_runs_and_matches_the_library_pulloff() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = cgcm(&[
+        "run",
+        &scene("spatula.toml"),
+        "--out",
+        dir.path().to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    for f in ["probes.csv", "summary.json", "frames.pvd", "nodes.csv"] {
+        assert!(dir.path().join(f).exists(), "{f} missing");
+    }
+    let probes = std::fs::read_to_string(dir.path().join("probes.csv")).unwrap();
+    let mut lines = probes.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = header.iter().position(|h| *h == "pull.R_y").unwrap();
+    let p_max = lines
+        .map(|l| l.split(',').nth(col).unwrap().parse::<f64>().unwrap())
+        .fold(f64::NEG_INFINITY, f64::max);
+    let lib = cgcm::pulloff::run_pulloff(
+        &cgcm::geometry::spatula::SpatulaGeometry::default(),
+        &cgcm::pulloff::PullOffSettings::default(),
+        &mut |_| {},
+    )
+    .unwrap();
+    let rel = (p_max / lib.analysis.p_max - 1.0).abs();
+    assert!(
+        rel < 0.03,
+        "scene P_max {p_max:e} vs library {:e} ({rel:.2e})",
+        lib.analysis.p_max
+    );
+}
