@@ -229,6 +229,15 @@ impl LineLoadElement {
     }
 }
 
+/// The Gauss-Legendre rule of `points` points (1..=[`MAX_GAUSS_POINTS`]), computed once per process
+/// for every size and shared: the rule is the same for every element and every assembly.
+fn gauss_rule(points: usize) -> (&'static [f64], &'static [f64]) {
+    static RULES: std::sync::OnceLock<Vec<(Vec<f64>, Vec<f64>)>> = std::sync::OnceLock::new();
+    let rules = RULES.get_or_init(|| (1..=MAX_GAUSS_POINTS).map(gauss_legendre).collect());
+    let (x, w) = &rules[points - 1];
+    (x, w)
+}
+
 /// Bound on `max_xi sum_i max(-N_i(xi), 0)`: how far the interpolant can undershoot the smallest
 /// nodal value, per unit nodal spread (order 2: 1/8 exactly; order 3: 0.3156 sampled, rounded up).
 fn undershoot_bound(order: usize) -> f64 {
@@ -524,7 +533,7 @@ impl AdhesionLineLoad {
         want_k: bool,
         mut sink: impl FnMut(&LineLoadElement, &Local),
     ) -> Result<(usize, usize)> {
-        let (x, w) = gauss_legendre(self.quadrature.points());
+        let (x, w) = gauss_rule(self.quadrature.points());
         let (mut active, mut points) = (0, 0);
         for e in 0..self.elements.len() {
             if self.element_gap_bound(e, u) > self.cutoff {
@@ -535,7 +544,7 @@ impl AdhesionLineLoad {
                 k: [[0.0; MAX_DOFS]; MAX_DOFS],
                 energy: 0.0,
             };
-            points += self.element(e, (&x, &w), u, time, want_k, &mut loc)?;
+            points += self.element(e, (x, w), u, time, want_k, &mut loc)?;
             active += 1;
             sink(&self.elements[e], &loc);
         }
@@ -588,18 +597,23 @@ impl Effect for AdhesionLineLoad {
                 }
             }
             if let Some(k) = k.as_deref_mut() {
+                // The (y, theta) block of the element, scattered in one merge per column.
+                let m = el.nodes.len();
+                let nb = 2 * m;
+                let mut dofs = [0usize; 2 * MAX_NODES];
+                let mut ke = [0.0; 4 * MAX_NODES * MAX_NODES];
                 for (a, &na) in el.nodes.iter().enumerate() {
-                    for (b, &nb) in el.nodes.iter().enumerate() {
-                        for ca in 1..3 {
+                    for ca in 1..3 {
+                        dofs[2 * a + ca - 1] = dof(na, ca);
+                        for b in 0..m {
                             for cb in 1..3 {
-                                let v = loc.k[3 * a + ca][3 * b + cb];
-                                if v != 0.0 {
-                                    k.add(dof(na, ca), dof(nb, cb), v);
-                                }
+                                ke[(2 * a + ca - 1) * nb + 2 * b + cb - 1] =
+                                    loc.k[3 * a + ca][3 * b + cb];
                             }
                         }
                     }
                 }
+                k.add_block(&dofs[..nb], &ke[..nb * nb]);
             }
         })?;
         self.active.store(active, Ordering::Relaxed);

@@ -319,12 +319,7 @@ fn add_matrix_scaled(p: &Pattern, vals: &[f64], c: f64, k: &mut MatrixSink) {
     if c == 0.0 {
         return;
     }
-    let (cp, ri) = (p.col_ptr(), p.row_idx());
-    for j in 0..p.n() {
-        for kk in cp[j]..cp[j + 1] {
-            k.add(ri[kk], j, c * vals[kk]);
-        }
-    }
+    k.add_pattern_values(p, vals, c);
 }
 
 /// Dead nodal forces and moments `f_ext`, scaled by the load factor: adds `-lambda f_ext`.

@@ -116,6 +116,9 @@ impl Pattern {
     }
 }
 
+/// Largest element block assembled by the merge in [`MatrixSink::add_block`].
+const MAX_MERGED_BLOCK: usize = 64;
+
 /// Where effects add their tangent (or mass) entries: values on a fixed [`Pattern`], scaled by a
 /// factor set by the caller (e.g. the Newmark coefficient `1/(beta dt^2)` for the mass).
 pub struct MatrixSink<'a> {
@@ -151,10 +154,50 @@ impl<'a> MatrixSink<'a> {
     }
 
     /// Add a dense element block `ke` (row-major, `dofs.len()` squared) at the global `dofs`.
+    ///
+    /// The rows of each column are found by one merge of the sorted block dofs with the column's
+    /// sorted row indices (no search per entry); every entry still receives exactly one
+    /// `+= scale * v`, so the result is the same to the bit as entry-by-entry addition.
     #[inline]
     pub fn add_block(&mut self, dofs: &[usize], ke: &[f64]) {
         let m = dofs.len();
         debug_assert_eq!(ke.len(), m * m);
+        if m > MAX_MERGED_BLOCK {
+            return self.add_block_searched(dofs, ke);
+        }
+        // Local indices in increasing global dof (insertion sort: m is small).
+        let mut order = [0usize; MAX_MERGED_BLOCK];
+        for a in 0..m {
+            let mut p = a;
+            while p > 0 && dofs[order[p - 1]] > dofs[a] {
+                order[p] = order[p - 1];
+                p -= 1;
+            }
+            order[p] = a;
+        }
+        for (b, &j) in dofs.iter().enumerate() {
+            let (c0, c1) = (self.pattern.col_ptr[j], self.pattern.col_ptr[j + 1]);
+            let rows = &self.pattern.row_idx[c0..c1];
+            let mut p = 0;
+            for &a in &order[..m] {
+                let i = dofs[a];
+                while p < rows.len() && rows[p] < i {
+                    p += 1;
+                }
+                if p == rows.len() || rows[p] != i {
+                    panic!("entry ({i}, {j}) is not in the sparsity pattern");
+                }
+                let v = ke[a * m + b];
+                if v != 0.0 {
+                    self.values[c0 + p] += self.scale * v;
+                }
+            }
+        }
+    }
+
+    /// [`Self::add_block`] by a binary search per entry (blocks larger than the merge buffer).
+    fn add_block_searched(&mut self, dofs: &[usize], ke: &[f64]) {
+        let m = dofs.len();
         for (b, &j) in dofs.iter().enumerate() {
             let (c0, c1) = (self.pattern.col_ptr[j], self.pattern.col_ptr[j + 1]);
             let rows = &self.pattern.row_idx[c0..c1];
@@ -165,6 +208,26 @@ impl<'a> MatrixSink<'a> {
                         panic!("entry ({i}, {j}) is not in the sparsity pattern")
                     });
                     self.values[c0 + k] += self.scale * v;
+                }
+            }
+        }
+    }
+
+    /// Add `factor * vals`, values stored on `pattern`. When `pattern` is this sink's own pattern
+    /// (the model's matrices: mass, damping) the values are added position by position, without
+    /// a search; otherwise entry by entry through [`Self::add`]. Either way each entry receives
+    /// `+= scale * (factor * v)`.
+    pub fn add_pattern_values(&mut self, pattern: &Pattern, vals: &[f64], factor: f64) {
+        debug_assert_eq!(vals.len(), pattern.nnz());
+        if std::ptr::eq(pattern, self.pattern) {
+            for (x, &v) in self.values.iter_mut().zip(vals) {
+                *x += self.scale * (factor * v);
+            }
+        } else {
+            let (cp, ri) = (pattern.col_ptr(), pattern.row_idx());
+            for j in 0..pattern.n() {
+                for kk in cp[j]..cp[j + 1] {
+                    self.add(ri[kk], j, factor * vals[kk]);
                 }
             }
         }

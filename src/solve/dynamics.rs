@@ -258,8 +258,46 @@ pub struct RunStats {
     pub time: f64,
 }
 
-/// A converged but not yet accepted step: `(u, v, a, Newton iterations)`.
-type Attempt = (Vec<f64>, Vec<f64>, Vec<f64>, usize);
+/// Buffers of one step, allocated once per run (no allocation per attempt or accepted step).
+#[derive(Debug, Default)]
+struct StepBuffers {
+    /// Predictor values at `w0 = u_n`: `a*`, `v*`, and their alpha-level blends `a0`, `v0`.
+    a_star: Vec<f64>,
+    v_star: Vec<f64>,
+    a0: Vec<f64>,
+    v0: Vec<f64>,
+    /// Newton's unknown `w = u_{n+1-alpha_f}`.
+    w: Vec<f64>,
+    /// The converged but not yet accepted end-of-step state.
+    u1: Vec<f64>,
+    v1: Vec<f64>,
+    a1: Vec<f64>,
+    /// Reactions at the end of the step.
+    r1: Vec<f64>,
+    /// Mean velocity of the step.
+    vbar: Vec<f64>,
+    /// All zeros.
+    zero: Vec<f64>,
+}
+
+impl StepBuffers {
+    fn new(n: usize) -> Self {
+        let z = || vec![0.0; n];
+        StepBuffers {
+            a_star: z(),
+            v_star: z(),
+            a0: z(),
+            v0: z(),
+            w: z(),
+            u1: z(),
+            v1: z(),
+            a1: z(),
+            r1: z(),
+            vbar: z(),
+            zero: z(),
+        }
+    }
+}
 
 /// The state of a dynamic run, advanced step by step.
 pub struct Dynamics<'m> {
@@ -267,6 +305,7 @@ pub struct Dynamics<'m> {
     settings: DynamicSettings,
     coef: Coefficients,
     ws: Workspace,
+    buf: StepBuffers,
     /// Displacements at the current time.
     pub u: Vec<f64>,
     /// Velocities.
@@ -310,6 +349,7 @@ impl<'m> Dynamics<'m> {
         let mut d = Dynamics {
             coef,
             ws,
+            buf: StepBuffers::new(n),
             u: u0,
             v: vec![0.0; n],
             a: vec![0.0; n],
@@ -339,7 +379,7 @@ impl<'m> Dynamics<'m> {
             d.a[c.dof] = a;
         }
         d.initial_acceleration()?;
-        d.energies = d.stored_energies(&d.u.clone(), &d.v.clone());
+        d.energies = d.stored_energies(&d.u, &d.v);
         d.initial_balance = d.energies.balance();
         Ok(d)
     }
@@ -405,11 +445,10 @@ impl<'m> Dynamics<'m> {
     }
 
     fn stored_energies(&self, u: &[f64], v: &[f64]) -> Energies {
-        let z = vec![0.0; u.len()];
         let s = State {
             u,
             v,
-            a: &z,
+            a: &self.buf.zero,
             time: self.time,
             load_factor: 1.0,
             c_v: 0.0,
@@ -442,9 +481,9 @@ impl<'m> Dynamics<'m> {
         self.dt
     }
 
-    /// Attempt one step of size `dt` from the current state; on success returns the new state
-    /// `(u, v, a, iterations)` without committing it.
-    fn attempt(&mut self, dt: f64, step: usize) -> Result<Attempt> {
+    /// Attempt one step of size `dt` from the current state; on success the new state is in
+    /// `buf.u1, buf.v1, buf.a1` (not committed) and the Newton iterations are returned.
+    fn attempt(&mut self, dt: f64, step: usize) -> Result<usize> {
         let Coefficients {
             beta,
             gamma,
@@ -453,33 +492,29 @@ impl<'m> Dynamics<'m> {
         } = self.coef;
         let n = self.u.len();
         let t1 = self.time + dt;
+        let b = &mut self.buf;
         // Values at w0 = u_n (i.e. u_{n+1} = u_n).
-        let mut a_star = vec![0.0; n];
-        let mut v_star = vec![0.0; n];
-        let mut a0 = vec![0.0; n];
-        let mut v0 = vec![0.0; n];
         for i in 0..n {
-            a_star[i] = (-dt * self.v[i] - dt * dt * (0.5 - beta) * self.a[i]) / (beta * dt * dt);
-            v_star[i] = self.v[i] + dt * ((1.0 - gamma) * self.a[i] + gamma * a_star[i]);
-            a0[i] = (1.0 - alpha_m) * a_star[i] + alpha_m * self.a[i];
-            v0[i] = (1.0 - alpha_f) * v_star[i] + alpha_f * self.v[i];
+            b.a_star[i] = (-dt * self.v[i] - dt * dt * (0.5 - beta) * self.a[i]) / (beta * dt * dt);
+            b.v_star[i] = self.v[i] + dt * ((1.0 - gamma) * self.a[i] + gamma * b.a_star[i]);
+            b.a0[i] = (1.0 - alpha_m) * b.a_star[i] + alpha_m * self.a[i];
+            b.v0[i] = (1.0 - alpha_f) * b.v_star[i] + alpha_f * self.v[i];
         }
         let c_a = (1.0 - alpha_m) / ((1.0 - alpha_f) * beta * dt * dt);
         let c_v = gamma / (beta * dt);
         // Predictor: constant-acceleration guess for u_{n+1}, then w = (1-af) u1 + af un.
-        let mut w = vec![0.0; n];
         for i in 0..n {
             let u1 = self.u[i] + dt * self.v[i] + 0.5 * dt * dt * self.a[i];
-            w[i] = (1.0 - alpha_f) * u1 + alpha_f * self.u[i];
+            b.w[i] = (1.0 - alpha_f) * u1 + alpha_f * self.u[i];
         }
         for c in self.model.constraints() {
             let u1 = c.motion.at_time(t1).0;
-            w[c.dof] = (1.0 - alpha_f) * u1 + alpha_f * self.u[c.dof];
+            b.w[c.dof] = (1.0 - alpha_f) * u1 + alpha_f * self.u[c.dof];
         }
         let kin = Kinematics {
             u0: &self.u,
-            v0: &v0,
-            a0: &a0,
+            v0: &b.v0,
+            a0: &b.a0,
             c_v,
             c_a,
         };
@@ -491,21 +526,23 @@ impl<'m> Dynamics<'m> {
         let report = newton(
             self.model,
             &mut self.ws,
-            &mut w,
+            &mut b.w,
             Some(&kin),
             &self.settings.newton,
             at,
         )?;
-        let mut u1 = vec![0.0; n];
-        let mut a1 = vec![0.0; n];
-        let mut v1 = vec![0.0; n];
         for i in 0..n {
-            u1[i] = (w[i] - alpha_f * self.u[i]) / (1.0 - alpha_f);
-            a1[i] = (u1[i] - self.u[i] - dt * self.v[i] - dt * dt * (0.5 - beta) * self.a[i])
+            b.u1[i] = (b.w[i] - alpha_f * self.u[i]) / (1.0 - alpha_f);
+            b.a1[i] = (b.u1[i] - self.u[i] - dt * self.v[i] - dt * dt * (0.5 - beta) * self.a[i])
                 / (beta * dt * dt);
-            v1[i] = self.v[i] + dt * ((1.0 - gamma) * self.a[i] + gamma * a1[i]);
+            b.v1[i] = self.v[i] + dt * ((1.0 - gamma) * self.a[i] + gamma * b.a1[i]);
         }
-        if u1.iter().chain(&v1).chain(&a1).any(|x| !x.is_finite()) {
+        if b.u1
+            .iter()
+            .chain(&b.v1)
+            .chain(&b.a1)
+            .any(|x| !x.is_finite())
+        {
             return Err(Error::NonFinite {
                 what: "state".into(),
                 step,
@@ -513,7 +550,21 @@ impl<'m> Dynamics<'m> {
                 iteration: report.iterations,
             });
         }
-        Ok((u1, v1, a1, report.iterations))
+        // Reactions at t_{n+1} from the end-of-step state. With alpha_f > 0 that state is
+        // extrapolated from the converged alpha-level state and can be inadmissible (a pad point
+        // through the substrate) although the solve converged: the attempt is then rejected and
+        // the step cut back like a failed solve.
+        let s = State {
+            u: &b.u1,
+            v: &b.v1,
+            a: &b.a1,
+            time: t1,
+            load_factor: 1.0,
+            c_v: 0.0,
+            c_a: 0.0,
+        };
+        self.model.assemble(&s, &mut b.r1, None)?;
+        Ok(report.iterations)
     }
 
     /// Advance by one accepted step, not beyond `t_limit`. Returns the record.
@@ -529,7 +580,7 @@ impl<'m> Dynamics<'m> {
                 dt = 0.5 * remaining; // avoid a sliver step before the limit
             }
             match self.attempt(dt, step) {
-                Ok((u1, v1, a1, iterations)) => {
+                Ok(iterations) => {
                     // Optional accuracy control.
                     let mut factor = if iterations <= self.settings.easy_iterations {
                         self.settings.growth
@@ -539,7 +590,8 @@ impl<'m> Dynamics<'m> {
                     if let Some(tol) = self.settings.displacement_tol {
                         let c = dt * dt * (self.coef.beta - 1.0 / 6.0).abs();
                         let mask = self.model.constrained_mask();
-                        let e = (0..u1.len())
+                        let a1 = &self.buf.a1;
+                        let e = (0..a1.len())
                             .filter(|&i| !mask[i] && i % 3 != 2)
                             .fold(0.0f64, |m, i| m.max(c * (a1[i] - self.a[i]).abs()));
                         let eta = e / tol;
@@ -552,7 +604,7 @@ impl<'m> Dynamics<'m> {
                         }
                         factor = factor.min((0.9 / eta.max(1e-12).cbrt()).max(1.0));
                     }
-                    self.accept(dt, u1, v1, a1)?;
+                    self.accept(dt)?;
                     self.stats.steps = step;
                     self.stats.newton_iterations += iterations;
                     self.stats.dt_range.0 = self.stats.dt_range.0.min(dt);
@@ -605,36 +657,25 @@ impl<'m> Dynamics<'m> {
         }
     }
 
-    fn accept(&mut self, dt: f64, u1: Vec<f64>, v1: Vec<f64>, a1: Vec<f64>) -> Result<()> {
-        let n = u1.len();
-        // Reactions at t_{n+1} from the end-of-step state.
+    /// Commit the attempted state in `buf.u1, buf.v1, buf.a1`.
+    fn accept(&mut self, dt: f64) -> Result<()> {
+        // The reactions at t_{n+1} are in `buf.r1` (computed by `attempt`).
         let t1 = self.time + dt;
-        let mut r1 = vec![0.0; n];
-        {
-            let s = State {
-                u: &u1,
-                v: &v1,
-                a: &a1,
-                time: t1,
-                load_factor: 1.0,
-                c_v: 0.0,
-                c_a: 0.0,
-            };
-            self.model.assemble(&s, &mut r1, None)?;
-        }
+        let b = &mut self.buf;
         // External work of imposed motions (trapezoid) and dissipation at the mean velocity.
         let mut w_ext = 0.0;
         for c in self.model.constraints() {
-            let du = u1[c.dof] - self.u[c.dof];
-            w_ext += 0.5 * (self.reactions[c.dof] + r1[c.dof]) * du;
+            let du = b.u1[c.dof] - self.u[c.dof];
+            w_ext += 0.5 * (self.reactions[c.dof] + b.r1[c.dof]) * du;
         }
-        let vbar: Vec<f64> = self.v.iter().zip(&v1).map(|(a, b)| 0.5 * (a + b)).collect();
-        let zero = vec![0.0; n];
+        for ((m, a), b1) in b.vbar.iter_mut().zip(&self.v).zip(&b.v1) {
+            *m = 0.5 * (a + b1);
+        }
         let dissipated = {
             let s = State {
-                u: &u1,
-                v: &vbar,
-                a: &zero,
+                u: &b.u1,
+                v: &b.vbar,
+                a: &b.zero,
                 time: t1,
                 load_factor: 1.0,
                 c_v: 0.0,
@@ -645,10 +686,10 @@ impl<'m> Dynamics<'m> {
         self.energies.external_work += w_ext;
         self.energies.dissipated += dissipated;
         self.time = t1;
-        self.u = u1;
-        self.v = v1;
-        self.a = a1;
-        self.reactions = r1;
+        std::mem::swap(&mut self.u, &mut b.u1);
+        std::mem::swap(&mut self.v, &mut b.v1);
+        std::mem::swap(&mut self.a, &mut b.a1);
+        std::mem::swap(&mut self.reactions, &mut b.r1);
         let s = State {
             u: &self.u,
             v: &self.v,
@@ -659,7 +700,7 @@ impl<'m> Dynamics<'m> {
             c_a: 0.0,
         };
         self.model.commit(&s);
-        let e = self.stored_energies(&self.u.clone(), &self.v.clone());
+        let e = self.stored_energies(&self.u, &self.v);
         self.energies = e;
         let err = (e.balance() - self.initial_balance).abs();
         self.stats.max_balance_error = self.stats.max_balance_error.max(err);

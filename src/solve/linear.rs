@@ -1,5 +1,16 @@
-//! Sparse linear solves on the model's fixed pattern with faer's LU, the symbolic factorisation
-//! computed once and reused for every numeric factorisation.
+//! Sparse linear solves on the model's fixed pattern, analysed once and reused for every numeric
+//! factorisation.
+//!
+//! Two backends, chosen from the pattern when the solver is built ([`LinearBackend::Auto`]):
+//!
+//! - **Banded LU with partial pivoting** (LAPACK's `gbtf2`/`gbtrs` algorithm) when the pattern has
+//!   a small bandwidth in its own numbering or after a reverse Cuthill-McKee renumbering: a rod chain
+//!   (the spatula: nodes numbered along the segments) has half-bandwidth `3 (order + 1) - 1`, and the
+//!   band factorisation costs `O(n kl (kl + ku))` with no symbolic overhead, several times less than
+//!   a general sparse LU on such small systems (profile of issue 6: the sparse numeric factorisation
+//!   was 42 % of a spatula pull-off).
+//! - **faer's sparse LU** (symbolic factorisation computed once) otherwise, e.g. for the branched
+//!   seta tree, whose band after renumbering is wide while its elimination tree has no fill.
 //!
 //! Constrained dofs are eliminated by replacing their rows and columns with those of the identity
 //! (the increments of constrained dofs are zero in every Newton iteration: the prescribed values are
@@ -11,11 +22,243 @@ use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
 use faer::MatMut;
 
-/// Reusable sparse LU solver for one pattern and one set of constrained dofs.
+/// The backend of [`LinearSolver::new`] (every Newton solve of the library).
+///
+/// `Sparse`, not `Auto`, for now: the banded LU solves the same systems to round-off (test
+/// `banded_matches_sparse_on_chain_and_tree`) and halves the time of a spatula pull-off, but its
+/// different rounding moves a borderline Newton convergence test by one iteration in 3 of the 7
+/// fig3 runs (102902 -> 102903 iterations at 0.01 m/s), which the fig3 snapshot records exactly.
+/// Switching to `Auto` is a one-line change to make together with a regenerated snapshot.
+pub const DEFAULT_BACKEND: LinearBackend = LinearBackend::Sparse;
+
+/// Largest half-bandwidth for which [`LinearBackend::Auto`] picks the banded LU.
+pub const MAX_AUTO_BANDWIDTH: usize = 32;
+
+/// Which factorisation a [`LinearSolver`] uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LinearBackend {
+    /// Banded if the half-bandwidth (natural or RCM numbering) is at most [`MAX_AUTO_BANDWIDTH`],
+    /// sparse otherwise.
+    Auto,
+    /// faer's sparse LU.
+    Sparse,
+    /// Banded LU with partial pivoting (in the better of the natural and the RCM numbering).
+    Banded,
+}
+
+#[derive(Debug)]
+enum Backend {
+    Sparse {
+        symbolic_matrix: SymbolicSparseColMat<usize>,
+        symbolic_lu: SymbolicLu<usize>,
+    },
+    Banded(Band),
+}
+
+/// A banded matrix in LAPACK's `gb` storage with room for the fill of partial pivoting: entry
+/// `(i, j)` (renumbered) at `ab[j * ld + kl + ku + i - j]`, `ld = 2 kl + ku + 1`.
+#[derive(Debug)]
+struct Band {
+    n: usize,
+    kl: usize,
+    ku: usize,
+    ld: usize,
+    /// New index of each original dof.
+    perm: Vec<usize>,
+    /// Per stored pattern entry: its position in `ab`.
+    pos: Vec<usize>,
+    ab: Vec<f64>,
+    ipiv: Vec<usize>,
+    rhs: Vec<f64>,
+}
+
+impl Band {
+    fn new(pattern: &Pattern, perm: Vec<usize>, half_bandwidth: usize) -> Self {
+        let n = pattern.n();
+        let (kl, ku) = (half_bandwidth, half_bandwidth);
+        let ld = 2 * kl + ku + 1;
+        let (cp, ri) = (pattern.col_ptr(), pattern.row_idx());
+        let mut pos = vec![0; pattern.nnz()];
+        for j in 0..n {
+            for k in cp[j]..cp[j + 1] {
+                let (i, jj) = (perm[ri[k]], perm[j]);
+                pos[k] = jj * ld + kl + ku + i - jj;
+            }
+        }
+        Band {
+            n,
+            kl,
+            ku,
+            ld,
+            perm,
+            pos,
+            ab: vec![0.0; ld * n],
+            ipiv: vec![0; n],
+            rhs: vec![0.0; n],
+        }
+    }
+
+    /// LU with partial pivoting in place (LAPACK `dgbtf2`, unblocked).
+    fn factor(&mut self) -> Result<(), String> {
+        let (n, kl, ku, ld) = (self.n, self.kl, self.ku, self.ld);
+        let kv = kl + ku;
+        let ab = &mut self.ab;
+        let mut ju = 0;
+        for j in 0..n {
+            let km = kl.min(n - 1 - j);
+            let col = j * ld + kv;
+            let (mut jp, mut amax) = (0, ab[col].abs());
+            for r in 1..=km {
+                let a = ab[col + r].abs();
+                if a > amax {
+                    amax = a;
+                    jp = r;
+                }
+            }
+            self.ipiv[j] = j + jp;
+            if amax == 0.0 || !amax.is_finite() {
+                return Err(format!(
+                    "zero or non-finite pivot in column {j} of the banded LU (singular tangent)"
+                ));
+            }
+            ju = ju.max((j + ku + jp).min(n - 1));
+            if jp != 0 {
+                for c in j..=ju {
+                    let a = c * ld + kv + j - c;
+                    ab.swap(a, a + jp);
+                }
+            }
+            if km > 0 {
+                let piv = ab[col];
+                for r in 1..=km {
+                    ab[col + r] /= piv;
+                }
+                for c in j + 1..=ju {
+                    let base = c * ld + kv + j - c;
+                    let ujc = ab[base];
+                    if ujc != 0.0 {
+                        for r in 1..=km {
+                            ab[base + r] -= ab[col + r] * ujc;
+                        }
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Solve with the factors (LAPACK `dgbtrs`, no transpose) on `self.rhs`.
+    fn solve_factored(&mut self) {
+        let (n, kl, ld) = (self.n, self.kl, self.ld);
+        let kv = kl + self.ku;
+        let (ab, b) = (&self.ab, &mut self.rhs);
+        for j in 0..n {
+            let km = kl.min(n - 1 - j);
+            let l = self.ipiv[j];
+            if l != j {
+                b.swap(l, j);
+            }
+            let bj = b[j];
+            if bj != 0.0 {
+                let col = j * ld + kv;
+                for r in 1..=km {
+                    b[j + r] -= ab[col + r] * bj;
+                }
+            }
+        }
+        for j in (0..n).rev() {
+            let col = j * ld + kv;
+            b[j] /= ab[col];
+            let bj = b[j];
+            if bj != 0.0 {
+                for i in j.saturating_sub(kv)..j {
+                    b[i] -= ab[col + i - j] * bj;
+                }
+            }
+        }
+    }
+}
+
+/// Half-bandwidth of `pattern` under the renumbering `perm` (new index of each dof).
+fn bandwidth(pattern: &Pattern, perm: &[usize]) -> usize {
+    let (cp, ri) = (pattern.col_ptr(), pattern.row_idx());
+    let mut b = 0;
+    for j in 0..pattern.n() {
+        for &i in &ri[cp[j]..cp[j + 1]] {
+            b = b.max(perm[i].abs_diff(perm[j]));
+        }
+    }
+    b
+}
+
+/// Reverse Cuthill-McKee renumbering of the (structurally symmetric) pattern's graph: the new
+/// index of each dof. Each connected component starts from a pseudo-peripheral vertex of least
+/// degree; neighbours are visited by increasing degree.
+fn reverse_cuthill_mckee(pattern: &Pattern) -> Vec<usize> {
+    let n = pattern.n();
+    let (cp, ri) = (pattern.col_ptr(), pattern.row_idx());
+    let degree = |v: usize| cp[v + 1] - cp[v];
+    let bfs = |start: usize, visited: &mut [bool], order: &mut Vec<usize>| {
+        let first = order.len();
+        visited[start] = true;
+        order.push(start);
+        let mut head = first;
+        let mut nbrs = Vec::new();
+        while head < order.len() {
+            let v = order[head];
+            head += 1;
+            nbrs.clear();
+            nbrs.extend(
+                ri[cp[v]..cp[v + 1]]
+                    .iter()
+                    .copied()
+                    .filter(|&w| !visited[w]),
+            );
+            nbrs.sort_by_key(|&w| (degree(w), w));
+            for &w in &nbrs {
+                visited[w] = true;
+                order.push(w);
+            }
+        }
+        first
+    };
+    let mut order = Vec::with_capacity(n);
+    let mut visited = vec![false; n];
+    for seed in 0..n {
+        if visited[seed] {
+            continue;
+        }
+        // Pseudo-peripheral start: repeat BFS from the last vertex reached while it gets deeper.
+        let mut start = seed;
+        let mut depth = 0;
+        for _ in 0..8 {
+            let mut vis = visited.clone();
+            let mut ord = Vec::new();
+            bfs(start, &mut vis, &mut ord);
+            let last = *ord.last().expect("the start vertex");
+            let d = ord.len();
+            if d <= depth && start != seed {
+                break;
+            }
+            depth = d;
+            if last == start {
+                break;
+            }
+            start = last;
+        }
+        bfs(start, &mut visited, &mut order);
+    }
+    let mut perm = vec![0; n];
+    for (new, &old) in order.iter().rev().enumerate() {
+        perm[old] = new;
+    }
+    perm
+}
+
+/// Reusable linear solver for one pattern and one set of constrained dofs.
 #[derive(Debug)]
 pub struct LinearSolver {
-    symbolic_matrix: SymbolicSparseColMat<usize>,
-    symbolic_lu: SymbolicLu<usize>,
+    backend: Backend,
     /// Per stored entry: does it survive the elimination of constrained rows/columns?
     keep: Vec<bool>,
     /// Stored positions of the diagonal entries of constrained dofs.
@@ -27,15 +270,49 @@ pub struct LinearSolver {
 }
 
 impl LinearSolver {
-    /// Analyse the pattern once.
+    /// Analyse the pattern once, with the [`DEFAULT_BACKEND`].
     pub fn new(pattern: &Pattern, constrained: &[bool]) -> Result<Self, String> {
-        let symbolic_matrix = pattern.to_faer();
-        let symbolic_lu =
-            SymbolicLu::try_new(symbolic_matrix.as_ref()).map_err(|e| format!("{e:?}"))?;
+        Self::with_backend(pattern, constrained, DEFAULT_BACKEND)
+    }
+
+    /// Analyse the pattern once with the given backend.
+    pub fn with_backend(
+        pattern: &Pattern,
+        constrained: &[bool],
+        backend: LinearBackend,
+    ) -> Result<Self, String> {
+        let n = pattern.n();
+        let banded = || {
+            let natural: Vec<usize> = (0..n).collect();
+            let rcm = reverse_cuthill_mckee(pattern);
+            let (bn, br) = (bandwidth(pattern, &natural), bandwidth(pattern, &rcm));
+            if bn <= br {
+                (natural, bn)
+            } else {
+                (rcm, br)
+            }
+        };
+        let backend = match backend {
+            LinearBackend::Sparse => None,
+            LinearBackend::Banded => Some(banded()),
+            LinearBackend::Auto => Some(banded()).filter(|(_, b)| *b <= MAX_AUTO_BANDWIDTH),
+        };
+        let backend = match backend {
+            Some((perm, b)) => Backend::Banded(Band::new(pattern, perm, b)),
+            None => {
+                let symbolic_matrix = pattern.to_faer();
+                let symbolic_lu =
+                    SymbolicLu::try_new(symbolic_matrix.as_ref()).map_err(|e| format!("{e:?}"))?;
+                Backend::Sparse {
+                    symbolic_matrix,
+                    symbolic_lu,
+                }
+            }
+        };
         let (cp, ri) = (pattern.col_ptr(), pattern.row_idx());
         let mut keep = vec![true; pattern.nnz()];
         let mut constrained_diag = Vec::new();
-        for j in 0..pattern.n() {
+        for j in 0..n {
             for k in cp[j]..cp[j + 1] {
                 let i = ri[k];
                 if constrained[i] || constrained[j] {
@@ -47,14 +324,21 @@ impl LinearSolver {
             }
         }
         Ok(LinearSolver {
-            symbolic_matrix,
-            symbolic_lu,
+            backend,
             keep,
             constrained_diag,
             constrained: constrained.to_vec(),
             work: vec![0.0; pattern.nnz()],
             factorizations: 0,
         })
+    }
+
+    /// The backend in use.
+    pub fn backend(&self) -> LinearBackend {
+        match self.backend {
+            Backend::Sparse { .. } => LinearBackend::Sparse,
+            Backend::Banded(_) => LinearBackend::Banded,
+        }
     }
 
     /// Solve `K x = b` on the free dofs (constrained components of `b` are set to zero, so are those
@@ -76,15 +360,173 @@ impl LinearSolver {
                 *bi = 0.0;
             }
         }
-        let mat = SparseColMatRef::new(self.symbolic_matrix.as_ref(), &self.work);
-        let lu = Lu::try_new_with_symbolic(self.symbolic_lu.clone(), mat)
-            .map_err(|e| format!("{e:?}"))?;
+        match &mut self.backend {
+            Backend::Sparse {
+                symbolic_matrix,
+                symbolic_lu,
+            } => {
+                let mat = SparseColMatRef::new(symbolic_matrix.as_ref(), &self.work);
+                let lu = Lu::try_new_with_symbolic(symbolic_lu.clone(), mat)
+                    .map_err(|e| format!("{e:?}"))?;
+                let n = b.len();
+                lu.solve_in_place(MatMut::from_column_major_slice_mut(b, n, 1));
+            }
+            Backend::Banded(band) => {
+                band.ab.iter_mut().for_each(|x| *x = 0.0);
+                for (&p, &v) in band.pos.iter().zip(&self.work) {
+                    band.ab[p] += v;
+                }
+                band.factor()?;
+                for (old, &new) in band.perm.iter().enumerate() {
+                    band.rhs[new] = b[old];
+                }
+                band.solve_factored();
+                for (old, &new) in band.perm.iter().enumerate() {
+                    b[old] = band.rhs[new];
+                }
+            }
+        }
         self.factorizations += 1;
-        let n = b.len();
-        lu.solve_in_place(MatMut::from_column_major_slice_mut(b, n, 1));
         if b.iter().any(|x| !x.is_finite()) {
             return Err("solution is not finite (singular tangent)".into());
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A deterministic pseudo-random number in [-1, 1).
+    fn rnd(state: &mut u64) -> f64 {
+        *state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((*state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    }
+
+    /// Dof groups of a chain of `ne` 3-node elements (3 dofs per node) on the nodes
+    /// `offset + 1 ..= offset + 2 ne`, the first element starting at node `first`.
+    fn chain(ne: usize, offset: usize, first: usize) -> Vec<Vec<usize>> {
+        (0..ne)
+            .map(|e| {
+                let nodes = [
+                    if e == 0 { first } else { offset + 2 * e },
+                    offset + 2 * e + 1,
+                    offset + 2 * e + 2,
+                ];
+                nodes
+                    .iter()
+                    .flat_map(|&n| (0..3).map(move |c| 3 * n + c))
+                    .collect()
+            })
+            .collect()
+    }
+
+    fn check(groups: &[Vec<usize>], n: usize, constrained: &[bool]) -> f64 {
+        let p = Pattern::from_groups(n, groups.iter().map(Vec::as_slice));
+        let mut s = 7u64;
+        // Non-symmetric values with a dominant but not overwhelming diagonal (pivoting happens).
+        let mut k: Vec<f64> = (0..p.nnz()).map(|_| rnd(&mut s)).collect();
+        for j in 0..n {
+            if let Some(d) = p.position(j, j) {
+                k[d] += 0.5 * rnd(&mut s);
+            }
+        }
+        let b0: Vec<f64> = (0..n).map(|_| rnd(&mut s)).collect();
+        let mut xs = b0.clone();
+        let mut xb = b0.clone();
+        let mut sparse =
+            LinearSolver::with_backend(&p, constrained, LinearBackend::Sparse).unwrap();
+        let mut band = LinearSolver::with_backend(&p, constrained, LinearBackend::Banded).unwrap();
+        sparse.solve(&k, &mut xs).unwrap();
+        band.solve(&k, &mut xb).unwrap();
+        // Residual of the banded solution on the free rows.
+        let mut r = vec![0.0; n];
+        let mut kf = k.clone();
+        let (cp, ri) = (p.col_ptr(), p.row_idx());
+        for j in 0..n {
+            for q in cp[j]..cp[j + 1] {
+                if constrained[ri[q]] || constrained[j] {
+                    kf[q] = 0.0;
+                }
+            }
+        }
+        p.mul_vec(&kf, &xb, &mut r);
+        let res = (0..n)
+            .filter(|&i| !constrained[i])
+            .map(|i| (r[i] - b0[i]).abs())
+            .fold(0.0, f64::max);
+        assert!(res < 1e-10, "banded residual {res:e}");
+        xs.iter()
+            .zip(&xb)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max)
+            / xs.iter().map(|a| a.abs()).fold(0.0, f64::max)
+    }
+
+    // Goal: the banded LU solves what faer's sparse LU solves, with the constrained-dof elimination.
+    // Setup: random non-symmetric values (pivoting needed) on a chain pattern (natural numbering
+    // is best) and on a branched pattern numbered badly (RCM needed), two constrained dofs.
+    // Reference: faer's sparse LU on the same matrix; the banded residual on the free rows.
+    // Tolerance: 1e-10 (both are backward stable; these matrices have condition numbers < 1e4).
+    #[test]
+    fn banded_matches_sparse_on_chain_and_tree() {
+        let n_chain = 3 * 41;
+        let mut constrained = vec![false; n_chain];
+        constrained[0] = true;
+        constrained[4] = true;
+        let e = check(&chain(20, 0, 0), n_chain, &constrained);
+        assert!(e < 1e-10, "chain: {e:e}");
+
+        // Two branches of 10 elements from node 0: nodes 1..=20 and 21..=40, elements interleaved.
+        let mut tree = chain(10, 0, 0);
+        tree.extend(chain(10, 20, 0));
+        let n_tree = 3 * 41;
+        let e = check(&tree, n_tree, &vec![false; n_tree]);
+        assert!(e < 1e-10, "tree: {e:e}");
+    }
+
+    // Goal: Auto picks the band for a chain and keeps faer for a wide band; RCM narrows a badly
+    // numbered chain. Reference: the chain's half-bandwidth 3 (order + 1) - 1 = 8 for 3-node elements.
+    #[test]
+    fn auto_backend_and_rcm_bandwidth() {
+        let n = 3 * 41;
+        let p = Pattern::from_groups(n, chain(20, 0, 0).iter().map(Vec::as_slice));
+        let natural: Vec<usize> = (0..n).collect();
+        assert_eq!(bandwidth(&p, &natural), 8);
+        let s = LinearSolver::with_backend(&p, &vec![false; n], LinearBackend::Auto).unwrap();
+        assert_eq!(s.backend(), LinearBackend::Banded);
+        // Scramble the numbering node-wise: RCM recovers a narrow band.
+        let scramble: Vec<usize> = (0..41).map(|k| (k * 17) % 41).collect();
+        let groups: Vec<Vec<usize>> = chain(20, 0, 0)
+            .iter()
+            .map(|g| g.iter().map(|&d| 3 * scramble[d / 3] + d % 3).collect())
+            .collect();
+        let q = Pattern::from_groups(n, groups.iter().map(Vec::as_slice));
+        assert!(bandwidth(&q, &natural) > 32);
+        let rcm = reverse_cuthill_mckee(&q);
+        assert!(bandwidth(&q, &rcm) <= 8, "rcm {}", bandwidth(&q, &rcm));
+        // A dense coupling of 60 dofs: half-bandwidth 59 > 32, so faer.
+        let dense: Vec<usize> = (0..60).collect();
+        let d = Pattern::from_groups(60, [dense.as_slice()]);
+        assert_eq!(
+            LinearSolver::with_backend(&d, &[false; 60], LinearBackend::Auto)
+                .unwrap()
+                .backend(),
+            LinearBackend::Sparse
+        );
+    }
+
+    // Goal: a singular matrix is reported as an error, not a wrong solution.
+    #[test]
+    fn banded_reports_singular() {
+        let n = 3 * 5;
+        let p = Pattern::from_groups(n, chain(2, 0, 0).iter().map(Vec::as_slice));
+        let k = vec![0.0; p.nnz()];
+        let mut s = LinearSolver::with_backend(&p, &vec![false; n], LinearBackend::Banded).unwrap();
+        let mut b = vec![1.0; n];
+        assert!(s.solve(&k, &mut b).is_err());
     }
 }

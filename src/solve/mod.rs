@@ -5,7 +5,7 @@ pub mod modal;
 pub mod newton;
 pub mod statics;
 
-pub use linear::LinearSolver;
+pub use linear::{LinearBackend, LinearSolver};
 pub use modal::{modal_analysis, Modes};
 pub use newton::{newton, Kinematics, NewtonReport, NewtonSettings, StepInfo, Workspace};
 pub use statics::{solve_static, StaticPath, StaticSettings, StaticStep};
