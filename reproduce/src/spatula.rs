@@ -83,6 +83,8 @@ pub struct RunRow {
     pub rejected: usize,
     /// Newton iterations
     pub newton_iterations: usize,
+    /// P midway (in u) between P_max and jump-off: the peeling plateau at slow pulls [N]
+    pub p_midway_n: f64,
 }
 
 /// Reduce the runs to the Fig. 3 summary.
@@ -97,6 +99,7 @@ pub fn summarize(results: &[PullOffResult]) -> Fig3Summary {
             steps: r.stats.steps,
             rejected: r.stats.rejected,
             newton_iterations: r.stats.newton_iterations,
+            p_midway_n: resample(r, &[0.5 * (r.analysis.u_at_p_max + r.analysis.u_jump)])[0],
         })
         .collect();
     let v: Vec<f64> = runs.iter().map(|r| r.v_m_s).collect();
@@ -281,6 +284,11 @@ fn fig3_caption(s: &Fig3Summary) -> String {
         s.fit_rms_n * 1e9
     ));
     let pm: Vec<f64> = s.runs.iter().map(|r| r.p_max_n * 1e9).collect();
+    let plateau = s
+        .runs
+        .iter()
+        .find(|r| (r.v_m_s - 0.1).abs() < 1e-12)
+        .map_or(f64::NAN, |r| r.p_midway_n * 1e9);
     let lo = pm.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = pm.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     t.push_str(&format!(
@@ -292,8 +300,16 @@ fn fig3_caption(s: &Fig3Summary) -> String {
          - Shape of P(u): here P rises to its maximum when the pad's heel starts to peel, falls to a peeling plateau,\n  \
          and drops to zero at jump-off; in the paper P rises up to P_max shortly before jump-off. The likely cause is\n  \
          the geometry, which the paper does not give (Sauer 2009 holds it): a heel with a thick neck needs a high force\n  \
-         to start peeling. The peeling plateau (about 7-8 nN at 0.1 m/s) lies inside the Kendall band of PHYSICS.md\n  \
-         Sec. 6 (6.1 nN at 90 deg, 12.2 nN at 60 deg) and in the paper's 8-17 nN range.\n"
+         to start peeling. The peeling plateau (P midway between P_max and jump-off: {plateau:.1} nN at 0.1 m/s)\n  \
+         compares with Kendall peeling of a 200 nm wide strip (PHYSICS.md Sec. 6: 6.1 nN at 90 deg, 12.2 nN at 60 deg).\n\
+         - Rate dependence: P_max grows by {growth:.0} % from 0.01 to 1 m/s here; the paper's grows from about 8 to 17 nN\n  \
+         (about 110 %). The rate effect comes from damping and inertia. A likely cause of the difference: our\n  \
+         P_max is set by the peel onset at the heel, a local event that the first-mode damping (5 %, stiffness\n  \
+         proportional, as in the paper) barely resists, while the paper's P_max comes at the end of peeling. The damping is the paper's own caveat (Sec. 5: \"the spatula pull-off forces depend significantly\n  \
+         on the considered damping\").\n\
+         - Time integration: generalized-alpha with rho_inf = 0.9 (see `cgcm::pulloff`), not plain Newmark: the average\n  \
+         acceleration rule lets the stiff, overdamped shaft modes ring at the Nyquist frequency and pollutes P.\n",
+        growth = 100.0 * (hi / lo - 1.0)
     ));
     t
 }
