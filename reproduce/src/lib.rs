@@ -3,5 +3,6 @@
 
 pub mod output;
 pub mod plot;
+pub mod quasistatic;
 pub mod spatula;
 pub mod svg;

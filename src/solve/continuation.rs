@@ -31,7 +31,9 @@
 //!    `min_arc_length` the run ends with [`Error::StepTooSmall`] (its `dt` fields hold arc lengths).
 //!
 //! Convergence of the corrector is Newton's test of [`super::newton`]:
-//! `||R_f||_inf <= rel_tol * max(|P|, ||R_f||_inf at iteration 0, force_floor)`.
+//! `||R_f||_inf <= rel_tol * max(|P|, ||R_f||_inf at iteration 0, force_floor)`, or a translational
+//! increment below `increment_tol` times the model's length scale (round-off level: near `P = 0`
+//! the residual of the adhesive spatula stalls at ~3e-19 N, above `rel_tol` times its scale).
 //!
 //! **Limit points** are data: between consecutive points, a sign change of `t_lambda`
 //! ([`LimitKind::ControlTurningPoint`], a snap-back) or of `dP/ds` ([`LimitKind::ReactionExtremum`],
@@ -65,8 +67,9 @@ pub struct ContinuationSettings {
     pub growth: f64,
     /// Sign of the first step's control increment (+1: increasing `lambda`).
     pub initial_direction: f64,
-    /// Corrector settings (`max_iterations`, `rel_tol`, `force_floor`, `max_increment`; the
-    /// increment tolerance is not used).
+    /// Corrector settings (`max_iterations`, `rel_tol`, `force_floor`, `max_increment`, and
+    /// `increment_tol`: an increment below `increment_tol` times the model's length scale also
+    /// counts as converged, as in [`super::newton`]).
     pub newton: NewtonSettings,
 }
 
@@ -196,8 +199,7 @@ fn hermite_extremum(h: f64, y0: f64, y1: f64, d0: f64, d1: f64) -> (f64, f64) {
     };
     let tau = roots
         .into_iter()
-        .filter(|t| t.is_finite() && (0.0..=h).contains(t))
-        .next()
+        .find(|t| t.is_finite() && (0.0..=h).contains(t))
         // Round-off: fall back to the linear root of the slope.
         .unwrap_or(h * d0 / (d0 - d1));
     (tau, y(tau))
@@ -263,6 +265,7 @@ struct Tracer<'m> {
     r: Vec<f64>,
     k: Vec<f64>,
     solves: usize,
+    length: f64,
 }
 
 impl Tracer<'_> {
@@ -401,17 +404,24 @@ impl Tracer<'_> {
                     iteration: it,
                 });
             }
+            let mut m = du
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| i % DOFS_PER_NODE != 2)
+                .fold(0.0f64, |m, (_, v)| m.max(v.abs()));
             if let Some(max) = settings.max_increment {
-                let m = du
-                    .iter()
-                    .enumerate()
-                    .filter(|(i, _)| i % DOFS_PER_NODE != 2)
-                    .fold(0.0f64, |m, (_, v)| m.max(v.abs()));
                 if m > max {
                     du.iter_mut().for_each(|v| *v *= max / m);
+                    m = max;
                 }
             }
             x.iter_mut().zip(&du).for_each(|(x, d)| *x += d);
+            if m <= settings.increment_tol * self.length {
+                // Round-off level update (the residual of a large adhesive model cannot reach
+                // rel_tol when P is near zero): evaluate once more so that r and K match x.
+                self.assemble(&x, true, it + 1)?;
+                return Ok((x, it + 1));
+            }
         }
         unreachable!("the loop returns")
     }
@@ -471,6 +481,7 @@ pub fn continuation(
         r: vec![0.0; n],
         k: vec![0.0; model.pattern().nnz()],
         solves: 0,
+        length: model.length_scale(),
     };
 
     let mut u = u0.to_vec();

@@ -3,7 +3,13 @@
 use std::process::Command;
 
 /// The figure commands, in order.
-const FIGURES: &[&str] = &["verify_potential", "verify_rod", "fig2", "fig3"];
+const FIGURES: &[&str] = &[
+    "verify_potential",
+    "verify_rod",
+    "fig2",
+    "fig3",
+    "quasistatic",
+];
 
 fn main() -> anyhow::Result<()> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
