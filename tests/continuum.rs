@@ -10,3 +10,5 @@ mod common;
 mod elements;
 #[path = "continuum/formulations.rs"]
 mod formulations;
+#[path = "continuum/pulloff.rs"]
+mod pulloff;

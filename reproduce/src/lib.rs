@@ -1,8 +1,11 @@
 //! Figure commands of the cgcm reproduction: compute with the library, then write the figure
 //! folders (data, plots, resolved settings, captions). This crate is the only code that writes figures.
 
+pub mod accuracy;
+pub mod continuum;
 pub mod output;
 pub mod plot;
 pub mod quasistatic;
+pub mod seta;
 pub mod spatula;
 pub mod svg;

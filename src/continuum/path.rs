@@ -79,6 +79,8 @@ pub fn follow_displacement(
         iterations: 0,
     };
     let mut step = 0;
+    let mut relax_blocks = 0;
+    let mut relaxed = Vec::new();
     'targets: for &target in targets {
         let mut inc = target - last;
         loop {
@@ -114,6 +116,23 @@ pub fn follow_displacement(
                     }
                     inc *= 1.5;
                 }
+                Err(_) if path.points.is_empty() && relax_blocks < 40 => {
+                    // the first state (the snap into contact): 25 damped iterations from the
+                    // last trial, then Newton again
+                    relax_blocks += 1;
+                    let mut trial = if relax_blocks == 1 {
+                        u.clone()
+                    } else {
+                        relaxed.clone()
+                    };
+                    for &d in driven {
+                        trial[d] = value;
+                    }
+                    path.iterations += relax(model, &mut ws, &mut trial, settings, 25)?;
+                    relaxed = trial.clone();
+                    u = trial;
+                    path.rejected += 1;
+                }
                 Err(_) => {
                     path.rejected += 1;
                     inc *= 0.5;
@@ -126,6 +145,86 @@ pub fn follow_displacement(
         }
     }
     Ok(path)
+}
+
+/// Damped (Levenberg-Marquardt, pseudo-transient) iterations `u <- u - (K + alpha diag|K|)^-1 R`
+/// with the trust region of `settings.newton`, `alpha` halved after a residual decrease and
+/// quadrupled after an increase: a viscous relaxation that passes through the snap into contact,
+/// where plain Newton stalls on the indefinite tangent. Stops when the free residual falls below
+/// `1e-3` of its starting value (Newton then converges from there) or after `max_iterations`.
+pub fn relax(
+    model: &Model,
+    ws: &mut Workspace,
+    u: &mut [f64],
+    settings: &PathSettings,
+    max_iterations: usize,
+) -> Result<usize> {
+    let n = model.n_dofs();
+    let mask = model.constrained_mask().to_vec();
+    let pattern = model.pattern().clone();
+    let diag: Vec<usize> = (0..n)
+        .map(|i| {
+            pattern
+                .position(i, i)
+                .expect("the pattern holds the diagonal")
+        })
+        .collect();
+    let zeros = vec![0.0; n];
+    let norm = |r: &[f64]| {
+        r.iter()
+            .zip(&mask)
+            .filter(|(_, &c)| !c)
+            .fold(0.0f64, |m, (v, _)| m.max(v.abs()))
+    };
+    let mut alpha = 1.0;
+    let mut du = vec![0.0; n];
+    model.assemble(&static_state(u, &zeros), &mut ws.r, Some(&mut ws.k))?;
+    let r0 = norm(&ws.r);
+    let mut last = r0;
+    for it in 0..max_iterations {
+        if last <= 1e-3 * r0 {
+            return Ok(it);
+        }
+        for &p in &diag {
+            ws.k[p] += alpha * ws.k[p].abs();
+        }
+        for (d, r) in du.iter_mut().zip(&ws.r) {
+            *d = -r;
+        }
+        ws.linear
+            .solve(&ws.k, &mut du)
+            .map_err(|detail| crate::Error::SingularTangent {
+                step: 0,
+                time: 0.0,
+                iteration: it,
+                detail,
+            })?;
+        let dmax = du
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| i % crate::model::DOFS_PER_NODE != 2)
+            .fold(0.0f64, |m, (_, v)| m.max(v.abs()));
+        let f = settings
+            .newton
+            .max_increment
+            .map_or(1.0, |m| if dmax > m { m / dmax } else { 1.0 });
+        let old: Vec<f64> = u.to_vec();
+        for (x, d) in u.iter_mut().zip(&du) {
+            *x += f * d;
+        }
+        match model.assemble(&static_state(u, &zeros), &mut ws.r, Some(&mut ws.k)) {
+            Ok(()) if norm(&ws.r) < last => {
+                last = norm(&ws.r);
+                alpha *= 0.5;
+            }
+            _ => {
+                u.copy_from_slice(&old);
+                model.assemble(&static_state(u, &zeros), &mut ws.r, Some(&mut ws.k))?;
+                alpha *= 4.0;
+            }
+        }
+    }
+    Ok(max_iterations)
 }
 
 /// The state at displacements `u` (statics), for evaluating effects after a path.

@@ -25,8 +25,6 @@
 //!   under load control). With `sigma0` the maximum adhesive traction of the LJ law and
 //!   `h0 = w / sigma0`, `lambda = 1.157 mu_T` (Johnson and Greenwood 1997, J. Colloid Interface
 //!   Sci. 192:326: lambda = 1.16 mu).
-//! - Pietrement and Troyon (2000, J. Colloid Interface Sci. 226:166) fit of Maugis' pull-off:
-//!   `Pbar_c = 7/4 - 1/4 (4.04 lambda^(1/4) - 1) / (4.04 lambda^(1/4) + 1)` (magnitude).
 //! - Cylinder of radius R and length L in plane strain (Barquins 1988, J. Adhesion 26:1; Chaudhury
 //!   et al. 1996, J. Appl. Phys. 80:30): `P(a) / L = pi E* a^2 / (4 R) - sqrt(2 pi E* w a)`, pull-off
 //!   under load control `(3/4) (4 pi E* R w^2)^(1/3)` per length (at `a^3 = 2 R^2 w / (pi E*)`).
@@ -62,12 +60,6 @@ pub fn jkr_load(a: f64, radius: f64, work: f64, contact_modulus: f64) -> f64 {
 /// DMT load at contact radius `a` [N].
 pub fn dmt_load(a: f64, radius: f64, work: f64, contact_modulus: f64) -> f64 {
     4.0 * contact_modulus / 3.0 * a.powi(3) / radius - 2.0 * PI * work * radius
-}
-
-/// Pietrement-Troyon fit of the Maugis-Dugdale pull-off force, `P_c / (pi w R)` (magnitude).
-pub fn pietrement_troyon_pulloff(lambda: f64) -> f64 {
-    let q = 4.04 * lambda.powf(0.25);
-    1.75 - 0.25 * (q - 1.0) / (q + 1.0)
 }
 
 fn md_m(lambda: f64, a: f64) -> f64 {

@@ -279,3 +279,68 @@ fn rigid_sphere_force_matches_closed_form_in_all_formulations() {
         }
     }
 }
+
+/// Total adhesion force on a rigid flat-ended disc (radius 24 nm, 6 nm thick, axisymmetric Q9)
+/// whose face is `gap` above the top of a rigid sphere of radius `radius`, by (body force, flat law
+/// eq. 3; surface eq. 4 + 7 with f1, f2; body force with f1, f2 = exact point-ball field).
+pub fn disc_over_sphere_forces(radius: f64, gap: f64) -> [f64; 3] {
+    let xs = two_zone(24e-9, 120, 24e-9, 1.2);
+    let ys = two_zone(1e-9, 5, 6e-9, 1.3);
+    let mesh = QuadMesh::rectangle(0.0, gap, &xs, &ys, 2);
+    let n = 3 * mesh.nodes.len();
+    let nb = RigidNeighbour::Sphere {
+        centre: [0.0, -radius],
+        radius,
+    };
+    let s = |f| AdhesionSettings {
+        law: LAW,
+        neighbour: nb,
+        gauss: 8,
+        cutoff: 5e-9,
+        curvature_factors: f,
+    };
+    let an = Analysis::Axisymmetric;
+    let fy = |e: &dyn Effect| -> f64 {
+        let r = residual(e, n, &vec![0.0; n]);
+        -(0..mesh.nodes.len()).map(|a| r[3 * a + 1]).sum::<f64>()
+    };
+    let bf = BodyForceAdhesion::new(s(false), an, 2, &mesh.nodes, mesh.elements.clone()).unwrap();
+    let sf = SurfaceAdhesion::new(
+        s(true),
+        SurfaceDensity::Projected,
+        an,
+        2,
+        &mesh.nodes,
+        mesh.contact_edges(),
+    )
+    .unwrap();
+    let ex = BodyForceAdhesion::new(s(true), an, 2, &mesh.nodes, mesh.elements.clone()).unwrap();
+    [fy(&bf), fy(&sf), fy(&ex)]
+}
+
+/// Goal: the two formulations converge to each other as the neighbour's curvature radius grows
+/// (f1, f2 -> 1), at the finite-element level. Setup: [`disc_over_sphere_forces`] at D = 0.3 nm,
+/// R = 10, 20, 40, 80 nm. Reference: rate 1 in D / R (the flat law errs by O(r / R), the projected
+/// surface density by O(r / R), `potential::curvature` docs). Tolerance: fitted log-log slope of
+/// the relative difference body force (eq. 3) - surface (eq. 4, 7) in [-1.35, -0.9] (measured
+/// -1.17: 13.7, 6.5, 2.9, 1.2 %, local slopes -1.08, -1.18, -1.24: rate 1 plus higher-order terms in
+/// D / R of the two approximations); finest difference below 2 % (measured 1.2 %).
+#[test]
+fn formulation_difference_shrinks_with_curvature_radius_at_rate_one() {
+    let radii = [10e-9, 20e-9, 40e-9, 80e-9];
+    let mut pts = Vec::new();
+    for &r in &radii {
+        let [bf, sf, _exact] = disc_over_sphere_forces(r, 0.3e-9);
+        pts.push((r.ln(), ((bf - sf) / sf).abs().ln()));
+    }
+    let nf = pts.len() as f64;
+    let (mx, my) = (
+        pts.iter().map(|p| p.0).sum::<f64>() / nf,
+        pts.iter().map(|p| p.1).sum::<f64>() / nf,
+    );
+    let slope = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum::<f64>()
+        / pts.iter().map(|p| (p.0 - mx).powi(2)).sum::<f64>();
+    let finest = pts.last().unwrap().1.exp();
+    assert!((-1.35..=-0.9).contains(&slope), "slope {slope}, {pts:?}");
+    assert!(finest < 0.02, "finest difference {finest}");
+}

@@ -1,0 +1,186 @@
+//! Continuum validation runs: an elastic sphere (axisymmetric) or cylinder (plane strain) adhering
+//! to a rigid flat under displacement control of its far side, in the body-force and surface CGCM
+//! formulations, against JKR, DMT and Maugis-Dugdale (`cgcm::continuum::theory`).
+
+use cgcm::continuum::path::{follow_displacement, PathEnd, PathSettings};
+use cgcm::continuum::scenario::{Formulation, SphereOnFlat};
+use cgcm::continuum::solid::Analysis;
+use cgcm::continuum::theory;
+use cgcm::continuum::NeoHookean;
+use cgcm::potential::HamakerLaw;
+use cgcm::solve::NewtonSettings;
+
+/// One validation case.
+#[derive(Debug, Clone, Copy, serde::Serialize)]
+pub struct Case {
+    /// Radius [m].
+    pub radius: f64,
+    /// Young's modulus [Pa].
+    pub young: f64,
+    /// Poisson's ratio.
+    pub poisson: f64,
+    /// Sphere (axisymmetric) or cylinder (plane strain, per unit length).
+    pub cylinder: bool,
+    /// Formulation.
+    pub formulation: Formulation,
+    /// Element order.
+    pub order: usize,
+    /// Mesh refinement factor (1 = default sizing, 2 = half the element size).
+    pub refine: f64,
+}
+
+/// One point of a load-approach curve.
+#[derive(Debug, Clone, Copy, serde::Serialize)]
+pub struct CurvePoint {
+    /// Grip displacement (positive = away from the flat) [m].
+    pub delta: f64,
+    /// Pull force on the grip (positive = tensile, pulling off) [N or N/m].
+    pub pull: f64,
+    /// Contact radius [m].
+    pub contact_radius: f64,
+}
+
+/// The result of one case.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct CaseResult {
+    /// The case.
+    pub case: Case,
+    /// Tabor parameter.
+    pub tabor: f64,
+    /// Maugis lambda.
+    pub lambda: f64,
+    /// The scene parameters used.
+    pub scene: SphereOnFlat,
+    /// Loading then unloading path.
+    pub curve: Vec<CurvePoint>,
+    /// Largest pull force on the path [N] (or [N/m]).
+    pub pulloff: f64,
+    /// Whether the path ended at a limit point (jump-off) rather than separating smoothly.
+    pub limit_point: bool,
+    /// Degrees of freedom.
+    pub dofs: usize,
+    /// Newton iterations and rejected steps.
+    pub iterations: usize,
+    /// Rejected steps.
+    pub rejected: usize,
+    /// Wall time [s].
+    pub seconds: f64,
+}
+
+/// The paper's law (A_H = 1e-19 J, r0 = 0.4 nm, paper Sec. 4).
+pub const LAW: HamakerLaw = HamakerLaw::PAPER;
+
+impl Case {
+    /// Contact modulus E* [Pa].
+    pub fn contact_modulus(&self) -> f64 {
+        self.young / (1.0 - self.poisson * self.poisson)
+    }
+
+    /// The scene: mesh sized from the JKR zero-load contact radius and the interaction range.
+    pub fn scene(&self) -> SphereOnFlat {
+        let r = self.radius;
+        let a0 = self.jkr_contact_radius();
+        // the surface within 2 nm of the flat at zero deformation
+        let range = (2.0 * r * 2e-9).sqrt();
+        let fine_extent = (1.5 * a0).max(range);
+        let fine_size = (fine_extent / 80.0).clamp(0.2e-9, 1.5e-9) / self.refine;
+        let analysis = if self.cylinder {
+            Analysis::PlaneStrain { thickness: 1.0 }
+        } else {
+            Analysis::Axisymmetric
+        };
+        SphereOnFlat {
+            radius: r,
+            material: NeoHookean::from_young_poisson(self.young, self.poisson),
+            law: LAW,
+            analysis,
+            formulation: self.formulation,
+            order: self.order,
+            fine_extent,
+            fine_size,
+            depth: 0.5 * r,
+            psi_max: 1.0,
+            growth: 1.2,
+            cutoff: 5e-9,
+            gauss: 8,
+        }
+    }
+
+    /// JKR zero-load contact radius (half-width for the cylinder) [m].
+    pub fn jkr_contact_radius(&self) -> f64 {
+        let w = LAW.work_of_adhesion();
+        let (r, es) = (self.radius, self.contact_modulus());
+        if self.cylinder {
+            (2.0 * r * r * w / (std::f64::consts::PI * es)).cbrt() * 2.0
+        } else {
+            (9.0 * std::f64::consts::PI * w * r * r / (2.0 * es)).cbrt()
+        }
+    }
+
+    /// Run with the default protocol: push 0.3 nm, then pull in 60 steps to
+    /// `max(2 nm, 1.5 a0^2 / R)`.
+    pub fn run_default(&self) -> anyhow::Result<CaseResult> {
+        let a0 = self.jkr_contact_radius();
+        let pull = (1.5 * a0 * a0 / self.radius).max(2e-9);
+        self.run(0.3e-9, (pull + 0.3e-9) / 60.0, pull)
+    }
+
+    /// Run: push the grip to `-push` then pull up by steps of `step` until the limit point or
+    /// `pull_max`.
+    pub fn run(&self, push: f64, step: f64, pull_max: f64) -> anyhow::Result<CaseResult> {
+        let t = std::time::Instant::now();
+        let scene = self.scene();
+        let sm = scene.build()?;
+        let n = sm.model.n_dofs();
+        let g0 = LAW.zero_traction_gap();
+        let mut targets = vec![0.0];
+        let np = (push / step).ceil() as usize;
+        for k in 1..=np {
+            targets.push(-push * k as f64 / np as f64);
+        }
+        let nu = ((pull_max + push) / step).ceil() as usize;
+        for k in 1..=nu {
+            targets.push(-push + (pull_max + push) * k as f64 / nu as f64);
+        }
+        let settings = PathSettings {
+            newton: NewtonSettings {
+                max_iterations: 30,
+                rel_tol: 1e-8,
+                // 1e-9 of the pull-off force scale pi R w (per length for the cylinder)
+                force_floor: 1e-9 * std::f64::consts::PI * self.radius * LAW.work_of_adhesion(),
+                max_increment: Some(0.05e-9),
+                ..NewtonSettings::default()
+            },
+            min_step: 0.02 * step,
+        };
+        let path = follow_displacement(&sm.model, &vec![0.0; n], &sm.driven, &targets, &settings)?;
+        let curve: Vec<CurvePoint> = path
+            .points
+            .iter()
+            .map(|p| CurvePoint {
+                delta: p.delta,
+                pull: p.reaction,
+                contact_radius: sm.contact_radius(&p.u, g0),
+            })
+            .collect();
+        let pulloff = curve
+            .iter()
+            .map(|p| p.pull)
+            .fold(f64::NEG_INFINITY, f64::max);
+        let w = LAW.work_of_adhesion();
+        let es = self.contact_modulus();
+        Ok(CaseResult {
+            case: *self,
+            tabor: theory::tabor_parameter(self.radius, w, es, g0),
+            lambda: theory::maugis_lambda(self.radius, w, es, -LAW.max_adhesive_traction()),
+            scene,
+            curve,
+            pulloff,
+            limit_point: matches!(path.end, PathEnd::LimitPoint { .. }),
+            dofs: n,
+            iterations: path.iterations,
+            rejected: path.rejected,
+            seconds: t.elapsed().as_secs_f64(),
+        })
+    }
+}
