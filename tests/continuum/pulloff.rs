@@ -97,7 +97,7 @@ fn small_tabor_parameter_pulls_off_at_dmt() {
 /// coarse 0.5 nm fine zone over 20 nm. Reference: Maugis-Dugdale solved numerically at lambda =
 /// 1.27. Tolerance 6 %: the LJ law differs from the Dugdale
 /// cohesive law by a few % in this regime (Greenwood 1997, Proc. R. Soc. A 453:1277); the fine
-/// figure mesh measures +3.7 %.
+/// figure mesh measures +5.3 % (1.655 vs 1.572).
 #[test]
 fn transition_regime_pulloff_is_near_maugis_dugdale() {
     let (p, mu, lambda) = pulloff(100e-9, 2e9, Formulation::BodyForce, 0.5e-9, 20e-9, 3e-9);
