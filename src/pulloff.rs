@@ -445,3 +445,33 @@ pub fn run_pulloff(
         initial_iterations,
     })
 }
+
+/// The shaft thickness [m] that gives the spatula the first angular frequency `target` [rad/s]
+/// (paper Sec. 5: 1.61e8 rad/s), everything else as in `geometry`: a secant iteration on
+/// [`first_frequency`], which is close to linear in the thickness. Stops at a relative frequency
+/// error of 1e-6.
+pub fn calibrate_shaft_thickness(geometry: &SpatulaGeometry, target: f64) -> Result<f64> {
+    crate::error::require_positive("target omega_1", target, "rad/s")?;
+    let omega = |h: f64| {
+        let mut g = *geometry;
+        g.shaft_thickness = h;
+        first_frequency(&g)
+    };
+    let (mut h0, mut h1) = (geometry.shaft_thickness, 1.1 * geometry.shaft_thickness);
+    let (mut f0, mut f1) = (omega(h0)? - target, omega(h1)? - target);
+    for _ in 0..30 {
+        if (f1 / target).abs() < 1e-6 {
+            return Ok(h1);
+        }
+        let h2 = (h1 - f1 * (h1 - h0) / (f1 - f0)).max(0.1 * h1);
+        h0 = h1;
+        f0 = f1;
+        h1 = h2;
+        f1 = omega(h1)? - target;
+    }
+    Err(Error::invalid(
+        "target omega_1",
+        target,
+        "the shaft-thickness calibration did not converge in 30 secant steps",
+    ))
+}

@@ -246,7 +246,10 @@ pub fn write_fig3(
         ..Chart::default()
     };
     write_svg_atomic(&dir.join("fig3.svg"), |p| write_svg(p, &[a, b], 560, 420))?;
-    write_atomic(&dir.join("README.md"), fig3_caption(&summary).as_bytes())?;
+    let mut caption = fig3_caption(&summary);
+    caption.push_str("\n## The spatula model (provenance of every value)\n\n");
+    caption.push_str(&geometry.provenance_table());
+    write_atomic(&dir.join("README.md"), caption.as_bytes())?;
     Ok(summary)
 }
 

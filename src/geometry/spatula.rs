@@ -20,7 +20,7 @@
 //! | neck length | 100 nm, thickness tapering from the shaft's to the pad's | chosen (a smooth transition) |
 //! | shaft length | 800 nm (neck + shaft = 0.9 um) | paper: spatulae "around 1 um long" |
 //! | shaft angle | 33 deg to the substrate | calibrated: jump-off at 191-195 nm for v = 0.1 m/s (paper Fig. 2), see [`CALIBRATED_SHAFT_ANGLE_DEG`] |
-//! | shaft thickness | calibrated: omega_1 = 1.61e8 rad/s | paper Sec. 5, see [`calibrate_shaft_thickness`] |
+//! | shaft thickness | calibrated: omega_1 = 1.61e8 rad/s | paper Sec. 5, see `cgcm::pulloff::calibrate_shaft_thickness` |
 //!
 //! The calibration's modal boundary conditions: the shaft end clamped (the pulled end, whose
 //! rotation and horizontal displacement are fixed during pull-off and whose vertical motion is
@@ -74,7 +74,7 @@ pub struct SpatulaGeometry {
 pub const CALIBRATED_SHAFT_ANGLE_DEG: f64 = 33.0;
 
 /// Shaft thickness calibrated so that omega_1 = 1.61e8 rad/s (paper Sec. 5) with the modal
-/// boundary conditions of the module docs, at the default mesh; see [`calibrate_shaft_thickness`]
+/// boundary conditions of the module docs, at the default mesh; see [`crate::pulloff::calibrate_shaft_thickness`]
 /// and the test that re-runs the calibration.
 pub const CALIBRATED_SHAFT_THICKNESS: f64 = 88e-9;
 
@@ -141,6 +141,80 @@ impl SpatulaGeometry {
             }
         }
         self.material.validate("spatula.material")
+    }
+
+    /// The provenance table of this geometry's values (markdown), for figure captions.
+    pub fn provenance_table(&self) -> String {
+        let nm = 1e9;
+        let rows = [
+            (
+                "E, nu, rho".to_string(),
+                format!(
+                    "{} GPa, {}, {} kg/m^3",
+                    self.material.youngs_modulus / 1e9,
+                    self.material.poisson_ratio,
+                    self.material.density
+                ),
+                "paper Sec. 4",
+            ),
+            (
+                "width (out of plane)".into(),
+                format!("{} nm", self.width * nm),
+                "literature: pad about 200 nm wide",
+            ),
+            (
+                "pad length".into(),
+                format!("{} nm", self.pad_length * nm),
+                "literature: pad about 200 nm long",
+            ),
+            (
+                "pad thickness".into(),
+                format!(
+                    "{} nm (heel) to {} nm (tip)",
+                    self.pad_thickness_heel * nm,
+                    self.pad_thickness_tip * nm
+                ),
+                "literature 5-15 nm; paper: a few nm",
+            ),
+            (
+                "neck length".into(),
+                format!("{} nm, tapering shaft to pad", self.neck_length * nm),
+                "chosen",
+            ),
+            (
+                "shaft length".into(),
+                format!("{} nm", self.shaft_length * nm),
+                "paper: spatulae about 1 um long",
+            ),
+            (
+                "shaft angle".into(),
+                format!("{:.1} deg", self.shaft_angle.to_degrees()),
+                "calibrated: jump-off 191-195 nm at 0.1 m/s (paper Fig. 2)",
+            ),
+            (
+                "shaft thickness".into(),
+                format!("{} nm", self.shaft_thickness * nm),
+                "calibrated: omega_1 = 1.61e8 rad/s (paper Sec. 5)",
+            ),
+            (
+                "initial gap".into(),
+                format!("{:.4} nm", self.initial_gap * nm),
+                "equilibrium gap 15^(-1/6) r0 (derived)",
+            ),
+            (
+                "mesh".into(),
+                format!(
+                    "{} + {} + {} elements of order {} (shaft, neck, pad)",
+                    self.shaft_elements, self.neck_elements, self.pad_elements, self.order
+                ),
+                "chosen (see figures/accuracy)",
+            ),
+        ];
+        let mut t = String::from("| parameter | value | provenance |\n|---|---|---|\n");
+        for (a, b, c) in rows {
+            t.push_str(&format!("| {a} | {b} | {c} |\n"));
+        }
+        t
     }
 
     /// Reference position of the pulled shaft end [m].
