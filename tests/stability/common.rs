@@ -187,3 +187,124 @@ impl Traced {
             .fold(f64::NAN, f64::max)
     }
 }
+
+/// A dynamic pull-off (`cgcm::pulloff::run_pulloff`) of `g` with `settings`; an `Err` fails the
+/// calling test with its structured message, prefixed by `name`.
+pub fn pulloff(
+    name: &str,
+    g: &SpatulaGeometry,
+    settings: &PullOffSettings,
+) -> cgcm::pulloff::PullOffResult {
+    let t = std::time::Instant::now();
+    let r = cgcm::pulloff::run_pulloff(g, settings, &mut |_| {})
+        .unwrap_or_else(|e| panic!("{name}: {e}"));
+    let a = r.analysis;
+    let b0 = initial_balance(g, settings);
+    let w = r
+        .curve
+        .samples
+        .iter()
+        .map(|s| s.energies.external_work.abs())
+        .fold(0.0, f64::max);
+    if let Some(s) = r
+        .curve
+        .samples
+        .iter()
+        .skip(1)
+        .find(|s| (s.energies.balance() - b0).abs() > 0.05 * w)
+    {
+        eprintln!(
+            "{name}: balance error first above 5 % of the work at t = {:.4e} s, u = {:.2} nm, \
+             gap {:.3} nm, dt {:.2e}, K = {:.3e} J, W = {:.3e} J",
+            s.time,
+            s.u * 1e9,
+            s.min_gap * 1e9,
+            s.dt,
+            s.energies.kinetic,
+            s.energies.external_work
+        );
+    }
+    eprintln!(
+        "{name}: P_max = {:.4} nN at u = {:.1} nm, u_jump = {:.1} nm, {} steps, {} rejected, \
+         dt in [{:.2e}, {:.2e}] s, balance error {:.2e} of the work ({:.2e} to u_jump), final gap {:.2} nm, {:.1} s",
+        a.p_max * 1e9,
+        a.u_at_p_max * 1e9,
+        a.u_jump * 1e9,
+        r.stats.steps,
+        r.stats.rejected,
+        r.stats.dt_range.0,
+        r.stats.dt_range.1,
+        relative_balance_error(&r),
+        relative_balance_error_until(&r, initial_balance(g, settings), a.u_jump),
+        r.curve.samples.last().unwrap().min_gap * 1e9,
+        t.elapsed().as_secs_f64()
+    );
+    r
+}
+
+/// Largest |balance - initial| over the run relative to the largest |external work| (as
+/// tests/energy.rs).
+pub fn relative_balance_error(r: &cgcm::pulloff::PullOffResult) -> f64 {
+    let w = r
+        .curve
+        .samples
+        .iter()
+        .map(|s| s.energies.external_work.abs())
+        .fold(0.0, f64::max);
+    r.stats.max_balance_error / w
+}
+
+/// The energy balance of the initial state of a pull-off of `g` (static equilibrium: strain +
+/// adhesion, no kinetic energy or work) [J]; the recorded initial sample carries no energies.
+pub fn initial_balance(g: &SpatulaGeometry, settings: &PullOffSettings) -> f64 {
+    let m = static_spatula(g, settings.law, settings.moment).expect("initial equilibrium");
+    stored_energy(&m.model, &m.u0)
+}
+
+/// Largest |balance - b0| over the samples up to pull displacement `u_end`, relative to the
+/// largest |external work| of the whole run; `b0` from [`initial_balance`].
+pub fn relative_balance_error_until(r: &cgcm::pulloff::PullOffResult, b0: f64, u_end: f64) -> f64 {
+    let w = r
+        .curve
+        .samples
+        .iter()
+        .map(|s| s.energies.external_work.abs())
+        .fold(0.0, f64::max);
+    r.curve
+        .samples
+        .iter()
+        .skip(1)
+        .filter(|s| s.u <= u_end)
+        .map(|s| (s.energies.balance() - b0).abs())
+        .fold(0.0, f64::max)
+        / w
+}
+
+/// Every recorded sample finite (time, pull, force, gap, energies) and the pad never through the
+/// substrate (gap > 0).
+pub fn assert_finite_run(name: &str, r: &cgcm::pulloff::PullOffResult) {
+    for s in &r.curve.samples {
+        let e = s.energies;
+        assert!(
+            [
+                s.time,
+                s.u,
+                s.p,
+                s.min_gap,
+                e.kinetic,
+                e.strain,
+                e.adhesion,
+                e.external_work
+            ]
+            .iter()
+            .all(|x| x.is_finite()),
+            "{name}: non-finite sample at t = {:e}",
+            s.time
+        );
+        assert!(
+            s.min_gap > 0.0,
+            "{name}: the pad penetrates at u = {:e}",
+            s.u
+        );
+    }
+}

@@ -100,23 +100,6 @@ fn thick_pad_20nm() {
     traced_case("thick 20 nm", &g, HamakerLaw::PAPER);
 }
 
-// Goal: strong adhesion (10 A_H) and weak adhesion (0.1 A_H). With a linear law in A_H and a
-// deformable spatula P_max is not proportional to A_H, but it must grow with it.
-// Status: FAILS for 10 A_H (structured error): the continuation ends with StepTooSmall after
-// 14008 steps and 27 um of arc length at ds = 2 nm: past jump-off it wanders on the re-adhering
-// branch instead of stopping. Ignored; run with --ignored.
-#[test]
-#[ignore = "fails: 10 A_H continuation ends in StepTooSmall after 14008 steps, see the header"]
-fn strong_and_weak_adhesion() {
-    let strong = HamakerLaw {
-        hamaker: 10.0 * HamakerLaw::PAPER.hamaker,
-        ..HamakerLaw::PAPER
-    };
-    let weak = HamakerLaw {
-        hamaker: 0.1 * HamakerLaw::PAPER.hamaker,
-        ..HamakerLaw::PAPER
-    };
-    let (ps, _) = traced_case("strong 10 A_H", &coarse(), strong);
-    let (pw, _) = traced_case("weak 0.1 A_H", &coarse(), weak);
-    assert!(ps > pw * 5.0, "P_max strong {ps:e} vs weak {pw:e}");
-}
+// Strong and weak adhesion: tests/stability/adhesion_strength.rs, with the dynamic pull-off (the
+// continuation version ended in StepTooSmall after 14008 steps, wandering past jump-off on the
+// re-adhering branch).
