@@ -7,5 +7,6 @@ mod stability {
     pub mod near_contact;
     pub mod quasistatic_cases;
     pub mod ringing;
+    pub mod thin_pad;
     pub mod velocities;
 }

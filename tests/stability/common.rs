@@ -38,6 +38,15 @@ pub fn static_spatula(
         moment,
         ..PullOffSettings::default()
     };
+    static_spatula_with(g, &settings)
+}
+
+/// As [`static_spatula`] with the law, moment and Newton trust region (`max_newton_increment`)
+/// of `settings`.
+pub fn static_spatula_with(
+    g: &SpatulaGeometry,
+    settings: &PullOffSettings,
+) -> cgcm::Result<StaticSpatula> {
     let mesh = g.build()?;
     let constraints = (0..3)
         .map(|c| Constraint {
@@ -47,7 +56,7 @@ pub fn static_spatula(
         .collect();
     let effects: Vec<Box<dyn Effect>> = vec![
         Box::new(mesh.mesh.elastic_rod()),
-        Box::new(line_load_for(&mesh, &settings)?),
+        Box::new(line_load_for(&mesh, settings)?),
     ];
     let mut model = Model::new(mesh.mesh.nodes.clone(), effects, constraints)?;
     let mut st = StaticSettings {
@@ -257,7 +266,7 @@ pub fn relative_balance_error(r: &cgcm::pulloff::PullOffResult) -> f64 {
 /// The energy balance of the initial state of a pull-off of `g` (static equilibrium: strain +
 /// adhesion, no kinetic energy or work) [J]; the recorded initial sample carries no energies.
 pub fn initial_balance(g: &SpatulaGeometry, settings: &PullOffSettings) -> f64 {
-    let m = static_spatula(g, settings.law, settings.moment).expect("initial equilibrium");
+    let m = static_spatula_with(g, settings).expect("initial equilibrium");
     stored_energy(&m.model, &m.u0)
 }
 

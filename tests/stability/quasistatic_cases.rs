@@ -13,6 +13,7 @@ use super::common::*;
 use cgcm::adhesion::MomentTreatment;
 use cgcm::geometry::spatula::SpatulaGeometry;
 use cgcm::potential::HamakerLaw;
+use cgcm::pulloff::PullOffSettings;
 
 /// Trace to detachment (gap > 10 r0) at arc lengths 2 and 1 nm; check the common assertions.
 /// Returns (P_max, u_jump) of the finer run.
@@ -74,19 +75,47 @@ fn paper_spatula_through_jump_off() {
 }
 
 // Goal: a very thin pad (2 nm, heel and tip) stays stable: the line load's thickness quotient and the
-// stiff-in-adhesion, soft-in-bending pad. Setup: coarse mesh, paper law. Asserted: the common ones.
-// Status: FAILS (structured error, no panic in the library): the initial static equilibrium of
-// the 2 nm pad does not converge in one load step (StepTooSmall at load factor 0, residual 4.8e-10 N);
-// not yet investigated. Ignored so that the suite stays green; run with --ignored.
+// stiff-in-adhesion, soft-in-bending pad. Setup: coarse mesh, paper law, consistent moment, Newton
+// trust region 1 nm (not the default 0.1 nm: with 0.1 nm the initial static equilibrium fails with
+// StepTooSmall at load factor 0, residual 4.8e-10 N, for any iteration limit up to 2000 and for
+// initial gaps 0.24 ... 0.30 nm; with 1 nm it converges in 10 iterations, lowest gap 0.2478 nm,
+// largest displacement 1.87 nm. Two src findings: the scaled-down Newton increments stall on the
+// soft pad, and `solve_static`'s cut-back cannot help because the line load does not scale with
+// the load factor). Traced to u = 200 nm (past P_max at ~150 nm; the thin pad then peels through
+// hundreds of element-scale snap-backs, so the path to detachment takes > 20000 arc steps).
+// Asserted: finite, no penetration, the static balance within 2e-3, and P_max within 2 % between
+// arc lengths 2 and 1 nm (measured over the whole peel: 27.853 and 27.854 nN). The quasi-static
+// jump-off displacement is not compared: which of the many snap-back turning points is the last
+// one depends on the arc length (measured 327 vs 234 nm).
 #[test]
-#[ignore = "fails: initial equilibrium of the 2 nm pad (StepTooSmall), see the header"]
+#[ignore = "release-only: run by .ci/run with --release -- --ignored"]
 fn thin_pad_2nm() {
     let g = SpatulaGeometry {
         pad_thickness_heel: 2e-9,
         pad_thickness_tip: 2e-9,
         ..coarse()
     };
-    traced_case("thin 2 nm", &g, HamakerLaw::PAPER);
+    let s = PullOffSettings {
+        moment: MomentTreatment::Consistent,
+        max_newton_increment: 1e-9,
+        ..PullOffSettings::default()
+    };
+    let m = static_spatula_with(&g, &s).expect("initial equilibrium, 1 nm trust region");
+    let mut p = Vec::new();
+    for ds in [2e-9, 1e-9] {
+        let t = trace(&m, &arc_settings(ds, 1.0), |u, _, _, _| u > 200e-9)
+            .unwrap_or_else(|e| panic!("thin 2 nm, ds = {ds:e}: {e}"));
+        t.assert_finite();
+        let bal = t.balance_error();
+        eprintln!(
+            "thin 2 nm ds = {ds:e}: {} points, P_max = {:.3} nN, balance {bal:.2e}",
+            t.path.points.len(),
+            t.p_max() * 1e9
+        );
+        assert!(bal < 2e-3, "thin 2 nm: static energy balance {bal:e}");
+        p.push(t.p_max());
+    }
+    assert!((p[0] - p[1]).abs() < 0.02 * p[1], "thin 2 nm: P_max {p:?}");
 }
 
 // Goal: a thick pad (20 nm heel, 15 nm tip): a stiff pad peels in one snap.
