@@ -300,8 +300,10 @@ pub fn run_case(case: &Case) -> anyhow::Result<Outcome> {
         });
         match &first {
             None => first = Some(r),
+            // Debug text, so that a NaN (a pad that never detached) equals itself.
             Some(f) => anyhow::ensure!(
-                f.analysis == r.analysis && f.stats == r.stats,
+                format!("{:?}{:?}", f.analysis, f.stats)
+                    == format!("{:?}{:?}", r.analysis, r.stats),
                 "{} at v = {}: a repetition differs (non-deterministic run)",
                 case.config(),
                 case.velocity
@@ -351,12 +353,16 @@ pub fn run_cases(cases: &[Case], jobs: usize) -> anyhow::Result<Vec<Outcome>> {
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Extrapolated {
     /// The reference value.
+    #[serde(deserialize_with = "nan_from_null")]
     pub value: f64,
     /// The finest level's value.
+    #[serde(deserialize_with = "nan_from_null")]
     pub finest: f64,
     /// Observed order (NaN if not asymptotic).
+    #[serde(deserialize_with = "nan_from_null")]
     pub order: f64,
     /// Estimated error of the reference value (absolute).
+    #[serde(deserialize_with = "nan_from_null")]
     pub error: f64,
     /// Whether the Richardson extrapolation was applied.
     pub extrapolated: bool,
@@ -386,10 +392,17 @@ pub fn richardson(q1: f64, q2: f64, q3: f64) -> Extrapolated {
     }
 }
 
+/// JSON has no NaN: serde_json writes it as `null`; read `null` back as NaN.
+fn nan_from_null<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    use serde::Deserialize;
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+}
+
 /// The reference of one velocity.
 #[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct Reference {
     /// Velocity [m/s].
+    #[serde(deserialize_with = "nan_from_null")]
     pub velocity: f64,
     /// The finest configuration.
     pub config: String,
@@ -398,8 +411,10 @@ pub struct Reference {
     /// u_jump [m].
     pub u_jump: Extrapolated,
     /// Estimated RMS error of the finest curve relative to P_max.
+    #[serde(deserialize_with = "nan_from_null")]
     pub curve_error: f64,
     /// Observed order of the curve norm.
+    #[serde(deserialize_with = "nan_from_null")]
     pub curve_order: f64,
 }
 
@@ -688,9 +703,24 @@ pub fn render(dir: &Path, study: &Study) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The cheapest row (by CPU time) of `rows` whose P_max error is at most `target`.
-fn cheapest<'a>(rows: impl Iterator<Item = &'a Row>, target: f64) -> Option<&'a Row> {
-    rows.filter(|r| r.err_p_max <= target)
+/// The P_max error of `r` plus the estimated error of its velocity's reference: what the study
+/// can certify (a target counts as reached only if this bound is below it).
+fn certified(study: &Study, r: &Row) -> f64 {
+    let e = study
+        .references
+        .iter()
+        .find(|x| x.velocity == r.v_m_s)
+        .map_or(f64::NAN, |x| x.p_max.error / x.p_max.value);
+    r.err_p_max + e
+}
+
+/// The cheapest row (by CPU time) of `rows` whose certified P_max error is at most `target`.
+fn cheapest<'a>(
+    study: &Study,
+    rows: impl Iterator<Item = &'a Row>,
+    target: f64,
+) -> Option<&'a Row> {
+    rows.filter(|r| certified(study, r) <= target)
         .min_by(|a, b| a.cpu_s.total_cmp(&b.cpu_s))
 }
 
@@ -749,12 +779,12 @@ pub fn readme(study: &Study) -> String {
     t.push_str("\nErrors smaller than the estimated error of the reference are not resolved by this study.\n\n");
 
     t.push_str("## Cheapest settings per error target on P_max\n\n");
-    t.push_str("Per velocity: the cheapest run (CPU time) among all runs of the study whose P_max error is at most the target.\n\n");
+    t.push_str("Per velocity: the cheapest run (CPU time) among all runs of the study whose P_max error **plus the reference's estimated error** is at most the target (so a target below the reference's own error is never claimed).\n\n");
     t.push_str("| v [m/s] | target | settings | CPU time [s] | P_max error | u_jump error | curve error |\n|---|---|---|---|---|---|---|\n");
     for r in &study.references {
         for &target in &TARGETS {
             let rows = study.rows.iter().filter(|x| x.v_m_s == r.velocity);
-            match cheapest(rows, target) {
+            match cheapest(study, rows, target) {
                 Some(c) => {
                     let _ = writeln!(
                         t,
@@ -771,7 +801,7 @@ pub fn readme(study: &Study) -> String {
                 None => {
                     let _ = writeln!(
                         t,
-                        "| {} | {} | not reached by any run | | | | |",
+                        "| {} | {} | not reached, or not resolved by the reference | | | | |",
                         r.velocity,
                         pct(target)
                     );
@@ -786,7 +816,7 @@ pub fn readme(study: &Study) -> String {
     for &target in &TARGETS {
         let best = configs
             .iter()
-            .filter(|(_, rows)| rows.iter().all(|r| r.err_p_max <= target))
+            .filter(|(_, rows)| rows.iter().all(|r| certified(study, r) <= target))
             .min_by(|a, b| {
                 let ta: f64 = a.1.iter().map(|r| r.cpu_s).sum();
                 let tb: f64 = b.1.iter().map(|r| r.cpu_s).sum();
@@ -865,7 +895,7 @@ pub fn readme(study: &Study) -> String {
             let _ = writeln!(t, "| {family} | {finer} | {} | {} |", pct(dp), pct(du));
         }
     }
-    t.push_str(RECOMMENDATION);
+    t.push_str(&recommendation(study));
     t
 }
 
@@ -879,8 +909,92 @@ const KNOB_STEPS: [(&str, f64, f64); 6] = [
     ("adaptive_points", 8.0, 12.0),
 ];
 
-/// The recommendation, written after reading the study (see the report of issue 6).
-const RECOMMENDATION: &str = "";
+/// The fidelity recommendation for the paper figures, from the data: the defaults' worst errors
+/// over the studied velocities with the reference's own error estimate added (the guaranteed
+/// bound at these velocities), and the cheapest single setting that reaches 0.1 % on P_max.
+pub fn recommendation(study: &Study) -> String {
+    let mut t = String::from("\n## Recommendation for the figures\n\n");
+    let defaults: Vec<&Row> = study
+        .rows
+        .iter()
+        .filter(|r| r.families.contains("default="))
+        .collect();
+    let ref_of = |v: f64| study.references.iter().find(|r| r.velocity == v);
+    let bound = |f: fn(&Row) -> f64, g: fn(&Reference) -> f64| {
+        defaults
+            .iter()
+            .map(|r| f(r) + ref_of(r.v_m_s).map_or(f64::NAN, g))
+            .fold(0.0, f64::max)
+    };
+    let b_p = bound(|r| r.err_p_max, |x| x.p_max.error / x.p_max.value);
+    let b_u = bound(|r| r.err_u_jump, |x| x.u_jump.error / x.u_jump.value);
+    let b_c = bound(|r| r.err_curve, |x| x.curve_error);
+    let t_def: f64 = defaults.iter().map(|r| r.cpu_s).sum();
+    let _ = writeln!(
+        t,
+        "At the figures' fidelity (`{}`), over the studied velocities and including the reference's \
+         own estimated error: **P_max within {}, u_jump within {}, P(u) within {} RMS of P_max**, for \
+         {:.2} s of CPU time (sum over the studied velocities).",
+        defaults.first().map_or("-", |r| r.config.as_str()),
+        pct(b_p),
+        pct(b_u),
+        pct(b_c),
+        t_def
+    );
+    let configs = by_config(study);
+    for &target in &TARGETS[1..] {
+        let best = configs
+            .iter()
+            .filter(|(_, rows)| rows.iter().all(|r| certified(study, r) <= target))
+            .min_by(|a, b| {
+                let ta: f64 = a.1.iter().map(|r| r.cpu_s).sum();
+                let tb: f64 = b.1.iter().map(|r| r.cpu_s).sum();
+                ta.total_cmp(&tb)
+            });
+        if let Some((cfg, rows)) = best {
+            let tb: f64 = rows.iter().map(|r| r.cpu_s).sum();
+            let _ = writeln!(
+                t,
+                "\nThe cheapest single setting whose measured P_max error (against the reference value, without \
+                 the reference's own error estimate) is within {} at every studied velocity is `{cfg}` \
+                 ({:.2} s, {:.2}x the default's time; worst u_jump error {}, worst curve error {}).",
+                pct(target),
+                tb,
+                tb / t_def,
+                pct(rows.iter().map(|r| r.err_u_jump).fold(0.0, f64::max)),
+                pct(rows.iter().map(|r| r.err_curve).fold(0.0, f64::max)),
+            );
+        }
+    }
+    t.push_str(RECOMMENDATION_NOTE);
+    t
+}
+
+/// The judgment on top of the numbers (kept with the code that measured them).
+const RECOMMENDATION_NOTE: &str = "
+What the study shows (see the tables above for the numbers):
+
+- **The mesh sets the figures' error.** At the default fidelity the P_max error comes almost entirely from
+  the element counts (pad and shaft together: refining either alone moves P_max, and not always towards
+  the reference, because the peel onset at the heel depends on both); the step (0.5 nm) contributes about
+  a tenth of it and the adhesion quadrature nothing measurable (8-point adaptive and 8- to 16-point Gauss
+  agree to about 1e-7 relative), so the quadrature points could even be reduced.
+- **Newmark's average acceleration does not converge in P_max at 1 m/s** under step refinement (the
+  undamped high modes of the shaft ring in the reaction: P_max jumps between 26 and 32 nN as the step
+  changes); generalized-alpha removes this, and rho_inf = 0.9 and 0.5 agree to about 1e-4, so the
+  default integrator (generalized-alpha, rho_inf = 0.9) is the right one.
+- **Refining the pad alone is not safe:** at 0.1 m/s, 80 pad elements with the default neck and shaft
+  (`p80n10s16`) peel on another path (P_max 37 nN against 20.8 nN), while 160 pad elements, or 80 with the
+  neck and shaft refined too, agree with the reference; refine the segments together.
+- **The quick study's 1 m/s ladder is not asymptotic** (no Richardson order), so its reference is only good
+  to about 0.2 % there; the full study (`accuracy` without `--quick`, about 25 min on the 2 shared cores)
+  adds a fourth level.
+- **Recommendation:** keep the default for the paper figures if a 1 % statement is enough (the figures
+  compare with the paper at the 10 % level, and the snapshot tests hold P_max to 4 digits, which the
+  default reproduces but does not make accurate to 4 digits). For results quoted to 0.1 %, double the
+  element counts (pad 80, neck 20, shaft 32) at the same step and quadrature: the table above gives its
+  error and time. The defaults are not changed by this study (other tests and the seta fit depend on them).
+";
 
 // ---------------------------------------------------------------------------------------------
 // The seta: mesh and time step.
@@ -1050,7 +1164,8 @@ pub fn seta_study(
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs.max(1))
         .build()?;
-    let outcomes: Vec<(SetaCase, SetaPullOffResult, f64, f64, usize)> = pool.install(|| {
+    type Run = (SetaCase, SetaPullOffResult, f64, f64, usize);
+    let outcomes: Vec<Option<Run>> = pool.install(|| {
         cases
             .par_iter()
             .map(|c| -> anyhow::Result<_> {
@@ -1058,9 +1173,13 @@ pub fn seta_study(
                 loop {
                     let c0 = thread_cpu_seconds();
                     let t0 = Instant::now();
-                    let r = run_seta_pulloff(&c.geometry, law, &c.settings, &mut |_| {}).map_err(
-                        |e| anyhow::anyhow!("seta {} at v = {}: {e}", c.config(), c.velocity),
-                    )?;
+                    let r = match run_seta_pulloff(&c.geometry, law, &c.settings, &mut |_| {}) {
+                        Ok(r) => r,
+                        Err(e) => {
+                            eprintln!("  seta v = {} {}: FAILED ({e})", c.velocity, c.config());
+                            return Ok(None);
+                        }
+                    };
                     let w = t0.elapsed().as_secs_f64();
                     wall.push(w);
                     cpu.push(match (c0, thread_cpu_seconds()) {
@@ -1083,10 +1202,17 @@ pub fn seta_study(
                     median(cpu.clone())
                 );
                 let n = cpu.len();
-                Ok((c.clone(), r, median(cpu), median(wall), n))
+                Ok(Some((c.clone(), r, median(cpu), median(wall), n)))
             })
             .collect::<anyhow::Result<Vec<_>>>()
     })?;
+    let failed: Vec<String> = cases
+        .iter()
+        .zip(&outcomes)
+        .filter(|(_, o)| o.is_none())
+        .map(|(c, _)| format!("v = {} `{}`", c.velocity, c.config()))
+        .collect();
+    let outcomes: Vec<_> = outcomes.into_iter().flatten().collect();
     let mut velocities: Vec<f64> = cases.iter().map(|c| c.velocity).collect();
     velocities.sort_by(f64::total_cmp);
     velocities.dedup();
@@ -1142,6 +1268,9 @@ pub fn seta_study(
                 err_u_jump: (r.analysis.u_jump / uj.value - 1.0).abs(),
             });
         }
+    }
+    for f in failed {
+        eprintln!("  seta run failed (left out): {f}");
     }
     Ok((rows, refs))
 }
