@@ -17,7 +17,8 @@ use cgcm::pulloff::PullOffSettings;
 // P_max within 3 % of the quasi-static P_max 27.85 nN of the continuation (measured 28.32 nN,
 // +1.7 %: at 0.1 m/s the rate effect is 1 ... 3 % on this mesh, velocities.rs). Not asserted, and
 // unstable: with 1 nm per step the run detaches too but P_max is 31.12 nN (+12 %) and the balance
-// error 2030x the work, from a step ending in the wall.
+// error 2030x the work (first above 5 % at u = 211 nm, lowest recorded gap 0.239 nm; the spike's
+// step was not isolated).
 #[test]
 fn thin_pad_2nm_dynamic_pull_off() {
     let g = SpatulaGeometry {

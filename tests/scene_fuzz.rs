@@ -1,0 +1,223 @@
+//! Scene fuzzing (issue 7, input validation): random mutations of small valid scenes must parse,
+//! validate, build and (static scenes) run, or fail with an `Err`; never panic.
+//!
+//! Setup: the small static beam scene of tests/scene.rs (4 quadratic elements, 2 load steps) and
+//! its dynamic counterpart. A mutation replaces one or two numeric literals by a random value from
+//! the classes that break rules (NaN, +-inf, zero, negative, 1e+-300, small or large integers,
+//! random finite values) and/or drops one `key = value` line. Asserted: no panic anywhere (proptest
+//! reports a panic as a failure with the mutated scene); the originals run (so the mutations start
+//! from scenes that work). The dynamic scene is parsed, validated and built but not run: a valid
+//! but tiny `dt` (say 1e-300 s) makes a legitimately endless run, and the scene has no step budget
+//! to bound it (a `max_steps` rule would let the fuzz run dynamic scenes too). 64 cases, a few
+//! seconds.
+use cgcm::scene::{run, Scene};
+use proptest::prelude::*;
+
+const STATIC: &str = r#"
+title = "fuzz static"
+
+[[segments]]
+name = "beam"
+points = [[0.0, 0.0], [1.0, 0.0]]
+elements = 4
+order = 2
+material = { youngs_modulus = 1e9, poisson_ratio = 0.3, density = 1000.0 }
+section.start = { shape = "rectangle", width = 0.01, thickness = 0.01 }
+
+[[probes]]
+name = "root"
+point = [0.0, 0.0]
+
+[[probes]]
+name = "tip"
+point = [1.0, 0.0]
+
+[[supports]]
+at = "root"
+kind = "clamped"
+
+[[loads]]
+at = "tip"
+force = [0.0, -1.0]
+
+[analysis]
+kind = "static"
+steps = 2
+"#;
+
+const DYNAMIC: &str = r#"
+title = "fuzz dynamic"
+
+[[segments]]
+name = "beam"
+points = [[0.0, 0.0], [1.0, 0.0]]
+elements = 4
+material = { youngs_modulus = 1e9, poisson_ratio = 0.3, density = 1000.0 }
+section.start = { shape = "rectangle", width = 0.01, thickness = 0.01 }
+
+[[probes]]
+name = "root"
+point = [0.0, 0.0]
+
+[[probes]]
+name = "tip"
+point = [1.0, 0.0]
+
+[[supports]]
+at = "root"
+kind = "clamped"
+
+[[prescribed]]
+at = "tip"
+component = "y"
+velocity = 0.1
+ramp_distance = 0.01
+
+[effects]
+inertia = true
+damping = { c_s = 1e-4 }
+
+[analysis]
+kind = "dynamic"
+dt = 1e-3
+end_displacement = { probe = "tip", value = 0.01 }
+"#;
+
+/// Byte ranges of the numeric literals of `text` (a digit, or a sign before a digit, not inside a
+/// word or a string).
+fn number_spans(text: &str) -> Vec<(usize, usize)> {
+    let b = text.as_bytes();
+    let (mut spans, mut i, mut in_string) = (Vec::new(), 0, false);
+    while i < b.len() {
+        let c = b[i];
+        if c == b'"' {
+            in_string = !in_string;
+            i += 1;
+            continue;
+        }
+        let starts =
+            c.is_ascii_digit() || (c == b'-' && b.get(i + 1).is_some_and(u8::is_ascii_digit));
+        let after_word = i > 0 && (b[i - 1].is_ascii_alphanumeric() || b[i - 1] == b'_');
+        if !in_string && starts && !after_word {
+            let s = i;
+            i += 1;
+            while i < b.len()
+                && (b[i].is_ascii_digit()
+                    || b[i] == b'.'
+                    || b[i] == b'e'
+                    || b[i] == b'E'
+                    || ((b[i] == b'-' || b[i] == b'+') && (b[i - 1] == b'e' || b[i - 1] == b'E')))
+            {
+                i += 1;
+            }
+            spans.push((s, i));
+        } else {
+            i += 1;
+        }
+    }
+    spans
+}
+
+/// A replacement literal: the rule-breaking classes and random finite values.
+fn value() -> impl Strategy<Value = String> {
+    prop_oneof![
+        Just("nan".to_string()),
+        Just("inf".to_string()),
+        Just("-inf".to_string()),
+        Just("0.0".to_string()),
+        Just("0".to_string()),
+        Just("-1.0".to_string()),
+        Just("-3".to_string()),
+        Just("1e300".to_string()),
+        Just("-1e300".to_string()),
+        Just("1e-300".to_string()),
+        Just("7".to_string()),
+        (-1e12f64..1e12).prop_map(|x| format!("{x:e}")),
+        (-3.0f64..3.0).prop_map(|x| format!("{x:?}")),
+    ]
+}
+
+/// A mutation: up to two literals replaced (index, value) and optionally one `key = value` line
+/// dropped.
+fn mutation() -> impl Strategy<Value = (bool, Vec<(usize, String)>, Option<usize>)> {
+    (
+        any::<bool>(),
+        prop::collection::vec((any::<usize>(), value()), 0..=2),
+        prop::option::of(any::<usize>()),
+    )
+}
+
+fn mutate(text: &str, numbers: &[(usize, String)], drop: Option<usize>) -> String {
+    let spans = number_spans(text);
+    let mut chosen: Vec<(usize, usize, &str)> = numbers
+        .iter()
+        .map(|(k, v)| {
+            let (s, e) = spans[k % spans.len()];
+            (s, e, v.as_str())
+        })
+        .collect();
+    chosen.sort_by_key(|c| std::cmp::Reverse(c.0));
+    chosen.dedup_by_key(|c| c.0);
+    let mut out = text.to_string();
+    for (s, e, v) in chosen {
+        out.replace_range(s..e, v);
+    }
+    if let Some(d) = drop {
+        let lines: Vec<&str> = out.lines().collect();
+        let keyed: Vec<usize> = (0..lines.len())
+            .filter(|&i| lines[i].contains(" = "))
+            .collect();
+        let gone = keyed[d % keyed.len()];
+        out = lines
+            .iter()
+            .enumerate()
+            .filter(|&(i, _)| i != gone)
+            .map(|(_, l)| *l)
+            .collect::<Vec<_>>()
+            .join("\n");
+    }
+    out
+}
+
+/// Parse, validate, build and (if `execute`) run; any `Err` on the way is a clean failure.
+fn exercise(text: &str, execute: bool) {
+    let Ok(scene) = Scene::from_toml_str(text) else {
+        return;
+    };
+    if scene.validate().is_err() {
+        return;
+    }
+    let Ok(mut built) = scene.build() else {
+        return;
+    };
+    if execute {
+        let _ = run(&mut built);
+    }
+}
+
+#[test]
+fn the_unmutated_scenes_work() {
+    for (name, text, execute) in [("static", STATIC, true), ("dynamic", DYNAMIC, false)] {
+        let scene = Scene::from_toml_str(text).unwrap_or_else(|e| panic!("{name}: {e}"));
+        scene.validate().unwrap_or_else(|e| panic!("{name}: {e}"));
+        let mut built = scene.build().unwrap_or_else(|e| panic!("{name}: {e}"));
+        if execute {
+            assert!(run(&mut built).is_ok(), "{name}: run failed");
+        }
+        assert!(
+            number_spans(text).len() > 10,
+            "{name}: too few literals to mutate"
+        );
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+
+    // A mutated scene runs or fails cleanly (a panic fails the property).
+    #[test]
+    fn mutated_scenes_never_panic((dynamic, numbers, drop) in mutation()) {
+        let (base, execute) = if dynamic { (DYNAMIC, false) } else { (STATIC, true) };
+        exercise(&mutate(base, &numbers, drop), execute);
+    }
+}
