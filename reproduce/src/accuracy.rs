@@ -945,7 +945,7 @@ pub fn recommendation(study: &Study) -> String {
     for &target in &TARGETS[1..] {
         let best = configs
             .iter()
-            .filter(|(_, rows)| rows.iter().all(|r| certified(study, r) <= target))
+            .filter(|(_, rows)| rows.iter().all(|r| r.err_p_max <= target))
             .min_by(|a, b| {
                 let ta: f64 = a.1.iter().map(|r| r.cpu_s).sum();
                 let tb: f64 = b.1.iter().map(|r| r.cpu_s).sum();
