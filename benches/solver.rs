@@ -221,7 +221,7 @@ fn runs(c: &mut Criterion) {
         shaft_elements: 4,
         ..SpatulaGeometry::default()
     };
-    let velocities = [1.0, 0.8, 0.6, 0.5];
+    let velocities = [1.0, 0.8];
     let run = |v: f64| {
         let s = PullOffSettings {
             velocity: v,
@@ -230,8 +230,9 @@ fn runs(c: &mut Criterion) {
         run_pulloff(&coarse, &s, &mut |_| {}).unwrap().analysis
     };
     let mut g = c.benchmark_group("sweep");
-    g.sample_size(10).measurement_time(Duration::from_secs(10));
-    for n in [1, 2, 4] {
+    g.sample_size(10).measurement_time(Duration::from_secs(20));
+    // Two velocities: on the two cores of the development machine parallel can at most halve it.
+    for n in [1, 2] {
         let vs = &velocities[..n];
         g.bench_with_input(BenchmarkId::new("serial", n), &n, |b, _| {
             b.iter(|| vs.iter().map(|&v| run(v)).collect::<Vec<_>>())
