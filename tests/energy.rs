@@ -9,6 +9,7 @@
 use cgcm::adhesion::MomentTreatment;
 use cgcm::geometry::spatula::SpatulaGeometry;
 use cgcm::pulloff::{run_pulloff, PullOffResult, PullOffSettings};
+use cgcm::solve::Integrator;
 
 fn run(damping_ratio: f64, max_step: f64, end: f64) -> PullOffResult {
     let geometry = SpatulaGeometry {
@@ -26,6 +27,10 @@ fn run(damping_ratio: f64, max_step: f64, end: f64) -> PullOffResult {
         max_displacement_step: max_step,
         ..PullOffSettings::default()
     };
+    // Newmark's average acceleration, whose energy behaviour is what these tests check (the
+    // figures' default, generalized-alpha, dissipates the unresolved modes by design).
+    let mut settings = settings;
+    settings.dynamics.integrator = Integrator::default();
     run_pulloff(&geometry, &settings, &mut |_| {}).unwrap()
 }
 
