@@ -13,11 +13,15 @@
 //! Damping is stiffness-proportional Rayleigh damping, `c_m = 0` and `c_s = 2 zeta / omega_1` with
 //! `zeta = 5 %` of the first mode; `omega_1` comes from a modal analysis with the boundary
 //! conditions of the calibration in [`crate::geometry::seta`] (stalk top clamped, tips free), so a
-//! calibrated geometry gives the paper's 2.29e5 rad/s and `c_s = 0.437 us`. Newmark's average
-//! acceleration with the consistent mass (paper Sec. 4-5) integrates the motion.
+//! calibrated geometry gives the paper's 2.29e5 rad/s and `c_s = 0.437 us`. The motion is
+//! integrated with the consistent mass (paper Sec. 4-5) by generalized-alpha with
+//! `rho_inf = 0.5` instead of the paper's Newmark (see [`SetaPullOffSettings::default`]).
 //!
 //! Tips detach one by one: a tip whose normal displacement reaches the law's `u_jump(u_dot)` in an
-//! accepted step lets go for good ([`SpatulaTipLaw`] commits it). The run continues past the last
+//! accepted step lets go for good ([`SpatulaTipLaw`] commits it). The jump-off is evaluated at the
+//! tip's rate of the last accepted state ([`JumpOffRate::Committed`]; the force takes the current
+//! rate): with the current rate the jump-off moves with the Newton iterate at small steps and a tip
+//! hovering at its jump-off stalls the run (see [`JumpOffRate`]). The run continues past the last
 //! detachment to `end_displacement` (paper Fig. 4 shows the seta to u = 30 um), so the free seta's
 //! damped ringing is part of the record. Jump-off is data: [`SetaPullOffCurve::analyse`] gives
 //! `P_max`, where it occurs, the detach events and `u_jump`, the pull displacement at which the last
@@ -25,14 +29,15 @@
 //!
 //! Units: SI (m, N, s).
 
+use crate::adhesion::tip_law::JumpOffRate;
 use crate::adhesion::{SpatulaLaw, SpatulaTipLaw, TipNode};
 use crate::geometry::seta::{
     first_frequency, stiffness_damping_coefficient, Seta, SetaGeometry, TipSupport,
 };
 use crate::model::{dof, Constraint, Effect, Model, Motion};
 use crate::solve::{
-    solve_static, Control, DynamicSettings, Dynamics, NewtonSettings, Observer, RunStats,
-    StaticSettings, StepRecord,
+    solve_static, Control, DynamicSettings, Dynamics, Integrator, NewtonSettings, Observer,
+    RunStats, StaticSettings, StepRecord,
 };
 use crate::{Error, Result};
 
@@ -66,6 +71,16 @@ impl Default for SetaPullOffSettings {
             damping_ratio: crate::geometry::seta::DAMPING_RATIO_PAPER,
             max_displacement_step: 20e-9,
             dynamics: DynamicSettings {
+                // Generalized-alpha with rho_inf = 0.5 rather than Newmark's average acceleration
+                // (the spatula, src/pulloff.rs, uses 0.9 for the same reason): the trapezoidal
+                // rule is not L-stable, so the stiff, heavily overdamped modes (zeta = c_s omega
+                // / 2 >> 1) and the tips' snap modes that a tip release excites ring at the
+                // Nyquist frequency instead of decaying, and the reaction P carries that ringing
+                // (measured with Newmark: P alternating between 0 and 1.5 uN step by step after a
+                // detachment at 0.1 m/s, then a blow-up; with rho_inf = 0.9 the ringing after a
+                // snap at 0.01 m/s, dt = 1 us, stalled the step control at 13.3 um). The seta's
+                // resolved motion (omega_1 dt <= 0.23) loses little to rho_inf = 0.5.
+                integrator: Integrator::GeneralizedAlpha { rho_inf: 0.5 },
                 dt_initial: 1e-9,
                 dt_max: 1e-6,
                 dt_min: 1e-16,
@@ -244,6 +259,8 @@ struct Recorder<'a> {
     law: &'a SpatulaLaw,
     top_y: usize,
     attached: Vec<bool>,
+    /// Per tip: the rate of the last accepted state (the law's rate argument).
+    rate: Vec<f64>,
     samples: Vec<SetaSample>,
     detachments: Vec<DetachEvent>,
     snapshot_targets: Vec<f64>,
@@ -255,10 +272,11 @@ struct Recorder<'a> {
 impl Recorder<'_> {
     fn tip_state(&self, u: &[f64], v: &[f64]) -> (f64, f64) {
         let (mut force, mut max_u) = (0.0, 0.0f64);
-        for (&n, &a) in self.seta.tip_nodes.iter().zip(&self.attached) {
+        for (i, (&n, &a)) in self.seta.tip_nodes.iter().zip(&self.attached).enumerate() {
             if a {
                 let d = dof(n, 1);
-                force += self.seta.group_size * self.law.eval(u[d], v[d]).p;
+                let uj = self.law.u_jump(self.rate[i]).0;
+                force += self.seta.group_size * self.law.eval_with_jump_at(u[d], v[d], uj).p;
                 max_u = max_u.max(u[d]);
             }
         }
@@ -316,10 +334,11 @@ impl Observer for Recorder<'_> {
     ) -> Control {
         let u_pull = u[self.top_y];
         // The tip law's commit rule on the same accepted state (SpatulaTipLaw::commit ran just
-        // before this call), to know which tip let go.
+        // before this call), to know which tip let go: u_jump at the rate the step used.
+        let (tip_force, max_tip_u) = self.tip_state(u, v);
         for (i, &n) in self.seta.tip_nodes.iter().enumerate() {
             let d = dof(n, 1);
-            if self.attached[i] && u[d] >= self.law.u_jump(v[d]).0 {
+            if self.attached[i] && u[d] >= self.law.u_jump(self.rate[i]).0 {
                 self.attached[i] = false;
                 self.detachments.push(DetachEvent {
                     tip: i,
@@ -331,7 +350,9 @@ impl Observer for Recorder<'_> {
                 });
             }
         }
-        let (tip_force, max_tip_u) = self.tip_state(u, v);
+        for (i, &n) in self.seta.tip_nodes.iter().enumerate() {
+            self.rate[i] = v[dof(n, 1)];
+        }
         self.samples.push(SetaSample {
             time: rec.time,
             u: u_pull,
@@ -390,7 +411,8 @@ pub fn run_seta_pulloff(
             u0: 0.0, // the seta starts undeformed on the substrate
         })
         .collect();
-    let tip_law = SpatulaTipLaw::new(tips, law.clone(), seta.group_size)?;
+    let tip_law = SpatulaTipLaw::new(tips, law.clone(), seta.group_size)?
+        .with_jump_off_rate(JumpOffRate::Committed);
     let effects: Vec<Box<dyn Effect>> = vec![Box::new(seta.mesh.elastic_rod()), Box::new(tip_law)];
     let mut model = Model::new(seta.mesh.nodes.clone(), effects, constraints)?;
 
@@ -429,6 +451,7 @@ pub fn run_seta_pulloff(
         law,
         top_y,
         attached: vec![true; seta.tip_nodes.len()],
+        rate: vec![0.0; seta.tip_nodes.len()],
         samples: Vec::new(),
         detachments: Vec::new(),
         snapshot_targets: settings.snapshots.clone(),

@@ -216,11 +216,22 @@ impl SpatulaLaw {
 
     /// The law of one spatula at displacement `u` [m] and rate `v` [m/s], with its derivatives.
     pub fn eval(&self, u: f64, v: f64) -> LawValue {
+        self.eval_cut(u, v, None)
+    }
+
+    /// The law at `(u, v)` with its jump-off at `u_jump` [m] instead of `u_jump(v)`: `P = 0` for
+    /// `u >= u_jump`; below, the law at `(u, v)`, held at its value at `u_jump(v)` where
+    /// `u_jump(v) <= u < u_jump` (piecewise form; the polynomial form is continued).
+    pub fn eval_with_jump_at(&self, u: f64, v: f64, u_jump: f64) -> LawValue {
+        self.eval_cut(u, v, Some(u_jump))
+    }
+
+    fn eval_cut(&self, u: f64, v: f64, cut: Option<f64>) -> LawValue {
         if let Some(p) = &self.piecewise {
-            return p.eval(u, v);
+            return p.eval(u, v, cut);
         }
         let (eta, deta) = self.eta(v);
-        let u_jump = self.u_ref * Self::poly_eta(&self.jump_coef, eta).0;
+        let u_jump = cut.unwrap_or_else(|| self.u_ref * Self::poly_eta(&self.jump_coef, eta).0);
         if u >= u_jump {
             return LawValue {
                 p: 0.0,
@@ -587,6 +598,25 @@ pub struct TipNode {
     pub u0: f64,
 }
 
+/// Which rate a tip's jump-off `u_jump(u_dot)` is evaluated at (the force `P(u, u_dot)` always
+/// takes the current rate).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum JumpOffRate {
+    /// The current rate `u_dot` (default).
+    Current,
+    /// The rate of the last accepted state, held during a step, so the jump-off sits at a fixed
+    /// `u` within a Newton solve. With the current rate, `u_dot = v* + c_v (u - u*)` with
+    /// `c_v = gamma / (beta dt)` makes `u_jump(u_dot)` sweep the data's spread of u_jump while `u`
+    /// changes by `(rate range) / c_v`, so at small steps Newton cannot settle a tip hovering at
+    /// its jump-off (measured on the seta at 0.01 m/s: steps shrinking to 1e-11 s without end).
+    /// Lagging the whole rate argument instead makes the law's rate part an explicit damper, which
+    /// is unstable above `dt ~ 2 m_tip / (N dP/du_dot)` (measured: steps stalling at 0.1 m/s); so
+    /// only the jump-off lags, by one step. Between the current and the lagged jump-off the force
+    /// is held at its value at the current rate's jump-off.
+    Committed,
+}
+
 /// The spatula law on the tips of a seta model (see the module docs): an [`Effect`].
 #[derive(Debug, Clone)]
 pub struct SpatulaTipLaw {
@@ -595,6 +625,9 @@ pub struct SpatulaTipLaw {
     group_size: f64,
     attached: Vec<bool>,
     detached_at: Vec<Option<f64>>,
+    jump_rate: JumpOffRate,
+    /// Per tip: the rate of the last accepted state (0 at the start: the seta starts at rest).
+    committed_rate: Vec<f64>,
 }
 
 impl SpatulaTipLaw {
@@ -632,7 +665,33 @@ impl SpatulaTipLaw {
             group_size,
             attached: vec![true; n],
             detached_at: vec![None; n],
+            jump_rate: JumpOffRate::Current,
+            committed_rate: vec![0.0; n],
         })
+    }
+
+    /// The same law with the jump-off evaluated at `rate` ([`JumpOffRate`]).
+    pub fn with_jump_off_rate(mut self, rate: JumpOffRate) -> Self {
+        self.jump_rate = rate;
+        self
+    }
+
+    /// The jump-off rate in use.
+    pub fn jump_off_rate(&self) -> JumpOffRate {
+        self.jump_rate
+    }
+
+    /// The law of tip `i` (its own attached state not checked) at `s`.
+    fn tip_value(&self, i: usize, s: &State) -> LawValue {
+        let t = &self.tips[i];
+        let (u, v) = (s.u[t.normal_dof] - t.u0, s.v[t.normal_dof]);
+        match self.jump_rate {
+            JumpOffRate::Current => self.law.eval(u, v),
+            JumpOffRate::Committed => {
+                let uj = self.law.u_jump(self.committed_rate[i]).0;
+                self.law.eval_with_jump_at(u, v, uj)
+            }
+        }
     }
 
     /// The tips.
@@ -671,9 +730,10 @@ impl SpatulaTipLaw {
         self.tips
             .iter()
             .zip(&self.attached)
-            .map(|(t, &a)| {
+            .enumerate()
+            .map(|(i, (_, &a))| {
                 if a {
-                    self.group_size * self.law.eval(s.u[t.normal_dof] - t.u0, s.v[t.normal_dof]).p
+                    self.group_size * self.tip_value(i, s).p
                 } else {
                     0.0
                 }
@@ -692,12 +752,12 @@ impl Effect for SpatulaTipLaw {
     }
 
     fn assemble(&self, s: &State, r: &mut [f64], mut k: Option<&mut MatrixSink>) -> Result<()> {
-        for (t, &a) in self.tips.iter().zip(&self.attached) {
+        for (i, (t, &a)) in self.tips.iter().zip(&self.attached).enumerate() {
             if !a {
                 continue;
             }
             let d = t.normal_dof;
-            let lv = self.law.eval(s.u[d] - t.u0, s.v[d]);
+            let lv = self.tip_value(i, s);
             r[d] += self.group_size * lv.p;
             if let Some(k) = k.as_deref_mut() {
                 k.add(d, d, self.group_size * (lv.dp_du + s.c_v * lv.dp_dv));
@@ -715,15 +775,17 @@ impl Effect for SpatulaTipLaw {
     }
 
     fn commit(&mut self, s: &State) {
-        for (i, t) in self.tips.iter().enumerate() {
+        for i in 0..self.tips.len() {
+            let d = self.tips[i].normal_dof;
             if self.attached[i] {
-                let d = t.normal_dof;
-                let (uj, _) = self.law.u_jump(s.v[d]);
-                if s.u[d] - t.u0 >= uj {
+                // the jump-off the accepted step was solved with
+                let uj = self.tip_value(i, s).u_jump;
+                if s.u[d] - self.tips[i].u0 >= uj {
                     self.attached[i] = false;
                     self.detached_at[i] = Some(s.time);
                 }
             }
+            self.committed_rate[i] = s.v[d];
         }
     }
 

@@ -220,9 +220,12 @@ impl PiecewiseLaw {
         (self.velocities[0], *self.velocities.last().unwrap())
     }
 
-    pub(super) fn eval(&self, u: f64, v: f64) -> super::LawValue {
+    /// The law at `(u, v)`; `cut` replaces the jump-off `u_jump(v)` (see
+    /// [`SpatulaLaw::eval_with_jump_at`]).
+    pub(super) fn eval(&self, u: f64, v: f64, cut: Option<f64>) -> super::LawValue {
         let (k, t, dt) = self.locate(v);
-        let (uj, _) = Self::lerp(&self.u_jump, k, t, dt);
+        let (uj_v, _) = Self::lerp(&self.u_jump, k, t, dt);
+        let uj = cut.unwrap_or(uj_v);
         if u >= uj {
             return super::LawValue {
                 p: 0.0,
@@ -258,13 +261,16 @@ impl PiecewiseLaw {
         }
         let (xi, dxi_du, dxi_dv) = if u <= up {
             (u / up, 1.0 / up, -u * dup / (up * up))
-        } else {
-            let span = uj - up;
+        } else if u < uj_v {
+            let span = uj_v - up;
             (
                 1.0 + (u - up) / span,
                 1.0 / span,
                 (-dup * span - (u - up) * (duj - dup)) / (span * span),
             )
+        } else {
+            // past this rate's jump-off but before the given cut: held at xi = 2
+            (2.0, 0.0, 0.0)
         };
         let (s, ds) = self.spline(&c, xi);
         let (sv, _) = self.spline(&dc, xi);
