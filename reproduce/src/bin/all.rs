@@ -8,6 +8,9 @@ const FIGURES: &[&str] = &[
     "verify_rod",
     "fig2",
     "fig3",
+    "fig1",
+    "fig4",
+    "fig5",
     "quasistatic",
 ];
 

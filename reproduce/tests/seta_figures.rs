@@ -1,0 +1,198 @@
+//! Snapshot tests of the paper's Fig. 4 and 5 (the seta pull-off) and of the spatula law fitted for
+//! them: they recompute the figure data through the same code path as
+//! `cargo run -p reproduce --bin fig5` (and `fig4`), assert the headline numbers, check that the
+//! committed `figures/fig5/pmax.csv` is the regenerated one, and hold the data in insta snapshots
+//! rounded to significant digits (so round-off does not flap them) with the work done (steps,
+//! rejected steps, Newton iterations), so an algorithmic change shows in review.
+
+use reproduce::output::{figures_dir, sig};
+use reproduce::seta;
+use std::fmt::Write;
+
+fn read_csv(path: &std::path::Path) -> Vec<Vec<f64>> {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    text.lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect()
+}
+
+// Goal: Fig. 5 (seta pull-off at the paper's seven velocities), Fig. 4's shapes, and the spatula
+// law they use.
+// Setup: the Fig. 3 data committed in figures/fig3 (read by reproduce::seta::read_spatula_curves),
+// the piecewise law fit (reproduce::seta::fit_law), the reference seta calibrated to omega_1
+// (reproduce::seta::calibrated_geometry) and the figure settings (reproduce::seta::settings).
+// References: paper Sec. 5: omega_1 = 0.229 MHz taken as 2.29e5 rad/s (the calibration target),
+// c_s = 2 zeta / omega_1 = 0.437 us for zeta = 5 % (PHYSICS.md Sec. 1, derived), P_max grows with v
+// (paper Fig. 5b), P_max below 40 uN (paper Sec. 5, Autumn et al. 2000); the run must release every
+// tip before its end (the paper's jump-off; the run is continued past it).
+// Tolerances: 1 % on omega_1 and c_s (the calibration target); 3 % of the curve's P_max on
+// the law's RMS residual at each data velocity (measured 0.8-1.8 %, see the snapshot; the global
+// polynomial is at 3-11 %) and an overall RMS below half the polynomial's (measured 1.0 % vs 9.3 %);
+// u_jump interpolated through the data to round-off; 4 significant digits between the committed and
+// the regenerated P_max table.
+#[test]
+fn fig5_seta_pulloff() {
+    let curves = seta::read_spatula_curves(&figures_dir().join("fig3")).unwrap();
+    let (law, report) = seta::fit_law(&curves).unwrap();
+    let (_, poly) = seta::fit_polynomial(&curves).unwrap();
+    assert!(
+        report.rms_rel < 0.5 * poly.rms_rel,
+        "the piecewise law ({}) must fit clearly better than the polynomial ({})",
+        report.rms_rel,
+        poly.rms_rel
+    );
+    for c in &report.curves {
+        assert!(
+            c.rms_rel < 0.03,
+            "v = {}: RMS {} of P_max",
+            c.velocity,
+            c.rms_rel
+        );
+        assert!(
+            (c.u_jump_fit / c.u_jump_data - 1.0).abs() < 1e-12,
+            "u_jump is interpolated through the data"
+        );
+    }
+    let calibration = seta::calibrated_geometry().unwrap();
+    let results =
+        seta::run_all(&calibration.geometry, &law, &seta::VELOCITIES, &|_, _| {}).unwrap();
+    let s = seta::summarize(
+        &calibration,
+        &law,
+        &report,
+        &poly,
+        &seta::VELOCITIES,
+        &results,
+    );
+
+    assert!(
+        (s.omega1_rad_s / 2.29e5 - 1.0).abs() < 0.01,
+        "omega1 = {:e}",
+        s.omega1_rad_s
+    );
+    assert!(
+        (s.c_s_s / 0.437e-6 - 1.0).abs() < 0.01,
+        "c_s = {:e}",
+        s.c_s_s
+    );
+    for w in s.runs.windows(2) {
+        assert!(
+            w[1].p_max_n > w[0].p_max_n,
+            "P_max must grow with v: {:?}",
+            s.runs
+        );
+    }
+    for r in &s.runs {
+        assert_eq!(
+            r.detached, s.tips,
+            "v = {}: not every tip detached",
+            r.v_m_s
+        );
+        assert!(r.u_jump_m.is_finite() && r.u_jump_m < 32e-6, "{r:?}");
+        assert!(r.p_max_n > 0.0 && r.p_max_n < 40e-6, "{r:?}");
+    }
+
+    // The committed figure data are the regenerated ones (4 significant digits).
+    let committed = read_csv(&figures_dir().join("fig5/pmax.csv"));
+    assert_eq!(committed.len(), s.runs.len());
+    for (row, r) in committed.iter().zip(&s.runs) {
+        for (a, b) in row
+            .iter()
+            .zip([r.v_m_s, r.p_max_n, r.u_at_p_max_m, r.u_jump_m])
+        {
+            assert_eq!(
+                sig(*a, 4),
+                sig(b, 4),
+                "figures/fig5/pmax.csv is stale: rerun fig5"
+            );
+        }
+    }
+
+    let mut table = String::from(
+        "v_m_s,p_max_n,u_at_p_max_m,u_first_detach_m,u_jump_m,ramp_excess_n,steps,rejected,newton_iterations\n",
+    );
+    for r in &s.runs {
+        writeln!(
+            table,
+            "{},{:e},{:e},{:e},{:e},{:e},{},{},{}",
+            r.v_m_s,
+            sig(r.p_max_n, 4),
+            sig(r.u_at_p_max_m, 4),
+            sig(r.u_first_detach_m, 4),
+            sig(r.u_jump_m, 4),
+            sig(r.ramp_excess_n, 2),
+            r.steps,
+            r.rejected,
+            r.newton_iterations
+        )
+        .unwrap();
+    }
+    writeln!(
+        table,
+        "omega1_rad_s={:e} c_s_s={:e} stalk_diameter_m={:e} tips={} spatulae={}",
+        sig(s.omega1_rad_s, 4),
+        sig(s.c_s_s, 4),
+        sig(s.stalk_diameter_m, 4),
+        s.tips,
+        s.spatulae
+    )
+    .unwrap();
+    insta::assert_snapshot!("fig5_pmax", table);
+
+    // The detachment sequence at 0.1 m/s (tip, pull displacement, 3 significant digits).
+    let i01 = seta::VELOCITIES.iter().position(|&v| v == 0.1).unwrap();
+    let r01 = &results[i01];
+    let mut det = String::from("tip,u_m,tip_u_m\n");
+    for d in &r01.curve.detachments {
+        writeln!(det, "{},{:e},{:e}", d.tip, sig(d.u, 3), sig(d.tip_u, 3)).unwrap();
+    }
+    insta::assert_snapshot!("fig5_detachments_v0.1", det);
+
+    // Fig. 5a at 0.1 m/s resampled every 0.5 um (3 significant digits).
+    let at: Vec<f64> = (0..=64).map(|i| i as f64 * 0.5e-6).collect();
+    let p = seta::resample(r01, &at);
+    let mut curve = String::from("u_um,p_n\n");
+    for (u, p) in at.iter().zip(&p) {
+        writeln!(curve, "{},{:e}", u * 1e6, sig(*p, 3)).unwrap();
+    }
+    insta::assert_snapshot!("fig5_curve_v0.1", curve);
+
+    // The law's residuals per data velocity (3 significant digits), polynomial beside.
+    let mut fit =
+        String::from("v_m_s,points,rms_rel,max_abs_n,p_max_data_n,p_max_law_n,poly_rms_rel\n");
+    for (a, b) in s.law_fit.iter().zip(&s.polynomial_fit) {
+        writeln!(
+            fit,
+            "{},{},{:e},{:e},{:e},{:e},{:e}",
+            a.v_m_s,
+            a.points,
+            sig(a.rms_rel, 3),
+            sig(a.max_abs_n, 3),
+            sig(a.p_max_data_n, 4),
+            sig(a.p_max_law_n, 4),
+            sig(b.rms_rel, 3)
+        )
+        .unwrap();
+    }
+    insta::assert_snapshot!("fig5_law_fit", fit);
+
+    // Fig. 4: the deformed shapes at 0.1 m/s, the end node of every branch (3 significant digits, um).
+    assert_eq!(r01.snapshots.len(), seta::FIG4_DISPLACEMENTS.len());
+    let mut shapes = String::from("u_um,segment,x_um,y_um,attached\n");
+    for snap in &r01.snapshots {
+        let attached = snap.attached.iter().filter(|&&a| a).count();
+        for (seg, pts) in snap.segments.iter().enumerate() {
+            let p = pts.last().unwrap();
+            writeln!(
+                shapes,
+                "{},{seg},{:e},{:e},{attached}",
+                (snap.u * 1e6).round(),
+                sig(p[0] * 1e6, 3),
+                sig(p[1] * 1e6, 3)
+            )
+            .unwrap();
+        }
+    }
+    insta::assert_snapshot!("fig4_shapes", shapes);
+}
