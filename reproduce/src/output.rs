@@ -62,3 +62,20 @@ pub fn sig(x: f64, digits: i32) -> f64 {
     let f = 10f64.powi(digits - 1 - e);
     (x * f).round() / f
 }
+
+/// Read a numeric CSV written by [`csv_text`] (one header line, then rows of numbers). Panics with
+/// the path on any error (a helper for tests and figure commands that read committed figure data).
+pub fn read_numeric_csv(path: &Path) -> Vec<Vec<f64>> {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    text.lines()
+        .skip(1)
+        .map(|l| {
+            l.split(',')
+                .map(|x| {
+                    x.parse()
+                        .unwrap_or_else(|e| panic!("{}: `{x}`: {e}", path.display()))
+                })
+                .collect()
+        })
+        .collect()
+}

@@ -4,17 +4,9 @@
 //! regenerated curve. They also assert each figure's headline numbers and that the committed figure
 //! data in `figures/` are the regenerated ones.
 
-use reproduce::output::{figures_dir, sig};
+use reproduce::output::{figures_dir, read_numeric_csv as read_csv, sig};
 use reproduce::spatula;
 use std::fmt::Write;
-
-fn read_csv(path: &std::path::Path) -> Vec<Vec<f64>> {
-    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    text.lines()
-        .skip(1)
-        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
-        .collect()
-}
 
 // Goal: Fig. 2 and Fig. 3 of the paper (spatula pull-off at the seven velocities).
 // Setup: the default spatula (src/geometry/spatula.rs) and settings (reproduce::spatula::settings).

@@ -5,17 +5,9 @@
 //! rounded to significant digits (so round-off does not flap them) with the work done (steps,
 //! rejected steps, Newton iterations), so an algorithmic change shows in review.
 
-use reproduce::output::{figures_dir, sig};
+use reproduce::output::{figures_dir, read_numeric_csv as read_csv, sig};
 use reproduce::seta;
 use std::fmt::Write;
-
-fn read_csv(path: &std::path::Path) -> Vec<Vec<f64>> {
-    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    text.lines()
-        .skip(1)
-        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
-        .collect()
-}
 
 // Goal: Fig. 5 (seta pull-off at the paper's seven velocities), Fig. 4's shapes, and the spatula
 // law they use.
