@@ -126,3 +126,12 @@ pub fn require_non_negative(field: &str, value: f64, unit: &str) -> Result<()> {
         ))
     }
 }
+
+/// Check `0 <= value < 1` (a damping ratio), else an [`Error::InvalidInput`] naming `field`.
+pub fn require_ratio_below_one(field: &str, value: f64) -> Result<()> {
+    require_non_negative(field, value, "1")?;
+    if value >= 1.0 {
+        return Err(Error::invalid(field, value, "must be below 1"));
+    }
+    Ok(())
+}

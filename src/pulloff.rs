@@ -111,23 +111,12 @@ impl PullOffSettings {
             self.max_newton_increment,
             "m",
         )?;
-        crate::error::require_non_negative("pulloff.damping_ratio", self.damping_ratio, "1")?;
-        if self.damping_ratio >= 1.0 {
-            return Err(Error::invalid(
-                "pulloff.damping_ratio",
-                self.damping_ratio,
-                "must be below 1",
-            ));
-        }
-        Ok(())
+        crate::error::require_ratio_below_one("pulloff.damping_ratio", self.damping_ratio)
     }
 
     /// The velocity ramp of paper Sec. 5.
     pub fn motion(&self) -> Motion {
-        Motion::VelocityRamp {
-            velocity: self.velocity,
-            ramp_time: self.ramp_distance / self.velocity,
-        }
+        Motion::pull_off_ramp(self.velocity, self.ramp_distance)
     }
 }
 

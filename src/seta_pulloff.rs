@@ -110,23 +110,12 @@ impl SetaPullOffSettings {
             self.max_displacement_step,
             "m",
         )?;
-        crate::error::require_non_negative("seta_pulloff.damping_ratio", self.damping_ratio, "1")?;
-        if self.damping_ratio >= 1.0 {
-            return Err(Error::invalid(
-                "seta_pulloff.damping_ratio",
-                self.damping_ratio,
-                "must be below 1",
-            ));
-        }
-        Ok(())
+        crate::error::require_ratio_below_one("seta_pulloff.damping_ratio", self.damping_ratio)
     }
 
     /// The velocity ramp of paper Sec. 5.
     pub fn motion(&self) -> Motion {
-        Motion::VelocityRamp {
-            velocity: self.velocity,
-            ramp_time: self.ramp_distance / self.velocity,
-        }
+        Motion::pull_off_ramp(self.velocity, self.ramp_distance)
     }
 }
 

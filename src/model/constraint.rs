@@ -30,6 +30,15 @@ pub enum Motion {
 }
 
 impl Motion {
+    /// The paper's pull-off protocol (Sec. 5): velocity `v` reached after the ramp distance
+    /// `ramp_distance`, i.e. `T_ramp = ramp_distance / v`.
+    pub fn pull_off_ramp(velocity: f64, ramp_distance: f64) -> Motion {
+        Motion::VelocityRamp {
+            velocity,
+            ramp_time: ramp_distance / velocity,
+        }
+    }
+
     /// Prescribed value, velocity and acceleration at time `t` (dynamics).
     pub fn at_time(&self, t: f64) -> (f64, f64, f64) {
         match *self {
