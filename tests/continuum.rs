@@ -12,3 +12,7 @@ mod elements;
 mod formulations;
 #[path = "continuum/pulloff.rs"]
 mod pulloff;
+#[path = "continuum/hex.rs"]
+mod hex;
+#[path = "continuum/hex_sphere.rs"]
+mod hex_sphere;

@@ -7,11 +7,17 @@
 //!   coarse-grained energy density `T(r)` with optional curvature factors.
 //! - [`adhesion`]: the two CGCM formulations, body force (paper eq. 3, 5) and surface traction
 //!   (paper eq. 4, 7), with consistent tangents and the cutoff.
+//! - [`hex`], [`hex_adhesion`], [`hex_sphere`]: 3-D hexahedra (H8, H27, neo-Hookean), the body-force
+//!   CGCM against a rigid flat or sphere in 3-D, and the quarter-symmetric 3-D sphere on a flat
+//!   (the twin of the axisymmetric scene); dof 2 of a 3-D node is `u_z`.
 //! - [`path`]: displacement control of a far face with step cut-back, ending at the limit point.
 //!
-//! The solids use dofs 0 and 1 of the model's three dofs per node; dof 2 is fixed.
+//! The 2-D solids use dofs 0 and 1 of the model's three dofs per node; dof 2 is fixed.
 
 pub mod adhesion;
+pub mod hex;
+pub mod hex_adhesion;
+pub mod hex_sphere;
 pub mod material;
 pub mod mesh;
 pub mod neighbour;

@@ -1,0 +1,296 @@
+//! The body-force CGCM (paper eq. 3, 5) between a 3-D body of hexahedra and a rigid neighbour.
+//!
+//! The 3-D form of [`super::adhesion::BodyForceAdhesion`]. Body k stores the energy
+//! `Pi = int_Omega0 T(r(x)) dV` with the coarse-grained density `T` per reference volume of body k
+//! ([`super::neighbour::energy_density`]; the neighbour is rigid, so its `J_l = 1` and the
+//! integral over it is done in closed form inside `T`; the body's own `J` enters through
+//! `beta_k dv = beta_k0 dV`, i.e. integrating over the reference volume). With `n_p = grad r` and
+//! `H = grad grad r` of the closest-point projection [`RigidNeighbour3::project`]:
+//!
+//! ```text
+//! r_a  = dPi/dx_a = int_Omega0 N_a T'(r) n_p dV = -int_Omega0 N_a B(r) n_p dV     (paper eq. 5)
+//! K_ab = int_Omega0 N_a N_b [T''(r) n_p n_p^T + T'(r) H] dV                       (3x3 blocks)
+//! ```
+//!
+//! `B = -T'` varies on the scale of `r0`, which is much shorter across the contact layer than
+//! along it, so the quadrature count is anisotropic: `gauss_plane` points along the first two
+//! parent axes and `gauss_depth` along the third (the meshes of [`super::hex_sphere`] put the
+//! depth on the third axis). **Cutoff**: an element is skipped when all its nodes are farther than
+//! `cutoff` from the neighbour, and a quadrature point beyond `cutoff` is skipped. **Failures**: a
+//! quadrature point at `r <= 0` (inside the rigid neighbour) or at the sphere's centre returns an
+//! error, so that Newton's step is cut back.
+
+use super::hex::{check_hex_elements, hex_current, hex_dofs, hex_points, HexPoint};
+use super::neighbour::energy_density;
+use crate::model::{Effect, EnergyKind, MatrixSink, State};
+use crate::potential::HamakerLaw;
+use crate::{Error, Result};
+use nalgebra::{Matrix3, Vector3};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// A rigid neighbour of a 3-D body.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum RigidNeighbour3 {
+    /// The half-space `y < height` (outward normal `+y`).
+    Flat {
+        /// Height y_s of the surface [m].
+        height: f64,
+    },
+    /// A ball of centre `centre` and `radius`.
+    Sphere {
+        /// Centre [m].
+        centre: [f64; 3],
+        /// Radius [m].
+        radius: f64,
+    },
+}
+
+/// Closest-point projection onto a 3-D neighbour.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Projection3 {
+    /// Distance to the surface (negative inside) [m].
+    pub r: f64,
+    /// Outward normal `n_p = grad r`.
+    pub normal: Vector3<f64>,
+    /// `grad grad r` [1/m]: zero (flat), `(I - n_p n_p^T) / |x - c|` (sphere).
+    pub hessian: Matrix3<f64>,
+    /// Curvature radius at the closest point (infinite for a flat) [m].
+    pub radius: f64,
+}
+
+impl RigidNeighbour3 {
+    /// Check the parameters (finite; positive radius).
+    pub fn validate(&self) -> Result<()> {
+        match *self {
+            RigidNeighbour3::Flat { height } => {
+                if height.is_finite() {
+                    Ok(())
+                } else {
+                    Err(Error::invalid("neighbour.height", height, "must be finite"))
+                }
+            }
+            RigidNeighbour3::Sphere { centre, radius } => {
+                crate::error::require_positive("neighbour.radius", radius, "m")?;
+                if centre.iter().all(|c| c.is_finite()) {
+                    Ok(())
+                } else {
+                    Err(Error::invalid(
+                        "neighbour.centre",
+                        format!("{centre:?}"),
+                        "must be finite",
+                    ))
+                }
+            }
+        }
+    }
+
+    /// Projection of `x`; `None` at the sphere's centre (no unique closest point).
+    pub fn project(&self, x: &Vector3<f64>) -> Option<Projection3> {
+        match *self {
+            RigidNeighbour3::Flat { height } => Some(Projection3 {
+                r: x.y - height,
+                normal: Vector3::y(),
+                hessian: Matrix3::zeros(),
+                radius: f64::INFINITY,
+            }),
+            RigidNeighbour3::Sphere { centre, radius } => {
+                let d = x - Vector3::from(centre);
+                let s = d.norm();
+                if s <= 1e-12 * radius {
+                    return None;
+                }
+                let n = d / s;
+                Some(Projection3 {
+                    r: s - radius,
+                    normal: n,
+                    hessian: (Matrix3::identity() - n * n.transpose()) / s,
+                    radius,
+                })
+            }
+        }
+    }
+}
+
+/// Settings of the 3-D body-force adhesion.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct HexAdhesionSettings {
+    /// The coarse-grained law (A_H, r0).
+    pub law: HamakerLaw,
+    /// The rigid neighbour.
+    pub neighbour: RigidNeighbour3,
+    /// Gauss points along the first two parent axes.
+    pub gauss_plane: usize,
+    /// Gauss points along the third parent axis (across the contact layer).
+    pub gauss_depth: usize,
+    /// Cutoff distance [m].
+    pub cutoff: f64,
+    /// Use the curvature factors f1, f2 of a spherical neighbour (paper eq. 4).
+    pub curvature_factors: bool,
+}
+
+fn gap_error(what: &str, r: f64) -> Error {
+    Error::NonFinite {
+        what: format!("adhesion gap: {what} (r = {r:.3e} m)"),
+        step: 0,
+        time: 0.0,
+        iteration: 0,
+    }
+}
+
+/// The body-force formulation (paper eq. 3, 5) over hexahedra (module docs).
+#[derive(Debug)]
+pub struct HexBodyForce {
+    settings: HexAdhesionSettings,
+    elements: Vec<Vec<usize>>,
+    points: Vec<Vec<HexPoint>>,
+    reference: Vec<Vector3<f64>>,
+    active: AtomicUsize,
+}
+
+impl HexBodyForce {
+    /// Body force on `elements` (order 1 or 2, node indices into the reference `nodes`).
+    pub fn new(
+        settings: HexAdhesionSettings,
+        order: usize,
+        nodes: &[Vector3<f64>],
+        elements: Vec<Vec<usize>>,
+    ) -> Result<Self> {
+        settings.neighbour.validate()?;
+        crate::error::require_positive("adhesion.cutoff", settings.cutoff, "m")?;
+        for (field, g) in [
+            ("adhesion.gauss_plane", settings.gauss_plane),
+            ("adhesion.gauss_depth", settings.gauss_depth),
+        ] {
+            if g == 0 {
+                return Err(Error::invalid(field, g, "must be at least 1"));
+            }
+        }
+        check_hex_elements("adhesion", order, nodes.len(), &elements)?;
+        let counts = [
+            settings.gauss_plane,
+            settings.gauss_plane,
+            settings.gauss_depth,
+        ];
+        let mut points = Vec::with_capacity(elements.len());
+        for (e, conn) in elements.iter().enumerate() {
+            let xe: Vec<_> = conn.iter().map(|&a| nodes[a]).collect();
+            points.push(hex_points(order, &xe, counts).ok_or_else(|| {
+                Error::invalid(
+                    format!("adhesion.elements[{e}]"),
+                    format!("{conn:?}"),
+                    "must not be degenerate",
+                )
+            })?);
+        }
+        Ok(HexBodyForce {
+            settings,
+            elements,
+            points,
+            reference: nodes.to_vec(),
+            active: AtomicUsize::new(0),
+        })
+    }
+
+    fn evaluate(
+        &self,
+        s: &State,
+        mut out: impl FnMut(&[usize], f64, &[f64], Option<&[f64]>),
+        with_k: bool,
+    ) -> Result<()> {
+        let st = &self.settings;
+        let mut active = 0;
+        for (e, conn) in self.elements.iter().enumerate() {
+            let xc = hex_current(&self.reference, conn, s.u);
+            let near = xc
+                .iter()
+                .map(|x| st.neighbour.project(x).map_or(f64::NEG_INFINITY, |p| p.r))
+                .fold(f64::INFINITY, f64::min);
+            if near > st.cutoff {
+                continue;
+            }
+            active += 1;
+            let m = conn.len();
+            let nd = 3 * m;
+            let mut fe = vec![0.0; nd];
+            let mut ke = if with_k { vec![0.0; nd * nd] } else { vec![] };
+            let mut energy = 0.0;
+            for q in &self.points[e] {
+                let x: Vector3<f64> = xc.iter().zip(&q.n).map(|(xa, na)| xa * *na).sum();
+                let p = st
+                    .neighbour
+                    .project(&x)
+                    .ok_or_else(|| gap_error("point at the sphere centre", f64::NAN))?;
+                if p.r.is_nan() || p.r <= 0.0 {
+                    return Err(gap_error("point inside the rigid neighbour", p.r));
+                }
+                if p.r > st.cutoff {
+                    continue;
+                }
+                let [t, t1, t2] = energy_density(&st.law, p.r, p.radius, st.curvature_factors);
+                energy += t * q.weight;
+                let g = p.normal;
+                for a in 0..m {
+                    let wa = q.n[a] * q.weight * t1;
+                    for i in 0..3 {
+                        fe[3 * a + i] += wa * g[i];
+                    }
+                }
+                if with_k {
+                    let h: Matrix3<f64> = t2 * g * g.transpose() + t1 * p.hessian;
+                    for a in 0..m {
+                        for b in 0..m {
+                            let w = q.n[a] * q.n[b] * q.weight;
+                            for i in 0..3 {
+                                let row = (3 * a + i) * nd + 3 * b;
+                                for j in 0..3 {
+                                    ke[row + j] += w * h[(i, j)];
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+            out(&hex_dofs(conn), energy, &fe, with_k.then_some(&ke[..]));
+        }
+        self.active.store(active, Ordering::Relaxed);
+        Ok(())
+    }
+}
+
+impl Effect for HexBodyForce {
+    fn name(&self) -> &str {
+        "adhesion_body_force_3d"
+    }
+
+    fn connectivity(&self, groups: &mut Vec<Vec<usize>>) {
+        groups.extend(self.elements.iter().map(|c| hex_dofs(c)));
+    }
+
+    fn assemble(&self, s: &State, r: &mut [f64], k: Option<&mut MatrixSink>) -> Result<()> {
+        let with_k = k.is_some();
+        let mut sink = k;
+        self.evaluate(
+            s,
+            |dofs, _, fe, ke| {
+                for (i, &d) in dofs.iter().enumerate() {
+                    r[d] += fe[i];
+                }
+                if let (Some(sk), Some(ke)) = (sink.as_deref_mut(), ke) {
+                    sk.add_block(dofs, ke);
+                }
+            },
+            with_k,
+        )
+    }
+
+    fn energy(&self, s: &State) -> Option<(EnergyKind, f64)> {
+        let mut w = 0.0;
+        self.evaluate(s, |_, e, _, _| w += e, false).ok()?;
+        Some((EnergyKind::Adhesion, w))
+    }
+
+    fn active_count(&self) -> Option<usize> {
+        Some(self.active.load(Ordering::Relaxed))
+    }
+}
