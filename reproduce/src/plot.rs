@@ -103,6 +103,9 @@ pub struct Chart {
     pub x_range: Option<(f64, f64)>,
     pub y_range: Option<(f64, f64)>,
     pub series: Vec<Series>,
+    /// Equal scaling of both axes (for shapes): the ranges are widened about their centres so that
+    /// a data unit has the same length in x and y. Ignored on log axes.
+    pub equal_aspect: bool,
 }
 
 fn transform(v: f64, log: bool) -> Option<f64> {
@@ -162,8 +165,20 @@ fn draw<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    let (x0, x1) = range(chart, 0)?;
-    let (y0, y1) = range(chart, 1)?;
+    let (mut x0, mut x1) = range(chart, 0)?;
+    let (mut y0, mut y1) = range(chart, 1)?;
+    if chart.equal_aspect && !chart.log_x && !chart.log_y {
+        // Plot area: the panel less the margins and label areas of the builder below.
+        let (w, h) = area.dim_in_pixel();
+        let (w, h) = (
+            (w as f64 - 24.0 - 64.0).max(1.0),
+            (h as f64 - 24.0 - 40.0 - 24.0).max(1.0),
+        );
+        let scale = ((x1 - x0) / w).max((y1 - y0) / h);
+        let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
+        (x0, x1) = (cx - 0.5 * scale * w, cx + 0.5 * scale * w);
+        (y0, y1) = (cy - 0.5 * scale * h, cy + 0.5 * scale * h);
+    }
     let mut ctx = ChartBuilder::on(area)
         .caption(&chart.title, ("sans-serif", 18))
         .margin(12)
@@ -245,29 +260,30 @@ pub fn line_chart(path: &Path, chart: &Chart, size: (u32, u32)) -> Result<()> {
 }
 
 /// Draw `charts` as a grid with `columns` columns into the SVG file `path`; `panel_size` is the size
-/// of one panel in pixels.
+/// of one panel in pixels. The SVG is rendered in memory and written atomically
+/// ([`crate::output::write_atomic`]), so a failed plot never leaves a truncated file.
 pub fn panels(path: &Path, charts: &[Chart], columns: usize, panel_size: (u32, u32)) -> Result<()> {
     if charts.is_empty() || columns == 0 {
         return Err(anyhow!("no panels to draw"));
     }
-    if let Some(dir) = path.parent() {
-        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-    }
     let rows = charts.len().div_ceil(columns);
     let size = (panel_size.0 * columns as u32, panel_size.1 * rows as u32);
-    let root = SVGBackend::new(path, size).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| anyhow!("{e:?}"))?;
-    let areas = root.split_evenly((rows, columns));
-    for (chart, area) in charts.iter().zip(areas.iter()) {
-        draw(area, chart).with_context(|| format!("panel `{}`", chart.title))?;
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| anyhow!("{e:?}"))?;
+        let areas = root.split_evenly((rows, columns));
+        for (chart, area) in charts.iter().zip(areas.iter()) {
+            draw(area, chart).with_context(|| format!("panel `{}`", chart.title))?;
+        }
+        root.present().map_err(|e| anyhow!("{e:?}"))?;
     }
-    root.present()
-        .map_err(|e| anyhow!("{e:?}"))
-        .with_context(|| format!("writing {}", path.display()))?;
-    Ok(())
+    crate::output::write_atomic(path, svg.as_bytes())
+        .with_context(|| format!("writing {}", path.display()))
 }
 
-/// Write a CSV file with `#` comment lines, a header and numeric rows (figure data next to its plot).
+/// Write a CSV file with `#` comment lines, a header and numeric rows (figure data next to its plot),
+/// atomically.
 pub fn write_csv(
     path: &Path,
     comments: &[&str],
@@ -284,8 +300,5 @@ pub fn write_csv(
         let line: Vec<String> = r.iter().map(|v| format!("{v:.9e}")).collect();
         writeln!(s, "{}", line.join(","))?;
     }
-    if let Some(dir) = path.parent() {
-        std::fs::create_dir_all(dir)?;
-    }
-    std::fs::write(path, s).with_context(|| format!("writing {}", path.display()))
+    crate::output::write_atomic(path, s.as_bytes())
 }

@@ -834,8 +834,15 @@ pub fn render_fig4(
     })?;
     if let Some((u, segs)) = snapshots.iter().find(|(u, _)| (u - 27e-6).abs() < 1e-9) {
         // the terminal branches (the last level) and their parents, in um
+        // (measured from the lowest point of the tree: past this model's jump-off the released
+        // tips hang above the substrate, and a window fixed at the substrate would be empty)
         let pts = tree_polyline(segs, parent, 1e6);
-        let tips_x: Vec<f64> = pts.iter().filter(|p| p.1 < 3.0).map(|p| p.0).collect();
+        let y_low = pts.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
+        let tips_x: Vec<f64> = pts
+            .iter()
+            .filter(|p| p.1 < y_low + 3.0)
+            .map(|p| p.0)
+            .collect();
         let (x0, x1) = tips_x
             .iter()
             .fold((f64::INFINITY, f64::NEG_INFINITY), |a, &x| {
@@ -844,7 +851,7 @@ pub fn render_fig4(
         let zoom: Vec<(f64, f64)> = pts
             .iter()
             .copied()
-            .filter(|p| p.1 < 4.0 && p.0 > x0 - 1.0 && p.0 < x1 + 1.0)
+            .filter(|p| p.1 < y_low + 4.0 && p.0 > x0 - 1.0 && p.0 < x1 + 1.0)
             .collect();
         let chart = Chart {
             title: format!("u = {:.0} um, tip region enlarged", u * 1e6),
