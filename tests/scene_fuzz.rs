@@ -1,16 +1,17 @@
 //! Scene fuzzing (issue 7, input validation): random mutations of small valid scenes must parse,
-//! validate, build and (static scenes) run, or fail with an `Err`; never panic.
+//! validate, build and run, or fail with an `Err`; never panic.
 //!
 //! Setup: the small static beam scene of tests/scene.rs (4 quadratic elements, 2 load steps) and
 //! its dynamic counterpart. A mutation replaces one or two numeric literals by a random value from
 //! the classes that break rules (NaN, +-inf, zero, negative, 1e+-300, small or large integers,
 //! random finite values) and/or drops one `key = value` line. Asserted: no panic anywhere (proptest
 //! reports a panic as a failure with the mutated scene); the originals run (so the mutations start
-//! from scenes that work). The dynamic scene is parsed, validated and built but not run: a valid
-//! but tiny `dt` (say 1e-300 s) makes a legitimately endless run, and the scene has no step budget
-//! to bound it (a `max_steps` rule would let the fuzz run dynamic scenes too). 64 cases, a few
-//! seconds.
-use cgcm::scene::{run, Scene};
+//! from scenes that work). The dynamic scene carries a step budget (`max_steps = 400`): a valid
+//! but tiny `dt` (say 1e-300 s) would otherwise make a legitimately endless run. A mutated dynamic
+//! scene is run when its budget is still at most 400 steps (a mutation can drop or change it; then
+//! it is only parsed, validated and built). 64 cases, a few seconds.
+use cgcm::scene::{run, Analysis, Scene};
+use cgcm::solve::Termination;
 use proptest::prelude::*;
 
 const STATIC: &str = r#"
@@ -80,6 +81,7 @@ damping = { c_s = 1e-4 }
 [analysis]
 kind = "dynamic"
 dt = 1e-3
+max_steps = 400
 end_displacement = { probe = "tip", value = 0.01 }
 "#;
 
@@ -179,14 +181,22 @@ fn mutate(text: &str, numbers: &[(usize, String)], drop: Option<usize>) -> Strin
     out
 }
 
-/// Parse, validate, build and (if `execute`) run; any `Err` on the way is a clean failure.
-fn exercise(text: &str, execute: bool) {
+/// The step budget of the dynamic scene: a mutated one runs only if it still has one this small.
+const BUDGET: usize = 400;
+
+/// Parse, validate, build and run (a dynamic scene only within [`BUDGET`]); any `Err` on the way
+/// is a clean failure.
+fn exercise(text: &str) {
     let Ok(scene) = Scene::from_toml_str(text) else {
         return;
     };
     if scene.validate().is_err() {
         return;
     }
+    let execute = match &scene.analysis {
+        Analysis::Dynamic(d) => d.max_steps.is_some_and(|m| m <= BUDGET),
+        _ => true,
+    };
     let Ok(mut built) = scene.build() else {
         return;
     };
@@ -197,12 +207,19 @@ fn exercise(text: &str, execute: bool) {
 
 #[test]
 fn the_unmutated_scenes_work() {
-    for (name, text, execute) in [("static", STATIC, true), ("dynamic", DYNAMIC, false)] {
+    for (name, text) in [("static", STATIC), ("dynamic", DYNAMIC)] {
         let scene = Scene::from_toml_str(text).unwrap_or_else(|e| panic!("{name}: {e}"));
         scene.validate().unwrap_or_else(|e| panic!("{name}: {e}"));
         let mut built = scene.build().unwrap_or_else(|e| panic!("{name}: {e}"));
-        if execute {
-            assert!(run(&mut built).is_ok(), "{name}: run failed");
+        let history = run(&mut built).unwrap_or_else(|e| panic!("{name}: run failed: {e:?}"));
+        if name == "dynamic" {
+            // The unmutated dynamic scene reaches its end within the budget.
+            assert_eq!(history.termination, Some(Termination::EndTime), "{name}");
+            assert!(
+                history.steps.len() > 10,
+                "{name}: {} steps",
+                history.steps.len()
+            );
         }
         assert!(
             number_spans(text).len() > 10,
@@ -217,7 +234,6 @@ proptest! {
     // A mutated scene runs or fails cleanly (a panic fails the property).
     #[test]
     fn mutated_scenes_never_panic((dynamic, numbers, drop) in mutation()) {
-        let (base, execute) = if dynamic { (DYNAMIC, false) } else { (STATIC, true) };
-        exercise(&mutate(base, &numbers, drop), execute);
+        exercise(&mutate(if dynamic { DYNAMIC } else { STATIC }, &numbers, drop));
     }
 }

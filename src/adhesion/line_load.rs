@@ -563,6 +563,41 @@ impl AdhesionLineLoad {
         Ok(f)
     }
 
+    /// Lowest height of the pad's material above the substrate at the quadrature points (the same
+    /// sub-intervals and Gauss points as `assemble`) of the elements within the cutoff, at `u` [m];
+    /// `+infinity` if no element is within the cutoff, negative if a section penetrates.
+    pub fn lowest_gap(&self, u: &[f64]) -> f64 {
+        let (xg, _) = gauss_rule(self.quadrature.points());
+        let (mut nf, mut dn) = ([0.0; MAX_NODES], [0.0; MAX_NODES]);
+        let mut lowest = f64::INFINITY;
+        for (e, el) in self.elements.iter().enumerate() {
+            if self.element_gap_bound(e, u) > self.cutoff.min(lowest) {
+                continue;
+            }
+            let nsub = self.subintervals(el, u);
+            for j in 0..nsub {
+                for &x in xg {
+                    let xi = -1.0 + (2.0 * j as f64 + 1.0 + x) / nsub as f64;
+                    lagrange(el.order, xi, &mut nf, &mut dn);
+                    let (mut r_m, mut theta) = (0.0, 0.0);
+                    for (a, &n) in el.nodes.iter().enumerate() {
+                        r_m += nf[a] * (el.x_ref[a].y + u[dof(n, 1)] - self.substrate.height);
+                        theta += nf[a] * (el.theta0[a] + u[dof(n, 2)]);
+                    }
+                    let t = 0.5 * (1.0 + xi);
+                    let h = (1.0 - t) * el.thickness[0] + t * el.thickness[1];
+                    lowest = lowest.min(lowest_height(r_m, theta.cos(), h));
+                }
+            }
+        }
+        lowest
+    }
+
+    /// The law's zero-traction gap `g0 = 15^(-1/6) r0` [m] (module docs of `crate::potential`).
+    pub fn zero_traction_gap(&self) -> f64 {
+        15f64.powf(-1.0 / 6.0) * self.law.r0
+    }
+
     /// Adhesion energy at `u` [J] (same cutoff as the forces); `Err` if a section penetrates.
     pub fn energy_at(&self, u: &[f64]) -> Result<f64> {
         let mut w = 0.0;
@@ -640,5 +675,10 @@ impl Effect for AdhesionLineLoad {
 
     fn active_count(&self) -> Option<usize> {
         Some(self.active.load(Ordering::Relaxed))
+    }
+
+    /// [`AdhesionLineLoad::lowest_gap`] over [`AdhesionLineLoad::zero_traction_gap`].
+    fn wall_clearance(&self, u: &[f64]) -> Option<f64> {
+        Some(self.lowest_gap(u) / self.zero_traction_gap())
     }
 }

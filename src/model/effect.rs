@@ -93,4 +93,12 @@ pub trait Effect: Send + Sync + std::fmt::Debug {
     fn active_count(&self) -> Option<usize> {
         None
     }
+
+    /// Wall clearance at displacement `u`: the lowest gap between the body and a repulsive wall
+    /// divided by the wall's zero-traction gap (1 at adhesive equilibrium, -> 0 deep in the wall),
+    /// for effects with a repulsive wall; the dynamics step control rejects steps that end too deep
+    /// in it (module docs of [`crate::solve::dynamics`]).
+    fn wall_clearance(&self, _u: &[f64]) -> Option<f64> {
+        None
+    }
 }

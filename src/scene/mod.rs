@@ -466,6 +466,20 @@ pub struct DynamicSpec {
     /// Local error tolerance on displacements [m] > 0 (Zienkiewicz-Xie estimate); default none.
     #[serde(default)]
     pub displacement_tol: Option<f64>,
+    /// Smallest wall clearance (lowest gap / zero-traction gap g0) an accepted step may end at,
+    /// in [0, 1) (default 0.5; 0 = only penetration rejects): module docs of
+    /// [`crate::solve::dynamics`].
+    #[serde(default)]
+    pub min_wall_clearance: Option<f64>,
+    /// Optional energy-creation check, a fraction > 0: a step whose energy balance rises by more
+    /// than this fraction of the energy in play is cut back (default none; module docs of
+    /// [`crate::solve::dynamics`]).
+    #[serde(default)]
+    pub max_energy_gain: Option<f64>,
+    /// Budget of accepted time steps >= 1: the run stops after this many with termination
+    /// `step_budget` in the summary (default none).
+    #[serde(default)]
+    pub max_steps: Option<usize>,
     /// End time [s] > 0. Give exactly one of `end_time` and `end_displacement`.
     #[serde(default)]
     pub end_time: Option<f64>,
@@ -615,6 +629,8 @@ impl Scene {
                 d.dt_min.get_or_insert(1e-6 * d.dt);
                 d.growth.get_or_insert(1.5);
                 d.easy_iterations.get_or_insert(4);
+                d.min_wall_clearance
+                    .get_or_insert(crate::solve::dynamics::DEFAULT_MIN_WALL_CLEARANCE);
                 if d.output_interval.is_none() {
                     d.output_count.get_or_insert(DEFAULT_OUTPUT_COUNT);
                 }

@@ -454,6 +454,12 @@ fn dynamic(
         easy_iterations: d.easy_iterations.unwrap_or(4),
         growth: d.growth.unwrap_or(1.5),
         displacement_tol: d.displacement_tol,
+        min_wall_clearance: Some(
+            d.min_wall_clearance
+                .unwrap_or(crate::solve::dynamics::DEFAULT_MIN_WALL_CLEARANCE),
+        ),
+        max_energy_gain: d.max_energy_gain,
+        max_steps: d.max_steps,
         newton: d.newton,
     };
     let mut dynamics = Dynamics::new(&mut built.model, u0, settings)?;

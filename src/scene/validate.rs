@@ -474,6 +474,25 @@ impl Scene {
         if let Some(t) = d.displacement_tol {
             require_positive(&format!("{f}.displacement_tol"), t, "m")?;
         }
+        if let Some(c) = d.min_wall_clearance {
+            if !(c.is_finite() && (0.0..1.0).contains(&c)) {
+                return Err(Error::invalid(
+                    format!("{f}.min_wall_clearance"),
+                    c,
+                    "must lie in [0, 1) (a fraction of the zero-traction gap g0)",
+                ));
+            }
+        }
+        if let Some(g) = d.max_energy_gain {
+            require_positive(&format!("{f}.max_energy_gain"), g, "-")?;
+        }
+        if d.max_steps == Some(0) {
+            return Err(Error::invalid(
+                format!("{f}.max_steps"),
+                0,
+                "must be >= 1 (a budget of accepted steps)",
+            ));
+        }
         match (&d.end_time, &d.end_displacement) {
             (Some(_), Some(e)) => {
                 return Err(Error::invalid(

@@ -19,6 +19,29 @@
 //! (1991), `e = dt^2 (beta - 1/6)(a_{n+1} - a_n)`, is held below a displacement tolerance.
 //! Requested output times are hit exactly.
 //!
+//! **Wall check** ([`DynamicSettings::min_wall_clearance`], default 0.5): an effect with a repulsive
+//! wall (the adhesion line load's Lennard-Jones law) reports the *wall clearance* of a state, its
+//! lowest gap at the quadrature points over the zero-traction gap `g0 = 15^(-1/6) r0`
+//! ([`Effect::wall_clearance`](crate::model::Effect::wall_clearance)). A converged step whose end
+//! state has a clearance below `min(c_min, c_n / 2)` (`c_n` the clearance at the step's start) is
+//! rejected and cut back (halved) like a failed solve. Why: Newton converges at the alpha level
+//! `w = u_{n+1-alpha_f}`, and the end state `u_{n+1} = (w - alpha_f u_n) / (1 - alpha_f)` is an
+//! extrapolation (a factor 1.9 at rho_inf = 0.9); when a peeling pad point swings toward the
+//! substrate within one step, that extrapolation can put it deep inside the wall although nothing
+//! pushed it there (measured on the spatula: end gaps of 0.026 g0 and 0.22 g0, with repulsive
+//! energies of 10^7 and 2 times the work done so far, which the energy balance then shows as error
+//! and the next steps turn into kinetic energy). No quasi-static or resolved state of these models
+//! is that deep: at `g = g0/2` the half-space repulsion is `2^9/15 ~ 34` times the adhesive peak
+//! traction, far above any pressure the pull-off or pressing loads produce (the pressing case of
+//! tests/stability/near_contact.rs stays above 0.5 g0 at 5 nm of indentation). A state that does
+//! start below `c_min` (built or pressed there) may still go deeper, by at most half its clearance
+//! per step, so the check limits the rate into the wall instead of forbidding it, and resolving
+//! the wall's stiffness (which grows like `g^-10`) is left to the cut-back. Steps that stay above
+//! `c_min` are untouched, so runs that never approach the wall are bit-for-bit unchanged. A step
+//! halved below `dt_min` by the check ends the run with [`Error::StepTooSmall`] and residual 0 (the
+//! solve converged; the wall refused it). `None` (scene: 0) switches the check off except for
+//! penetration, which the line load always refuses.
+//!
 //! **Energy**: kinetic `1/2 v^T M v`, strain, adhesion and load potentials from the effects; the work
 //! of the imposed motions `W_ext = sum R_i du_i` and the dissipated energy `D = sum dt vbar^T C vbar`
 //! accumulate with the trapezoidal rule (exact for Newmark's average acceleration on linear systems).
@@ -116,6 +139,9 @@ impl Integrator {
     }
 }
 
+/// Default [`DynamicSettings::min_wall_clearance`]: half the zero-traction gap (module docs).
+pub const DEFAULT_MIN_WALL_CLEARANCE: f64 = 0.5;
+
 /// Time-stepping settings.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -134,6 +160,19 @@ pub struct DynamicSettings {
     pub growth: f64,
     /// Optional local error tolerance on displacements [m] (Zienkiewicz-Xie estimate).
     pub displacement_tol: Option<f64>,
+    /// Smallest wall clearance an accepted step may end at (lowest gap over the zero-traction gap
+    /// g0, [`Effect::wall_clearance`](crate::model::Effect::wall_clearance)); a step starting
+    /// below it may at most halve the clearance. `None` switches the check off. Default 0.5.
+    pub min_wall_clearance: Option<f64>,
+    /// Optional energy-creation check: a step whose energy balance rises by more than this
+    /// fraction of the energy in play is rejected and cut back (module docs). Only meaningful when
+    /// every effect is conservative or accounted (not with the neglected moment or a rate-dependent
+    /// tip law), so off by default.
+    pub max_energy_gain: Option<f64>,
+    /// Optional budget of accepted steps: [`Dynamics::run`] stops after this many with
+    /// [`Termination::StepBudget`] (a bound on the cost of a run whose valid settings would make
+    /// it endless, e.g. a tiny constant step). Default none.
+    pub max_steps: Option<usize>,
     /// Newton settings.
     pub newton: NewtonSettings,
 }
@@ -148,6 +187,9 @@ impl Default for DynamicSettings {
             easy_iterations: 4,
             growth: 1.5,
             displacement_tol: None,
+            min_wall_clearance: Some(DEFAULT_MIN_WALL_CLEARANCE),
+            max_energy_gain: None,
+            max_steps: None,
             newton: NewtonSettings::default(),
         }
     }
@@ -233,6 +275,8 @@ pub enum Termination {
     EndTime,
     /// The observer stopped the run.
     Observer,
+    /// The budget of accepted steps ([`DynamicSettings::max_steps`]) ran out before the end time.
+    StepBudget,
 }
 
 /// Statistics of a run.
@@ -244,6 +288,12 @@ pub struct RunStats {
     pub steps: usize,
     /// Rejected attempts.
     pub rejected: usize,
+    /// Of the rejected attempts, those whose converged end state lay too deep in a repulsive wall
+    /// ([`DynamicSettings::min_wall_clearance`]).
+    pub wall_rejected: usize,
+    /// Of the rejected attempts, those that created too much energy
+    /// ([`DynamicSettings::max_energy_gain`]).
+    pub energy_rejected: usize,
     /// Newton iterations in accepted steps.
     pub newton_iterations: usize,
     /// Newton iterations spent in rejected attempts.
@@ -317,6 +367,10 @@ pub struct Dynamics<'m> {
     /// Current time [s].
     pub time: f64,
     dt: f64,
+    /// Wall clearance of the current state (`+infinity` without a wall).
+    clearance: f64,
+    /// The energy in play so far: the largest `K + U + |W_adh| + |V| ` and `|W_ext|` [J].
+    energy_scale: f64,
     energies: Energies,
     initial_balance: f64,
     stats: RunStats,
@@ -330,6 +384,18 @@ impl<'m> Dynamics<'m> {
         crate::error::require_positive("dynamics.dt_initial", settings.dt_initial, "s")?;
         crate::error::require_positive("dynamics.dt_max", settings.dt_max, "s")?;
         crate::error::require_positive("dynamics.dt_min", settings.dt_min, "s")?;
+        if let Some(c) = settings.min_wall_clearance {
+            if !(c.is_finite() && (0.0..1.0).contains(&c)) {
+                return Err(Error::invalid(
+                    "dynamics.min_wall_clearance",
+                    c,
+                    "must lie in [0, 1) (a fraction of the zero-traction gap)",
+                ));
+            }
+        }
+        if let Some(g) = settings.max_energy_gain {
+            crate::error::require_positive("dynamics.max_energy_gain", g, "-")?;
+        }
         if settings.growth.is_nan() || settings.growth < 1.0 {
             return Err(Error::invalid(
                 "dynamics.growth",
@@ -356,6 +422,8 @@ impl<'m> Dynamics<'m> {
             reactions: vec![0.0; n],
             time: 0.0,
             dt: settings.dt_initial.min(settings.dt_max),
+            clearance: f64::INFINITY,
+            energy_scale: 0.0,
             settings,
             energies: Energies::default(),
             initial_balance: 0.0,
@@ -363,6 +431,8 @@ impl<'m> Dynamics<'m> {
                 termination: Termination::EndTime,
                 steps: 0,
                 rejected: 0,
+                wall_rejected: 0,
+                energy_rejected: 0,
                 newton_iterations: 0,
                 wasted_iterations: 0,
                 dt_range: (f64::INFINITY, 0.0),
@@ -379,8 +449,10 @@ impl<'m> Dynamics<'m> {
             d.a[c.dof] = a;
         }
         d.initial_acceleration()?;
+        d.clearance = wall_clearance(d.model, &d.u);
         d.energies = d.stored_energies(&d.u, &d.v);
         d.initial_balance = d.energies.balance();
+        d.energy_scale = energy_in_play(&d.energies);
         Ok(d)
     }
 
@@ -482,8 +554,9 @@ impl<'m> Dynamics<'m> {
     }
 
     /// Attempt one step of size `dt` from the current state; on success the new state is in
-    /// `buf.u1, buf.v1, buf.a1` (not committed) and the Newton iterations are returned.
-    fn attempt(&mut self, dt: f64, step: usize) -> Result<usize> {
+    /// `buf.u1, buf.v1, buf.a1` (not committed) and the Newton iterations are returned, with the end
+    /// state's wall clearance if it is too deep in the wall (the step must then be cut back).
+    fn attempt(&mut self, dt: f64, step: usize) -> Result<(usize, Option<f64>)> {
         let Coefficients {
             beta,
             gamma,
@@ -550,6 +623,14 @@ impl<'m> Dynamics<'m> {
                 iteration: report.iterations,
             });
         }
+        // The wall check (module docs): the end state is extrapolated from the alpha level and
+        // can land deep in the repulsive wall although the alpha-level solve converged.
+        if let Some(c_min) = self.settings.min_wall_clearance {
+            let c1 = wall_clearance(self.model, &b.u1);
+            if c1 < c_min.min(0.5 * self.clearance) {
+                return Ok((report.iterations, Some(c1)));
+            }
+        }
         // Reactions at t_{n+1} from the end-of-step state. With alpha_f > 0 that state is
         // extrapolated from the converged alpha-level state and can be inadmissible (a pad point
         // through the substrate) although the solve converged: the attempt is then rejected and
@@ -564,7 +645,7 @@ impl<'m> Dynamics<'m> {
             c_a: 0.0,
         };
         self.model.assemble(&s, &mut b.r1, None)?;
-        Ok(report.iterations)
+        Ok((report.iterations, None))
     }
 
     /// Advance by one accepted step, not beyond `t_limit`. Returns the record.
@@ -580,7 +661,25 @@ impl<'m> Dynamics<'m> {
                 dt = 0.5 * remaining; // avoid a sliver step before the limit
             }
             match self.attempt(dt, step) {
-                Ok(iterations) => {
+                Ok((iterations, Some(_too_deep))) => {
+                    rejected += 1;
+                    self.stats.rejected += 1;
+                    self.stats.wall_rejected += 1;
+                    self.stats.wasted_iterations += iterations;
+                    let new_dt = 0.5 * dt;
+                    if new_dt < self.settings.dt_min {
+                        return Err(Error::StepTooSmall {
+                            step,
+                            time: self.time,
+                            load_factor: 1.0,
+                            dt: new_dt,
+                            dt_min: self.settings.dt_min,
+                            residual: 0.0,
+                        });
+                    }
+                    self.dt = new_dt;
+                }
+                Ok((iterations, None)) => {
                     // Optional accuracy control.
                     let mut factor = if iterations <= self.settings.easy_iterations {
                         self.settings.growth
@@ -603,6 +702,22 @@ impl<'m> Dynamics<'m> {
                             continue;
                         }
                         factor = factor.min((0.9 / eta.max(1e-12).cbrt()).max(1.0));
+                    }
+                    if let Some(tol) = self.settings.max_energy_gain {
+                        let (w_ext, dissipated) = self.increments(dt);
+                        let mut e = self.stored_energies(&self.buf.u1, &self.buf.v1);
+                        e.external_work += w_ext;
+                        e.dissipated += dissipated;
+                        let gain = e.balance() - self.energies.balance();
+                        let scale = self.energy_scale.max(energy_in_play(&e));
+                        if gain > tol * scale && dt > 2.0 * self.settings.dt_min {
+                            rejected += 1;
+                            self.stats.rejected += 1;
+                            self.stats.energy_rejected += 1;
+                            self.stats.wasted_iterations += iterations;
+                            self.dt = 0.5 * dt;
+                            continue;
+                        }
                     }
                     self.accept(dt)?;
                     self.stats.steps = step;
@@ -657,8 +772,9 @@ impl<'m> Dynamics<'m> {
         }
     }
 
-    /// Commit the attempted state in `buf.u1, buf.v1, buf.a1`.
-    fn accept(&mut self, dt: f64) -> Result<()> {
+    /// The external work of the imposed motions (trapezoid) and the energy dissipated at the mean
+    /// velocity over the attempted step of size `dt` [J].
+    fn increments(&mut self, dt: f64) -> (f64, f64) {
         // The reactions at t_{n+1} are in `buf.r1` (computed by `attempt`).
         let t1 = self.time + dt;
         let b = &mut self.buf;
@@ -683,6 +799,14 @@ impl<'m> Dynamics<'m> {
             };
             dt * self.model.dissipation_power(&s)
         };
+        (w_ext, dissipated)
+    }
+
+    /// Commit the attempted state in `buf.u1, buf.v1, buf.a1`.
+    fn accept(&mut self, dt: f64) -> Result<()> {
+        let t1 = self.time + dt;
+        let (w_ext, dissipated) = self.increments(dt);
+        let b = &mut self.buf;
         self.energies.external_work += w_ext;
         self.energies.dissipated += dissipated;
         self.time = t1;
@@ -700,8 +824,12 @@ impl<'m> Dynamics<'m> {
             c_a: 0.0,
         };
         self.model.commit(&s);
+        if self.settings.min_wall_clearance.is_some() {
+            self.clearance = wall_clearance(self.model, &self.u);
+        }
         let e = self.stored_energies(&self.u, &self.v);
         self.energies = e;
+        self.energy_scale = self.energy_scale.max(energy_in_play(&e));
         let err = (e.balance() - self.initial_balance).abs();
         self.stats.max_balance_error = self.stats.max_balance_error.max(err);
         Ok(())
@@ -738,6 +866,15 @@ impl<'m> Dynamics<'m> {
                 termination = Termination::Observer;
                 break;
             }
+            if self
+                .settings
+                .max_steps
+                .is_some_and(|m| self.stats.steps >= m)
+                && self.time < t_end * (1.0 - 1e-12)
+            {
+                termination = Termination::StepBudget;
+                break;
+            }
         }
         self.stats.termination = termination;
         self.stats.energies = self.energies;
@@ -749,4 +886,21 @@ impl<'m> Dynamics<'m> {
     pub fn stats(&self) -> &RunStats {
         &self.stats
     }
+}
+
+/// The lowest [`Effect::wall_clearance`](crate::model::Effect::wall_clearance) of the model's
+/// effects at `u` (`+infinity` if none has a wall).
+fn wall_clearance(model: &Model, u: &[f64]) -> f64 {
+    model
+        .effects()
+        .iter()
+        .filter_map(|e| e.wall_clearance(u))
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The energy in play at one instant: `max(K + U + |W_adh| + |V|, |W_ext|)` [J], the scale of
+/// [`DynamicSettings::max_energy_gain`].
+fn energy_in_play(e: &Energies) -> f64 {
+    (e.kinetic + e.strain.abs() + e.adhesion.abs() + e.load_potential.abs())
+        .max(e.external_work.abs())
 }

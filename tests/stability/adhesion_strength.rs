@@ -1,5 +1,7 @@
 //! Strong (10 A_H) and weak (0.1 A_H) adhesion with the dynamic pull-off (generalized-alpha
-//! default, 5 % damping, v = 0.1 m/s, consistent moment, cheap mesh). Replaces the continuation
+//! default, 5 % damping, v = 0.1 m/s, consistent moment, cheap mesh, the dynamics' energy-creation
+//! check on: `max_energy_gain = 1e-3`, meaningful because the consistent line load is conservative
+//! and the damping's loss is booked). Replaces the continuation
 //! version, which wandered on the re-adhering branch past jump-off (StepTooSmall after 14008 steps).
 use super::common::*;
 use cgcm::adhesion::MomentTreatment;
@@ -11,13 +13,14 @@ fn run(name: &str, factor: f64, end: f64) -> (f64, f64) {
         hamaker: factor * HamakerLaw::PAPER.hamaker,
         ..HamakerLaw::PAPER
     };
-    let s = PullOffSettings {
+    let mut s = PullOffSettings {
         velocity: 0.1,
         law,
         end_displacement: end,
         moment: MomentTreatment::Consistent,
         ..PullOffSettings::default()
     };
+    s.dynamics.max_energy_gain = Some(1e-3);
     let r = pulloff(name, &coarse(), &s);
     assert_finite_run(name, &r);
     assert!(
@@ -34,9 +37,10 @@ fn run(name: &str, factor: f64, end: f64) -> (f64, f64) {
 // peeling theory says. Setup: A_H x 10, x 1, x 0.1 (r0 fixed, so Delta gamma ∝ A_H); end
 // displacement 1.5 um for 10 A_H (it jumps off near 0.5 um), 400 nm otherwise. Asserted: finite,
 // no penetration, detached (gap > 10 r0 at the end), the balance up to jump-off within 5 % of the
-// work (as tests/stability/velocities.rs; 10 % for 0.1 A_H, measured 6.6 %: at jump-off one 2.5 ns
-// step ends with a pad point at 0.19 nm = 0.76 g0 inside the wall, the spike seen at 0.5 m/s in
-// velocities.rs, and the work it is measured against is only 2e-16 J), and the scaling: Kendall's peel of an inextensible tape,
+// work (as tests/stability/velocities.rs; measured 1.23, 1.21, 1.19 % for 10, 1, 0.1 A_H; without
+// the energy check 0.1 A_H gave 6.6 %: at jump-off one 2.5 ns step ended with a pad point at
+// 0.19 nm = 0.76 g0, above the wall check's 0.5 g0, and created energy against only 2e-16 J of
+// work; 10 A_H gave 3.3 % and needed 28 s instead of 6.5 s in release), and the scaling: Kendall's peel of an inextensible tape,
 // P = w Delta gamma / (1 - cos theta), gives P ∝ A_H (exponent 1, a factor 10 per decade); a peel
 // governed by the pad's bending stiffness gives P ∝ sqrt(EI Delta gamma) (exponent 1/2, 3.16 per
 // decade). Strong adhesion deforms the spatula into the tension-dominated Kendall regime, weak
@@ -61,7 +65,7 @@ fn strong_and_weak_adhesion_dynamic() {
     for (name, b, bound) in [
         ("10 A_H", bs, 0.05),
         ("A_H", b1, 0.05),
-        ("0.1 A_H", bw, 0.1),
+        ("0.1 A_H", bw, 0.05),
     ] {
         assert!(b < bound, "{name}: balance error {b:e} of the work");
     }

@@ -7,43 +7,71 @@ use cgcm::pulloff::PullOffSettings;
 // Goal: without damping the spatula runs through jump-off and rings freely afterwards, with the
 // integrator's own dissipation (rho_inf = 0.9) as the only loss. Setup: cheap mesh (20 pad
 // elements), v = 1 m/s, damping_ratio 0, consistent moment (the line load is conservative, so the
-// balance is meaningful), end displacement 450 nm (jump-off near 250 nm, then ~200 ns = 5 periods
-// 2 pi / omega_1 = 39 ns of ringing). Asserted: every sample finite, no penetration; the balance
-// within 5 % of the external work (rho_inf = 0.9 removes energy only from modes the step does not
-// resolve; tests/energy.rs measures 2 % through the peel with 5 % damping); the pad far from the
-// substrate (lowest gap > 10 r0) at the end, and the spatula still moving (kinetic energy > 0).
+// balance is meaningful and the dynamics' energy-creation check may be switched on:
+// `max_energy_gain = 1e-3`, module docs of `cgcm::solve::dynamics`), the default wall check
+// (min_wall_clearance 0.5), end displacement 450 nm (jump-off near 155 nm, then ~300 ns = 7.5
+// periods 2 pi / omega_1 = 39 ns of ringing, with one re-contact of the swinging pad near 190 ns).
+// Asserted: every sample finite, no penetration; the energy *created* (largest balance - b0 > 0)
+// below 1 % of the work: that is what blew up before the checks; the energy *lost* below 15 % of
+// the work, and a loss (final balance < b0): generalized-alpha at rho_inf = 0.9 removes the energy
+// of the modes the step does not resolve, by design, and over 300 ns of free ringing at dt ~ 5e-11 s
+// that is 11 % here (Newmark, which has no such loss, closes the balance to 2.9 % but needs 108555
+// steps and 211 s in release; rho_inf = 0.99 needs 129568 steps and loses 12.5 %); the pad far from
+// the substrate (lowest gap > 10 r0) at the end, and the spatula still moving (kinetic energy > 0).
 //
-// Status: FAILS (structured error, no panic). Measured in release with a step-by-step observer:
-// the blow-up starts BEFORE jump-off, during the undamped peel. Step 1071 (t = 155.04 ns,
-// u = 150.04 nm, P = 49.7 nN, dt = 4.6 ps, 37 Newton iterations) is accepted with a pad point at a
-// gap of 0.0065 nm = 0.026 g0, deep in the Lennard-Jones wall: the balance error jumps from 1e-16 J
-// to 5.1e-8 J (the wall's repulsive energy there). The next step (7 rejections, dt = 36 fs) ejects
-// the pad with a kinetic energy of 7.8e-14 J, 45x the external work (1.76e-15 J); the spatula then
-// flies (gap up to 330 nm, P +-900 nN), a second explosion follows at t = 222.8 ns (K = 2.5e-6 J,
-// nodal angular velocities 1e16 rad/s, dt 1e-14 s), a pad point is driven to gap -0.11 nm, and the
-// run ends with `StepTooSmall { step: 19756, time: 2.2302e-7, dt: 8.7e-18, residual: NaN }`.
-// Cause: `attempt()` rejects an end state only if it is inadmissible (gap <= 0); an end state
-// extrapolated from the alpha level (u1 = (w - alpha_f u_n) / (1 - alpha_f), a factor 1.9 at
-// rho_inf = 0.9) can land a hair above the substrate and is accepted. Needed in
-// src/solve/dynamics.rs (not owned here): also reject a step whose balance error jumps by more
-// than a fraction of the mechanical energy, or whose end gap is below ~g0/2; the same spike, milder,
-// is behind `velocities::balance_through_jump_off_at_0_5_m_per_s` (gap 0.057 nm) and the 6.6 %
-// balance of 0.1 A_H in adhesion_strength.rs (gap 0.19 nm).
+// Measured (release, 21 s): 8366 steps, 1132 rejected (6 by the wall check, 23 by the energy
+// check), largest energy creation 6.8e-18 J = 0.38 % of the work (1.79e-15 J), final balance
+// -1.93e-16 J (-11 % of the work), final gap 0.41 um. Before the checks (history of this header):
+// step 1071 ended with a pad point at 0.026 g0, the balance jumped by 5e-8 J, the pad was ejected
+// and the run ended with StepTooSmall at t = 223 ns; with the wall check alone the run finishes
+// but steps ending at 0.52-0.58 g0 during the peel and at the re-contact create 26 % of the work.
 #[test]
-#[ignore = "fails: undamped generalized-alpha accepts a step ending 0.0065 nm from the wall (balance +5e-8 J), see the header"]
+#[ignore = "release-only (21 s in release): run by .ci/run with --release -- --ignored"]
 fn undamped_post_jump_ringing() {
-    let s = PullOffSettings {
+    let mut s = PullOffSettings {
         velocity: 1.0,
         end_displacement: 450e-9,
         damping_ratio: 0.0,
         moment: MomentTreatment::Consistent,
         ..PullOffSettings::default()
     };
+    s.dynamics.max_energy_gain = Some(1e-3);
     let r = pulloff("undamped ringing", &coarse(), &s);
     assert_finite_run("undamped ringing", &r);
-    let bal = relative_balance_error(&r);
-    assert!(bal < 0.05, "balance error {bal:e} of the work");
+    let b0 = initial_balance(&coarse(), &s);
+    let w = r
+        .curve
+        .samples
+        .iter()
+        .map(|x| x.energies.external_work.abs())
+        .fold(0.0, f64::max);
+    let created = r
+        .curve
+        .samples
+        .iter()
+        .skip(1)
+        .map(|x| x.energies.balance() - b0)
+        .fold(0.0, f64::max);
     let last = r.curve.samples.last().unwrap();
+    let final_error = last.energies.balance() - b0;
+    eprintln!(
+        "undamped ringing: created {:.2e} of the work, final balance {:.2e} of the work, {} \
+         wall and {} energy rejections",
+        created / w,
+        final_error / w,
+        r.stats.wall_rejected,
+        r.stats.energy_rejected
+    );
+    assert!(
+        created < 0.01 * w,
+        "energy created {created:e} J, work {w:e} J"
+    );
+    let bal = relative_balance_error(&r);
+    assert!(bal < 0.15, "balance error {bal:e} of the work");
+    assert!(
+        final_error < 0.0,
+        "final balance error {final_error:e} J is a gain"
+    );
     assert!(
         last.min_gap > 10.0 * HamakerLaw::PAPER.r0,
         "final gap {:e}",

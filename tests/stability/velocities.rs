@@ -54,21 +54,18 @@ fn paper_settings(v: f64) -> PullOffSettings {
 // P_max grows with v. Setup: the seven velocities 0.01 ... 1 m/s, end displacement 300 nm (the
 // default mesh jumps off by 245 nm at 1 m/s, figures/fig3/pmax.csv). Asserted: the common ones, and
 // P_max strictly increasing in v (the default mesh's increments are 0.2 ... 7 %, above the run-to-run
-// noise of the adaptive stepping, which is below 0.1 %). The balance of 0.5 m/s is checked by the
-// ignored `balance_through_jump_off_at_0_5_m_per_s` (it fails, see there); measured here: 2.0,
-// 2.0, 2.4, 1.4, 3.4 % at 0.01 ... 0.2 m/s and 0.23 % at 1 m/s; P_max 22.98, 23.01, 23.11, 23.74,
-// 24.63, 25.22, 26.16 nN (consistent moment; the cheap mesh, not the paper's numbers).
+// noise of the adaptive stepping, which is below 0.1 %). Measured (release, 56 s for the seven):
+// balance up to jump-off 2.0, 2.0, 2.3, 1.4, 1.6, 0.85 % at 0.01 ... 0.5 m/s and 0.23 % at 1 m/s;
+// P_max 22.98, 23.01, 23.11, 23.74, 24.63, 25.22, 26.16 nN (consistent moment; the cheap mesh, not
+// the paper's numbers). Before the dynamics' wall check 0.2 m/s gave 3.4 % and 0.5 m/s 214 %
+// (see `balance_through_jump_off_at_0_5_m_per_s`); P_max did not move.
 #[test]
 fn every_paper_velocity_detaches_with_p_max_rising() {
     let p: Vec<f64> = PAPER_VELOCITIES
         .iter()
         .map(|&v| {
             let name = format!("v = {v} m/s");
-            let (r, bal) = detaching_run_unchecked(&name, &paper_settings(v));
-            if v != 0.5 {
-                assert!(bal < 0.05, "{name}: balance error {bal:e} of the work");
-            }
-            r.analysis.p_max
+            detaching_run(&name, &paper_settings(v)).analysis.p_max
         })
         .collect();
     for w in p.windows(2) {
@@ -117,18 +114,16 @@ fn very_slow_pull_0_001_m_per_s() {
     );
 }
 
-// Goal: the energy balance closes through jump-off at 0.5 m/s, as at the other paper velocities.
-// Setup: as `every_paper_velocity_detaches_with_p_max_rising` at 0.5 m/s. Asserted: the balance
-// up to jump-off within 5 % of the work.
-// Status: FAILS: measured 2.14 (214 %) of the work. The error appears in one accepted full-size
-// step (dt = 0.5 ns) at jump-off, t = 511 ns, u = 250.56 nm: that step ends with a pad point at a gap
-// of 0.057 nm = 0.22 g0, deep in the Lennard-Jones wall (the peeled tip whips into the substrate
-// as the last adhering point lets go), where the repulsive energy is ~7e-15 J against 3.4e-15 J of
-// work. The end state is admissible (gap > 0), so the step is not rejected. Needed in src (not
-// owned here): reject or cut back a step whose end state lies deep in the wall (e.g. gap < g0/2)
-// or whose balance jumps; the run is otherwise finite and detaches (asserted above).
+// Goal: the energy balance closes through jump-off at 0.5 m/s, as at the other paper velocities
+// (the case that failed before the dynamics' wall check). Setup: as
+// `every_paper_velocity_detaches_with_p_max_rising` at 0.5 m/s. Asserted: the common ones, the
+// balance up to jump-off within 5 % of the work. Measured: 0.85 % (8.46e-3; 731 steps, 43 rejected, 2.8 s in release).
+// History: without the wall check the balance was 2.14 (214 %) of the work: one accepted
+// full-size step (dt = 0.5 ns) at jump-off, t = 511 ns, u = 250.56 nm, ended with a pad point at a
+// gap of 0.057 nm = 0.22 g0, deep in the Lennard-Jones wall (the peeled tip whipping into the
+// substrate as the last adhering point lets go, in a state extrapolated from the alpha level),
+// with ~7e-15 J of repulsive energy against 3.4e-15 J of work.
 #[test]
-#[ignore = "fails: a 0.5 ns step at jump-off ends 0.057 nm from the substrate, balance 214 %; see the header"]
 fn balance_through_jump_off_at_0_5_m_per_s() {
     detaching_run("v = 0.5 m/s", &paper_settings(0.5));
 }
