@@ -17,6 +17,16 @@
 //! | `tol` | Zienkiewicz-Xie displacement tolerance (step 0.5 nm) | see [`TOLERANCES`] |
 //! | `together` | mesh x 2, step / 2 and gap ratio / 2 per level | levels 0-3 |
 //!
+//! **P_max is the adhesive peak**: the largest reaction before jump-off (samples with `u < u_jump`;
+//! the whole run if the pad never detached), see [`adhesive_peak`]. The library's
+//! [`PullOffAnalysis`](cgcm::pulloff::PullOffAnalysis) takes the maximum over the whole run, which
+//! includes the ringing of the released spatula after jump-off: its positive swings can exceed the
+//! adhesive peak (at 0.1 m/s, `p80n10s16` rings to 37.2 nN at u = 190.91 nm, 0.16 nm after its
+//! jump-off at 190.75 nm with the pad 91.6 nm from the wall, while its adhesive peak is 20.8 nN at
+//! 125.6 nm). Whether a free-ringing swing tops the peak depends on the release transient and hence
+//! on every knob, so it is not a discretisation error of the pull-off force; `runs.csv` keeps the
+//! whole-run maximum (`p_max_run_n`) and where it occurs next to the adhesive peak.
+//!
 //! **Errors** are measured against a reference per velocity built from the `together` ladder:
 //! with the last three levels `q1, q2, q3` (refinement ratio 2) of a scalar `q` (P_max, u_jump),
 //! the observed order is `p = log2(|q1 - q2| / |q2 - q3|)`; if the differences have the same sign
@@ -250,6 +260,23 @@ pub fn cases(v: f64, quick: bool) -> Vec<Case> {
     out
 }
 
+/// The adhesive peak of a run: the largest reaction before jump-off and the pull displacement
+/// where it occurs, `(P_max, u_at_P_max)` (the whole run if the pad never detached; see the
+/// module docs for why the post-jump-off ringing is left out).
+pub fn adhesive_peak(result: &PullOffResult) -> (f64, f64) {
+    let u_jump = result.analysis.u_jump;
+    let (mut p, mut u) = (f64::NEG_INFINITY, f64::NAN);
+    for s in &result.curve.samples {
+        if u_jump.is_finite() && s.u >= u_jump {
+            break;
+        }
+        if s.p > p {
+            (p, u) = (s.p, s.u);
+        }
+    }
+    (p, u)
+}
+
 /// CPU time of the calling thread [s], if the platform tells it.
 pub fn thread_cpu_seconds() -> Option<f64> {
     let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
@@ -339,7 +366,7 @@ pub fn run_cases(cases: &[Case], jobs: usize) -> anyhow::Result<Vec<Outcome>> {
                     cases.len(),
                     c.velocity,
                     c.config(),
-                    o.result.analysis.p_max * 1e9,
+                    adhesive_peak(&o.result).0 * 1e9,
                     o.cpu_s,
                     o.repeats
                 );
@@ -455,8 +482,14 @@ pub struct Row {
     pub wall_s: f64,
     /// Repetitions.
     pub repeats: usize,
-    /// P_max [N].
+    /// P_max, the adhesive peak (before jump-off) [N].
     pub p_max_n: f64,
+    /// Pull displacement at the adhesive peak [m].
+    pub u_at_p_max_m: f64,
+    /// The largest reaction of the whole run, ringing after jump-off included [N].
+    pub p_max_run_n: f64,
+    /// Pull displacement of the whole-run maximum [m].
+    pub u_at_p_max_run_m: f64,
     /// u_jump [m].
     pub u_jump_m: f64,
     /// Accepted steps.
@@ -511,9 +544,9 @@ pub fn analyse(outcomes: &[Outcome]) -> anyhow::Result<Study> {
         let n = ladder.len();
         let (o1, o2, o3) = (ladder[n - 3].1, ladder[n - 2].1, ladder[n - 1].1);
         let pm = richardson(
-            o1.result.analysis.p_max,
-            o2.result.analysis.p_max,
-            o3.result.analysis.p_max,
+            adhesive_peak(&o1.result).0,
+            adhesive_peak(&o2.result).0,
+            adhesive_peak(&o3.result).0,
         );
         let uj = richardson(
             o1.result.analysis.u_jump,
@@ -542,6 +575,7 @@ pub fn analyse(outcomes: &[Outcome]) -> anyhow::Result<Study> {
         });
         for o in at {
             let a = o.result.analysis;
+            let (p_max, u_at_p_max) = adhesive_peak(&o.result);
             let curve = crate::spatula::resample(&o.result, &grid);
             let g = &o.case.geometry;
             rows.push(Row {
@@ -562,12 +596,15 @@ pub fn analyse(outcomes: &[Outcome]) -> anyhow::Result<Study> {
                 cpu_s: o.cpu_s,
                 wall_s: o.wall_s,
                 repeats: o.repeats,
-                p_max_n: a.p_max,
+                p_max_n: p_max,
+                u_at_p_max_m: u_at_p_max,
+                p_max_run_n: a.p_max,
+                u_at_p_max_run_m: a.u_at_p_max,
                 u_jump_m: a.u_jump,
                 steps: o.result.stats.steps,
                 rejected: o.result.stats.rejected,
                 newton_iterations: o.result.stats.newton_iterations,
-                err_p_max: (a.p_max / pm.value - 1.0).abs(),
+                err_p_max: (p_max / pm.value - 1.0).abs(),
                 err_u_jump: (a.u_jump / uj.value - 1.0).abs(),
                 err_curve: rms_diff(&curve, &c[2]) / pm.value,
             });
@@ -699,9 +736,18 @@ pub fn render(dir: &Path, study: &Study) -> anyhow::Result<()> {
     if let Some((rows, refs)) = read_seta_data(dir) {
         text.push_str(&render_seta(dir, &rows, &refs)?);
     }
+    // Measured by hand (`cargo bench`), not by this command: kept in its own file so that a
+    // regeneration of the study keeps it.
+    if let Ok(b) = std::fs::read_to_string(dir.join(BENCHMARKS_FILE)) {
+        text.push('\n');
+        text.push_str(&b);
+    }
     write_atomic(&dir.join("README.md"), text.as_bytes())?;
     Ok(())
 }
+
+/// The benchmark section appended to the README (written by hand from `cargo bench` reports).
+pub const BENCHMARKS_FILE: &str = "benchmarks.md";
 
 /// The P_max error of `r` plus the estimated error of its velocity's reference: what the study
 /// can certify (a target counts as reached only if this bound is below it).
@@ -734,14 +780,15 @@ fn pct(x: f64) -> String {
     }
 }
 
-/// Configurations run at every velocity: `config -> rows` (one per velocity).
+/// Configurations run at every velocity: `config -> rows` (one per velocity), without the
+/// references' finest runs (their error is the reference's own estimate by construction).
 fn by_config(study: &Study) -> BTreeMap<String, Vec<&Row>> {
     let mut m: BTreeMap<String, Vec<&Row>> = BTreeMap::new();
     for r in &study.rows {
         m.entry(r.config.clone()).or_default().push(r);
     }
     let nv = study.references.len();
-    m.retain(|_, rows| rows.len() == nv);
+    m.retain(|cfg, rows| rows.len() == nv && study.references.iter().all(|r| &r.config != cfg));
     m
 }
 
@@ -779,11 +826,16 @@ pub fn readme(study: &Study) -> String {
     t.push_str("\nErrors smaller than the estimated error of the reference are not resolved by this study.\n\n");
 
     t.push_str("## Cheapest settings per error target on P_max\n\n");
-    t.push_str("Per velocity: the cheapest run (CPU time) among all runs of the study whose P_max error **plus the reference's estimated error** is at most the target (so a target below the reference's own error is never claimed).\n\n");
+    t.push_str("Per velocity: the cheapest run (CPU time) among all runs of the study, the reference's finest run excepted, whose P_max error **plus the reference's estimated error** is at most the target (so a target below the reference's own error is never claimed). A coarse run can reach a target by a cancellation of errors (e.g. a coarse shaft against the coarse pad); the single-setting table below, which must hold at every velocity, is the safer choice.\n\n");
     t.push_str("| v [m/s] | target | settings | CPU time [s] | P_max error | u_jump error | curve error |\n|---|---|---|---|---|---|---|\n");
     for r in &study.references {
         for &target in &TARGETS {
-            let rows = study.rows.iter().filter(|x| x.v_m_s == r.velocity);
+            // The reference's finest run is left out: its error is the reference's estimate by
+            // construction.
+            let rows = study
+                .rows
+                .iter()
+                .filter(|x| x.v_m_s == r.velocity && x.config != r.config);
             match cheapest(study, rows, target) {
                 Some(c) => {
                     let _ = writeln!(
@@ -799,11 +851,28 @@ pub fn readme(study: &Study) -> String {
                     );
                 }
                 None => {
+                    let ref_err = r.p_max.error / r.p_max.value;
+                    let best = study
+                        .rows
+                        .iter()
+                        .filter(|x| x.v_m_s == r.velocity && x.config != r.config)
+                        .min_by(|a, b| a.err_p_max.total_cmp(&b.err_p_max));
+                    let why = if ref_err >= target {
+                        format!(
+                            "not resolved: the reference's own estimated error is {}",
+                            pct(ref_err)
+                        )
+                    } else {
+                        format!("not reached (reference's estimated error {})", pct(ref_err))
+                    };
                     let _ = writeln!(
                         t,
-                        "| {} | {} | not reached, or not resolved by the reference | | | | |",
+                        "| {} | {} | {why}; smallest measured error: `{}` | {} | {} | | |",
                         r.velocity,
-                        pct(target)
+                        pct(target),
+                        best.map_or("-", |b| b.config.as_str()),
+                        best.map_or("-".into(), |b| format!("{:.2}", b.cpu_s)),
+                        best.map_or("-".into(), |b| pct(b.err_p_max)),
                     );
                 }
             }
@@ -900,12 +969,14 @@ pub fn readme(study: &Study) -> String {
 }
 
 /// `(family, default parameter, one refinement)` for the per-knob table.
+/// The time-step knob is the default integrator's (`ga0.9_dt`): the `newmark_dt` family does not
+/// contain the default configuration, so its first refinement measures Newmark against itself.
 const KNOB_STEPS: [(&str, f64, f64); 6] = [
     ("pad", 40.0, 80.0),
     ("shaft", 16.0, 32.0),
     ("mesh", 1.0, 2.0),
     ("gap_ratio", 1.0, 0.5),
-    ("newmark_dt", 0.5, 0.25),
+    ("ga0.9_dt", 0.5, 0.25),
     ("adaptive_points", 8.0, 12.0),
 ];
 
@@ -972,28 +1043,41 @@ pub fn recommendation(study: &Study) -> String {
 
 /// The judgment on top of the numbers (kept with the code that measured them).
 const RECOMMENDATION_NOTE: &str = "
-What the study shows (see the tables above for the numbers):
+What the study shows (full study, numbers from `runs.csv`):
 
-- **The mesh sets the figures' error.** At the default fidelity the P_max error comes almost entirely from
-  the element counts (pad and shaft together: refining either alone moves P_max, and not always towards
-  the reference, because the peel onset at the heel depends on both); the step (0.5 nm) contributes about
-  a tenth of it and the adhesion quadrature nothing measurable (8-point adaptive and 8- to 16-point Gauss
-  agree to about 1e-7 relative), so the quadrature points could even be reduced.
-- **Newmark's average acceleration does not converge in P_max at 1 m/s** under step refinement (the
-  undamped high modes of the shaft ring in the reaction: P_max jumps between 26 and 32 nN as the step
-  changes); generalized-alpha removes this, and rho_inf = 0.9 and 0.5 agree to about 1e-4, so the
-  default integrator (generalized-alpha, rho_inf = 0.9) is the right one.
-- **Refining the pad alone is not safe:** at 0.1 m/s, 80 pad elements with the default neck and shaft
-  (`p80n10s16`) peel on another path (P_max 37 nN against 20.8 nN), while 160 pad elements, or 80 with the
-  neck and shaft refined too, agree with the reference; refine the segments together.
-- **The quick study's 1 m/s ladder is not asymptotic** (no Richardson order), so its reference is only good
-  to about 0.2 % there; the full study (`accuracy` without `--quick`, about 25 min on the 2 shared cores)
-  adds a fourth level.
-- **Recommendation:** keep the default for the paper figures if a 1 % statement is enough (the figures
-  compare with the paper at the 10 % level, and the snapshot tests hold P_max to 4 digits, which the
-  default reproduces but does not make accurate to 4 digits). For results quoted to 0.1 %, double the
-  element counts (pad 80, neck 20, shaft 32) at the same step and quadrature: the table above gives its
-  error and time. The defaults are not changed by this study (other tests and the seta fit depend on them).
+- **P_max is the adhesive peak** (the largest reaction before jump-off). The whole-run maximum that
+  `PullOffAnalysis` reports also contains the ringing of the released spatula: in three runs at
+  0.1 m/s it lies after jump-off and above the peak (`p80n10s16`: 37.2 nN at u = 190.91 nm, 0.16 nm
+  after jump-off with the pad 91.6 nm from the wall; `adaptive3/1`: 55.0 nN; `gauss4`: 366 nN),
+  which the quick study had counted as P_max (the 43.8 % `pad` line of its per-knob table). Their
+  adhesive peaks (20.775, 20.942, 20.953 nN) agree with their families. `runs.csv` keeps both. At
+  the figures' fidelity the two coincide at every velocity of fig3 (`u_at_p_max < u_jump` in
+  `figures/fig3/pmax.csv`).
+- **The pad mesh sets the figures' error.** Refining the pad alone from 40 to 80 elements moves
+  P_max by 0.70 % at 0.1 m/s (to within 0.02 % of the reference), the shaft and neck alone by
+  0.14 %, the step (0.5 -> 0.25 nm, generalized-alpha) by 0.10 %, the adhesion quadrature by about
+  1e-8 (8-point adaptive, 8- to 16-point Gauss and gap ratios 1/4 to 4 agree; 4-point Gauss and
+  2- or 3-point adaptive rules move it by 0.1-3 %). Coarse shafts can look better by cancellation
+  (`p40n3s4` 0.08 % at 0.1 m/s but 1.2 % at 1 m/s).
+- **Time step and integrator.** With generalized-alpha, refining the step from 0.5 to 0.125 nm
+  moves P_max by 0.10 % at 0.1 m/s and 0.015 % at 1 m/s, and below 0.25 nm by less than 4e-5
+  (the error left, 0.78 % and 0.27 %, is the mesh's); rho_inf = 0.9 and 0.5 agree within 1e-5 at
+  steps up to 0.25 nm, 7e-4 at 0.5 nm and 4e-3 at 1 nm; and the Zienkiewicz-Xie tolerance 1e-11 ... 3e-13 m moves P_max by 6e-5 for
+  up to 2.3x the time. **Newmark's average acceleration does not converge in P_max at 1 m/s**
+  (66.4, 26.5, 32.4, 27.5, 32.6 nN at 2, 1, 0.5, 0.25, 0.125 nm steps, against 23.99 nN): its undamped high modes ring in
+  the reaction; generalized-alpha (the default) is the right integrator.
+- **Element order.** At equal element counts order 3 (`p40n10s16 o3`) reaches 0.023 % / 0.063 % at
+  1.8x / 1.9x the default's time; order 1 needs 4x the elements for 0.05 % / 0.18 %.
+- **The references resolve 0.01 %**: Richardson over the last three `together` levels gives orders
+  4.4 (0.1 m/s) and 2.8 (1 m/s) with estimated errors 1.6e-3 % and 5.6e-3 %. Apart from the
+  reference's own finest level, no run reaches 0.01 %: the closest are mesh x 4 (0.019 % and
+  0.016 %, 3.3 s and 2.3 s); u_jump is not asymptotic in the ladder (no order, about 1 % between the
+  last levels), so u_jump errors below 1 % are not resolved.
+- **Recommendation:** keep the default for the paper figures: P_max within 0.7 % (certified with
+  the reference's error) is well inside the 10 % level at which the figures are compared with the
+  paper. For results quoted to 0.1 %, use 80 pad elements (`p80n10s16`, 1.6x the time: worst
+  0.07 % over the two velocities); for 0.02 %, scale the whole mesh x 4 (about 5x). The defaults are
+  not changed by this study (the snapshot tests and the seta fit depend on them).
 ";
 
 // ---------------------------------------------------------------------------------------------
@@ -1125,6 +1209,39 @@ pub fn seta_cases(base: &SetaGeometry, v: f64, quick: bool) -> Vec<SetaCase> {
     out
 }
 
+/// The seta's adhesive peak `(P_max, u_at_P_max)`: the largest reaction before the last tip
+/// detached (the whole run if some tip never did), as [`adhesive_peak`] for the spatula.
+pub fn seta_adhesive_peak(result: &SetaPullOffResult) -> (f64, f64) {
+    let u_jump = result.analysis.u_jump;
+    let (mut p, mut u) = (f64::NEG_INFINITY, f64::NAN);
+    for s in &result.curve.samples {
+        if u_jump.is_finite() && s.u >= u_jump {
+            break;
+        }
+        if s.p > p {
+            (p, u) = (s.p, s.u);
+        }
+    }
+    (p, u)
+}
+
+/// What the seta study shows (kept with the code that measured it).
+const SETA_NOTE: &str = "
+- **The seta mesh is converged at the figures' fidelity**: at a fixed 20 nm step, stalk 8 / branch 2
+  elements (the default) and 16 / 4 and 32 / 8 agree within 1e-5 at 0.1 m/s and 1.2e-3 at 1 m/s;
+  the half mesh (4 / 1) is off by 1.6 % and 0.4 %.
+- **At 1 m/s the step converges**: P_max 1.7493, 1.7421, 1.7333, 1.7321, 1.7322 uN at steps 80, 40,
+  20, 10, 5 nm (first order, then below 1e-4); the reference's estimated error is 2.4e-3 %, and the
+  figures' setting is within 0.08 %.
+- **At 0.1 m/s P_max scatters with the step without converging**: 1.0046, 1.0440, 1.0562, 1.0289,
+  1.0441 uN at steps 80 ... 5 nm, with the peak at the same place (u = 6.09 ... 6.11 um for steps
+  of 40 nm and below). The ladder is not asymptotic, so the reference is the finest run with the
+  last difference (2.1 %) as its error: the figures' seta P_max at 0.1 m/s is good to about 2 %,
+  and this study cannot tell more. Not investigated further here; a candidate is the tip law's
+  rate dependence (the jump-off at the last accepted rate, `JumpOffRate::Committed`), which makes
+  the tips' state depend on the step sequence.
+";
+
 /// One row of `seta_runs.csv`.
 #[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct SetaRow {
@@ -1140,8 +1257,12 @@ pub struct SetaRow {
     pub wall_s: f64,
     /// Repetitions.
     pub repeats: usize,
-    /// P_max [N].
+    /// P_max, the adhesive peak (before the last tip detached) [N].
     pub p_max_n: f64,
+    /// Pull displacement at the adhesive peak [m].
+    pub u_at_p_max_m: f64,
+    /// The largest reaction of the whole run [N].
+    pub p_max_run_n: f64,
     /// u_jump (last tip detached) [m].
     pub u_jump_m: f64,
     /// Accepted steps.
@@ -1198,7 +1319,7 @@ pub fn seta_study(
                     "  seta v = {} {}: P_max = {:.6} uN, {:.2} s",
                     c.velocity,
                     c.config(),
-                    r.analysis.p_max * 1e6,
+                    seta_adhesive_peak(&r).0 * 1e6,
                     median(cpu.clone())
                 );
                 let n = cpu.len();
@@ -1238,7 +1359,7 @@ pub fn seta_study(
                 f(&ladder[n - 1].1 .1),
             )
         };
-        let (pm, uj) = (q(|r| r.analysis.p_max), q(|r| r.analysis.u_jump));
+        let (pm, uj) = (q(|r| seta_adhesive_peak(r).0), q(|r| r.analysis.u_jump));
         refs.push(Reference {
             velocity: v,
             config: ladder[n - 1].1 .0.config(),
@@ -1260,11 +1381,13 @@ pub fn seta_study(
                 cpu_s: *cpu,
                 wall_s: *wall,
                 repeats: *reps,
-                p_max_n: r.analysis.p_max,
+                p_max_n: seta_adhesive_peak(r).0,
+                u_at_p_max_m: seta_adhesive_peak(r).1,
+                p_max_run_n: r.analysis.p_max,
                 u_jump_m: r.analysis.u_jump,
                 steps: r.stats.steps,
                 newton_iterations: r.stats.newton_iterations,
-                err_p_max: (r.analysis.p_max / pm.value - 1.0).abs(),
+                err_p_max: (seta_adhesive_peak(r).0 / pm.value - 1.0).abs(),
                 err_u_jump: (r.analysis.u_jump / uj.value - 1.0).abs(),
             });
         }
@@ -1361,7 +1484,7 @@ pub fn render_seta(dir: &Path, rows: &[SetaRow], refs: &[Reference]) -> anyhow::
         );
     }
     t.push_str(
-        "\n| v [m/s] | run | CPU time [s] | P_max error | u_jump error |\n|---|---|---|---|---|\n",
+        "\n| v [m/s] | run | CPU time [s] | P_max [uN] | at u [um] | P_max error | u_jump error |\n|---|---|---|---|---|---|---|\n",
     );
     let mut sorted: Vec<&SetaRow> = rows.iter().collect();
     sorted.sort_by(|a, b| {
@@ -1377,13 +1500,16 @@ pub fn render_seta(dir: &Path, rows: &[SetaRow], refs: &[Reference]) -> anyhow::
         };
         let _ = writeln!(
             t,
-            "| {} | `{}`{mark} | {:.2} | {} | {} |",
+            "| {} | `{}`{mark} | {:.2} | {:.5} | {:.3} | {} | {} |",
             r.v_m_s,
             r.config,
             r.cpu_s,
+            r.p_max_n * 1e6,
+            r.u_at_p_max_m * 1e6,
             pct(r.err_p_max),
             pct(r.err_u_jump)
         );
     }
+    t.push_str(SETA_NOTE);
     Ok(t)
 }
