@@ -10,6 +10,8 @@ mod common;
 mod elements;
 #[path = "continuum/formulations.rs"]
 mod formulations;
+#[path = "continuum/pair.rs"]
+mod pair;
 #[path = "continuum/pulloff.rs"]
 mod pulloff;
 #[path = "continuum/hex.rs"]

@@ -27,6 +27,8 @@ pub struct Case {
     pub order: usize,
     /// Mesh refinement factor (1 = default sizing, 2 = half the element size).
     pub refine: f64,
+    /// Cap thickness D / R (the grip is the inner face at depth D).
+    pub depth: f64,
 }
 
 /// One point of a load-approach curve.
@@ -34,7 +36,8 @@ pub struct Case {
 pub struct CurvePoint {
     /// Grip displacement (positive = away from the flat) [m].
     pub delta: f64,
-    /// Pull force on the grip (positive = tensile, pulling off) [N or N/m].
+    /// Pull force on the grip (positive = tensile, pulling off) [N, or N/m for the cylinder: the
+    /// whole cylinder, twice the reaction of the half model on `x >= 0`].
     pub pull: f64,
     /// Contact radius [m].
     pub contact_radius: f64,
@@ -67,6 +70,12 @@ pub struct CaseResult {
     pub seconds: f64,
 }
 
+/// Fractions of the Hamaker constant of the initial-contact continuation
+/// ([`SphereOnFlat::initial_contact`]): from the DMT-like 1 % up in steps of at most 1.6x.
+pub const CONTINUATION: [f64; 12] = [
+    0.01, 0.016, 0.025, 0.04, 0.065, 0.1, 0.16, 0.25, 0.4, 0.6, 0.8, 1.0,
+];
+
 /// The paper's law (A_H = 1e-19 J, r0 = 0.4 nm, paper Sec. 4).
 pub const LAW: HamakerLaw = HamakerLaw::PAPER;
 
@@ -76,14 +85,31 @@ impl Case {
         self.young / (1.0 - self.poisson * self.poisson)
     }
 
-    /// The scene: mesh sized from the JKR zero-load contact radius and the interaction range.
+    /// Cohesive-zone length scale `l_c = E* dgamma / sigma0^2` [m] (`sigma0` the law's maximum
+    /// adhesive traction): the scale of the zone at the contact edge where the adhesive traction
+    /// acts, in the JKR regime. A Dugdale zone at a crack tip with stress intensity `K` is
+    /// `d = pi K^2 / (8 sigma0^2)` long (small-scale yielding); with the elastic-on-rigid energy
+    /// release rate `G = K^2 / (2 E*) = dgamma` this is `d = (pi / 4) l_c`. The elements must be
+    /// well below it for the edge to be resolved.
+    pub fn cohesive_length(&self) -> f64 {
+        let s0 = LAW.max_adhesive_traction();
+        self.contact_modulus() * LAW.work_of_adhesion() / (s0 * s0)
+    }
+
+    /// The scene: mesh sized from the JKR zero-load contact radius, the interaction range and the
+    /// cohesive-zone length (fine elements at most `l_c / 6`, between 0.1 and 1.5 nm, times
+    /// `1 / refine`).
     pub fn scene(&self) -> SphereOnFlat {
         let r = self.radius;
         let a0 = self.jkr_contact_radius();
         // the surface within 2 nm of the flat at zero deformation
         let range = (2.0 * r * 2e-9).sqrt();
         let fine_extent = (1.5 * a0).max(range);
-        let fine_size = (fine_extent / 80.0).clamp(0.2e-9, 1.5e-9) / self.refine;
+        let fine_size = (fine_extent / 80.0)
+            .max(0.2e-9)
+            .min(self.cohesive_length() / 6.0)
+            .clamp(0.1e-9, 1.5e-9)
+            / self.refine;
         let analysis = if self.cylinder {
             Analysis::PlaneStrain { thickness: 1.0 }
         } else {
@@ -98,7 +124,7 @@ impl Case {
             order: self.order,
             fine_extent,
             fine_size,
-            depth: 0.5 * r,
+            depth: self.depth * r,
             psi_max: 1.0,
             growth: 1.2,
             cutoff: 5e-9,
@@ -111,7 +137,8 @@ impl Case {
         let w = LAW.work_of_adhesion();
         let (r, es) = (self.radius, self.contact_modulus());
         if self.cylinder {
-            (2.0 * r * r * w / (std::f64::consts::PI * es)).cbrt() * 2.0
+            // P(a) = 0 in Barquins' line-contact JKR (theory::cylinder_jkr_load)
+            (32.0 * r * r * w / (std::f64::consts::PI * es)).cbrt()
         } else {
             (9.0 * std::f64::consts::PI * w * r * r / (2.0 * es)).cbrt()
         }
@@ -153,13 +180,20 @@ impl Case {
             },
             min_step: 0.02 * step,
         };
-        let path = follow_displacement(&sm.model, &vec![0.0; n], &sm.driven, &targets, &settings)?;
+        let u0 = scene.initial_contact(&CONTINUATION, &settings)?;
+        let path = follow_displacement(&sm.model, &u0, &sm.driven, &targets, &settings)?;
         let curve: Vec<CurvePoint> = path
             .points
             .iter()
             .map(|p| CurvePoint {
                 delta: p.delta,
-                pull: p.reaction,
+                // the plane-strain mesh is the half x >= 0 (symmetry plane x = 0); the sphere's
+                // axisymmetric reaction is already the total over the circumference
+                pull: if self.cylinder {
+                    2.0 * p.reaction
+                } else {
+                    p.reaction
+                },
                 contact_radius: sm.contact_radius(&p.u, g0),
             })
             .collect();
@@ -183,4 +217,49 @@ impl Case {
             seconds: t.elapsed().as_secs_f64(),
         })
     }
+}
+
+/// (radius, Young's modulus) of the spheres of the sweep, nu = 0.2: Tabor parameter 0.024, 0.14,
+/// 0.47, 1.09, 2.19, 3.18 (the last in the JKR regime; a0 / R <= 0.13). A sphere at mu_T = 4.7
+/// (R = 500 nm, E = 0.5 GPa) needs 57k dofs and 500 s per formulation; it is left out of the sweep
+/// (run it with `jkr --select` after adding it here).
+pub const SPHERES: &[(f64, f64)] = &[
+    (10e-9, 200e9),
+    (20e-9, 20e9),
+    (50e-9, 5e9),
+    (100e-9, 2e9),
+    (200e-9, 1e9),
+    (300e-9, 0.7e9),
+];
+
+/// (radius, Young's modulus) of the cylinders of the sweep (plane strain, per metre of length),
+/// nu = 0.2: cohesive length / JKR pull-off half-width 0.92 and 0.23 (toward line-contact JKR).
+pub const CYLINDERS: &[(f64, f64)] = &[(100e-9, 2e9), (200e-9, 1e9)];
+
+/// The two formulations compared in the sweep: body force (eq. 3, 5) and surface (eq. 4, 7).
+pub const FORMULATIONS: [Formulation; 2] = [
+    Formulation::BodyForce,
+    Formulation::Surface(cgcm::continuum::SurfaceDensity::Projected),
+];
+
+/// Every case of the `jkr` sweep: the spheres, then the cylinders, each in both formulations.
+pub fn sweep_cases() -> Vec<Case> {
+    let mut cases = Vec::new();
+    for (cylinder, list) in [(false, SPHERES), (true, CYLINDERS)] {
+        for &(radius, young) in list {
+            for formulation in FORMULATIONS {
+                cases.push(Case {
+                    radius,
+                    young,
+                    poisson: 0.2,
+                    cylinder,
+                    formulation,
+                    order: 1,
+                    refine: 1.0,
+                    depth: 0.5,
+                });
+            }
+        }
+    }
+    cases
 }

@@ -10,6 +10,8 @@
 //! - [`hex`], [`hex_adhesion`], [`hex_sphere`]: 3-D hexahedra (H8, H27, neo-Hookean), the body-force
 //!   CGCM against a rigid flat or sphere in 3-D, and the quarter-symmetric 3-D sphere on a flat
 //!   (the twin of the axisymmetric scene); dof 2 of a 3-D node is `u_z`.
+//! - [`pair`]: a deformable neighbour: the body force of one solid against the current surface of
+//!   another (closest-point projection onto its surface segments), and [`scenario::SpherePair`].
 //! - [`path`]: displacement control of a far face with step cut-back, ending at the limit point.
 //!
 //! The 2-D solids use dofs 0 and 1 of the model's three dofs per node; dof 2 is fixed.
@@ -21,6 +23,7 @@ pub mod hex_sphere;
 pub mod material;
 pub mod mesh;
 pub mod neighbour;
+pub mod pair;
 pub mod path;
 pub mod scenario;
 pub mod solid;

@@ -13,6 +13,8 @@
 use super::adhesion::{AdhesionSettings, BodyForceAdhesion, SurfaceAdhesion, SurfaceDensity};
 use super::mesh::{two_zone, QuadMesh};
 use super::neighbour::RigidNeighbour;
+use super::pair::{DeformablePairAdhesion, PairSettings};
+use super::path::{follow_displacement, PathEnd, PathSettings};
 use super::solid::{Analysis, SolidBody};
 use super::NeoHookean;
 use crate::model::{dof, Constraint, Effect, Model, Motion};
@@ -157,6 +159,48 @@ impl SphereOnFlat {
     }
 }
 
+impl SphereOnFlat {
+    /// The equilibrium in contact at zero grip displacement (apex started at `g0`), reached by
+    /// continuation in the adhesion strength: the scene is solved with the Hamaker constant scaled
+    /// by each of `fractions` in turn (ascending, ending at 1), each from the last equilibrium.
+    /// `r0`, hence `g0`, is unchanged, so the start stays at zero traction; at a small fraction the
+    /// body is in the DMT regime (`mu_T ~ fraction^(2/3)`) and barely deforms, and the contact then
+    /// grows continuously (`a ~ dgamma^(1/3)` at fixed grips in JKR theory). This replaces the
+    /// snap into contact from the undeformed state, which in the JKR regime is a jump of several
+    /// nm (`a0^2 / R`) that neither Newton nor [`super::path::relax`] crosses in the JKR regime.
+    /// Returns the displacements of the full-strength model (the same node and dof numbering).
+    pub fn initial_contact(&self, fractions: &[f64], settings: &PathSettings) -> Result<Vec<f64>> {
+        if fractions.last() != Some(&1.0) || fractions.windows(2).any(|w| w[1] <= w[0]) {
+            return Err(crate::Error::invalid(
+                "initial_contact.fractions",
+                format!("{fractions:?}"),
+                "must ascend and end at 1",
+            ));
+        }
+        let mut u: Option<Vec<f64>> = None;
+        for &f in fractions {
+            crate::error::require_positive("initial_contact.fractions[k]", f, "")?;
+            let mut scene = *self;
+            scene.law.hamaker *= f;
+            let sm = scene.build()?;
+            let u0 = u.take().unwrap_or_else(|| vec![0.0; sm.model.n_dofs()]);
+            let path = follow_displacement(&sm.model, &u0, &sm.driven, &[0.0], settings)?;
+            match (path.end, path.points.last()) {
+                (PathEnd::Completed, Some(p)) => u = Some(p.u.clone()),
+                _ => {
+                    return Err(crate::Error::invalid(
+                        "initial_contact.fractions",
+                        f,
+                        "no equilibrium at zero grip displacement at this adhesion fraction \
+                         (refine the fractions)",
+                    ))
+                }
+            }
+        }
+        Ok(u.expect("fractions end at 1"))
+    }
+}
+
 impl SphereModel {
     /// Contact radius at displacements `u`: the outermost surface position (reference-order
     /// interpolated in the current x) where the gap crosses `g0` (the repulsive zone, `T > 0`);
@@ -185,5 +229,134 @@ impl SphereModel {
             .iter()
             .map(|&a| nodes[a].y + u[dof(a, 1)])
             .fold(f64::INFINITY, f64::min)
+    }
+}
+
+/// Two identical elastic spheres (axisymmetric) or cylinders (plane strain), apexes `g0` apart on
+/// the axis, symmetric about `y = 0`: the upper body is the cap of [`SphereOnFlat`] with its
+/// lowest point at `g0 / 2`, the lower body its mirror image. The adhesion is the body force of
+/// the upper body's contact layers against the lower body's current surface
+/// ([`super::pair::DeformablePairAdhesion`]; the `formulation` of `sphere` is not used). The upper
+/// grip is driven (`driven`), the lower grip is fixed; both axes have `u_x = 0`. In small-strain
+/// contact theory this pair is one sphere of radius `R / 2` and contact modulus `E* / 2` on a
+/// rigid flat (`1 / R = 1 / R1 + 1 / R2`, `1 / E* = 1 / E1* + 1 / E2*`).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct SpherePair {
+    /// Each body's parameters (the radius, material, mesh, law, cutoff and Gauss points).
+    pub sphere: SphereOnFlat,
+    /// Reference pairing distance of the projection search [m] (at least the cutoff).
+    pub pairing_radius: f64,
+}
+
+impl SpherePair {
+    /// Build the model. `surface` of the result is the upper body's surface (row 0).
+    pub fn build(&self) -> Result<SphereModel> {
+        let sp = &self.sphere;
+        crate::error::require_positive("pair.sphere.radius", sp.radius, "m")?;
+        crate::error::require_positive("pair.sphere.fine_size", sp.fine_size, "m")?;
+        let r = sp.radius;
+        let n_fine = (sp.fine_extent / sp.fine_size).ceil().max(1.0) as usize;
+        let psis = two_zone(
+            n_fine as f64 * sp.fine_size / r,
+            n_fine,
+            sp.psi_max,
+            sp.growth,
+        );
+        let depths = two_zone(4.0 * sp.fine_size, 4, sp.depth, sp.growth);
+        let g0 = sp.law.zero_traction_gap();
+        let upper = QuadMesh::sphere_cap(r, 0.5 * g0, &psis, &depths, sp.order);
+        let off = upper.nodes.len();
+        let p = sp.order;
+        let mut nodes = upper.nodes.clone();
+        nodes.extend(
+            upper
+                .nodes
+                .iter()
+                .map(|x| nalgebra::Vector2::new(x.x, -x.y)),
+        );
+        // the mirror reverses the orientation: reverse the local xi order to keep det J > 0
+        let lower_elements: Vec<Vec<usize>> = upper
+            .elements
+            .iter()
+            .map(|c| {
+                (0..c.len())
+                    .map(|k| {
+                        let (ii, jj) = (k % (p + 1), k / (p + 1));
+                        c[(p - ii) + (p + 1) * jj] + off
+                    })
+                    .collect()
+            })
+            .collect();
+        let solid_u = SolidBody::new(
+            "solid_upper",
+            sp.material,
+            sp.analysis,
+            p,
+            &nodes,
+            upper.elements.clone(),
+        )?;
+        let solid_l = SolidBody::new(
+            "solid_lower",
+            sp.material,
+            sp.analysis,
+            p,
+            &nodes,
+            lower_elements,
+        )?;
+        let layers = depths.iter().filter(|&&d| d < sp.cutoff).count();
+        // the lower surface traversed toward the axis, so that the lower body is on its left
+        let lower_surface: Vec<usize> = upper.row(0).iter().rev().map(|&a| a + off).collect();
+        let adhesion = DeformablePairAdhesion::new(
+            PairSettings {
+                law: sp.law,
+                gauss: sp.gauss,
+                cutoff: sp.cutoff,
+                pairing_radius: self.pairing_radius,
+            },
+            sp.analysis,
+            p,
+            &nodes,
+            upper.contact_layer_elements(layers),
+            &lower_surface,
+        )?;
+        let mut cons: Vec<Constraint> = (0..nodes.len())
+            .map(|a| Constraint {
+                dof: dof(a, 2),
+                motion: Motion::Fixed,
+            })
+            .collect();
+        let grip = upper.row(upper.nj - 1);
+        let mut driven = Vec::new();
+        for &a in &grip {
+            for (node, c) in [(a, 0), (a, 1), (a + off, 0), (a + off, 1)] {
+                cons.push(Constraint {
+                    dof: dof(node, c),
+                    motion: Motion::Fixed,
+                });
+            }
+            driven.push(dof(a, 1));
+        }
+        for a in upper.column(0) {
+            if !grip.contains(&a) {
+                for node in [a, a + off] {
+                    cons.push(Constraint {
+                        dof: dof(node, 0),
+                        motion: Motion::Fixed,
+                    });
+                }
+            }
+        }
+        let surface = upper.row(0);
+        let model = Model::new(
+            nodes,
+            vec![Box::new(solid_u), Box::new(solid_l), Box::new(adhesion)],
+            cons,
+        )?;
+        Ok(SphereModel {
+            model,
+            mesh: upper,
+            driven,
+            surface,
+        })
     }
 }

@@ -1,85 +1,135 @@
 //! Continuum validation (`figures/jkr/`): an elastic sphere (axisymmetric) and a cylinder (plane
 //! strain) adhering to a rigid flat under displacement control, in the body-force and surface CGCM
-//! formulations, against JKR, DMT and Maugis-Dugdale across the Tabor parameter.
+//! formulations, against JKR, DMT and Maugis-Dugdale across the Tabor parameter
+//! (`reproduce::continuum::sweep_cases`).
+//!
+//! `jkr` runs the whole sweep (two cases at a time) and writes the figure data; `jkr --list` prints
+//! the cases, `jkr --select 3,5` runs only those cases and prints their results (nothing written).
 use cgcm::continuum::scenario::Formulation;
 use cgcm::continuum::theory;
-use cgcm::continuum::SurfaceDensity;
+use clap::Parser;
 use rayon::prelude::*;
-use reproduce::continuum::{Case, CaseResult, LAW};
+use reproduce::continuum::{sweep_cases, Case, CaseResult, LAW};
 use reproduce::output::{csv_text, figures_dir, write_atomic, write_svg_atomic};
 use reproduce::svg::{write_svg, Chart, Series};
 use std::f64::consts::PI;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
-/// (radius, Young's modulus): Tabor parameter from about 0.02 to 5 (nu = 0.2, paper Sec. 4).
-const SPHERES: &[(f64, f64)] = &[
-    (10e-9, 200e9),
-    (20e-9, 20e9),
-    (50e-9, 5e9),
-    (100e-9, 2e9),
-    (200e-9, 1e9),
-    (500e-9, 0.5e9),
-];
+#[derive(Parser)]
+#[command(about = "sphere and cylinder on a rigid flat vs JKR / DMT / Maugis-Dugdale")]
+struct Args {
+    /// Print the cases with their indices and exit.
+    #[arg(long)]
+    list: bool,
+    /// Run only these case indices (comma separated) and print the results; nothing is written.
+    #[arg(long, value_delimiter = ',')]
+    select: Vec<usize>,
+    /// Mesh refinement factor for the selected cases (the fine element size divided by it).
+    #[arg(long, default_value_t = 1.0)]
+    refine: f64,
+    /// Cap thickness D / R for the selected cases.
+    #[arg(long, default_value_t = 0.5)]
+    depth: f64,
+    /// Override the radius [m] of the selected cases.
+    #[arg(long)]
+    radius: Option<f64>,
+    /// Override Young's modulus [Pa] of the selected cases.
+    #[arg(long)]
+    young: Option<f64>,
+}
 
-fn main() -> anyhow::Result<()> {
-    let t0 = std::time::Instant::now();
-    let dir = figures_dir().join("jkr");
-    let mut cases = Vec::new();
-    for &(radius, young) in SPHERES {
-        for formulation in [
-            Formulation::BodyForce,
-            Formulation::Surface(SurfaceDensity::Projected),
-        ] {
-            cases.push(Case {
-                radius,
-                young,
-                poisson: 0.2,
-                cylinder: false,
-                formulation,
-                order: 1,
-                refine: 1.0,
-            });
-        }
-    }
-    // the cylinder (plane strain, per metre of length) in the JKR-like regime
-    for formulation in [
-        Formulation::BodyForce,
-        Formulation::Surface(SurfaceDensity::Projected),
-    ] {
-        cases.push(Case {
-            radius: 100e-9,
-            young: 2e9,
-            poisson: 0.2,
-            cylinder: true,
-            formulation,
-            order: 1,
-            refine: 1.0,
-        });
-    }
-    let results: Vec<CaseResult> = cases
-        .par_iter()
-        .map(|c| {
-            let r = c.run_default();
-            if let Ok(r) = &r {
-                eprintln!(
-                    "R {:.0} nm E {:.1} GPa cyl {} {:?}: mu {:.3} pull-off {:.4e} limit {} ({:.1} s)",
-                    c.radius * 1e9,
-                    c.young * 1e-9,
-                    c.cylinder,
-                    c.formulation,
-                    r.tabor,
-                    r.pulloff,
-                    r.limit_point,
-                    r.seconds
-                );
-            }
-            r
-        })
-        .collect::<anyhow::Result<_>>()?;
-    let w = LAW.work_of_adhesion();
-    let label = |f: &Formulation| match f {
+fn label(f: &Formulation) -> &'static str {
+    match f {
         Formulation::BodyForce => "body_force",
         Formulation::Surface(_) => "surface",
+    }
+}
+
+fn describe(c: &Case) -> String {
+    format!(
+        "{} R {:.0} nm E {:.2} GPa {} (l_c {:.2} nm, h {:.3} nm)",
+        if c.cylinder { "cylinder" } else { "sphere" },
+        c.radius * 1e9,
+        c.young * 1e-9,
+        label(&c.formulation),
+        c.cohesive_length() * 1e9,
+        c.scene().fine_size * 1e9,
+    )
+}
+
+/// The pull-off normalisation: `pi R dgamma` (sphere) or the line-contact JKR value (cylinder).
+fn norm(c: &Case) -> f64 {
+    let w = LAW.work_of_adhesion();
+    if c.cylinder {
+        theory::cylinder_jkr_pulloff(c.radius, w, c.contact_modulus())
+    } else {
+        PI * w * c.radius
+    }
+}
+
+fn main() -> anyhow::Result<()> {
+    let args = Args::parse();
+    let all = sweep_cases();
+    if args.list {
+        for (i, c) in all.iter().enumerate() {
+            println!("{i}: {}", describe(c));
+        }
+        return Ok(());
+    }
+    let t0 = std::time::Instant::now();
+    let chosen: Vec<(usize, Case)> = if args.select.is_empty() {
+        all.iter().copied().enumerate().collect()
+    } else {
+        args.select
+            .iter()
+            .map(|&i| {
+                let mut c = all[i];
+                c.refine = args.refine;
+                c.depth = args.depth;
+                c.radius = args.radius.unwrap_or(c.radius);
+                c.young = args.young.unwrap_or(c.young);
+                (i, c)
+            })
+            .collect()
     };
+    let done = AtomicUsize::new(0);
+    let total = chosen.len();
+    // one task per case, so that the idle thread steals the heavy cases at the end of the list
+    let results: Vec<CaseResult> = chosen
+        .par_iter()
+        .with_max_len(1)
+        .map(|(i, c)| {
+            eprintln!("[start] case {i}: {}", describe(c));
+            let r = c.run_default()?;
+            let k = done.fetch_add(1, Ordering::Relaxed) + 1;
+            eprintln!(
+                "[{k}/{total}] case {i}: {}: mu {:.3} pull-off/norm {:.4} limit {} dofs {} ({:.1} s, {:.0} s elapsed)",
+                describe(c),
+                r.tabor,
+                r.pulloff / norm(c),
+                r.limit_point,
+                r.dofs,
+                r.seconds,
+                t0.elapsed().as_secs_f64()
+            );
+            Ok(r)
+        })
+        .collect::<anyhow::Result<_>>()?;
+    if !args.select.is_empty() {
+        return Ok(());
+    }
+    write_figures(&results)?;
+    eprintln!(
+        "jkr: {} cases in {:.1} s wall",
+        results.len(),
+        t0.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
+
+fn write_figures(results: &[CaseResult]) -> anyhow::Result<()> {
+    let dir = figures_dir().join("jkr");
+    let w = LAW.work_of_adhesion();
     // curves
     let mut rows = Vec::new();
     for (i, r) in results.iter().enumerate() {
@@ -118,47 +168,51 @@ fn main() -> anyhow::Result<()> {
     )?;
     // pull-off table
     let mut table = Vec::new();
-    let mut summary = String::new();
-    for r in &results {
-        let norm = if r.case.cylinder {
-            theory::cylinder_jkr_pulloff(r.case.radius, w, r.case.contact_modulus())
-        } else {
-            PI * w * r.case.radius
-        };
+    let mut summary = String::from(
+        "| body | R [nm] | E [GPa] | formulation | mu_T | lambda | l_c / a_c | h [nm] | P_c / norm | \
+         Maugis-Dugdale | dofs | run time [s] |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+    );
+    for r in results {
+        let c = &r.case;
         let md = theory::maugis_pulloff(r.lambda);
+        let es = c.contact_modulus();
+        // the load-controlled JKR pull-off radius (half-width): the contact edge the cohesive
+        // zone must be small against
+        let a_c = if c.cylinder {
+            (2.0 * c.radius * c.radius * w / (PI * es)).cbrt()
+        } else {
+            (9.0 * PI * w * c.radius * c.radius / (8.0 * es)).cbrt()
+        };
         table.push(vec![
-            r.case.radius,
-            r.case.young,
-            f64::from(u8::from(r.case.cylinder)),
-            f64::from(u8::from(matches!(
-                r.case.formulation,
-                Formulation::Surface(_)
-            ))),
+            c.radius,
+            c.young,
+            f64::from(u8::from(c.cylinder)),
+            f64::from(u8::from(matches!(c.formulation, Formulation::Surface(_)))),
             r.tabor,
             r.lambda,
+            c.cohesive_length() / a_c,
+            r.scene.fine_size,
             r.pulloff,
-            r.pulloff / norm,
-            md,
+            r.pulloff / norm(c),
+            if c.cylinder { f64::NAN } else { md },
             f64::from(u8::from(r.limit_point)),
             r.dofs as f64,
             r.iterations as f64,
             r.seconds,
         ]);
         summary.push_str(&format!(
-            "| {} | {:.0} | {:.1} | {} | {:.3} | {:.3} | {:.4} | {} | {} | {:.1} |\n",
-            if r.case.cylinder {
-                "cylinder"
-            } else {
-                "sphere"
-            },
-            r.case.radius * 1e9,
-            r.case.young * 1e-9,
-            label(&r.case.formulation),
+            "| {} | {:.0} | {:.2} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.4} | {} | {} | {:.1} |\n",
+            if c.cylinder { "cylinder" } else { "sphere" },
+            c.radius * 1e9,
+            c.young * 1e-9,
+            label(&c.formulation),
             r.tabor,
             r.lambda,
-            r.pulloff / norm,
-            if r.case.cylinder {
-                "1 (2-D JKR)".to_string()
+            c.cohesive_length() / a_c,
+            r.scene.fine_size * 1e9,
+            r.pulloff / norm(c),
+            if c.cylinder {
+                "1 (line JKR)".to_string()
             } else {
                 format!("{md:.4}")
             },
@@ -176,6 +230,8 @@ fn main() -> anyhow::Result<()> {
                 "surface",
                 "tabor",
                 "maugis_lambda",
+                "cohesive_over_contact",
+                "fine_size_m",
                 "pulloff_n",
                 "pulloff_normalised",
                 "maugis_dugdale",
@@ -233,20 +289,22 @@ fn main() -> anyhow::Result<()> {
                 .map(|p| (p.delta / r.case.radius * 1e3, -p.pull / s))
                 .collect(),
         ));
-        radius_series.push(Series::markers(
-            format!("mu_T = {:.2}", r.tabor),
-            r.curve
-                .iter()
-                .map(|p| (-p.pull / s, p.contact_radius / a0))
-                .collect(),
-        ));
+        if r.tabor > 1.0 {
+            radius_series.push(Series::markers(
+                format!("mu_T = {:.2}", r.tabor),
+                r.curve
+                    .iter()
+                    .filter(|p| p.contact_radius > 0.0)
+                    .map(|p| (-p.pull / s, p.contact_radius / a0))
+                    .collect(),
+            ));
+        }
     }
-    // JKR and DMT contact radius vs load in the same normalisation (a0 of JKR at P = 0)
+    // JKR contact radius vs load in the same normalisation (a0 of JKR at P = 0): with
+    // a0^3 = 9 pi w R^2 / (2 E*), P / (pi w R) = 6 x^3 - 6 x^(3/2), x = a / a0
     let jkr: Vec<(f64, f64)> = (1..=100)
         .map(|k| {
-            let x = 1.2 * k as f64 / 100.0; // a / a0
-                                            // P / (pi w R) = (4/3 E* a^3 / R - sqrt(8 pi w E* a^3)) / (pi w R); with a0^3 =
-                                            // 9 pi w R^2 / (2 E*): = 6 x^3 - 6 x^(3/2)
+            let x = 1.2 * k as f64 / 100.0;
             (6.0 * x.powi(3) - 6.0 * x.powf(1.5), x)
         })
         .collect();
@@ -259,24 +317,57 @@ fn main() -> anyhow::Result<()> {
         equal_aspect: false,
     };
     let radius_chart = Chart {
-        title: "Contact radius vs load".into(),
+        title: "Contact radius vs load (mu_T > 1, body force)".into(),
         x_label: "P / (pi R dgamma)".into(),
         y_label: "a / a0(JKR)".into(),
         series: radius_series,
         equal_aspect: false,
     };
-    let svg = dir.join("jkr.svg");
-    write_svg_atomic(&svg, |p| {
+    write_svg_atomic(&dir.join("jkr.svg"), |p| {
         write_svg(p, &[pulloff_chart, load_chart, radius_chart], 1500, 480)
+    })?;
+    // cylinders: half-width vs load per length against line-contact JKR (Barquins 1988)
+    let mut cyl_series = Vec::new();
+    for r in results.iter().filter(|r| r.case.cylinder) {
+        let pc = norm(&r.case);
+        let ac = (2.0 * r.case.radius * r.case.radius * w / (PI * r.case.contact_modulus())).cbrt();
+        cyl_series.push(Series::markers(
+            format!(
+                "R {:.0} nm {} (l_c/a_c {:.2})",
+                r.case.radius * 1e9,
+                label(&r.case.formulation),
+                r.case.cohesive_length() / ac
+            ),
+            r.curve
+                .iter()
+                .filter(|p| p.contact_radius > 0.0)
+                .map(|p| (-p.pull / pc, p.contact_radius / ac))
+                .collect(),
+        ));
+    }
+    // P / P_c = (4/3) (x^2 / 4 ... ) in units of the pull-off half-width a_c: with
+    // a_c^3 = 2 R^2 w / (pi E*) and P_c = (3/4) sqrt(2 pi E* w a_c):
+    // P / P_c = (x^2 - 4 sqrt(x)) / 3
+    let line_jkr: Vec<(f64, f64)> = (1..=120)
+        .map(|k| {
+            let x = 3.0 * k as f64 / 120.0;
+            ((x * x - 4.0 * x.sqrt()) / 3.0, x)
+        })
+        .collect();
+    cyl_series.push(Series::line("line-contact JKR", line_jkr));
+    let cyl_chart = Chart {
+        title: "Cylinder (plane strain): half-width vs load per length".into(),
+        x_label: "P / P_c(JKR) (P > 0 compressive)".into(),
+        y_label: "a / a_c(JKR)".into(),
+        series: cyl_series,
+        equal_aspect: false,
+    };
+    write_svg_atomic(&dir.join("cylinder.svg"), |p| {
+        write_svg(p, &[cyl_chart], 700, 480)
     })?;
     write_atomic(
         &dir.join("results.json"),
         serde_json::to_string_pretty(&results)?.as_bytes(),
     )?;
-    eprintln!(
-        "jkr: {} cases in {:.1} s",
-        results.len(),
-        t0.elapsed().as_secs_f64()
-    );
     Ok(())
 }
