@@ -1,4 +1,6 @@
-//! The body-force CGCM (paper eq. 3, 5) between a 3-D body of hexahedra and a rigid neighbour.
+//! The CGCM between a 3-D body of hexahedra and a rigid neighbour: the body force (paper eq. 3, 5,
+//! [`HexBodyForce`]) and the surface traction (paper eq. 4, 7, [`HexSurfaceAdhesion`], documented
+//! on the type).
 //!
 //! The 3-D form of [`super::adhesion::BodyForceAdhesion`]. Body k stores the energy
 //! `Pi = int_Omega0 T(r(x)) dV` with the coarse-grained density `T` per reference volume of body k
@@ -288,6 +290,199 @@ impl Effect for HexBodyForce {
         let mut w = 0.0;
         self.evaluate(s, |_, e, _, _| w += e, false).ok()?;
         Some((EnergyKind::Adhesion, w))
+    }
+
+    fn active_count(&self) -> Option<usize> {
+        Some(self.active.load(Ordering::Relaxed))
+    }
+}
+
+/// `[a]_x`, the matrix of `b -> a x b`.
+fn cross_matrix(a: &Vector3<f64>) -> Matrix3<f64> {
+    Matrix3::new(0.0, -a.z, a.y, a.z, 0.0, -a.x, -a.y, a.x, 0.0)
+}
+
+/// The surface-traction formulation (paper eq. 4, 7) over boundary faces of hexahedra.
+///
+/// A face has `(p + 1)^2` nodes, lexicographic on its parent square `(xi, eta)`, oriented so that
+/// `nu = dx/dxi x dx/deta` (the current area element times the outward normal of body k,
+/// `nu dxi deta = n_k da`) points out of the body. The densities are those of the 2-D
+/// [`super::adhesion::SurfaceAdhesion`]:
+///
+/// ```text
+/// Projected (paper eq. 7):  r_a = int N_a T (n_p . nu) n_p dxi deta
+/// Full:                     r_a = int N_a T nu dxi deta
+/// ```
+///
+/// with tangents from `d nu / d x_b = dN_b/deta [t_xi]_x - dN_b/dxi [t_eta]_x` (`[a]_x b = a x b`),
+/// `d n_p / d x_b = N_b H`, `dT / d x_b = T' N_b n_p^T`. `gauss_plane^2` points per face
+/// (`gauss_depth` is unused). The cutoff and the failures are as for the body force.
+#[derive(Debug)]
+pub struct HexSurfaceAdhesion {
+    settings: HexAdhesionSettings,
+    density: super::adhesion::SurfaceDensity,
+    order: usize,
+    faces: Vec<Vec<usize>>,
+    reference: Vec<Vector3<f64>>,
+    /// Per Gauss point: weight, shape values, parent derivatives.
+    rule: Vec<(f64, Vec<f64>, Vec<[f64; 2]>)>,
+    active: AtomicUsize,
+}
+
+impl HexSurfaceAdhesion {
+    /// Surface traction on `faces` (see the type's docs for the node order and orientation).
+    pub fn new(
+        settings: HexAdhesionSettings,
+        density: super::adhesion::SurfaceDensity,
+        order: usize,
+        nodes: &[Vector3<f64>],
+        faces: Vec<Vec<usize>>,
+    ) -> Result<Self> {
+        settings.neighbour.validate()?;
+        crate::error::require_positive("adhesion.cutoff", settings.cutoff, "m")?;
+        if settings.gauss_plane == 0 {
+            return Err(Error::invalid(
+                "adhesion.gauss_plane",
+                0,
+                "must be at least 1",
+            ));
+        }
+        if !(1..=2).contains(&order) {
+            return Err(Error::invalid("adhesion.order", order, "must be 1 or 2"));
+        }
+        let m = (order + 1) * (order + 1);
+        for (e, c) in faces.iter().enumerate() {
+            if c.len() != m || c.iter().any(|&a| a >= nodes.len()) {
+                return Err(Error::invalid(
+                    format!("surface.faces[{e}]"),
+                    format!("{c:?}"),
+                    format!("needs {m} node indices below {}", nodes.len()),
+                ));
+            }
+        }
+        let (g, w) = crate::rod::shape::gauss_legendre(settings.gauss_plane);
+        let mut rule = Vec::new();
+        for (gj, wj) in g.iter().zip(&w) {
+            for (gi, wi) in g.iter().zip(&w) {
+                let mut n = vec![0.0; m];
+                let mut dn = vec![[0.0; 2]; m];
+                super::solid::quad_shape(order, *gi, *gj, &mut n, &mut dn);
+                rule.push((wi * wj, n, dn));
+            }
+        }
+        Ok(HexSurfaceAdhesion {
+            settings,
+            density,
+            order,
+            faces,
+            reference: nodes.to_vec(),
+            rule,
+            active: AtomicUsize::new(0),
+        })
+    }
+
+    /// Element order of the faces.
+    pub fn order(&self) -> usize {
+        self.order
+    }
+}
+
+impl Effect for HexSurfaceAdhesion {
+    fn name(&self) -> &str {
+        "adhesion_surface_3d"
+    }
+
+    fn connectivity(&self, groups: &mut Vec<Vec<usize>>) {
+        groups.extend(self.faces.iter().map(|c| hex_dofs(c)));
+    }
+
+    fn assemble(&self, s: &State, r: &mut [f64], k: Option<&mut MatrixSink>) -> Result<()> {
+        use super::adhesion::SurfaceDensity;
+        let st = &self.settings;
+        let with_k = k.is_some();
+        let mut sink = k;
+        let mut active = 0;
+        for conn in &self.faces {
+            let xc = hex_current(&self.reference, conn, s.u);
+            let near = xc
+                .iter()
+                .map(|x| st.neighbour.project(x).map_or(f64::NEG_INFINITY, |p| p.r))
+                .fold(f64::INFINITY, f64::min);
+            if near > st.cutoff {
+                continue;
+            }
+            active += 1;
+            let m = conn.len();
+            let nd = 3 * m;
+            let mut fe = vec![0.0; nd];
+            let mut ke = if with_k { vec![0.0; nd * nd] } else { vec![] };
+            for (wg, n, dn) in &self.rule {
+                let mut x = Vector3::zeros();
+                let (mut t1, mut t2) = (Vector3::zeros(), Vector3::zeros());
+                for a in 0..m {
+                    x += n[a] * xc[a];
+                    t1 += dn[a][0] * xc[a];
+                    t2 += dn[a][1] * xc[a];
+                }
+                let p = st
+                    .neighbour
+                    .project(&x)
+                    .ok_or_else(|| gap_error("point at the sphere centre", f64::NAN))?;
+                if p.r.is_nan() || p.r <= 0.0 {
+                    return Err(gap_error("point inside the rigid neighbour", p.r));
+                }
+                if p.r > st.cutoff {
+                    continue;
+                }
+                let [tr, tp, _] = energy_density(&st.law, p.r, p.radius, st.curvature_factors);
+                let nu = t1.cross(&t2);
+                let np = p.normal;
+                let sproj = np.dot(&nu);
+                let v = match self.density {
+                    SurfaceDensity::Full => tr * nu,
+                    SurfaceDensity::Projected => tr * sproj * np,
+                };
+                for a in 0..m {
+                    for i in 0..3 {
+                        fe[3 * a + i] += wg * n[a] * v[i];
+                    }
+                }
+                if !with_k {
+                    continue;
+                }
+                let (c1, c2) = (cross_matrix(&t1), cross_matrix(&t2));
+                for b in 0..m {
+                    let dnu = dn[b][1] * c1 - dn[b][0] * c2;
+                    let dv: Matrix3<f64> = match self.density {
+                        SurfaceDensity::Full => tp * n[b] * nu * np.transpose() + tr * dnu,
+                        SurfaceDensity::Projected => {
+                            let ds = n[b] * (p.hessian * nu).transpose() + np.transpose() * dnu;
+                            tp * n[b] * sproj * np * np.transpose()
+                                + tr * np * ds
+                                + tr * sproj * n[b] * p.hessian
+                        }
+                    };
+                    for a in 0..m {
+                        let w = wg * n[a];
+                        for i in 0..3 {
+                            let row = (3 * a + i) * nd + 3 * b;
+                            for j in 0..3 {
+                                ke[row + j] += w * dv[(i, j)];
+                            }
+                        }
+                    }
+                }
+            }
+            let dofs = hex_dofs(conn);
+            for (i, &d) in dofs.iter().enumerate() {
+                r[d] += fe[i];
+            }
+            if let Some(sk) = sink.as_deref_mut() {
+                sk.add_block(&dofs, &ke);
+            }
+        }
+        self.active.store(active, Ordering::Relaxed);
+        Ok(())
     }
 
     fn active_count(&self) -> Option<usize> {

@@ -29,16 +29,16 @@
 //! (H27) puts middle nodes at parameter midpoints.
 //!
 //! **Supports**: the inner face `|X - c| = R - D` is the grip (`u_x = u_z = 0`, `u_y = delta`);
-//! the symmetry planes as above. The adhesion acts on the element layers whose top lies within
-//! the cutoff, as in the twin.
+//! the symmetry planes as above. The body force acts on the element layers whose top lies within
+//! the cutoff, the surface traction on the bottom faces of the first layer, as in the twin.
 
 use super::hex::HexBody;
-use super::hex_adhesion::{HexAdhesionSettings, HexBodyForce, RigidNeighbour3};
+use super::hex_adhesion::{HexAdhesionSettings, HexBodyForce, HexSurfaceAdhesion, RigidNeighbour3};
 use super::mesh::two_zone;
 use super::scenario::{Formulation, SphereOnFlat};
 use super::solid::Analysis;
 use super::NeoHookean;
-use crate::model::{dof, Constraint, Model, Motion};
+use crate::model::{dof, Constraint, Effect, Model, Motion};
 use crate::potential::HamakerLaw;
 use crate::Result;
 use nalgebra::{Vector2, Vector3};
@@ -54,6 +54,8 @@ pub struct SphereOnFlat3d {
     pub material: NeoHookean,
     /// The coarse-grained law.
     pub law: HamakerLaw,
+    /// Formulation (body force, or surface traction on the bottom faces of the first layer).
+    pub formulation: Formulation,
     /// Element order (1 = H8, 2 = H27).
     pub order: usize,
     /// Arc length of the fine contact zone [m].
@@ -114,6 +116,30 @@ fn outer_point(a: f64, rho: f64, v: f64, t: f64) -> [f64; 2] {
     [(1.0 - t) * a + t * rho * c, (1.0 - t) * v + t * rho * s]
 }
 
+/// The face `zeta = -1` (the contact surface of a first-layer element) of hexahedron `conn`,
+/// ordered so that `dx/dxi x dx/deta` points out of the element (the parent grid is transposed
+/// if the element's axes give the inward normal).
+fn bottom_face(conn: &[usize], nodes: &[Vector3<f64>], order: usize) -> Vec<usize> {
+    let m = order + 1;
+    let face: Vec<usize> = conn[..m * m].to_vec();
+    let mut n = vec![0.0; m * m];
+    let mut dn = vec![[0.0; 2]; m * m];
+    super::solid::quad_shape(order, 0.0, 0.0, &mut n, &mut dn);
+    let (mut t1, mut t2, mut xf) = (Vector3::zeros(), Vector3::zeros(), Vector3::zeros());
+    for (a, &g) in face.iter().enumerate() {
+        t1 += dn[a][0] * nodes[g];
+        t2 += dn[a][1] * nodes[g];
+        xf += n[a] * nodes[g];
+    }
+    let centre: Vector3<f64> =
+        conn.iter().map(|&g| nodes[g]).sum::<Vector3<f64>>() / conn.len() as f64;
+    if t1.cross(&t2).dot(&(xf - centre)) >= 0.0 {
+        face
+    } else {
+        (0..m * m).map(|q| face[(q % m) * m + q / m]).collect()
+    }
+}
+
 fn map_point(radius: f64, g0: f64, q: [f64; 2], d: f64) -> Vector3<f64> {
     let len = (q[0] * q[0] + q[1] * q[1]).sqrt();
     let psi = len / radius;
@@ -131,15 +157,16 @@ fn map_point(radius: f64, g0: f64, q: [f64; 2], d: f64) -> Vector3<f64> {
 }
 
 impl SphereOnFlat3d {
-    /// The axisymmetric twin: the same radius, material, law, mesh parameters, cutoff; body
-    /// force with `gauss_depth` points per direction.
+    /// The axisymmetric twin: the same radius, material, law, formulation, mesh parameters,
+    /// cutoff; `gauss_depth` Gauss points per direction (body force) or along the edge
+    /// (surface: `gauss_plane`).
     pub fn twin(&self) -> SphereOnFlat {
         SphereOnFlat {
             radius: self.radius,
             material: self.material,
             law: self.law,
             analysis: Analysis::Axisymmetric,
-            formulation: Formulation::BodyForce,
+            formulation: self.formulation,
             order: self.order,
             fine_extent: self.fine_extent,
             fine_size: self.fine_size,
@@ -147,7 +174,10 @@ impl SphereOnFlat3d {
             psi_max: self.psi_max,
             growth: self.growth,
             cutoff: self.cutoff,
-            gauss: self.gauss_depth,
+            gauss: match self.formulation {
+                Formulation::BodyForce => self.gauss_depth,
+                Formulation::Surface(_) => self.gauss_plane,
+            },
         }
     }
 
@@ -274,19 +304,28 @@ impl SphereOnFlat3d {
             .filter(|(_, &l)| l < layers)
             .map(|(c, _)| c.clone())
             .collect();
-        let adhesion = HexBodyForce::new(
-            HexAdhesionSettings {
-                law: self.law,
-                neighbour: RigidNeighbour3::Flat { height: 0.0 },
-                gauss_plane: self.gauss_plane,
-                gauss_depth: self.gauss_depth,
-                cutoff: self.cutoff,
-                curvature_factors: false,
-            },
-            p,
-            &nodes,
-            contact,
-        )?;
+        let settings = HexAdhesionSettings {
+            law: self.law,
+            neighbour: RigidNeighbour3::Flat { height: 0.0 },
+            gauss_plane: self.gauss_plane,
+            gauss_depth: self.gauss_depth,
+            cutoff: self.cutoff,
+            curvature_factors: false,
+        };
+        let adhesion: Box<dyn Effect> = match self.formulation {
+            Formulation::BodyForce => Box::new(HexBodyForce::new(settings, p, &nodes, contact)?),
+            Formulation::Surface(density) => {
+                let faces = elements
+                    .iter()
+                    .zip(&layer_of)
+                    .filter(|(_, &l)| l == 0)
+                    .map(|(c, _)| bottom_face(c, &nodes, p))
+                    .collect();
+                Box::new(HexSurfaceAdhesion::new(
+                    settings, density, p, &nodes, faces,
+                )?)
+            }
+        };
         let fixed = |d| Constraint {
             dof: d,
             motion: Motion::Fixed,
@@ -308,7 +347,7 @@ impl SphereOnFlat3d {
             }
         }
         let planar: Vec<Vector2<f64>> = nodes.iter().map(|x| Vector2::new(x.x, x.y)).collect();
-        let model = Model::new(planar, vec![Box::new(solid), Box::new(adhesion)], cons)?;
+        let model = Model::new(planar, vec![Box::new(solid), adhesion], cons)?;
         Ok(SphereModel3d {
             model,
             nodes,

@@ -4,8 +4,11 @@
 
 use crate::common::{residual, residual_tangent, state, Rng};
 use cgcm::continuum::hex::HexBody;
-use cgcm::continuum::hex_adhesion::{HexAdhesionSettings, HexBodyForce, RigidNeighbour3};
+use cgcm::continuum::hex_adhesion::{
+    HexAdhesionSettings, HexBodyForce, HexSurfaceAdhesion, RigidNeighbour3,
+};
 use cgcm::continuum::NeoHookean;
+use cgcm::continuum::SurfaceDensity;
 use cgcm::model::{dof, Constraint, Effect, Model, Motion};
 use cgcm::potential::HamakerLaw;
 use cgcm::solve::{newton, NewtonSettings, StepInfo, Workspace};
@@ -147,6 +150,59 @@ fn body_force_3d_matches_finite_differences() {
             assert!(er < 1e-5, "order {order} {neighbour:?}: residual {er:.2e}");
             assert!(ek < 1e-5, "order {order} {neighbour:?}: tangent {ek:.2e}");
             assert_eq!(eff.active_count(), Some(1));
+        }
+    }
+}
+
+/// Goal: the tangent of the 3-D surface formulation (paper eq. 7, and the full density) is the
+/// Jacobian of its residual, against a flat and a sphere (curvature factors on), Q4 and Q9 faces.
+/// Setup: the bottom face of one distorted 1 nm element 0.3..0.5 nm above the neighbour, random
+/// displacements of 0.02 nm, 4 x 4 Gauss points. Reference: central differences with a step of
+/// 1e-5 nm. Tolerance 1e-5 relative, as for the body force (the same law and step). The surface
+/// residuals are not energy gradients (the projected one is not conservative), so only the
+/// tangent is checked.
+#[test]
+fn surface_traction_3d_tangent_matches_finite_differences() {
+    let mut rng = Rng(0x5EED_3D05);
+    let law = HamakerLaw::PAPER;
+    for order in [1, 2] {
+        for density in [SurfaceDensity::Projected, SurfaceDensity::Full] {
+            for (neighbour, curvature_factors) in [
+                (RigidNeighbour3::Flat { height: 0.0 }, false),
+                (
+                    RigidNeighbour3::Sphere {
+                        centre: [0.5e-9, -5e-9, 0.3e-9],
+                        radius: 5e-9,
+                    },
+                    true,
+                ),
+            ] {
+                let y0 = 0.3e-9 + 0.2e-9 * (0.5 + 0.5 * rng.sym());
+                let nodes = distorted_hex(order, 1e-9, y0, &mut rng);
+                let m = order + 1;
+                let face: Vec<usize> = (0..m * m).collect();
+                let settings = HexAdhesionSettings {
+                    law,
+                    neighbour,
+                    gauss_plane: 4,
+                    gauss_depth: 1,
+                    cutoff: 5e-9,
+                    curvature_factors,
+                };
+                let eff =
+                    HexSurfaceAdhesion::new(settings, density, order, &nodes, vec![face]).unwrap();
+                let n = 3 * nodes.len();
+                let u = random_u(nodes.len(), 0.02e-9, &mut rng);
+                let ek = tangent_fd_error_3d(&eff, n, &u, 1e-14);
+                eprintln!(
+                    "surface {density:?} Q{} {neighbour:?}: tangent FD {ek:.1e}",
+                    m * m
+                );
+                assert!(
+                    ek < 1e-5,
+                    "order {order} {density:?} {neighbour:?}: {ek:.2e}"
+                );
+            }
         }
     }
 }

@@ -4,7 +4,8 @@
 use cgcm::continuum::hex::HexBody;
 use cgcm::continuum::hex_sphere::{load_curve, push_pull_targets, LoadCurve, SphereOnFlat3d};
 use cgcm::continuum::path::{PathEnd, PathSettings};
-use cgcm::continuum::NeoHookean;
+use cgcm::continuum::scenario::Formulation;
+use cgcm::continuum::{NeoHookean, SurfaceDensity};
 use cgcm::model::dof;
 use cgcm::potential::HamakerLaw;
 use cgcm::solve::NewtonSettings;
@@ -20,6 +21,7 @@ fn scene(h: f64, order: usize) -> SphereOnFlat3d {
         radius: 10e-9,
         material: NeoHookean::from_young_poisson(200e9, 0.2),
         law: LAW,
+        formulation: Formulation::BodyForce,
         order,
         fine_extent: 4e-9,
         fine_size: h,
@@ -115,24 +117,51 @@ fn sphere3d_h8_coarse_matches_axisymmetric_twin() {
     assert!(dc < 0.10, "load curve difference {dc}");
 }
 
-/// Goal: the 3-D vs axisymmetric difference shrinks with mesh refinement (H8 vs Q4). Setup: as
-/// the coarse test at h = 1 nm and 0.5 nm (2862 dofs, 704 hexahedra; ~25 s in release).
-/// Measured: pull-off -2.98 % and -0.29 %, load curve 8.8 % and 2.1 % of the largest |load|.
-/// Assertions: the fine level within 0.5 % (pull-off) and 3 % (curve), and both differences
-/// at least 5x (pull-off) and 3x (curve) smaller than at the coarse level (measured 10x, 4.1x:
-/// a first-order-or-better rate, h^3.3 and h^2 respectively).
+/// Goal: the surface formulation (paper eq. 7, projected density) in 3-D reproduces its twin
+/// (`SurfaceAdhesion`, projected) on the coarse mesh, as the body force does. Setup: as the
+/// coarse body-force test, 4 x 4 Gauss points per face and 4 per twin edge. Measured: pull-off
+/// 1.8674 vs 1.9239 pi R w (-2.93 %), curve 8.7 %. Tolerances 3.5 % and 10 %, as for the body
+/// force (the same mesh error).
 #[test]
-#[ignore = "release-only: ~30 s in release"]
+fn sphere3d_surface_h8_coarse_matches_axisymmetric_twin() {
+    let mut s = scene(1e-9, 1);
+    s.formulation = Formulation::Surface(SurfaceDensity::Projected);
+    let (c3, c2) = curves(&s);
+    let (dp, dc) = differences(&c3, &c2);
+    eprintln!("surface h = 1 nm: pull-off difference {dp:.2e}, curve difference {dc:.2e}");
+    assert!(dp.abs() < 0.035, "pull-off difference {dp}");
+    assert!(dc < 0.10, "load curve difference {dc}");
+}
+
+/// Goal: the 3-D vs axisymmetric difference shrinks with mesh refinement (H8 vs Q4), in both
+/// formulations. Setup: as the coarse tests at h = 1 nm and 0.5 nm (2862 dofs, 704 hexahedra;
+/// ~45 s in release for all four runs). Measured, body force: pull-off -2.98 % -> -0.29 %,
+/// load curve 8.8 % -> 2.1 % of the largest |load|; surface (projected): -2.93 % -> -0.29 %,
+/// 8.7 % -> 2.2 %. Assertions: the fine level within 0.5 % (pull-off) and 3 % (curve), and
+/// both differences at least 5x (pull-off) and 3x (curve) smaller than at the coarse level
+/// (measured 10x and 4x: rates h^3.3 and h^2).
+#[test]
+#[ignore = "release-only: ~45 s in release"]
 fn sphere3d_h8_converges_to_axisymmetric_twin() {
-    let (c3, c2) = curves(&scene(1e-9, 1));
-    let (dp1, dc1) = differences(&c3, &c2);
-    let (c3, c2) = curves(&scene(0.5e-9, 1));
-    let (dp2, dc2) = differences(&c3, &c2);
-    eprintln!("pull-off differences {dp1:.2e} -> {dp2:.2e}, curve {dc1:.2e} -> {dc2:.2e}");
-    assert!(dp2.abs() < 0.005, "fine pull-off difference {dp2}");
-    assert!(dc2 < 0.03, "fine curve difference {dc2}");
-    assert!(dp2.abs() * 5.0 < dp1.abs(), "pull-off {dp1} -> {dp2}");
-    assert!(dc2 * 3.0 < dc1, "curve {dc1} -> {dc2}");
+    for formulation in [
+        Formulation::BodyForce,
+        Formulation::Surface(SurfaceDensity::Projected),
+    ] {
+        let mut s = scene(1e-9, 1);
+        s.formulation = formulation;
+        let (c3, c2) = curves(&s);
+        let (dp1, dc1) = differences(&c3, &c2);
+        s.fine_size = 0.5e-9;
+        let (c3, c2) = curves(&s);
+        let (dp2, dc2) = differences(&c3, &c2);
+        eprintln!(
+            "{formulation:?}: pull-off differences {dp1:.2e} -> {dp2:.2e}, curve {dc1:.2e} -> {dc2:.2e}"
+        );
+        assert!(dp2.abs() < 0.005, "fine pull-off difference {dp2}");
+        assert!(dc2 < 0.03, "fine curve difference {dc2}");
+        assert!(dp2.abs() * 5.0 < dp1.abs(), "pull-off {dp1} -> {dp2}");
+        assert!(dc2 * 3.0 < dc1, "curve {dc1} -> {dc2}");
+    }
 }
 
 /// Goal: with quadratic elements (H27 vs Q9) the 3-D model and its twin agree closely already

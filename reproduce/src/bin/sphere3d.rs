@@ -1,10 +1,12 @@
 //! A small 3-D sphere against its axisymmetric twin (`figures/sphere3d/`): the quarter-symmetric
 //! hexahedral cap of `cgcm::continuum::hex_sphere` and `SphereOnFlat` with the same radius,
 //! material, law, breakpoints and cutoff, body-force CGCM, on the same push-then-pull path; load
-//! against approach and the pull-off force at two H8 mesh levels and one H27 level.
+//! against approach and the pull-off force at two H8 mesh levels and one H27 level, and the
+//! surface formulation (paper eq. 7, projected density) at the two H8 levels.
 use cgcm::continuum::hex_sphere::{load_curve, push_pull_targets, LoadCurve, SphereOnFlat3d};
 use cgcm::continuum::path::PathSettings;
-use cgcm::continuum::NeoHookean;
+use cgcm::continuum::scenario::Formulation;
+use cgcm::continuum::{NeoHookean, SurfaceDensity};
 use cgcm::potential::HamakerLaw;
 use cgcm::solve::NewtonSettings;
 use rayon::prelude::*;
@@ -21,6 +23,7 @@ fn scene(h: f64, order: usize) -> SphereOnFlat3d {
         radius: 10e-9,
         material: NeoHookean::from_young_poisson(200e9, 0.2),
         law: LAW,
+        formulation: Formulation::BodyForce,
         order,
         fine_extent: 4e-9,
         fine_size: h,
@@ -86,13 +89,22 @@ fn main() -> anyhow::Result<()> {
     let t0 = Instant::now();
     let dir = figures_dir().join("sphere3d");
     let targets = push_pull_targets(0.2e-9, 2e-9, 44);
-    let levels = [(1e-9, 1), (0.5e-9, 1), (1e-9, 2)];
+    let surface = Formulation::Surface(SurfaceDensity::Projected);
+    let levels = [
+        (1e-9, 1, Formulation::BodyForce),
+        (0.5e-9, 1, Formulation::BodyForce),
+        (1e-9, 2, Formulation::BodyForce),
+        (1e-9, 1, surface),
+        (0.5e-9, 1, surface),
+    ];
     let runs: Vec<Run> = levels
         .par_iter()
-        .map(|&(h, order)| {
-            let r = run(scene(h, order), &targets)?;
+        .map(|&(h, order, formulation)| {
+            let mut s = scene(h, order);
+            s.formulation = formulation;
+            let r = run(s, &targets)?;
             eprintln!(
-                "h {:.2} nm order {order}: 3-D {} dofs {:.1} s, twin {} dofs {:.1} s",
+                "h {:.2} nm order {order} {formulation:?}: 3-D {} dofs {:.1} s, twin {} dofs {:.1} s",
                 h * 1e9,
                 r.dofs_3d,
                 r.seconds_3d,
@@ -103,11 +115,21 @@ fn main() -> anyhow::Result<()> {
         })
         .collect::<anyhow::Result<_>>()?;
     // the converged twin: Q4 with 0.1 nm elements
-    let reference = {
-        let s = scene(0.1e-9, 1);
+    let converged = |formulation| -> anyhow::Result<LoadCurve> {
+        let mut s = scene(0.1e-9, 1);
+        s.formulation = formulation;
         let m2 = s.twin().build()?;
-        load_curve(&m2.model, &m2.driven, 1.0, &targets, &settings())?
+        Ok(load_curve(
+            &m2.model,
+            &m2.driven,
+            1.0,
+            &targets,
+            &settings(),
+        )?)
     };
+    let reference = converged(Formulation::BodyForce)?;
+    let reference_surface = converged(surface)?;
+    let is_surface = |r: &Run| matches!(r.scene.formulation, Formulation::Surface(_));
     let norm = PI * LAW.work_of_adhesion() * 10e-9;
 
     let mut rows = Vec::new();
@@ -116,6 +138,7 @@ fn main() -> anyhow::Result<()> {
             for (d, p) in c.delta.iter().zip(&c.load) {
                 rows.push(vec![
                     i as f64,
+                    f64::from(u8::from(is_surface(r))),
                     r.scene.order as f64,
                     r.scene.fine_size,
                     label,
@@ -125,13 +148,23 @@ fn main() -> anyhow::Result<()> {
             }
         }
     }
-    for (d, p) in reference.delta.iter().zip(&reference.load) {
-        rows.push(vec![-1.0, 1.0, 0.1e-9, 1.0, *d, *p]);
+    for (k, c) in [&reference, &reference_surface].into_iter().enumerate() {
+        for (d, p) in c.delta.iter().zip(&c.load) {
+            rows.push(vec![-1.0, k as f64, 1.0, 0.1e-9, 1.0, *d, *p]);
+        }
     }
     write_atomic(
         &dir.join("curves.csv"),
         csv_text(
-            &["run", "order", "fine_size_m", "twin", "delta_m", "load_n"],
+            &[
+                "run",
+                "surface",
+                "order",
+                "fine_size_m",
+                "twin",
+                "delta_m",
+                "load_n",
+            ],
             &rows,
         )
         .as_bytes(),
@@ -139,9 +172,9 @@ fn main() -> anyhow::Result<()> {
 
     let mut table = Vec::new();
     let mut summary = String::from(
-        "| elements | h [nm] | 3-D dofs | P_c 3-D / (pi R w) | P_c twin | difference | \
+        "| formulation | elements | h [nm] | 3-D dofs | P_c 3-D / (pi R w) | P_c twin | difference | \
          largest load difference / max abs(P) | 3-D vs converged twin | 3-D run [s] | twin run [s] |\n\
-         |---|---|---|---|---|---|---|---|---|---|\n",
+         |---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for r in &runs {
         let (p3, p2) = (r.three_d.pulloff(), r.twin.pulloff());
@@ -157,8 +190,14 @@ fn main() -> anyhow::Result<()> {
         } else {
             f64::NAN
         };
-        let conv = (p3 - reference.pulloff()) / reference.pulloff();
+        let rp = if is_surface(r) {
+            reference_surface.pulloff()
+        } else {
+            reference.pulloff()
+        };
+        let conv = (p3 - rp) / rp;
         table.push(vec![
+            f64::from(u8::from(is_surface(r))),
             r.scene.order as f64,
             r.scene.fine_size,
             r.dofs_3d as f64,
@@ -174,7 +213,12 @@ fn main() -> anyhow::Result<()> {
             r.seconds_twin,
         ]);
         summary.push_str(&format!(
-            "| {} | {:.1} | {} | {:.4} | {:.4} | {:+.2e} | {:.2e} | {:+.2e} | {:.1} | {:.2} |\n",
+            "| {} | {} | {:.1} | {} | {:.4} | {:.4} | {:+.2e} | {:.2e} | {:+.2e} | {:.1} | {:.2} |\n",
+            if is_surface(r) {
+                "surface (eq. 7)"
+            } else {
+                "body force"
+            },
             if r.scene.order == 1 {
                 "H8 / Q4"
             } else {
@@ -192,13 +236,15 @@ fn main() -> anyhow::Result<()> {
         ));
     }
     summary.push_str(&format!(
-        "\nConverged twin (Q4, h = 0.1 nm): P_c = {:.4} pi R w.\n",
-        reference.pulloff() / norm
+        "\nConverged twin (Q4, h = 0.1 nm): P_c = {:.4} pi R w (body force), {:.4} (surface).\n",
+        reference.pulloff() / norm,
+        reference_surface.pulloff() / norm
     ));
     write_atomic(
         &dir.join("pulloff.csv"),
         csv_text(
             &[
+                "surface",
                 "order",
                 "fine_size_m",
                 "dofs_3d",
@@ -237,19 +283,22 @@ fn main() -> anyhow::Result<()> {
     let mut diff_series = Vec::new();
     for r in &runs {
         let tag = format!(
-            "{} h = {:.1} nm",
+            "{}{} h = {:.1} nm",
             if r.scene.order == 1 { "H8" } else { "H27" },
+            if is_surface(r) { " surface" } else { "" },
             r.scene.fine_size * 1e9
         );
-        load_series.push(Series::markers(
-            format!("3-D {tag}"),
-            r.three_d
-                .delta
-                .iter()
-                .zip(&r.three_d.load)
-                .map(|(d, p)| (d * 1e9, p / norm))
-                .collect(),
-        ));
+        if !is_surface(r) {
+            load_series.push(Series::markers(
+                format!("3-D {tag}"),
+                r.three_d
+                    .delta
+                    .iter()
+                    .zip(&r.three_d.load)
+                    .map(|(d, p)| (d * 1e9, p / norm))
+                    .collect(),
+            ));
+        }
         if r.three_d.delta == r.twin.delta {
             diff_series.push(Series::line(
                 format!("{tag} minus twin"),
@@ -277,7 +326,7 @@ fn main() -> anyhow::Result<()> {
         .collect();
     let charts = [
         Chart {
-            title: "3-D sphere (quarter, hexahedra) vs axisymmetric twin: load vs approach".into(),
+            title: "3-D sphere (quarter, hexahedra) vs axisymmetric twin: load vs approach (body force)".into(),
             x_label: "grip displacement [nm] (> 0 away from the flat)".into(),
             y_label: "P / (pi R dgamma) (> 0 pulling)".into(),
             series: load_series,
