@@ -19,9 +19,9 @@ use cgcm::pulloff::PullOffSettings;
 // steps and 211 s in release; rho_inf = 0.99 needs 129568 steps and loses 12.5 %); the pad far from
 // the substrate (lowest gap > 10 r0) at the end, and the spatula still moving (kinetic energy > 0).
 //
-// Measured (release, 21 s): 8366 steps, 1132 rejected (6 by the wall check, 23 by the energy
+// Measured (release, 21-25 s): 8366 steps, 1132 rejected (6 by the wall check, 23 by the energy
 // check), largest energy creation 6.8e-18 J = 0.38 % of the work (1.79e-15 J), final balance
-// -1.93e-16 J (-11 % of the work), final gap 0.41 um. Before the checks (history of this header):
+// -1.93e-16 J (-10.9 % of the work), final gap 0.35 um. Before the checks (history of this header):
 // step 1071 ended with a pad point at 0.026 g0, the balance jumped by 5e-8 J, the pad was ejected
 // and the run ended with StepTooSmall at t = 223 ns; with the wall check alone the run finishes
 // but steps ending at 0.52-0.58 g0 during the peel and at the re-contact create 26 % of the work.

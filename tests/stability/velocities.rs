@@ -127,3 +127,61 @@ fn very_slow_pull_0_001_m_per_s() {
 fn balance_through_jump_off_at_0_5_m_per_s() {
     detaching_run("v = 0.5 m/s", &paper_settings(0.5));
 }
+
+// Goal: the dynamic pull-off agrees across step sizes (issue 7: "results that agree across step
+// sizes"). Setup: 1 m/s as `very_fast_pull_5_m_per_s`'s reference, with the pull increment per step
+// (max_displacement_step, which caps dt at 0.5 ns here) at 1, 0.5 (the default) and 0.25 nm.
+// Asserted: the common ones for each; P_max of 1 and 0.5 nm within 0.5 % of the 0.25 nm value,
+// the jump-off displacement within 1 % (it is located by the first sample past the jump, so it
+// carries up to one step's pull, 0.4 %), the P_max difference not growing as the step shrinks
+// (|0.5 - 0.25| <= |1 - 0.25| plus 0.1 %, the run-to-run noise of the adaptive stepping), and the
+// energy balance up to jump-off falling with every halving of the step (the integration error
+// converging). Measured (release, 1 s for the three): P_max 26.135 / 26.156 / 26.157 nN (-0.083 %
+// and -0.004 % against 0.25 nm), u_jump 262.46 / 262.89 / 263.37 nm (-0.35 %, -0.18 %), balance
+// 0.60 / 0.23 / 0.069 % of the work at 1 / 0.5 / 0.25 nm.
+#[test]
+fn step_sizes_agree_at_1_m_per_s() {
+    let run = |step: f64| {
+        let s = PullOffSettings {
+            max_displacement_step: step,
+            ..paper_settings(1.0)
+        };
+        let name = format!("1 m/s, step {:.2} nm", step * 1e9);
+        let (r, bal) = detaching_run_unchecked(&name, &s);
+        assert!(bal < 0.05, "{name}: balance error {bal:e} of the work");
+        (r.analysis, bal)
+    };
+    let ((a1, b1), (a05, b05), (a025, b025)) = (run(1e-9), run(0.5e-9), run(0.25e-9));
+    let rel = |a: f64, b: f64| (a / b - 1.0).abs();
+    eprintln!(
+        "P_max {:.4} / {:.4} / {:.4} nN, u_jump {:.2} / {:.2} / {:.2} nm at 1 / 0.5 / 0.25 nm",
+        a1.p_max * 1e9,
+        a05.p_max * 1e9,
+        a025.p_max * 1e9,
+        a1.u_jump * 1e9,
+        a05.u_jump * 1e9,
+        a025.u_jump * 1e9
+    );
+    for (name, a) in [("1 nm", a1), ("0.5 nm", a05)] {
+        assert!(
+            rel(a.p_max, a025.p_max) < 0.005,
+            "{name}: P_max {:e} vs {:e}",
+            a.p_max,
+            a025.p_max
+        );
+        assert!(
+            rel(a.u_jump, a025.u_jump) < 0.01,
+            "{name}: u_jump {:e} vs {:e}",
+            a.u_jump,
+            a025.u_jump
+        );
+    }
+    assert!(
+        rel(a05.p_max, a025.p_max) <= rel(a1.p_max, a025.p_max) + 1e-3,
+        "P_max differences grow as the step shrinks"
+    );
+    assert!(
+        b025 < b05 && b05 < b1,
+        "balance errors {b1:e} / {b05:e} / {b025:e} do not fall with the step"
+    );
+}
