@@ -1050,9 +1050,11 @@ What the study shows (full study, numbers from `runs.csv`):
   0.1 m/s it lies after jump-off and above the peak (`p80n10s16`: 37.2 nN at u = 190.91 nm, 0.16 nm
   after jump-off with the pad 91.6 nm from the wall; `adaptive3/1`: 55.0 nN; `gauss4`: 366 nN),
   which the quick study had counted as P_max (the 43.8 % `pad` line of its per-knob table). Their
-  adhesive peaks (20.775, 20.942, 20.953 nN) agree with their families. `runs.csv` keeps both. At
-  the figures' fidelity the two coincide at every velocity of fig3 (`u_at_p_max < u_jump` in
-  `figures/fig3/pmax.csv`).
+  adhesive peaks (20.775, 20.942, 20.953 nN) agree with their families. `runs.csv` keeps both. In
+  the committed fig3 data the two coincide at every velocity (`u_at_p_max < u_jump` in
+  `figures/fig3/pmax.csv`), but narrowly: the same default run at 0.02 m/s without the Fig. 2
+  snapshot displacements (which change the step sequence) has its whole-run maximum, 20.667 nN,
+  at u = 183.894 nm, 0.02 nm after its jump-off (`reproduce/examples/acc_probe.rs`).
 - **The pad mesh sets the figures' error.** Refining the pad alone from 40 to 80 elements moves
   P_max by 0.70 % at 0.1 m/s (to within 0.02 % of the reference), the shaft and neck alone by
   0.14 %, the step (0.5 -> 0.25 nm, generalized-alpha) by 0.10 %, the adhesion quadrature by about
