@@ -1,5 +1,5 @@
-//! A small 3-D elastic sphere on a rigid flat (body-force CGCM), the twin of the axisymmetric
-//! [`super::scenario::SphereOnFlat`].
+//! A small 3-D elastic sphere on a rigid flat (body-force or surface CGCM), the twin of the
+//! axisymmetric [`super::scenario::SphereOnFlat`].
 //!
 //! **Geometry** (as the twin, rotated about the vertical axis y): a cap of a ball of radius `R`,
 //! lowest point `(0, g0, 0)` above the flat `y = 0`, polar angles `psi` in `0..psi_max` from the
@@ -31,6 +31,11 @@
 //! **Supports**: the inner face `|X - c| = R - D` is the grip (`u_x = u_z = 0`, `u_y = delta`);
 //! the symmetry planes as above. The body force acts on the element layers whose top lies within
 //! the cutoff, the surface traction on the bottom faces of the first layer, as in the twin.
+//!
+//! **Solver note**: Newton's trust region (`NewtonSettings::max_increment`), its increment test and
+//! the damped relaxation of [`super::path::relax`] measure only dofs 0 and 1 (dof 2 is a rotation
+//! for rods). Here dof 2 is the lateral `u_z`; it is scaled together with the others, and since
+//! the approach is along y the limit still acts on the normal motion that matters.
 
 use super::hex::HexBody;
 use super::hex_adhesion::{HexAdhesionSettings, HexBodyForce, HexSurfaceAdhesion, RigidNeighbour3};
