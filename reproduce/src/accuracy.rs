@@ -1239,9 +1239,16 @@ const SETA_NOTE: &str = "
   1.0441 uN at steps 80 ... 5 nm, with the peak at the same place (u = 6.09 ... 6.11 um for steps
   of 40 nm and below). The ladder is not asymptotic, so the reference is the finest run with the
   last difference (2.1 %) as its error: the figures' seta P_max at 0.1 m/s is good to about 2 %,
-  and this study cannot tell more. Not investigated further here; a candidate is the tip law's
-  rate dependence (the jump-off at the last accepted rate, `JumpOffRate::Committed`), which makes
-  the tips' state depend on the step sequence.
+  and this study cannot tell more. What the peak is (`reproduce/examples/seta_probe.rs`, steps
+  80, 40, 30, 20, 15, 10, 7, 5 nm): at it 10 of the 16 tips are attached, 6 having let go since
+  u = 4.28 ... 4.32 um, and the tip count does not change in the steps around it, while P falls by
+  up to 25 % in the next step (1.0718 -> 0.8047 uN at 30 nm): the peak is a crest of the stalk's
+  ringing after the earlier tip releases. The sum of the tip forces (P less inertia and damping)
+  scatters as much (its largest value 1.003, 1.018, 1.073, 1.030, 1.059 uN at 80 ... 5 nm, against
+  1.8035, 1.8082, 1.8083, 1.8083 uN at 40 ... 5 nm at 1 m/s), so the tips' own state depends on the
+  step sequence (the release times move by up to 1 %, u_first_detach = 4.28 ... 4.32 um), not only
+  the sampling of the reaction. A converged seta P_max at 0.1 m/s needs the release sequence and
+  the ringing resolved (much smaller steps, or a step control on the tip events); not done here.
 ";
 
 /// One row of `seta_runs.csv`.
