@@ -11,7 +11,7 @@ use cgcm::potential::HamakerLaw;
 use cgcm::solve::NewtonSettings;
 
 /// One validation case.
-#[derive(Debug, Clone, Copy, serde::Serialize)]
+#[derive(Debug, Clone, Copy, serde::Serialize, serde::Deserialize)]
 pub struct Case {
     /// Radius [m].
     pub radius: f64,
@@ -32,7 +32,7 @@ pub struct Case {
 }
 
 /// One point of a load-approach curve.
-#[derive(Debug, Clone, Copy, serde::Serialize)]
+#[derive(Debug, Clone, Copy, serde::Serialize, serde::Deserialize)]
 pub struct CurvePoint {
     /// Grip displacement (positive = away from the flat) [m].
     pub delta: f64,
@@ -44,7 +44,7 @@ pub struct CurvePoint {
 }
 
 /// The result of one case.
-#[derive(Debug, Clone, serde::Serialize)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct CaseResult {
     /// The case.
     pub case: Case,
@@ -144,12 +144,13 @@ impl Case {
         }
     }
 
-    /// Run with the default protocol: push 0.3 nm, then pull in 60 steps to
-    /// `max(2 nm, 1.5 a0^2 / R)`.
+    /// Run with the default protocol: push to `max(0.3 nm, 0.8 a0^2 / R)` (into the compressive
+    /// part of the JKR curve), then pull, 60 equal steps in all, to `max(2 nm, 1.5 a0^2 / R)`.
     pub fn run_default(&self) -> anyhow::Result<CaseResult> {
         let a0 = self.jkr_contact_radius();
         let pull = (1.5 * a0 * a0 / self.radius).max(2e-9);
-        self.run(0.3e-9, (pull + 0.3e-9) / 60.0, pull)
+        let push = (0.8 * a0 * a0 / self.radius).max(0.3e-9);
+        self.run(push, (pull + push) / 60.0, pull)
     }
 
     /// Run: push the grip to `-push` then pull up by steps of `step` until the limit point or
@@ -194,7 +195,10 @@ impl Case {
                 } else {
                     p.reaction
                 },
-                contact_radius: sm.contact_radius(&p.u, g0),
+                // the contact edge at the gap of the largest adhesive traction (Greenwood 1997,
+                // Proc. R. Soc. A 453:1277): inside it the LJ traction is compressive or rising
+                // tensile (the JKR contact with its tensile edge), outside it the cohesive zone
+                contact_radius: sm.contact_radius(&p.u, LAW.max_adhesive_traction_gap()),
             })
             .collect();
         let pulloff = curve
@@ -232,6 +236,12 @@ pub const SPHERES: &[(f64, f64)] = &[
     (300e-9, 0.7e9),
 ];
 
+/// (radius, Young's modulus) of two more spheres at a smaller strain, `a0 / R = 0.045` (E R
+/// 8 times that of [`SPHERES`]' last four, at equal Tabor parameter R ~ E^2): mu_T = 2.19 and
+/// 3.2. Compared with the `a0 / R = 0.12` spheres they separate the finite-strain part of the
+/// offset from small-strain theory.
+pub const SPHERES_SMALL_STRAIN: &[(f64, f64)] = &[(1600e-9, 2.83e9), (2340e-9, 1.94e9)];
+
 /// (radius, Young's modulus) of the cylinders of the sweep (plane strain, per metre of length),
 /// nu = 0.2: cohesive length / JKR pull-off half-width 0.92 and 0.23 (toward line-contact JKR).
 pub const CYLINDERS: &[(f64, f64)] = &[(100e-9, 2e9), (200e-9, 1e9)];
@@ -245,7 +255,11 @@ pub const FORMULATIONS: [Formulation; 2] = [
 /// Every case of the `jkr` sweep: the spheres, then the cylinders, each in both formulations.
 pub fn sweep_cases() -> Vec<Case> {
     let mut cases = Vec::new();
-    for (cylinder, list) in [(false, SPHERES), (true, CYLINDERS)] {
+    for (cylinder, list) in [
+        (false, SPHERES),
+        (false, SPHERES_SMALL_STRAIN),
+        (true, CYLINDERS),
+    ] {
         for &(radius, young) in list {
             for formulation in FORMULATIONS {
                 cases.push(Case {
@@ -262,4 +276,61 @@ pub fn sweep_cases() -> Vec<Case> {
         }
     }
     cases
+}
+
+/// The formulation study at the finite-element level (as `tests/continuum/formulations.rs`):
+/// total adhesion force on a rigid flat-ended disc (radius 24 nm, 6 nm thick, axisymmetric Q9)
+/// whose face is `gap` above the top of a rigid sphere of `radius`: `[body force (flat law,
+/// eq. 3), surface (eq. 4 + 7 with f1, f2), body force with f1, f2 (the exact point-ball field)]`
+/// [N]. The disc is not deformed: the difference between the formulations is the projection's.
+pub fn disc_over_sphere_forces(radius: f64, gap: f64) -> anyhow::Result<[f64; 3]> {
+    use cgcm::continuum::adhesion::AdhesionSettings;
+    use cgcm::continuum::mesh::{two_zone, QuadMesh};
+    use cgcm::continuum::{BodyForceAdhesion, RigidNeighbour, SurfaceAdhesion, SurfaceDensity};
+    use cgcm::model::Effect;
+    let xs = two_zone(24e-9, 120, 24e-9, 1.2);
+    let ys = two_zone(1e-9, 5, 6e-9, 1.3);
+    let mesh = QuadMesh::rectangle(0.0, gap, &xs, &ys, 2);
+    let n = 3 * mesh.nodes.len();
+    let nb = RigidNeighbour::Sphere {
+        centre: [0.0, -radius],
+        radius,
+    };
+    let s = |f| AdhesionSettings {
+        law: LAW,
+        neighbour: nb,
+        gauss: 8,
+        cutoff: 5e-9,
+        curvature_factors: f,
+    };
+    let an = Analysis::Axisymmetric;
+    let z = vec![0.0; n];
+    let fy = |e: &dyn Effect| -> anyhow::Result<f64> {
+        let mut r = vec![0.0; n];
+        e.assemble(&cgcm::continuum::path::static_state(&z, &z), &mut r, None)?;
+        Ok(-(0..mesh.nodes.len()).map(|a| r[3 * a + 1]).sum::<f64>())
+    };
+    let bf = BodyForceAdhesion::new(s(false), an, 2, &mesh.nodes, mesh.elements.clone())?;
+    let sf = SurfaceAdhesion::new(
+        s(true),
+        SurfaceDensity::Projected,
+        an,
+        2,
+        &mesh.nodes,
+        mesh.contact_edges(),
+    )?;
+    let ex = BodyForceAdhesion::new(s(true), an, 2, &mesh.nodes, mesh.elements.clone())?;
+    Ok([fy(&bf)?, fy(&sf)?, fy(&ex)?])
+}
+
+/// Least-squares slope of `ln y` against `ln x`.
+pub fn log_slope(points: &[(f64, f64)]) -> f64 {
+    let pts: Vec<(f64, f64)> = points.iter().map(|(x, y)| (x.ln(), y.ln())).collect();
+    let n = pts.len() as f64;
+    let (mx, my) = (
+        pts.iter().map(|p| p.0).sum::<f64>() / n,
+        pts.iter().map(|p| p.1).sum::<f64>() / n,
+    );
+    pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum::<f64>()
+        / pts.iter().map(|p| (p.0 - mx).powi(2)).sum::<f64>()
 }

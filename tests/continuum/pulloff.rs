@@ -123,3 +123,49 @@ fn maugis_dugdale_limits_and_monotone_transition() {
         .collect();
     assert!(v.windows(2).all(|w| w[1] < w[0]), "{v:?}");
 }
+
+/// Goal: the initial-contact continuation rejects fractions that do not ascend to 1, naming the
+/// field, and at full strength in the DMT regime reaches the same equilibrium as the direct solve.
+/// Setup: R = 10 nm, E = 200 GPa (mu_T = 0.024), coarse 0.4 nm mesh. Reference: Newton from the
+/// undeformed state at zero grip displacement. Tolerance: grip reactions equal to 1e-6 relative
+/// (two converged Newton solves of one stable equilibrium, rel_tol 1e-8).
+#[test]
+fn initial_contact_continuation_validates_and_matches_direct_solve() {
+    let scene = SphereOnFlat {
+        radius: 10e-9,
+        material: NeoHookean::from_young_poisson(200e9, 0.2),
+        law: LAW,
+        analysis: Analysis::Axisymmetric,
+        formulation: Formulation::BodyForce,
+        order: 1,
+        fine_extent: 6e-9,
+        fine_size: 0.4e-9,
+        depth: 5e-9,
+        psi_max: 1.0,
+        growth: 1.3,
+        cutoff: 5e-9,
+        gauss: 6,
+    };
+    let settings = PathSettings {
+        newton: NewtonSettings {
+            max_iterations: 30,
+            rel_tol: 1e-8,
+            force_floor: 1e-9 * PI * 10e-9 * LAW.work_of_adhesion(),
+            max_increment: Some(0.05e-9),
+            ..NewtonSettings::default()
+        },
+        min_step: 1e-12,
+    };
+    for bad in [&[0.5][..], &[0.5, 0.2, 1.0][..], &[][..]] {
+        let e = scene.initial_contact(bad, &settings).unwrap_err();
+        assert!(format!("{e}").contains("initial_contact.fractions"), "{e}");
+    }
+    let u = scene.initial_contact(&[0.1, 0.4, 1.0], &settings).unwrap();
+    let sm = scene.build().unwrap();
+    let n = sm.model.n_dofs();
+    let direct =
+        follow_displacement(&sm.model, &vec![0.0; n], &sm.driven, &[0.0], &settings).unwrap();
+    let cont = follow_displacement(&sm.model, &u, &sm.driven, &[0.0], &settings).unwrap();
+    let (a, b) = (direct.points[0].reaction, cont.points[0].reaction);
+    assert!((a / b - 1.0).abs() < 1e-6, "direct {a} vs continuation {b}");
+}

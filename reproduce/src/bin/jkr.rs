@@ -3,13 +3,17 @@
 //! formulations, against JKR, DMT and Maugis-Dugdale across the Tabor parameter
 //! (`reproduce::continuum::sweep_cases`).
 //!
-//! `jkr` runs the whole sweep (two cases at a time) and writes the figure data; `jkr --list` prints
-//! the cases, `jkr --select 3,5` runs only those cases and prints their results (nothing written).
+//! `jkr` runs the whole sweep (two cases at a time) and writes the figure data; `jkr --replot`
+//! rewrites the figures from the committed `results.json`; `jkr --list` prints the cases,
+//! `jkr --select 3,5` runs only those cases and prints their results (nothing written; with
+//! `--refine`, `--depth`, `--radius`, `--young` overriding the selected cases).
 use cgcm::continuum::scenario::Formulation;
 use cgcm::continuum::theory;
 use clap::Parser;
 use rayon::prelude::*;
-use reproduce::continuum::{sweep_cases, Case, CaseResult, LAW};
+use reproduce::continuum::{
+    disc_over_sphere_forces, log_slope, sweep_cases, Case, CaseResult, LAW,
+};
 use reproduce::output::{csv_text, figures_dir, write_atomic, write_svg_atomic};
 use reproduce::svg::{write_svg, Chart, Series};
 use std::f64::consts::PI;
@@ -18,6 +22,10 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 #[derive(Parser)]
 #[command(about = "sphere and cylinder on a rigid flat vs JKR / DMT / Maugis-Dugdale")]
 struct Args {
+    /// Rewrite the figures from the committed `results.json` (no case is rerun; the formulation
+    /// rate study is recomputed).
+    #[arg(long)]
+    replot: bool,
     /// Print the cases with their indices and exit.
     #[arg(long)]
     list: bool,
@@ -75,6 +83,11 @@ fn main() -> anyhow::Result<()> {
             println!("{i}: {}", describe(c));
         }
         return Ok(());
+    }
+    if args.replot {
+        let text = std::fs::read_to_string(figures_dir().join("jkr/results.json"))?;
+        let results: Vec<CaseResult> = serde_json::from_str(&text)?;
+        return write_figures(&results);
     }
     let t0 = std::time::Instant::now();
     let chosen: Vec<(usize, Case)> = if args.select.is_empty() {
@@ -247,10 +260,13 @@ fn write_figures(results: &[CaseResult]) -> anyhow::Result<()> {
     write_atomic(&dir.join("summary.md"), summary.as_bytes())?;
     // charts
     let spheres: Vec<&CaseResult> = results.iter().filter(|r| !r.case.cylinder).collect();
-    let pts = |surface: bool| -> Vec<(f64, f64)> {
+    // a0 / R: the spheres of SPHERES_SMALL_STRAIN have 0.045, the others 0.12-0.13 (or DMT)
+    let small = |r: &CaseResult| r.case.jkr_contact_radius() / r.case.radius < 0.08;
+    let pts = |surface: bool, small_strain: bool| -> Vec<(f64, f64)> {
         spheres
             .iter()
             .filter(|r| matches!(r.case.formulation, Formulation::Surface(_)) == surface)
+            .filter(|r| small(r) == small_strain)
             .map(|r| (r.tabor.log10(), r.pulloff / (PI * w * r.case.radius)))
             .collect()
     };
@@ -269,8 +285,10 @@ fn write_figures(results: &[CaseResult]) -> anyhow::Result<()> {
             Series::line("Maugis-Dugdale (solved)", md_curve),
             Series::line("JKR 1.5", vec![(-2.0, 1.5), (1.0, 1.5)]),
             Series::line("DMT 2", vec![(-2.0, 2.0), (1.0, 2.0)]),
-            Series::markers("CGCM body force", pts(false)),
-            Series::markers("CGCM surface (eq. 7)", pts(true)),
+            Series::markers("CGCM body force", pts(false, false)),
+            Series::markers("CGCM surface (eq. 7)", pts(true, false)),
+            Series::markers("body force, a0/R = 0.045", pts(false, true)),
+            Series::markers("surface, a0/R = 0.045", pts(true, true)),
         ],
         equal_aspect: false,
     };
@@ -365,6 +383,53 @@ fn write_figures(results: &[CaseResult]) -> anyhow::Result<()> {
     write_svg_atomic(&dir.join("cylinder.svg"), |p| {
         write_svg(p, &[cyl_chart], 700, 480)
     })?;
+    // the formulation difference vs the neighbour's curvature radius (rigid disc over a rigid
+    // sphere at 0.3 nm: the f1/f2 convergence at the finite-element level)
+    let mut rate_rows = Vec::new();
+    let mut diff_pts = Vec::new();
+    for k in 0..5 {
+        let radius = 10e-9 * 2f64.powi(k);
+        let [bf, sf, ex] = disc_over_sphere_forces(radius, 0.3e-9)?;
+        let d = ((bf - sf) / sf).abs();
+        diff_pts.push((radius, d));
+        rate_rows.push(vec![
+            radius,
+            bf,
+            sf,
+            ex,
+            d,
+            ((bf - ex) / ex).abs(),
+            ((sf - ex) / ex).abs(),
+        ]);
+    }
+    let slope = log_slope(&diff_pts);
+    write_atomic(
+        &dir.join("formulation_rate.csv"),
+        csv_text(
+            &[
+                "sphere_radius_m",
+                "force_body_force_n",
+                "force_surface_n",
+                "force_exact_n",
+                "rel_diff_bf_surface",
+                "rel_err_bf",
+                "rel_err_surface",
+            ],
+            &rate_rows,
+        )
+        .as_bytes(),
+    )?;
+    let mut summary = std::fs::read_to_string(dir.join("summary.md"))?;
+    summary.push_str(&format!(
+        "\nBody force vs surface (disc 0.3 nm over a rigid sphere, R = 10-160 nm): relative \
+         difference {}; fitted log-log slope {slope:.3}\n",
+        diff_pts
+            .iter()
+            .map(|(r, d)| format!("{:.0} nm {:.2} %", r * 1e9, 100.0 * d))
+            .collect::<Vec<_>>()
+            .join(", ")
+    ));
+    write_atomic(&dir.join("summary.md"), summary.as_bytes())?;
     write_atomic(
         &dir.join("results.json"),
         serde_json::to_string_pretty(&results)?.as_bytes(),
