@@ -31,9 +31,10 @@
 //! pushed it there (measured on the spatula: end gaps of 0.026 g0 and 0.22 g0, with repulsive
 //! energies of 10^7 and 2 times the work done so far, which the energy balance then shows as error
 //! and the next steps turn into kinetic energy). No quasi-static or resolved state of these models
-//! is that deep: at `g = g0/2` the half-space repulsion is `2^9/15 ~ 34` times the adhesive peak
-//! traction, far above any pressure the pull-off or pressing loads produce (the pressing case of
-//! tests/stability/near_contact.rs stays above 0.5 g0 at 5 nm of indentation). A state that does
+//! is that deep: at `g = g0/2` the half-space repulsion `T = A_H/(2 pi r0^3) [(r0/g)^9/45 -
+//! (r0/g)^3/3]` is 1309 times the adhesive peak traction (28 times at 0.75 g0), far above any
+//! pressure the pull-off or pressing loads produce (the pressing case of
+//! tests/stability/near_contact.rs keeps its lowest gap at 0.98 g0 at 5 nm of indentation). A state that does
 //! start below `c_min` (built or pressed there) may still go deeper, by at most half its clearance
 //! per step, so the check limits the rate into the wall instead of forbidding it, and resolving
 //! the wall's stiffness (which grows like `g^-10`) is left to the cut-back. Steps that stay above

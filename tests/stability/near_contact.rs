@@ -34,8 +34,10 @@ fn starting_below_the_equilibrium_gap() {
 // Goal: pressing the pad into the substrate (negative pull, down to -5 nm at the shaft end) stays
 // stable: the LJ wall holds the pad out, nothing penetrates. Setup: coarse mesh, paper law,
 // consistent moment, continuation with decreasing control (arc length <= 0.5 nm) to u = -5 nm.
-// Asserted: finite, every gap > 0.5 g0 (the repulsion at 0.5 g0 is 2^9/15 ~ 34 x the adhesive
-// peak), P < 0 (the actuator pushes) and decreasing, and the static energy balance within 2e-3.
+// Asserted: finite, every gap > 0.5 g0 (the repulsion at 0.5 g0 is 1309 x the adhesive peak
+// traction, from T(r) in src/potential/halfspace.rs), P < 0 (the actuator pushes) and decreasing,
+// and the static energy balance within 2e-3. Measured: lowest gap 0.2505 nm = 0.98 g0, P = -0.689
+// nN at u = -5.01 nm, 57 points, balance 9.1e-7.
 #[test]
 fn pressing_the_pad_into_the_substrate() {
     let g0 = 15f64.powf(-1.0 / 6.0) * HamakerLaw::PAPER.r0;
