@@ -29,7 +29,7 @@
 //! extrapolation (a factor 1.9 at rho_inf = 0.9); when a peeling pad point swings toward the
 //! substrate within one step, that extrapolation can put it deep inside the wall although nothing
 //! pushed it there (measured on the spatula: end gaps of 0.026 g0 and 0.22 g0, with repulsive
-//! energies of 10^7 and 2 times the work done so far, which the energy balance then shows as error
+//! energies of 3e7 and 2 times the work done so far, which the energy balance then shows as error
 //! and the next steps turn into kinetic energy). No quasi-static or resolved state of these models
 //! is that deep: at `g = g0/2` the half-space repulsion `T = A_H/(2 pi r0^3) [(r0/g)^9/45 -
 //! (r0/g)^3/3]` is 1309 times the adhesive peak traction (28 times at 0.75 g0), far above any
