@@ -1075,8 +1075,12 @@ What the study shows (full study, numbers from `runs.csv`):
   reference's own finest level, no run reaches 0.01 %: the closest are mesh x 4 (0.019 % and
   0.016 %, 3.3 s and 2.3 s); u_jump is not asymptotic in the ladder (no order, about 1 % between the
   last levels), so u_jump errors below 1 % are not resolved.
-- **Recommendation:** keep the default for the paper figures: P_max within 0.7 % (certified with
-  the reference's error) is well inside the 10 % level at which the figures are compared with the
+- **The figures' own runs differ from the study's default run**: fig2/fig3 also land steps on the
+  Fig. 2 snapshot displacements, which changes the step sequence. The committed fig3 P_max is
+  20.9608 nN at 0.1 m/s (the study's default run: 20.9208 nN) and 23.9227 nN at 1 m/s
+  (23.9237 nN): against the references, **0.874 % and 0.262 %**, still within 1 %.
+- **Recommendation:** keep the default for the paper figures: P_max within 0.7 % in the study's
+  runs and 0.9 % in fig3's own (the reference's error included) is well inside the 10 % level at which the figures are compared with the
   paper. For results quoted to 0.1 %, use 80 pad elements (`p80n10s16`, 1.6x the time: worst
   0.07 % over the two velocities); for 0.02 %, scale the whole mesh x 4 (about 5x). The defaults are
   not changed by this study (the snapshot tests and the seta fit depend on them).
