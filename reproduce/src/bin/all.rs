@@ -1,5 +1,6 @@
 //! Regenerate every figure: runs each figure command of this crate in turn, as
-//! `cargo run --release -p reproduce --bin NAME` (so each is built and up to date).
+//! `cargo run --release -p reproduce --bin NAME` (so each is built and up to date). The
+//! work-precision study (`accuracy`, ~25 min) is not part of it: run it on its own.
 use std::process::Command;
 
 /// The figure commands, in order.
@@ -12,6 +13,7 @@ const FIGURES: &[&str] = &[
     "fig4",
     "fig5",
     "quasistatic",
+    "sphere3d",
 ];
 
 fn main() -> anyhow::Result<()> {
