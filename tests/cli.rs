@@ -4,6 +4,10 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+mod support;
+
+use support::{shipped_path, FAILING_ARCH};
+
 fn cgcm(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_cgcm"))
         .args(args)
@@ -11,8 +15,11 @@ fn cgcm(args: &[&str]) -> Output {
         .expect("the cgcm binary runs")
 }
 
-fn scene(name: &str) -> String {
-    format!("{}/reproduce/scenes/{name}", env!("CARGO_MANIFEST_DIR"))
+/// `cgcm <command> <scene> --out <out> <extra...>`.
+fn cgcm_out(command: &str, scene: &str, out: &Path, extra: &[&str]) -> Output {
+    let mut args = vec![command, scene, "--out", out.to_str().unwrap()];
+    args.extend_from_slice(extra);
+    cgcm(&args)
 }
 
 fn text(b: &[u8]) -> String {
@@ -48,12 +55,7 @@ fn files(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
 #[test]
 fn run_elastica_writes_csv_and_summary() {
     let dir = tempfile::tempdir().unwrap();
-    let out = cgcm(&[
-        "run",
-        &scene("elastica.toml"),
-        "--out",
-        dir.path().to_str().unwrap(),
-    ]);
+    let out = cgcm_out("run", &shipped_path("elastica.toml"), dir.path(), &[]);
     assert!(out.status.success(), "{}", text(&out.stderr));
     for f in [
         "probes.csv",
@@ -114,7 +116,7 @@ fn run_elastica_writes_csv_and_summary() {
 #[test]
 fn malformed_scene_exits_nonzero_naming_the_field() {
     let dir = tempfile::tempdir().unwrap();
-    let good = std::fs::read_to_string(scene("elastica.toml")).unwrap();
+    let good = std::fs::read_to_string(shipped_path("elastica.toml")).unwrap();
     let bad = dir.path().join("bad.toml");
     std::fs::write(&bad, good.replace("thickness = 0.01", "thickness = -0.01")).unwrap();
     let out_dir = dir.path().join("out");
@@ -150,7 +152,7 @@ fn malformed_scene_exits_nonzero_naming_the_field() {
         "{err}"
     );
 
-    let ok = cgcm(&["validate", &scene("elastica.toml")]);
+    let ok = cgcm(&["validate", &shipped_path("elastica.toml")]);
     assert!(ok.status.success());
     assert!(text(&ok.stdout).starts_with("ok: "));
 }
@@ -165,7 +167,7 @@ fn identical_runs_give_identical_bytes() {
         let a = tempfile::tempdir().unwrap();
         let b = tempfile::tempdir().unwrap();
         for d in [&a, &b] {
-            let out = cgcm(&["run", &scene(name), "--out", d.path().to_str().unwrap()]);
+            let out = cgcm_out("run", &shipped_path(name), d.path(), &[]);
             assert!(out.status.success(), "{name}: {}", text(&out.stderr));
         }
         let (fa, fb) = (files(a.path()), files(b.path()));
@@ -191,29 +193,19 @@ fn identical_runs_give_identical_bytes() {
 /// Goal: a failed run exits non-zero, says how far it got, keeps the history up to the failure as
 /// `probes.partial.csv` / `summary.partial.json`, and leaves no complete-looking file behind,
 /// even where an earlier successful run had written one.
-/// Setup: a shallow arch with Newton limited to 3 iterations (the scene of
-/// `tests/scene.rs::FAILING_ARCH`, measured to fail at load factor 0.8 after 10 steps); its
-/// directory first holds the outputs of a successful elastica run.
+/// Setup: a shallow arch with Newton limited to 3 iterations (`FAILING_ARCH` of tests/support, also
+/// run by `tests/scene.rs`, measured to fail at load factor 0.8 after 10 steps); its directory
+/// first holds the outputs of a successful elastica run.
 /// Reference: the structured `StepTooSmall` error. Tolerance: exact (file presence, counts).
 #[test]
 fn failed_run_keeps_partial_history_and_no_complete_files() {
     let dir = tempfile::tempdir().unwrap();
     let out_dir = dir.path().join("out");
-    let ok = cgcm(&[
-        "run",
-        &scene("elastica.toml"),
-        "--out",
-        out_dir.to_str().unwrap(),
-    ]);
+    let ok = cgcm_out("run", &shipped_path("elastica.toml"), &out_dir, &[]);
     assert!(ok.status.success());
     let arch = dir.path().join("arch.toml");
-    std::fs::write(&arch, ARCH).unwrap();
-    let out = cgcm(&[
-        "run",
-        arch.to_str().unwrap(),
-        "--out",
-        out_dir.to_str().unwrap(),
-    ]);
+    std::fs::write(&arch, FAILING_ARCH).unwrap();
+    let out = cgcm_out("run", arch.to_str().unwrap(), &out_dir, &[]);
     assert_eq!(out.status.code(), Some(1));
     let err = text(&out.stderr);
     assert!(err.contains("fell below the minimum"), "{err}");
@@ -254,12 +246,12 @@ fn failed_run_keeps_partial_history_and_no_complete_files() {
 #[test]
 fn modal_prints_frequencies() {
     let dir = tempfile::tempdir().unwrap();
-    let out = cgcm(&[
+    let out = cgcm_out(
         "modal",
-        &scene("tapered_modal.toml"),
-        "--out",
-        dir.path().to_str().unwrap(),
-    ]);
+        &shipped_path("tapered_modal.toml"),
+        dir.path(),
+        &[],
+    );
     assert!(out.status.success(), "{}", text(&out.stderr));
     let stdout = text(&out.stdout);
     let omega: Vec<f64> = stdout
@@ -281,52 +273,10 @@ fn modal_prints_frequencies() {
         .into_records()
         .count();
     assert_eq!(csv_rows, 5);
-    let three = cgcm(&["modal", &scene("elastica.toml"), "--modes", "3"]);
+    let three = cgcm(&["modal", &shipped_path("elastica.toml"), "--modes", "3"]);
     assert!(three.status.success(), "{}", text(&three.stderr));
     assert_eq!(text(&three.stdout).lines().count(), 4);
 }
-
-const ARCH: &str = r#"
-title = "arch that runs out of Newton iterations"
-
-[[segments]]
-name = "arch"
-points = [[0.0, 0.0], [0.5, 0.05], [1.0, 0.0]]
-elements = 8
-order = 2
-material = { youngs_modulus = 1e9, poisson_ratio = 0.3, density = 1000.0 }
-section.start = { shape = "rectangle", width = 0.01, thickness = 0.01 }
-
-[[probes]]
-name = "left"
-point = [0.0, 0.0]
-
-[[probes]]
-name = "right"
-point = [1.0, 0.0]
-
-[[probes]]
-name = "apex"
-point = [0.5, 0.05]
-
-[[supports]]
-at = "left"
-kind = "pinned"
-
-[[supports]]
-at = "right"
-kind = "pinned"
-
-[[loads]]
-at = "apex"
-force = [0.0, -10.0]
-
-[analysis]
-kind = "static"
-steps = 10
-min_increment = 0.05
-newton = { max_iterations = 3 }
-"#;
 
 // Goal: the user-facing spatula pull-off (paper Fig. 2-3) through the CLI: a progress-reporting
 // dynamic run writing the probe history, VTK frames with a .pvd series and a summary, whose pull-off
@@ -339,13 +289,12 @@ newton = { max_iterations = 3 }
 #[test]
 fn spatula_scene_runs_and_matches_the_library_pulloff() {
     let dir = tempfile::tempdir().unwrap();
-    let out = cgcm(&[
+    let out = cgcm_out(
         "run",
-        &scene("spatula.toml"),
-        "--out",
-        dir.path().to_str().unwrap(),
-        "--quiet",
-    ]);
+        &shipped_path("spatula.toml"),
+        dir.path(),
+        &["--quiet"],
+    );
     assert!(out.status.success(), "{}", text(&out.stderr));
     for f in ["probes.csv", "summary.json", "frames.pvd", "nodes.csv"] {
         assert!(dir.path().join(f).exists(), "{f} missing");

@@ -1,29 +1,18 @@
 //! Scene format tests: every validation rule, parse errors, what `build` assembles, the resolved
 //! scene, and the shipped elastica scene against the PHYSICS.md table.
 
+mod support;
+
 use cgcm::scene::{run, Analysis, Scene};
 use cgcm::Error;
+use support::{shipped_path, FAILING_ARCH};
 
 /// A small valid static scene exercising every section that a static analysis allows.
-const STATIC: &str = r#"
-title = "base static"
-
-[[segments]]
-name = "beam"
-points = [[0.0, 0.0], [1.0, 0.0]]
-elements = 4
-order = 2
-material = { youngs_modulus = 1e9, poisson_ratio = 0.3, density = 1000.0 }
-section.start = { shape = "rectangle", width = 0.01, thickness = 0.01 }
-
-[[probes]]
-name = "root"
-point = [0.0, 0.0]
-
-[[probes]]
-name = "tip"
-point = [1.0, 0.0]
-
+const STATIC: &str = concat!(
+    "\ntitle = \"base static\"\n",
+    support::beam!("elements = 4\norder = 2\n"),
+    support::root_and_tip!(),
+    r#"
 [[probes]]
 name = "mid"
 point = [0.5, 0.0]
@@ -38,60 +27,28 @@ name = "push"
 at = "mid"
 component = "x"
 value = 1e-4
-
-[[loads]]
-at = "tip"
-force = [0.0, -1.0]
-
-[analysis]
-kind = "static"
-steps = 2
-"#;
+"#,
+    support::tip_load_down!(),
+    support::static_two_steps!(),
+);
 
 /// A small valid dynamic scene: a velocity-driven tip, damping, a released load.
-const DYNAMIC: &str = r#"
-title = "base dynamic"
-
-[[segments]]
-name = "beam"
-points = [[0.0, 0.0], [1.0, 0.0]]
-elements = 4
-material = { youngs_modulus = 1e9, poisson_ratio = 0.3, density = 1000.0 }
-section.start = { shape = "rectangle", width = 0.01, thickness = 0.01 }
-
-[[probes]]
-name = "root"
-point = [0.0, 0.0]
-
-[[probes]]
-name = "tip"
-point = [1.0, 0.0]
-
-[[supports]]
-at = "root"
-kind = "clamped"
-
-[[prescribed]]
-name = "pull"
-at = "tip"
-component = "y"
-velocity = 0.1
-ramp_distance = 0.01
-
+const DYNAMIC: &str = concat!(
+    "\ntitle = \"base dynamic\"\n",
+    support::beam!("elements = 4\n"),
+    support::root_and_tip!(),
+    support::clamped_root!(),
+    "\n[[prescribed]]\nname = \"pull\"\n",
+    support::tip_pull!(),
+    r#"
 [[loads]]
 at = "tip"
 force = [1.0, 0.0]
 until = 0.0
-
-[effects]
-inertia = true
-damping = { c_s = 1e-4 }
-
-[analysis]
-kind = "dynamic"
-dt = 1e-3
-end_displacement = { probe = "tip", value = 0.01 }
-"#;
+"#,
+    support::dynamic_1ms!(),
+    support::end_at_tip_10mm!(),
+);
 
 /// A static scene with adhesion of a pad above a substrate.
 const ADHESION: &str = r#"
@@ -128,28 +85,13 @@ steps = 1
 "#;
 
 /// A valid modal scene.
-const MODAL: &str = r#"
-title = "base modal"
-
-[[segments]]
-name = "beam"
-points = [[0.0, 0.0], [1.0, 0.0]]
-elements = 8
-material = { youngs_modulus = 1e9, poisson_ratio = 0.3, density = 1000.0 }
-section.start = { shape = "rectangle", width = 0.01, thickness = 0.01 }
-
-[[probes]]
-name = "root"
-point = [0.0, 0.0]
-
-[[supports]]
-at = "root"
-kind = "clamped"
-
-[analysis]
-kind = "modal"
-modes = 3
-"#;
+const MODAL: &str = concat!(
+    "\ntitle = \"base modal\"\n",
+    support::beam!("elements = 8\n"),
+    support::root_probe!(),
+    support::clamped_root!(),
+    "\n[analysis]\nkind = \"modal\"\nmodes = 3\n",
+);
 
 /// Parse a TOML value written inline (`-1.0`, `"x"`, `[1, 2]`, `{ a = 1 }`, `nan`).
 fn value(text: &str) -> toml::Value {
@@ -214,163 +156,148 @@ fn edited(base: &str, edits: &[(&str, Option<&str>)]) -> String {
     toml::to_string(&doc).expect("serialises")
 }
 
-struct Case {
+/// One broken rule; the table below lists them positionally, one a line.
+struct Case(
     /// What the case breaks.
-    name: &'static str,
-    base: &'static str,
-    edits: &'static [(&'static str, Option<&'static str>)],
+    &'static str,
+    /// The base scene that is edited.
+    &'static str,
+    /// The edits (`None` removes the key).
+    &'static [(&'static str, Option<&'static str>)],
     /// Expected dotted field path (exact).
-    field: &'static str,
+    &'static str,
     /// Expected text in the reported value.
-    value: &'static str,
+    &'static str,
     /// Expected text in the rule.
-    rule: &'static str,
-}
-
-const fn case(
-    name: &'static str,
-    base: &'static str,
-    edits: &'static [(&'static str, Option<&'static str>)],
-    field: &'static str,
-    value: &'static str,
-    rule: &'static str,
-) -> Case {
-    Case {
-        name,
-        base,
-        edits,
-        field,
-        value,
-        rule,
-    }
-}
+    &'static str,
+);
 
 #[rustfmt::skip]
 const CASES: &[Case] = &[
     // --- parsing: unknown keys, wrong types, missing fields, unknown variants
-    case("unknown top-level key", STATIC, &[("colour", Some("\"red\""))], "colour", "colour", "unknown field"),
-    case("unknown nested key", STATIC, &[("segments[0].section.start.widht", Some("0.01"))], "segments[0].section.start.widht", "widht", "unknown field"),
-    case("wrong type", STATIC, &[("segments[0].elements", Some("\"many\""))], "segments[0].elements", "many", "invalid type"),
-    case("missing field", STATIC, &[("segments[0].material.youngs_modulus", None)], "segments[0].material.youngs_modulus", "(missing)", "missing field"),
-    case("missing title", STATIC, &[("title", None)], "title", "(missing)", "missing field"),
-    case("unknown analysis key", STATIC, &[("analysis.bogus", Some("1"))], "analysis.bogus", "", "unknown field `bogus`"),
-    case("wrong type in analysis", STATIC, &[("analysis.steps", Some("\"x\""))], "analysis.steps", "", "invalid type"),
-    case("wrong type in analysis.newton", STATIC, &[("analysis.newton.max_iterations", Some("-1"))], "analysis.newton.max_iterations", "", "expected usize"),
-    case("unknown analysis kind", STATIC, &[("analysis.kind", Some("\"statik\""))], "analysis.kind", "", "unknown variant `statik`"),
-    case("unknown support kind", STATIC, &[("supports[0].kind", Some("\"glued\""))], "supports[0].kind", "glued", "unknown variant"),
-    case("unknown component", STATIC, &[("prescribed[0].component", Some("\"z\""))], "prescribed[0].component", "z", "unknown variant"),
+    Case("unknown top-level key", STATIC, &[("colour", Some("\"red\""))], "colour", "colour", "unknown field"),
+    Case("unknown nested key", STATIC, &[("segments[0].section.start.widht", Some("0.01"))], "segments[0].section.start.widht", "widht", "unknown field"),
+    Case("wrong type", STATIC, &[("segments[0].elements", Some("\"many\""))], "segments[0].elements", "many", "invalid type"),
+    Case("missing field", STATIC, &[("segments[0].material.youngs_modulus", None)], "segments[0].material.youngs_modulus", "(missing)", "missing field"),
+    Case("missing title", STATIC, &[("title", None)], "title", "(missing)", "missing field"),
+    Case("unknown analysis key", STATIC, &[("analysis.bogus", Some("1"))], "analysis.bogus", "", "unknown field `bogus`"),
+    Case("wrong type in analysis", STATIC, &[("analysis.steps", Some("\"x\""))], "analysis.steps", "", "invalid type"),
+    Case("wrong type in analysis.newton", STATIC, &[("analysis.newton.max_iterations", Some("-1"))], "analysis.newton.max_iterations", "", "expected usize"),
+    Case("unknown analysis kind", STATIC, &[("analysis.kind", Some("\"statik\""))], "analysis.kind", "", "unknown variant `statik`"),
+    Case("unknown support kind", STATIC, &[("supports[0].kind", Some("\"glued\""))], "supports[0].kind", "glued", "unknown variant"),
+    Case("unknown component", STATIC, &[("prescribed[0].component", Some("\"z\""))], "prescribed[0].component", "z", "unknown variant"),
     // --- title and segments
-    case("empty title", STATIC, &[("title", Some("\" \""))], "title", "\"\"", "must not be empty"),
-    case("no segments", STATIC, &[("segments", Some("[]"))], "segments", "[]", "at least one segment"),
-    case("bad segment name", STATIC, &[("segments[0].name", Some("\"a b\""))], "segments[0].name", "\"a b\"", "only letters, digits"),
-    case("one point", STATIC, &[("segments[0].points", Some("[[0.0, 0.0]]"))], "segments[0].points", "1 point(s)", "at least 2 points"),
-    case("non-finite point", STATIC, &[("segments[0].points[1]", Some("[nan, 0.0]"))], "segments[0].points[1]", "NaN", "must be finite [m]"),
-    case("repeated point", STATIC, &[("segments[0].points", Some("[[0.0, 0.0], [1.0, 0.0], [1.0, 0.0]]"))], "segments[0].points[2]", "[1, 0]", "must differ from the previous point"),
-    case("too few elements", STATIC, &[("segments[0].points", Some("[[0.0, 0.0], [0.5, 0.0], [1.0, 0.0]]")), ("segments[0].elements", Some("1"))], "segments[0].elements", "1", "at least one element per straight piece (2)"),
-    case("order 4", STATIC, &[("segments[0].order", Some("4"))], "segments[0].order", "4", "must be 1, 2 or 3"),
-    case("negative E", STATIC, &[("segments[0].material.youngs_modulus", Some("-1.0"))], "segments[0].material.youngs_modulus", "-1", "finite positive number [Pa]"),
-    case("nu = 0.5", STATIC, &[("segments[0].material.poisson_ratio", Some("0.5"))], "segments[0].material.poisson_ratio", "0.5", "(-1, 0.5)"),
-    case("zero density", STATIC, &[("segments[0].material.density", Some("0.0"))], "segments[0].material.density", "0", "[kg/m^3]"),
-    case("negative thickness", STATIC, &[("segments[0].section.start.thickness", Some("-0.01"))], "segments[0].section.start.thickness", "-0.01", "finite positive number [m]"),
-    case("zero end width", STATIC, &[("segments[0].section.end", Some("{ shape = \"rectangle\", width = 0.0, thickness = 0.01 }"))], "segments[0].section.end.width", "0", "[m]"),
-    case("zero diameter", STATIC, &[("segments[0].section.start", Some("{ shape = \"circle\", diameter = 0.0 }"))], "segments[0].section.start.diameter", "0", "[m]"),
-    case("mixed section shapes", STATIC, &[("segments[0].section.end", Some("{ shape = \"circle\", diameter = 0.01 }"))], "segments[0].section.end.shape", "circle", "same shape"),
+    Case("empty title", STATIC, &[("title", Some("\" \""))], "title", "\"\"", "must not be empty"),
+    Case("no segments", STATIC, &[("segments", Some("[]"))], "segments", "[]", "at least one segment"),
+    Case("bad segment name", STATIC, &[("segments[0].name", Some("\"a b\""))], "segments[0].name", "\"a b\"", "only letters, digits"),
+    Case("one point", STATIC, &[("segments[0].points", Some("[[0.0, 0.0]]"))], "segments[0].points", "1 point(s)", "at least 2 points"),
+    Case("non-finite point", STATIC, &[("segments[0].points[1]", Some("[nan, 0.0]"))], "segments[0].points[1]", "NaN", "must be finite [m]"),
+    Case("repeated point", STATIC, &[("segments[0].points", Some("[[0.0, 0.0], [1.0, 0.0], [1.0, 0.0]]"))], "segments[0].points[2]", "[1, 0]", "must differ from the previous point"),
+    Case("too few elements", STATIC, &[("segments[0].points", Some("[[0.0, 0.0], [0.5, 0.0], [1.0, 0.0]]")), ("segments[0].elements", Some("1"))], "segments[0].elements", "1", "at least one element per straight piece (2)"),
+    Case("order 4", STATIC, &[("segments[0].order", Some("4"))], "segments[0].order", "4", "must be 1, 2 or 3"),
+    Case("negative E", STATIC, &[("segments[0].material.youngs_modulus", Some("-1.0"))], "segments[0].material.youngs_modulus", "-1", "finite positive number [Pa]"),
+    Case("nu = 0.5", STATIC, &[("segments[0].material.poisson_ratio", Some("0.5"))], "segments[0].material.poisson_ratio", "0.5", "(-1, 0.5)"),
+    Case("zero density", STATIC, &[("segments[0].material.density", Some("0.0"))], "segments[0].material.density", "0", "[kg/m^3]"),
+    Case("negative thickness", STATIC, &[("segments[0].section.start.thickness", Some("-0.01"))], "segments[0].section.start.thickness", "-0.01", "finite positive number [m]"),
+    Case("zero end width", STATIC, &[("segments[0].section.end", Some("{ shape = \"rectangle\", width = 0.0, thickness = 0.01 }"))], "segments[0].section.end.width", "0", "[m]"),
+    Case("zero diameter", STATIC, &[("segments[0].section.start", Some("{ shape = \"circle\", diameter = 0.0 }"))], "segments[0].section.start.diameter", "0", "[m]"),
+    Case("mixed section shapes", STATIC, &[("segments[0].section.end", Some("{ shape = \"circle\", diameter = 0.01 }"))], "segments[0].section.end.shape", "circle", "same shape"),
     // --- probes
-    case("duplicate probe", STATIC, &[("probes[2].name", Some("\"tip\""))], "probes[2].name", "\"tip\"", "already used"),
-    case("non-finite probe", STATIC, &[("probes[2].point", Some("[inf, 0.0]"))], "probes[2].point", "inf", "must be finite"),
-    case("zero tolerance", STATIC, &[("probes[2].tolerance", Some("0.0"))], "probes[2].tolerance", "0", "finite positive number [m]"),
-    case("probe off the mesh", STATIC, &[("probes[2].point", Some("[0.4, 0.05]"))], "probes[2].point", "[0.4, 0.05]", "must lie within"),
+    Case("duplicate probe", STATIC, &[("probes[2].name", Some("\"tip\""))], "probes[2].name", "\"tip\"", "already used"),
+    Case("non-finite probe", STATIC, &[("probes[2].point", Some("[inf, 0.0]"))], "probes[2].point", "inf", "must be finite"),
+    Case("zero tolerance", STATIC, &[("probes[2].tolerance", Some("0.0"))], "probes[2].tolerance", "0", "finite positive number [m]"),
+    Case("probe off the mesh", STATIC, &[("probes[2].point", Some("[0.4, 0.05]"))], "probes[2].point", "[0.4, 0.05]", "must lie within"),
     // --- supports
-    case("bad support name", STATIC, &[("supports[0].name", Some("\"a,b\""))], "supports[0].name", "\"a,b\"", "only letters"),
-    case("support at and point", STATIC, &[("supports[0].point", Some("[0.0, 0.0]"))], "supports[0].point", "root", "either `at`"),
-    case("support without location", STATIC, &[("supports[0].at", None)], "supports[0].at", "(missing)", "give `at`"),
-    case("support at unknown probe", STATIC, &[("supports[0].at", Some("\"nowhere\""))], "supports[0].at", "nowhere", "must name a probe"),
-    case("support point off the mesh", STATIC, &[("supports[0].at", None), ("supports[0].point", Some("[0.0, 0.1]"))], "supports[0].point", "[0, 0.1]", "must lie within"),
-    case("support kind and fix", STATIC, &[("supports[0].fix", Some("[\"x\"]"))], "supports[0].fix", "x", "either `kind` or `fix`"),
-    case("support without kind", STATIC, &[("supports[0].kind", None)], "supports[0].kind", "(missing)", "give `kind`"),
-    case("empty fix", STATIC, &[("supports[0].kind", None), ("supports[0].fix", Some("[]"))], "supports[0].fix", "[]", "at least one of x, y, rotation"),
-    case("repeated fix", STATIC, &[("supports[0].kind", None), ("supports[0].fix", Some("[\"x\", \"x\"]"))], "supports[0].fix", "\"x\", \"x\"", "must not repeat"),
-    case("normal without roller", STATIC, &[("supports[0].normal", Some("\"x\""))], "supports[0].normal", "x", "only a `roller`"),
-    case("rotation normal", STATIC, &[("supports[0].kind", Some("\"roller\"")), ("supports[0].normal", Some("\"rotation\""))], "supports[0].normal", "rotation", "must be x or y"),
-    case("dof fixed twice", STATIC, &[("supports[1]", Some("{ at = \"root\", fix = [\"y\"] }"))], "supports[1]", "y", "already constrained by `supports[0]`"),
+    Case("bad support name", STATIC, &[("supports[0].name", Some("\"a,b\""))], "supports[0].name", "\"a,b\"", "only letters"),
+    Case("support at and point", STATIC, &[("supports[0].point", Some("[0.0, 0.0]"))], "supports[0].point", "root", "either `at`"),
+    Case("support without location", STATIC, &[("supports[0].at", None)], "supports[0].at", "(missing)", "give `at`"),
+    Case("support at unknown probe", STATIC, &[("supports[0].at", Some("\"nowhere\""))], "supports[0].at", "nowhere", "must name a probe"),
+    Case("support point off the mesh", STATIC, &[("supports[0].at", None), ("supports[0].point", Some("[0.0, 0.1]"))], "supports[0].point", "[0, 0.1]", "must lie within"),
+    Case("support kind and fix", STATIC, &[("supports[0].fix", Some("[\"x\"]"))], "supports[0].fix", "x", "either `kind` or `fix`"),
+    Case("support without kind", STATIC, &[("supports[0].kind", None)], "supports[0].kind", "(missing)", "give `kind`"),
+    Case("empty fix", STATIC, &[("supports[0].kind", None), ("supports[0].fix", Some("[]"))], "supports[0].fix", "[]", "at least one of x, y, rotation"),
+    Case("repeated fix", STATIC, &[("supports[0].kind", None), ("supports[0].fix", Some("[\"x\", \"x\"]"))], "supports[0].fix", "\"x\", \"x\"", "must not repeat"),
+    Case("normal without roller", STATIC, &[("supports[0].normal", Some("\"x\""))], "supports[0].normal", "x", "only a `roller`"),
+    Case("rotation normal", STATIC, &[("supports[0].kind", Some("\"roller\"")), ("supports[0].normal", Some("\"rotation\""))], "supports[0].normal", "rotation", "must be x or y"),
+    Case("dof fixed twice", STATIC, &[("supports[1]", Some("{ at = \"root\", fix = [\"y\"] }"))], "supports[1]", "y", "already constrained by `supports[0]`"),
     // --- prescribed motions
-    case("non-finite value", STATIC, &[("prescribed[0].value", Some("nan"))], "prescribed[0].value", "NaN", "must be finite"),
-    case("value and velocity", STATIC, &[("prescribed[0].velocity", Some("1.0"))], "prescribed[0].velocity", "1", "either `value` or `velocity`"),
-    case("neither value nor velocity", STATIC, &[("prescribed[0].value", None)], "prescribed[0].value", "(missing)", "give `value`"),
-    case("value with a ramp", STATIC, &[("prescribed[0].ramp_time", Some("1.0"))], "prescribed[0].ramp_time", "1", "only a `velocity` motion has a ramp"),
-    case("velocity in statics", STATIC, &[("prescribed[0].value", None), ("prescribed[0].velocity", Some("1.0")), ("prescribed[0].ramp_time", Some("1.0"))], "prescribed[0].velocity", "1", "needs a dynamic analysis"),
-    case("zero velocity", DYNAMIC, &[("prescribed[0].velocity", Some("0.0"))], "prescribed[0].velocity", "0", "finite and non-zero"),
-    case("two ramps", DYNAMIC, &[("prescribed[0].ramp_time", Some("0.1"))], "prescribed[0].ramp_distance", "0.01", "either `ramp_time` or `ramp_distance`"),
-    case("no ramp", DYNAMIC, &[("prescribed[0].ramp_distance", None)], "prescribed[0].ramp_time", "(missing)", "needs `ramp_time`"),
-    case("negative ramp time", DYNAMIC, &[("prescribed[0].ramp_distance", None), ("prescribed[0].ramp_time", Some("-1.0"))], "prescribed[0].ramp_time", "-1", ">= 0 [s]"),
-    case("zero ramp distance", DYNAMIC, &[("prescribed[0].ramp_distance", Some("0.0"))], "prescribed[0].ramp_distance", "0", "finite positive number [m]"),
-    case("motion named like a support", STATIC, &[("prescribed[0].name", Some("\"clamp\""))], "prescribed[0].name", "\"clamp\"", "already used"),
-    case("motion on a clamped dof", STATIC, &[("prescribed[0].at", Some("\"root\""))], "prescribed[0]", "x", "already constrained by `supports[0]`"),
+    Case("non-finite value", STATIC, &[("prescribed[0].value", Some("nan"))], "prescribed[0].value", "NaN", "must be finite"),
+    Case("value and velocity", STATIC, &[("prescribed[0].velocity", Some("1.0"))], "prescribed[0].velocity", "1", "either `value` or `velocity`"),
+    Case("neither value nor velocity", STATIC, &[("prescribed[0].value", None)], "prescribed[0].value", "(missing)", "give `value`"),
+    Case("value with a ramp", STATIC, &[("prescribed[0].ramp_time", Some("1.0"))], "prescribed[0].ramp_time", "1", "only a `velocity` motion has a ramp"),
+    Case("velocity in statics", STATIC, &[("prescribed[0].value", None), ("prescribed[0].velocity", Some("1.0")), ("prescribed[0].ramp_time", Some("1.0"))], "prescribed[0].velocity", "1", "needs a dynamic analysis"),
+    Case("zero velocity", DYNAMIC, &[("prescribed[0].velocity", Some("0.0"))], "prescribed[0].velocity", "0", "finite and non-zero"),
+    Case("two ramps", DYNAMIC, &[("prescribed[0].ramp_time", Some("0.1"))], "prescribed[0].ramp_distance", "0.01", "either `ramp_time` or `ramp_distance`"),
+    Case("no ramp", DYNAMIC, &[("prescribed[0].ramp_distance", None)], "prescribed[0].ramp_time", "(missing)", "needs `ramp_time`"),
+    Case("negative ramp time", DYNAMIC, &[("prescribed[0].ramp_distance", None), ("prescribed[0].ramp_time", Some("-1.0"))], "prescribed[0].ramp_time", "-1", ">= 0 [s]"),
+    Case("zero ramp distance", DYNAMIC, &[("prescribed[0].ramp_distance", Some("0.0"))], "prescribed[0].ramp_distance", "0", "finite positive number [m]"),
+    Case("motion named like a support", STATIC, &[("prescribed[0].name", Some("\"clamp\""))], "prescribed[0].name", "\"clamp\"", "already used"),
+    Case("motion on a clamped dof", STATIC, &[("prescribed[0].at", Some("\"root\""))], "prescribed[0]", "x", "already constrained by `supports[0]`"),
     // --- loads
-    case("load without location", STATIC, &[("loads[0].at", None)], "loads[0].at", "(missing)", "give `at`"),
-    case("non-finite force", STATIC, &[("loads[0].force", Some("[nan, 1.0]"))], "loads[0].force", "NaN", "must be finite [N]"),
-    case("infinite moment", STATIC, &[("loads[0].moment", Some("inf"))], "loads[0].moment", "inf", "must be finite [N m]"),
-    case("zero load", STATIC, &[("loads[0].force", Some("[0.0, 0.0]"))], "loads[0].force", "[0, 0]", "non-zero"),
-    case("release in statics", STATIC, &[("loads[0].until", Some("0.0"))], "loads[0].until", "0", "only a dynamic analysis"),
-    case("negative release time", DYNAMIC, &[("loads[0].until", Some("-1.0"))], "loads[0].until", "-1", ">= 0 [s]"),
+    Case("load without location", STATIC, &[("loads[0].at", None)], "loads[0].at", "(missing)", "give `at`"),
+    Case("non-finite force", STATIC, &[("loads[0].force", Some("[nan, 1.0]"))], "loads[0].force", "NaN", "must be finite [N]"),
+    Case("infinite moment", STATIC, &[("loads[0].moment", Some("inf"))], "loads[0].moment", "inf", "must be finite [N m]"),
+    Case("zero load", STATIC, &[("loads[0].force", Some("[0.0, 0.0]"))], "loads[0].force", "[0, 0]", "non-zero"),
+    Case("release in statics", STATIC, &[("loads[0].until", Some("0.0"))], "loads[0].until", "0", "only a dynamic analysis"),
+    Case("negative release time", DYNAMIC, &[("loads[0].until", Some("-1.0"))], "loads[0].until", "-1", ">= 0 [s]"),
     // --- effects
-    case("inertia in statics", STATIC, &[("effects.inertia", Some("true"))], "effects.inertia", "true", "only in a dynamic analysis"),
-    case("dynamics without inertia", DYNAMIC, &[("effects.inertia", Some("false"))], "effects.inertia", "false", "needs `inertia = true`"),
-    case("damping in statics", STATIC, &[("effects.damping", Some("{ c_s = 1.0 }"))], "effects.damping", "(given)", "only in a dynamic analysis"),
-    case("ratio with c_s", DYNAMIC, &[("effects.damping.ratio", Some("0.05"))], "effects.damping.c_s", "0.0001", "either `ratio`"),
-    case("ratio above 1", DYNAMIC, &[("effects.damping", Some("{ ratio = 1.5 }"))], "effects.damping.ratio", "1.5", "(0, 1)"),
-    case("mode 0", DYNAMIC, &[("effects.damping", Some("{ ratio = 0.05, mode = 0 }"))], "effects.damping.mode", "0", "numbered from 1"),
-    case("mode without ratio", DYNAMIC, &[("effects.damping.mode", Some("2"))], "effects.damping.mode", "2", "only with `ratio`"),
-    case("empty damping", DYNAMIC, &[("effects.damping", Some("{}"))], "effects.damping", "{}", "give `c_s`"),
-    case("negative c_s", DYNAMIC, &[("effects.damping.c_s", Some("-1.0"))], "effects.damping.c_s", "-1", ">= 0 [s]"),
-    case("negative c_m", DYNAMIC, &[("effects.damping.c_m", Some("-1.0"))], "effects.damping.c_m", "-1", ">= 0 [1/s]"),
-    case("mode beyond the model", DYNAMIC, &[("effects.damping", Some("{ ratio = 0.05, mode = 1000 }"))], "effects.damping.mode", "1000", "free modes"),
-    case("no adhesive segment", ADHESION, &[("effects.adhesion.segments", Some("[]"))], "effects.adhesion.segments", "[]", "at least one segment"),
-    case("unknown adhesive segment", ADHESION, &[("effects.adhesion.segments", Some("[\"toe\"]"))], "effects.adhesion.segments[0]", "toe", "must name a segment"),
-    case("adhesive segment twice", ADHESION, &[("effects.adhesion.segments", Some("[\"pad\", \"pad\"]"))], "effects.adhesion.segments[1]", "pad", "listed twice"),
-    case("non-finite substrate", ADHESION, &[("effects.adhesion.substrate_height", Some("nan"))], "effects.adhesion.substrate_height", "NaN", "must be finite"),
-    case("substrate through the pad", ADHESION, &[("effects.adhesion.substrate_height", Some("8e-9"))], "effects.adhesion.substrate_height", "0.000000008", "below every adhesive section"),
-    case("zero Hamaker constant", ADHESION, &[("effects.adhesion.hamaker", Some("0.0"))], "effects.adhesion.hamaker", "0", "[J]"),
-    case("negative r0", ADHESION, &[("effects.adhesion.r0", Some("-1e-9"))], "effects.adhesion.r0", "-0.000000001", "[m]"),
-    case("zero cutoff", ADHESION, &[("effects.adhesion.cutoff", Some("0.0"))], "effects.adhesion.cutoff", "0", "must be positive"),
-    case("zero Gauss points", ADHESION, &[("effects.adhesion.quadrature", Some("{ gauss = { points = 0 } }"))], "effects.adhesion.quadrature.gauss.points", "0", "1..=64"),
-    case("zero gap ratio", ADHESION, &[("effects.adhesion.quadrature", Some("{ adaptive = { points = 8, gap_ratio = 0.0, max_subintervals = 4 } }"))], "effects.adhesion.quadrature.adaptive.gap_ratio", "0", "finite positive"),
-    case("zero sub-intervals", ADHESION, &[("effects.adhesion.quadrature", Some("{ adaptive = { points = 8, gap_ratio = 1.0, max_subintervals = 0 } }"))], "effects.adhesion.quadrature.adaptive.max_subintervals", "0", "at least 1"),
+    Case("inertia in statics", STATIC, &[("effects.inertia", Some("true"))], "effects.inertia", "true", "only in a dynamic analysis"),
+    Case("dynamics without inertia", DYNAMIC, &[("effects.inertia", Some("false"))], "effects.inertia", "false", "needs `inertia = true`"),
+    Case("damping in statics", STATIC, &[("effects.damping", Some("{ c_s = 1.0 }"))], "effects.damping", "(given)", "only in a dynamic analysis"),
+    Case("ratio with c_s", DYNAMIC, &[("effects.damping.ratio", Some("0.05"))], "effects.damping.c_s", "0.0001", "either `ratio`"),
+    Case("ratio above 1", DYNAMIC, &[("effects.damping", Some("{ ratio = 1.5 }"))], "effects.damping.ratio", "1.5", "(0, 1)"),
+    Case("mode 0", DYNAMIC, &[("effects.damping", Some("{ ratio = 0.05, mode = 0 }"))], "effects.damping.mode", "0", "numbered from 1"),
+    Case("mode without ratio", DYNAMIC, &[("effects.damping.mode", Some("2"))], "effects.damping.mode", "2", "only with `ratio`"),
+    Case("empty damping", DYNAMIC, &[("effects.damping", Some("{}"))], "effects.damping", "{}", "give `c_s`"),
+    Case("negative c_s", DYNAMIC, &[("effects.damping.c_s", Some("-1.0"))], "effects.damping.c_s", "-1", ">= 0 [s]"),
+    Case("negative c_m", DYNAMIC, &[("effects.damping.c_m", Some("-1.0"))], "effects.damping.c_m", "-1", ">= 0 [1/s]"),
+    Case("mode beyond the model", DYNAMIC, &[("effects.damping", Some("{ ratio = 0.05, mode = 1000 }"))], "effects.damping.mode", "1000", "free modes"),
+    Case("no adhesive segment", ADHESION, &[("effects.adhesion.segments", Some("[]"))], "effects.adhesion.segments", "[]", "at least one segment"),
+    Case("unknown adhesive segment", ADHESION, &[("effects.adhesion.segments", Some("[\"toe\"]"))], "effects.adhesion.segments[0]", "toe", "must name a segment"),
+    Case("adhesive segment twice", ADHESION, &[("effects.adhesion.segments", Some("[\"pad\", \"pad\"]"))], "effects.adhesion.segments[1]", "pad", "listed twice"),
+    Case("non-finite substrate", ADHESION, &[("effects.adhesion.substrate_height", Some("nan"))], "effects.adhesion.substrate_height", "NaN", "must be finite"),
+    Case("substrate through the pad", ADHESION, &[("effects.adhesion.substrate_height", Some("8e-9"))], "effects.adhesion.substrate_height", "0.000000008", "below every adhesive section"),
+    Case("zero Hamaker constant", ADHESION, &[("effects.adhesion.hamaker", Some("0.0"))], "effects.adhesion.hamaker", "0", "[J]"),
+    Case("negative r0", ADHESION, &[("effects.adhesion.r0", Some("-1e-9"))], "effects.adhesion.r0", "-0.000000001", "[m]"),
+    Case("zero cutoff", ADHESION, &[("effects.adhesion.cutoff", Some("0.0"))], "effects.adhesion.cutoff", "0", "must be positive"),
+    Case("zero Gauss points", ADHESION, &[("effects.adhesion.quadrature", Some("{ gauss = { points = 0 } }"))], "effects.adhesion.quadrature.gauss.points", "0", "1..=64"),
+    Case("zero gap ratio", ADHESION, &[("effects.adhesion.quadrature", Some("{ adaptive = { points = 8, gap_ratio = 0.0, max_subintervals = 4 } }"))], "effects.adhesion.quadrature.adaptive.gap_ratio", "0", "finite positive"),
+    Case("zero sub-intervals", ADHESION, &[("effects.adhesion.quadrature", Some("{ adaptive = { points = 8, gap_ratio = 1.0, max_subintervals = 0 } }"))], "effects.adhesion.quadrature.adaptive.max_subintervals", "0", "at least 1"),
     // --- static analysis
-    case("zero steps", STATIC, &[("analysis.steps", Some("0"))], "analysis.steps", "0", "at least 1"),
-    case("min increment above 1", STATIC, &[("analysis.min_increment", Some("2.0"))], "analysis.min_increment", "2", "(0, 1]"),
-    case("zero Newton iterations", STATIC, &[("analysis.newton.max_iterations", Some("0"))], "analysis.newton.max_iterations", "0", "at least 1"),
-    case("zero rel_tol", STATIC, &[("analysis.newton.rel_tol", Some("0.0"))], "analysis.newton.rel_tol", "0", "finite positive"),
-    case("zero force floor", STATIC, &[("analysis.newton.force_floor", Some("0.0"))], "analysis.newton.force_floor", "0", "[N]"),
-    case("negative increment_tol", STATIC, &[("analysis.newton.increment_tol", Some("-1.0"))], "analysis.newton.increment_tol", "-1", ">= 0"),
-    case("zero max_increment", STATIC, &[("analysis.newton.max_increment", Some("0.0"))], "analysis.newton.max_increment", "0", "[m]"),
+    Case("zero steps", STATIC, &[("analysis.steps", Some("0"))], "analysis.steps", "0", "at least 1"),
+    Case("min increment above 1", STATIC, &[("analysis.min_increment", Some("2.0"))], "analysis.min_increment", "2", "(0, 1]"),
+    Case("zero Newton iterations", STATIC, &[("analysis.newton.max_iterations", Some("0"))], "analysis.newton.max_iterations", "0", "at least 1"),
+    Case("zero rel_tol", STATIC, &[("analysis.newton.rel_tol", Some("0.0"))], "analysis.newton.rel_tol", "0", "finite positive"),
+    Case("zero force floor", STATIC, &[("analysis.newton.force_floor", Some("0.0"))], "analysis.newton.force_floor", "0", "[N]"),
+    Case("negative increment_tol", STATIC, &[("analysis.newton.increment_tol", Some("-1.0"))], "analysis.newton.increment_tol", "-1", ">= 0"),
+    Case("zero max_increment", STATIC, &[("analysis.newton.max_increment", Some("0.0"))], "analysis.newton.max_increment", "0", "[m]"),
     // --- modal analysis
-    case("zero modes", MODAL, &[("analysis.modes", Some("0"))], "analysis.modes", "0", "at least 1"),
-    case("modal equilibrium steps", MODAL, &[("analysis.equilibrium", Some("{ steps = 0 }"))], "analysis.equilibrium.steps", "0", "at least 1"),
+    Case("zero modes", MODAL, &[("analysis.modes", Some("0"))], "analysis.modes", "0", "at least 1"),
+    Case("modal equilibrium steps", MODAL, &[("analysis.equilibrium", Some("{ steps = 0 }"))], "analysis.equilibrium.steps", "0", "at least 1"),
     // --- dynamic analysis
-    case("beta 0", DYNAMIC, &[("analysis.integrator", Some("{ kind = \"newmark\", beta = 0.0, gamma = 0.5 }"))], "analysis.integrator.beta", "0", "positive"),
-    case("gamma below 1/2", DYNAMIC, &[("analysis.integrator", Some("{ kind = \"newmark\", beta = 0.25, gamma = 0.4 }"))], "analysis.integrator.gamma", "0.4", ">= 1/2"),
-    case("rho_inf above 1", DYNAMIC, &[("analysis.integrator", Some("{ kind = \"generalized_alpha\", rho_inf = 2.0 }"))], "analysis.integrator.rho_inf", "2", "[0, 1]"),
-    case("zero dt", DYNAMIC, &[("analysis.dt", Some("0.0"))], "analysis.dt", "0", "finite positive number [s]"),
-    case("dt_max below dt", DYNAMIC, &[("analysis.dt_max", Some("1e-4"))], "analysis.dt_max", "0.0001", ">= dt"),
-    case("dt_min above dt", DYNAMIC, &[("analysis.dt_min", Some("1.0"))], "analysis.dt_min", "1", "(0, dt"),
-    case("growth below 1", DYNAMIC, &[("analysis.growth", Some("0.5"))], "analysis.growth", "0.5", ">= 1"),
-    case("zero displacement_tol", DYNAMIC, &[("analysis.displacement_tol", Some("0.0"))], "analysis.displacement_tol", "0", "[m]"),
-    case("wall clearance 1", DYNAMIC, &[("analysis.min_wall_clearance", Some("1.0"))], "analysis.min_wall_clearance", "1", "[0, 1)"),
-    case("negative wall clearance", DYNAMIC, &[("analysis.min_wall_clearance", Some("-0.1"))], "analysis.min_wall_clearance", "-0.1", "[0, 1)"),
-    case("zero energy gain", DYNAMIC, &[("analysis.max_energy_gain", Some("0.0"))], "analysis.max_energy_gain", "0", "finite positive"),
-    case("zero max_steps", DYNAMIC, &[("analysis.max_steps", Some("0"))], "analysis.max_steps", "0", ">= 1"),
-    case("end time and displacement", DYNAMIC, &[("analysis.end_time", Some("1.0"))], "analysis.end_displacement", "tip", "either `end_time` or `end_displacement`"),
-    case("no end", DYNAMIC, &[("analysis.end_displacement", None)], "analysis.end_time", "(missing)", "needs `end_time`"),
-    case("zero end time", DYNAMIC, &[("analysis.end_displacement", None), ("analysis.end_time", Some("0.0"))], "analysis.end_time", "0", "[s]"),
-    case("end at unknown probe", DYNAMIC, &[("analysis.end_displacement.probe", Some("\"toe\""))], "analysis.end_displacement.probe", "toe", "must name a probe"),
-    case("end at undriven probe", DYNAMIC, &[("analysis.end_displacement.probe", Some("\"root\""))], "analysis.end_displacement.probe", "root", "exactly one `velocity` motion (found 0)"),
-    case("end against the velocity", DYNAMIC, &[("analysis.end_displacement.value", Some("-0.01"))], "analysis.end_displacement.value", "-0.01", "sign of the velocity"),
-    case("two output settings", DYNAMIC, &[("analysis.output_count", Some("3")), ("analysis.output_interval", Some("0.1"))], "analysis.output_interval", "0.1", "either `output_count` or `output_interval`"),
-    case("zero outputs", DYNAMIC, &[("analysis.output_count", Some("0"))], "analysis.output_count", "0", "at least 1"),
-    case("zero output interval", DYNAMIC, &[("analysis.output_interval", Some("0.0"))], "analysis.output_interval", "0", "[s]"),
-    case("equilibrium min_increment", DYNAMIC, &[("analysis.equilibrium", Some("{ min_increment = 0.0 }"))], "analysis.equilibrium.min_increment", "0", "(0, 1]"),
-    case("dynamic Newton tolerance", DYNAMIC, &[("analysis.newton", Some("{ rel_tol = -1.0 }"))], "analysis.newton.rel_tol", "-1", "finite positive"),
+    Case("beta 0", DYNAMIC, &[("analysis.integrator", Some("{ kind = \"newmark\", beta = 0.0, gamma = 0.5 }"))], "analysis.integrator.beta", "0", "positive"),
+    Case("gamma below 1/2", DYNAMIC, &[("analysis.integrator", Some("{ kind = \"newmark\", beta = 0.25, gamma = 0.4 }"))], "analysis.integrator.gamma", "0.4", ">= 1/2"),
+    Case("rho_inf above 1", DYNAMIC, &[("analysis.integrator", Some("{ kind = \"generalized_alpha\", rho_inf = 2.0 }"))], "analysis.integrator.rho_inf", "2", "[0, 1]"),
+    Case("zero dt", DYNAMIC, &[("analysis.dt", Some("0.0"))], "analysis.dt", "0", "finite positive number [s]"),
+    Case("dt_max below dt", DYNAMIC, &[("analysis.dt_max", Some("1e-4"))], "analysis.dt_max", "0.0001", ">= dt"),
+    Case("dt_min above dt", DYNAMIC, &[("analysis.dt_min", Some("1.0"))], "analysis.dt_min", "1", "(0, dt"),
+    Case("growth below 1", DYNAMIC, &[("analysis.growth", Some("0.5"))], "analysis.growth", "0.5", ">= 1"),
+    Case("zero displacement_tol", DYNAMIC, &[("analysis.displacement_tol", Some("0.0"))], "analysis.displacement_tol", "0", "[m]"),
+    Case("wall clearance 1", DYNAMIC, &[("analysis.min_wall_clearance", Some("1.0"))], "analysis.min_wall_clearance", "1", "[0, 1)"),
+    Case("negative wall clearance", DYNAMIC, &[("analysis.min_wall_clearance", Some("-0.1"))], "analysis.min_wall_clearance", "-0.1", "[0, 1)"),
+    Case("zero energy gain", DYNAMIC, &[("analysis.max_energy_gain", Some("0.0"))], "analysis.max_energy_gain", "0", "finite positive"),
+    Case("zero max_steps", DYNAMIC, &[("analysis.max_steps", Some("0"))], "analysis.max_steps", "0", ">= 1"),
+    Case("end time and displacement", DYNAMIC, &[("analysis.end_time", Some("1.0"))], "analysis.end_displacement", "tip", "either `end_time` or `end_displacement`"),
+    Case("no end", DYNAMIC, &[("analysis.end_displacement", None)], "analysis.end_time", "(missing)", "needs `end_time`"),
+    Case("zero end time", DYNAMIC, &[("analysis.end_displacement", None), ("analysis.end_time", Some("0.0"))], "analysis.end_time", "0", "[s]"),
+    Case("end at unknown probe", DYNAMIC, &[("analysis.end_displacement.probe", Some("\"toe\""))], "analysis.end_displacement.probe", "toe", "must name a probe"),
+    Case("end at undriven probe", DYNAMIC, &[("analysis.end_displacement.probe", Some("\"root\""))], "analysis.end_displacement.probe", "root", "exactly one `velocity` motion (found 0)"),
+    Case("end against the velocity", DYNAMIC, &[("analysis.end_displacement.value", Some("-0.01"))], "analysis.end_displacement.value", "-0.01", "sign of the velocity"),
+    Case("two output settings", DYNAMIC, &[("analysis.output_count", Some("3")), ("analysis.output_interval", Some("0.1"))], "analysis.output_interval", "0.1", "either `output_count` or `output_interval`"),
+    Case("zero outputs", DYNAMIC, &[("analysis.output_count", Some("0"))], "analysis.output_count", "0", "at least 1"),
+    Case("zero output interval", DYNAMIC, &[("analysis.output_interval", Some("0.0"))], "analysis.output_interval", "0", "[s]"),
+    Case("equilibrium min_increment", DYNAMIC, &[("analysis.equilibrium", Some("{ min_increment = 0.0 }"))], "analysis.equilibrium.min_increment", "0", "(0, 1]"),
+    Case("dynamic Newton tolerance", DYNAMIC, &[("analysis.newton", Some("{ rel_tol = -1.0 }"))], "analysis.newton.rel_tol", "-1", "finite positive"),
 ];
 
 /// Goal: every rule of the scene format reports the field path, its value and the rule.
@@ -386,22 +313,22 @@ fn every_rule_names_field_value_and_rule() {
         s.validate().unwrap_or_else(|e| panic!("{e}"));
     }
     let mut failures = Vec::new();
-    for c in CASES {
-        let text = edited(c.base, c.edits);
+    for &Case(name, base, edits, want_field, want_value, want_rule) in CASES {
+        let text = edited(base, edits);
         // Validation (and the build, which damping from a mode needs) must refuse the scene.
         let err = Scene::from_toml_str(&text)
             .and_then(|s| s.validate().and_then(|_| s.build().map(|_| ())));
         match err {
             Err(Error::InvalidInput { field, value, rule }) => {
-                if field != c.field || !value.contains(c.value) || !rule.contains(c.rule) {
+                if field != want_field || !value.contains(want_value) || !rule.contains(want_rule) {
                     failures.push(format!(
-                        "{}: got `{field}` = {value}: {rule}\n    want `{}` = ..{}..: ..{}..",
-                        c.name, c.field, c.value, c.rule
+                        "{name}: got `{field}` = {value}: {rule}\n    want `{want_field}` = \
+                         ..{want_value}..: ..{want_rule}.."
                     ));
                 }
             }
-            Err(other) => failures.push(format!("{}: not InvalidInput: {other}", c.name)),
-            Ok(()) => failures.push(format!("{}: accepted", c.name)),
+            Err(other) => failures.push(format!("{name}: not InvalidInput: {other}")),
+            Ok(()) => failures.push(format!("{name}: accepted")),
         }
     }
     assert!(
@@ -552,12 +479,7 @@ fn resolved_scene_fills_defaults_and_round_trips() {
 /// O(P/EA, P/kGA) ~ 1e-6, and discretisation with 40 quadratic elements is smaller still (total measured <= 2e-6).
 #[test]
 fn elastica_scene_matches_the_reference_table() {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/reproduce/scenes/elastica.toml"
-    );
-    let text = std::fs::read_to_string(path).unwrap();
-    let mut built = Scene::from_toml_str(&text).unwrap().build().unwrap();
+    let mut built = shipped("elastica.toml").build().unwrap();
     let h = run(&mut built).unwrap();
     let [ux, uy, rot] = h.final_probe("tip").unwrap();
     let l = 10.0;
@@ -574,53 +496,8 @@ fn elastica_scene_matches_the_reference_table() {
     assert_eq!(h.last().unwrap().load_factor, 1.0);
 }
 
-/// A shallow pinned arch under an apex load with Newton limited to 3 iterations per step: the
-/// stiff early steps converge in 3, the softening ones near the limit load need more, and the
-/// cut-back stops at `min_increment` (measured: 10 steps accepted, failure at load factor 0.8).
-pub const FAILING_ARCH: &str = r#"
-title = "arch that runs out of Newton iterations"
-
-[[segments]]
-name = "arch"
-points = [[0.0, 0.0], [0.5, 0.05], [1.0, 0.0]]
-elements = 8
-order = 2
-material = { youngs_modulus = 1e9, poisson_ratio = 0.3, density = 1000.0 }
-section.start = { shape = "rectangle", width = 0.01, thickness = 0.01 }
-
-[[probes]]
-name = "left"
-point = [0.0, 0.0]
-
-[[probes]]
-name = "right"
-point = [1.0, 0.0]
-
-[[probes]]
-name = "apex"
-point = [0.5, 0.05]
-
-[[supports]]
-at = "left"
-kind = "pinned"
-
-[[supports]]
-at = "right"
-kind = "pinned"
-
-[[loads]]
-at = "apex"
-force = [0.0, -10.0]
-
-[analysis]
-kind = "static"
-steps = 10
-min_increment = 0.05
-newton = { max_iterations = 3 }
-"#;
-
 /// Goal: a failed run returns the structured error and the steps accepted before it.
-/// Setup: [`FAILING_ARCH`]. Reference: `Error::StepTooSmall` names the failing step (one past
+/// Setup: [`FAILING_ARCH`] (tests/support). Reference: `Error::StepTooSmall` names the failing step (one past
 /// the last accepted) and the load factor reached, which is the last recorded one.
 /// Tolerance: exact (counts and the recorded load factor).
 #[test]
@@ -646,8 +523,7 @@ fn failed_run_keeps_the_history() {
 }
 
 fn shipped(name: &str) -> Scene {
-    let path = format!("{}/reproduce/scenes/{name}", env!("CARGO_MANIFEST_DIR"));
-    Scene::from_toml_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+    Scene::from_toml_str(&std::fs::read_to_string(shipped_path(name)).unwrap()).unwrap()
 }
 
 /// Goal: the shipped roll-up scene closes the cantilever into a circle.

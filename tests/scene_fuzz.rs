@@ -1,89 +1,42 @@
 //! Scene fuzzing (issue 7, input validation): random mutations of small valid scenes must parse,
 //! validate, build and run, or fail with an `Err`; never panic.
 //!
-//! Setup: the small static beam scene of tests/scene.rs (4 quadratic elements, 2 load steps) and
-//! its dynamic counterpart. A mutation replaces one or two numeric literals by a random value from
-//! the classes that break rules (NaN, +-inf, zero, negative, 1e+-300, small or large integers,
-//! random finite values) and/or drops one `key = value` line. Asserted: no panic anywhere (proptest
-//! reports a panic as a failure with the mutated scene); the originals run (so the mutations start
-//! from scenes that work). The dynamic scene carries a step budget (`max_steps = 400`): a valid
-//! but tiny `dt` (say 1e-300 s) would otherwise make a legitimately endless run. A mutated dynamic
-//! scene is run when its budget is still at most 400 steps (a mutation can drop or change it; then
-//! it is only parsed, validated and built). 64 cases, a few seconds.
+//! Setup: a small static beam scene like the base of tests/scene.rs (4 quadratic elements, 2 load
+//! steps; written from the pieces in tests/support) and its dynamic counterpart. A mutation
+//! replaces one or two numeric literals by a random value from the classes that break rules (NaN,
+//! +-inf, zero, negative, 1e+-300, small or large integers, random finite values) and/or drops one
+//! `key = value` line. Asserted: no panic anywhere (proptest reports a panic as a failure with the
+//! mutated scene); the originals run (so the mutations start from scenes that work). The dynamic
+//! scene carries a step budget (`max_steps = 400`): a valid but tiny `dt` (say 1e-300 s) would
+//! otherwise make a legitimately endless run. A mutated dynamic scene is run when its budget is
+//! still at most 400 steps (a mutation can drop or change it; then it is only parsed, validated
+//! and built). 64 cases, a few seconds.
 use cgcm::scene::{run, Analysis, Scene};
 use cgcm::solve::Termination;
 use proptest::prelude::*;
 
-const STATIC: &str = r#"
-title = "fuzz static"
+mod support;
 
-[[segments]]
-name = "beam"
-points = [[0.0, 0.0], [1.0, 0.0]]
-elements = 4
-order = 2
-material = { youngs_modulus = 1e9, poisson_ratio = 0.3, density = 1000.0 }
-section.start = { shape = "rectangle", width = 0.01, thickness = 0.01 }
+const STATIC: &str = concat!(
+    "\ntitle = \"fuzz static\"\n",
+    support::beam!("elements = 4\norder = 2\n"),
+    support::root_and_tip!(),
+    support::clamped_root!(),
+    support::tip_load_down!(),
+    support::static_two_steps!(),
+);
 
-[[probes]]
-name = "root"
-point = [0.0, 0.0]
-
-[[probes]]
-name = "tip"
-point = [1.0, 0.0]
-
-[[supports]]
-at = "root"
-kind = "clamped"
-
-[[loads]]
-at = "tip"
-force = [0.0, -1.0]
-
-[analysis]
-kind = "static"
-steps = 2
-"#;
-
-const DYNAMIC: &str = r#"
-title = "fuzz dynamic"
-
-[[segments]]
-name = "beam"
-points = [[0.0, 0.0], [1.0, 0.0]]
-elements = 4
-material = { youngs_modulus = 1e9, poisson_ratio = 0.3, density = 1000.0 }
-section.start = { shape = "rectangle", width = 0.01, thickness = 0.01 }
-
-[[probes]]
-name = "root"
-point = [0.0, 0.0]
-
-[[probes]]
-name = "tip"
-point = [1.0, 0.0]
-
-[[supports]]
-at = "root"
-kind = "clamped"
-
-[[prescribed]]
-at = "tip"
-component = "y"
-velocity = 0.1
-ramp_distance = 0.01
-
-[effects]
-inertia = true
-damping = { c_s = 1e-4 }
-
-[analysis]
-kind = "dynamic"
-dt = 1e-3
-max_steps = 400
-end_displacement = { probe = "tip", value = 0.01 }
-"#;
+const DYNAMIC: &str = concat!(
+    "\ntitle = \"fuzz dynamic\"\n",
+    support::beam!("elements = 4\n"),
+    support::root_and_tip!(),
+    support::clamped_root!(),
+    "\n[[prescribed]]\n",
+    support::tip_pull!(),
+    support::dynamic_1ms!(),
+    "max_steps = 400\n",
+    support::end_at_tip_10mm!(),
+);
 
 /// Byte ranges of the numeric literals of `text` (a digit, or a sign before a digit, not inside a
 /// word or a string).
