@@ -56,13 +56,7 @@ impl Scene {
                 ));
             }
             for (k, p) in s.points.iter().enumerate() {
-                if !(p[0].is_finite() && p[1].is_finite()) {
-                    return Err(Error::invalid(
-                        format!("{f}.points[{k}]"),
-                        format!("[{}, {}]", p[0], p[1]),
-                        "must be finite [m]",
-                    ));
-                }
+                check_point(&format!("{f}.points[{k}]"), *p)?;
             }
             let scale = self.length_scale();
             for (k, w) in s.points.windows(2).enumerate() {
@@ -120,17 +114,13 @@ impl Scene {
             }
             check_location(&f, &s.at, &s.point, probes)?;
             match (&s.kind, &s.fix) {
-                (Some(_), Some(_)) => {
-                    return Err(Error::invalid(
-                        format!("{f}.fix"),
-                        format_components(s.fix.as_deref().unwrap_or_default()),
-                        "give either `kind` or `fix`, not both",
-                    ))
+                (Some(_), Some(fix)) => {
+                    return Err(not_both(&f, "kind", "fix", format_components(fix)))
                 }
                 (None, None) => {
-                    return Err(Error::invalid(
-                        format!("{f}.kind"),
-                        "(missing)",
+                    return Err(missing(
+                        &f,
+                        "kind",
                         "give `kind` (clamped, pinned, roller) or `fix` (a list of x, y, rotation)",
                     ))
                 }
@@ -187,17 +177,11 @@ impl Scene {
             }
             check_location(&f, &p.at, &p.point, probes)?;
             match (p.value, p.velocity) {
-                (Some(_), Some(v)) => {
-                    return Err(Error::invalid(
-                        format!("{f}.velocity"),
-                        v,
-                        "give either `value` or `velocity`, not both",
-                    ))
-                }
+                (Some(_), Some(v)) => return Err(not_both(&f, "value", "velocity", v)),
                 (None, None) => {
-                    return Err(Error::invalid(
-                        format!("{f}.value"),
-                        "(missing)",
+                    return Err(missing(
+                        &f,
+                        "value",
                         "give `value` (a static value) or `velocity` (the pull-off ramp)",
                     ))
                 }
@@ -239,16 +223,12 @@ impl Scene {
                     }
                     match (p.ramp_time, p.ramp_distance) {
                         (Some(_), Some(d)) => {
-                            return Err(Error::invalid(
-                                format!("{f}.ramp_distance"),
-                                d,
-                                "give either `ramp_time` or `ramp_distance`, not both",
-                            ))
+                            return Err(not_both(&f, "ramp_time", "ramp_distance", d))
                         }
                         (None, None) => {
-                            return Err(Error::invalid(
-                                format!("{f}.ramp_time"),
-                                "(missing)",
+                            return Err(missing(
+                                &f,
+                                "ramp_time",
                                 "a velocity motion needs `ramp_time` [s] or `ramp_distance` [m]",
                             ))
                         }
@@ -495,16 +475,12 @@ impl Scene {
         }
         match (&d.end_time, &d.end_displacement) {
             (Some(_), Some(e)) => {
-                return Err(Error::invalid(
-                    format!("{f}.end_displacement"),
-                    &e.probe,
-                    "give either `end_time` or `end_displacement`, not both",
-                ))
+                return Err(not_both(f, "end_time", "end_displacement", &e.probe))
             }
             (None, None) => {
-                return Err(Error::invalid(
-                    format!("{f}.end_time"),
-                    "(missing)",
+                return Err(missing(
+                    f,
+                    "end_time",
                     "a dynamic analysis needs `end_time` [s] or `end_displacement`",
                 ))
             }
@@ -543,13 +519,7 @@ impl Scene {
             }
         }
         match (d.output_count, d.output_interval) {
-            (Some(_), Some(dt)) => {
-                return Err(Error::invalid(
-                    format!("{f}.output_interval"),
-                    dt,
-                    "give either `output_count` or `output_interval`, not both",
-                ))
-            }
+            (Some(_), Some(dt)) => return Err(not_both(f, "output_count", "output_interval", dt)),
             (Some(0), None) => {
                 return Err(Error::invalid(
                     format!("{f}.output_count"),
@@ -699,11 +669,7 @@ fn check_location(
             format!("(with at = {a:?})"),
             "give either `at` (a probe name) or `point`, not both",
         )),
-        (None, None) => Err(Error::invalid(
-            format!("{f}.at"),
-            "(missing)",
-            "give `at` (a probe name) or `point` [m]",
-        )),
+        (None, None) => Err(missing(f, "at", "give `at` (a probe name) or `point` [m]")),
         (Some(a), None) => {
             if probes.contains(a) {
                 Ok(())
@@ -717,6 +683,21 @@ fn check_location(
         }
         (None, Some(p)) => check_point(&format!("{f}.point"), *p),
     }
+}
+
+/// `a` and `b` of table `f` were both given where at most one may be: reported at `b`, with its
+/// value.
+fn not_both(f: &str, a: &str, b: &str, b_value: impl std::fmt::Display) -> Error {
+    Error::invalid(
+        format!("{f}.{b}"),
+        b_value,
+        format!("give either `{a}` or `{b}`, not both"),
+    )
+}
+
+/// The key `key` of table `f` (or an alternative to it that `rule` names) is missing.
+fn missing(f: &str, key: &str, rule: &str) -> Error {
+    Error::invalid(format!("{f}.{key}"), "(missing)", rule)
 }
 
 fn format_components(c: &[Component]) -> String {
