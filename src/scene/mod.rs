@@ -14,6 +14,10 @@
 //! Units are SI throughout: m, rad, N, N m, Pa, kg/m^3, s. The format, field by field, is
 //! documented on the types below and in `reproduce/scenes/README.md`.
 //!
+//! Optional keys: a field of type `Option<_>` may be left out without an attribute (serde's derive
+//! reads a missing `Option` field as `None`; the table-driven test in `tests/scene.rs` removes such
+//! keys, e.g. `supports[0].at`); any other field that may be left out carries `#[serde(default)]`.
+//!
 //! [`Model`]: crate::model::Model
 //! [`Inertia`]: crate::model::Inertia
 
@@ -80,7 +84,6 @@ pub struct SegmentSpec {
     /// Number of elements along the whole polyline, at least one per straight piece.
     pub elements: usize,
     /// Element order: 1, 2 or 3 (default 2).
-    #[serde(default)]
     pub order: Option<usize>,
     /// Isotropic linear-elastic material: `youngs_modulus` [Pa] > 0, `poisson_ratio` in (-1, 0.5),
     /// `density` [kg/m^3] > 0.
@@ -97,7 +100,6 @@ pub struct SectionSpec {
     /// `{ shape = "circle", diameter }`, dimensions [m] > 0 (thickness is in the plane).
     pub start: SectionShape,
     /// Section at the last point, of the same shape kind; default: `start` (uniform).
-    #[serde(default)]
     pub end: Option<SectionShape>,
 }
 
@@ -121,7 +123,6 @@ pub struct ProbeSpec {
     pub point: [f64; 2],
     /// Largest allowed distance to the nearest node [m] > 0; default
     /// [`DEFAULT_SNAP_TOLERANCE`] times the structure's length scale.
-    #[serde(default)]
     pub tolerance: Option<f64>,
 }
 
@@ -174,22 +175,16 @@ pub enum SupportKind {
 #[serde(deny_unknown_fields)]
 pub struct SupportSpec {
     /// Unique name for the reaction columns (default `support<i>`).
-    #[serde(default)]
     pub name: Option<String>,
     /// The probe it sits at (give exactly one of `at` and `point`).
-    #[serde(default)]
     pub at: Option<String>,
     /// The point `[x, y]` [m] it sits at, snapped to a node within the default tolerance.
-    #[serde(default)]
     pub point: Option<[f64; 2]>,
     /// `clamped`, `pinned` or `roller` (give exactly one of `kind` and `fix`).
-    #[serde(default)]
     pub kind: Option<SupportKind>,
     /// The fixed components, a non-empty list without repeats from `x`, `y`, `rotation`.
-    #[serde(default)]
     pub fix: Option<Vec<Component>>,
     /// For a roller: the fixed displacement direction, `x` or `y` (default `y`: rolls along x).
-    #[serde(default)]
     pub normal: Option<Component>,
 }
 
@@ -198,29 +193,22 @@ pub struct SupportSpec {
 #[serde(deny_unknown_fields)]
 pub struct PrescribedSpec {
     /// Unique name for the reaction column (default `prescribed<i>`).
-    #[serde(default)]
     pub name: Option<String>,
     /// The probe it acts at (give exactly one of `at` and `point`).
-    #[serde(default)]
     pub at: Option<String>,
     /// The point `[x, y]` [m] it acts at, snapped to a node within the default tolerance.
-    #[serde(default)]
     pub point: Option<[f64; 2]>,
     /// Which dof: `x`, `y` or `rotation`.
     pub component: Component,
     /// A static value [m or rad], finite: reached at load factor 1 in statics, applied at once in
     /// dynamics. Give exactly one of `value` and `velocity`.
-    #[serde(default)]
     pub value: Option<f64>,
     /// The pull-off protocol (paper Sec. 5): the velocity [m/s, or rad/s], finite and non-zero,
     /// reached by a linear ramp; dynamic analyses only.
-    #[serde(default)]
     pub velocity: Option<f64>,
     /// Ramp duration T_ramp [s] >= 0 (with `velocity`; exactly one of `ramp_time`, `ramp_distance`).
-    #[serde(default)]
     pub ramp_time: Option<f64>,
     /// Ramp distance d [m] > 0 giving T_ramp = d / |v| (paper Sec. 5: d = 10 nm for the spatula).
-    #[serde(default)]
     pub ramp_distance: Option<f64>,
 }
 
@@ -229,20 +217,15 @@ pub struct PrescribedSpec {
 #[serde(deny_unknown_fields)]
 pub struct LoadSpec {
     /// The probe it acts at (give exactly one of `at` and `point`).
-    #[serde(default)]
     pub at: Option<String>,
     /// The point `[x, y]` [m] it acts at, snapped to a node within the default tolerance.
-    #[serde(default)]
     pub point: Option<[f64; 2]>,
     /// Force `[F_x, F_y]` [N], finite (default zero). Statics scale it with the load factor.
-    #[serde(default)]
     pub force: Option<[f64; 2]>,
     /// Moment [N m], finite (default zero). Force and moment must not both be zero.
-    #[serde(default)]
     pub moment: Option<f64>,
     /// Dynamic analyses only: the load acts up to this time [s] >= 0 and is removed after it
     /// (`until = 0` with a static initial equilibrium releases a pre-loaded structure).
-    #[serde(default)]
     pub until: Option<f64>,
 }
 
@@ -255,10 +238,8 @@ pub struct EffectsSpec {
     #[serde(default)]
     pub inertia: bool,
     /// Rayleigh damping `C = c_m M + c_s K_el,0` (paper Sec. 4); dynamic analyses with inertia only.
-    #[serde(default)]
     pub damping: Option<DampingSpec>,
     /// The rod adhesion line load of paper eq. (10-13) against a rigid flat substrate.
-    #[serde(default)]
     pub adhesion: Option<AdhesionSpec>,
 }
 
@@ -268,27 +249,21 @@ pub struct EffectsSpec {
 #[serde(deny_unknown_fields)]
 pub struct AdhesionSpec {
     /// Names of the adhesive segments, non-empty, without repeats (default: every segment).
-    #[serde(default)]
     pub segments: Option<Vec<String>>,
     /// Height y_s of the substrate surface [m], finite, below every adhesive section.
     pub substrate_height: f64,
     /// Hamaker's constant A_H [J] > 0 (default 1e-19 J, paper Sec. 4).
-    #[serde(default)]
     pub hamaker: Option<f64>,
     /// LJ equilibrium distance r0 [m] > 0 (default 0.4 nm, paper Sec. 4).
-    #[serde(default)]
     pub r0: Option<f64>,
     /// `neglected` (the paper's force-only load, Sec. 4; default) or `consistent` (with the moment
     /// of the energy gradient).
-    #[serde(default)]
     pub moment: Option<MomentTreatment>,
     /// Elements farther than this from the substrate are skipped [m] > 0 (default
     /// [`crate::adhesion::DEFAULT_CUTOFF_R0`] r0).
-    #[serde(default)]
     pub cutoff: Option<f64>,
     /// `{ gauss = { points } }` or `{ adaptive = { points, gap_ratio, max_subintervals } }`
     /// (default [`crate::adhesion::DEFAULT_QUADRATURE`]).
-    #[serde(default)]
     pub quadrature: Option<LineLoadQuadrature>,
 }
 
@@ -297,18 +272,14 @@ pub struct AdhesionSpec {
 #[serde(deny_unknown_fields)]
 pub struct DampingSpec {
     /// Stiffness-proportional coefficient c_s [s] >= 0 (with or without `c_m`).
-    #[serde(default)]
     pub c_s: Option<f64>,
     /// Mass-proportional coefficient c_m [1/s] >= 0 (with or without `c_s`).
-    #[serde(default)]
     pub c_m: Option<f64>,
     /// Damping ratio zeta in (0, 1) of mode `mode`: c_s = 2 zeta / omega_mode, c_m = 0, with
     /// omega_mode from a modal analysis about the reference state (paper Sec. 5: 5 % of mode 1).
     /// Not together with `c_s`, `c_m`.
-    #[serde(default)]
     pub ratio: Option<f64>,
     /// The mode (1 = lowest) whose ratio is `ratio`; default 1; only with `ratio`.
-    #[serde(default)]
     pub mode: Option<usize>,
 }
 
@@ -422,11 +393,9 @@ fn buffered<T: serde::de::DeserializeOwned, E: serde::de::Error>(
 #[serde(deny_unknown_fields)]
 pub struct ModalSpec {
     /// Number of lowest modes, >= 1 (default 5).
-    #[serde(default)]
     pub modes: Option<usize>,
     /// If given, the modes are about the static equilibrium under the scene's loads and prescribed
     /// values reached with these load-stepping settings; otherwise about the reference state.
-    #[serde(default)]
     pub equilibrium: Option<StaticSettings>,
 }
 
@@ -446,56 +415,42 @@ pub struct EndDisplacement {
 pub struct DynamicSpec {
     /// `{ kind = "newmark", beta, gamma }` (beta > 0, gamma >= 1/2; default 1/4, 1/2) or
     /// `{ kind = "generalized_alpha", rho_inf }` (rho_inf in [0, 1]).
-    #[serde(default)]
     pub integrator: Option<Integrator>,
     /// First step size [s] > 0.
     pub dt: f64,
     /// Largest step size [s] >= `dt` (default `dt`).
-    #[serde(default)]
     pub dt_max: Option<f64>,
     /// Smallest step size before giving up [s], in (0, `dt`] (default `1e-6 dt`).
-    #[serde(default)]
     pub dt_min: Option<f64>,
     /// Factor >= 1 by which the step grows after a step converged in at most `easy_iterations`
     /// Newton iterations (default 1.5; 1 = constant steps).
-    #[serde(default)]
     pub growth: Option<f64>,
     /// See `growth` (default 4).
-    #[serde(default)]
     pub easy_iterations: Option<usize>,
     /// Local error tolerance on displacements [m] > 0 (Zienkiewicz-Xie estimate); default none.
-    #[serde(default)]
     pub displacement_tol: Option<f64>,
     /// Smallest wall clearance (lowest gap / zero-traction gap g0) an accepted step may end at,
     /// in [0, 1) (default 0.5; 0 = only penetration rejects): module docs of
     /// [`crate::solve::dynamics`].
-    #[serde(default)]
     pub min_wall_clearance: Option<f64>,
     /// Optional energy-creation check, a fraction > 0: a step whose energy balance rises by more
     /// than this fraction of the energy in play is cut back (default none; module docs of
     /// [`crate::solve::dynamics`]).
-    #[serde(default)]
     pub max_energy_gain: Option<f64>,
     /// Budget of accepted time steps >= 1: the run stops after this many with termination
     /// `step_budget` in the summary (default none).
-    #[serde(default)]
     pub max_steps: Option<usize>,
     /// End time [s] > 0. Give exactly one of `end_time` and `end_displacement`.
-    #[serde(default)]
     pub end_time: Option<f64>,
     /// End when a driven probe's prescribed displacement reaches a value.
-    #[serde(default)]
     pub end_displacement: Option<EndDisplacement>,
     /// Number of equally spaced output frames >= 1 (default [`DEFAULT_OUTPUT_COUNT`]); not with
     /// `output_interval`. Steps land exactly on output times.
-    #[serde(default)]
     pub output_count: Option<usize>,
     /// Time between output frames [s] > 0; not with `output_count`.
-    #[serde(default)]
     pub output_interval: Option<f64>,
     /// If given, the run starts from the static equilibrium under the loads and prescribed values
     /// at t = 0, reached with these load-stepping settings; otherwise from the reference state.
-    #[serde(default)]
     pub equilibrium: Option<StaticSettings>,
     /// Newton settings of each time step.
     #[serde(default)]
