@@ -27,7 +27,13 @@
 //!   Sci. 192:326: lambda = 1.16 mu).
 //! - Cylinder of radius R and length L in plane strain (Barquins 1988, J. Adhesion 26:1; Chaudhury
 //!   et al. 1996, J. Appl. Phys. 80:30): `P(a) / L = pi E* a^2 / (4 R) - sqrt(2 pi E* w a)`, pull-off
-//!   under load control `(3/4) (4 pi E* R w^2)^(1/3)` per length (at `a^3 = 2 R^2 w / (pi E*)`).
+//!   under load control `(3/4) (4 pi E* R w^2)^(1/3)` per length (at `a^3 = 2 R^2 w / (pi E*)`;
+//!   zero-load half-width `a^3 = 32 R^2 w / (pi E*)`). Derivation: Hertz line contact
+//!   `P_H = pi E* a^2 / (4 R)` plus a flat punch of half-width `a` whose edge singularity
+//!   `K = P_1 / sqrt(pi a)` releases `G = K^2 / (2 E*)` (elastic on rigid); `G = w` gives
+//!   `P_1 = sqrt(2 pi E* w a)`, and `dP/da = 0` the pull-off. It holds when the cohesive zone
+//!   (`~ E* w / sigma0^2`) is small against `a`; the cohesive-zone (Maugis-Dugdale) analysis of the
+//!   cylinder (Baney and Hui 1997, J. Adhesion Sci. Technol. 11:393) is not implemented here.
 
 use std::f64::consts::PI;
 

@@ -300,13 +300,15 @@ fn write_figures(results: &[CaseResult]) -> anyhow::Result<()> {
     {
         let s = PI * w * r.case.radius;
         let a0 = r.case.jkr_contact_radius();
-        load_series.push(Series::line(
-            format!("mu_T = {:.2}", r.tabor),
-            r.curve
-                .iter()
-                .map(|p| (p.delta / r.case.radius * 1e3, -p.pull / s))
-                .collect(),
-        ));
+        // approach in units of the JKR scale a0^2 / R (the DMT-limit spheres, whose range is
+        // set by r0 rather than a0, are left out)
+        if r.tabor > 0.3 {
+            let d = a0 * a0 / r.case.radius;
+            load_series.push(Series::line(
+                format!("mu_T = {:.2}, a0/R = {:.3}", r.tabor, a0 / r.case.radius),
+                r.curve.iter().map(|p| (p.delta / d, -p.pull / s)).collect(),
+            ));
+        }
         if r.tabor > 1.0 {
             radius_series.push(Series::markers(
                 format!("mu_T = {:.2}", r.tabor),
@@ -328,8 +330,8 @@ fn write_figures(results: &[CaseResult]) -> anyhow::Result<()> {
         .collect();
     radius_series.push(Series::line("JKR", jkr));
     let load_chart = Chart {
-        title: "Load vs approach (body force; P > 0 compressive)".into(),
-        x_label: "grip displacement / R x 1e3".into(),
+        title: "Load vs grip displacement (body force, mu_T > 0.3; P > 0 compressive)".into(),
+        x_label: "grip displacement / (a0^2 / R)".into(),
         y_label: "P / (pi R dgamma)".into(),
         series: load_series,
         equal_aspect: false,
