@@ -20,12 +20,13 @@
 //! **P_max is the adhesive peak**: the largest reaction before jump-off (samples with `u < u_jump`;
 //! the whole run if the pad never detached), see [`adhesive_peak`]. The library's
 //! [`PullOffAnalysis`](cgcm::pulloff::PullOffAnalysis) takes the maximum over the whole run, which
-//! includes the ringing of the released spatula after jump-off: its positive swings can exceed the
-//! adhesive peak (at 0.1 m/s, `p80n10s16` rings to 37.2 nN at u = 190.91 nm, 0.16 nm after its
-//! jump-off at 190.75 nm with the pad 91.6 nm from the wall, while its adhesive peak is 20.8 nN at
-//! 125.6 nm). Whether a free-ringing swing tops the peak depends on the release transient and hence
-//! on every knob, so it is not a discretisation error of the pull-off force; `runs.csv` keeps the
-//! whole-run maximum (`p_max_run_n`) and where it occurs next to the adhesive peak.
+//! includes the transient of the released spatula after jump-off: its positive swings could exceed
+//! the adhesive peak (before the dynamics' wall-clearance check of commit dcadaa2, at 0.1 m/s,
+//! `p80n10s16` swung to 37.2 nN at u = 190.91 nm, 0.16 nm after its jump-off at 190.75 nm with the
+//! pad 91.6 nm from the wall, while its adhesive peak is 20.8 nN at 125.6 nm). Whether a swing
+//! after the release tops the peak depends on the release transient and hence on every knob, so
+//! it is not a discretisation error of the pull-off force; `runs.csv` keeps the whole-run maximum
+//! (`p_max_run_n`) and where it occurs next to the adhesive peak.
 //!
 //! **Errors** are measured against a reference per velocity built from the `together` ladder:
 //! with the last three levels `q1, q2, q3` (refinement ratio 2) of a scalar `q` (P_max, u_jump),
@@ -1043,18 +1044,20 @@ pub fn recommendation(study: &Study) -> String {
 
 /// The judgment on top of the numbers (kept with the code that measured them).
 const RECOMMENDATION_NOTE: &str = "
-What the study shows (full study, numbers from `runs.csv`):
+What the study shows (full study, numbers from `runs.csv`; run at commit 8830819 in 446 s wall
+with 2 jobs, on the loaded machine):
 
 - **P_max is the adhesive peak** (the largest reaction before jump-off). The whole-run maximum that
-  `PullOffAnalysis` reports also contains the ringing of the released spatula: in three runs at
-  0.1 m/s it lies after jump-off and above the peak (`p80n10s16`: 37.2 nN at u = 190.91 nm, 0.16 nm
-  after jump-off with the pad 91.6 nm from the wall; `adaptive3/1`: 55.0 nN; `gauss4`: 366 nN),
-  which the quick study had counted as P_max (the 43.8 % `pad` line of its per-knob table). Their
-  adhesive peaks (20.775, 20.942, 20.953 nN) agree with their families. `runs.csv` keeps both. In
-  the committed fig3 data the two coincide at every velocity (`u_at_p_max < u_jump` in
-  `figures/fig3/pmax.csv`), but narrowly: the same default run at 0.02 m/s without the Fig. 2
-  snapshot displacements (which change the step sequence) has its whole-run maximum, 20.667 nN,
-  at u = 183.894 nm, 0.02 nm after its jump-off (`reproduce/examples/acc_probe.rs`).
+  `PullOffAnalysis` reports can also contain a swing of the released spatula: in the same study run
+  at commit 57aecfe, before the dynamics' wall-clearance check (commit dcadaa2), three runs at
+  0.1 m/s had it after jump-off and above the peak (`p80n10s16`: 37.2 nN at u = 190.91 nm, 0.16 nm
+  after jump-off, the pad already 91.6 nm from the wall; `adaptive3/1`: 55.0 nN; `gauss4`:
+  366 nN). That was the quick study's 43.8 % `pad` line of the per-knob table: a release transient
+  counted as the pull-off force, not a peel path and not a discretisation error (their adhesive
+  peaks, 20.775, 20.942, 20.953 nN, agree with their families). With the wall check no run of this
+  study has a whole-run maximum above its adhesive peak, and the adhesive peaks did not change (every
+  run's P_max equal to the printed digits in both runs of the study; only u_jump moved).
+  `runs.csv` keeps both maxima.
 - **The pad mesh sets the figures' error.** Refining the pad alone from 40 to 80 elements moves
   P_max by 0.70 % at 0.1 m/s (to within 0.02 % of the reference), the shaft and neck alone by
   0.14 %, the step (0.5 -> 0.25 nm, generalized-alpha) by 0.10 %, the adhesion quadrature by about
@@ -1069,19 +1072,21 @@ What the study shows (full study, numbers from `runs.csv`):
   (66.4, 26.5, 32.4, 27.5, 32.6 nN at 2, 1, 0.5, 0.25, 0.125 nm steps, against 23.99 nN): its undamped high modes ring in
   the reaction; generalized-alpha (the default) is the right integrator.
 - **Element order.** At equal element counts order 3 (`p40n10s16 o3`) reaches 0.023 % / 0.063 % at
-  1.8x / 1.9x the default's time; order 1 needs 4x the elements for 0.05 % / 0.18 %.
+  1.6x / 1.9x the default's time; order 1 needs 4x the elements for 0.05 % / 0.18 %.
 - **The references resolve 0.01 %**: Richardson over the last three `together` levels gives orders
   4.4 (0.1 m/s) and 2.8 (1 m/s) with estimated errors 1.6e-3 % and 5.6e-3 %. Apart from the
   reference's own finest level, no run reaches 0.01 %: the closest are mesh x 4 (0.019 % and
-  0.016 %, 3.3 s and 2.3 s); u_jump is not asymptotic in the ladder (no order, about 1 % between the
-  last levels), so u_jump errors below 1 % are not resolved.
+  0.016 %, 3.7 s and 2.1 s). u_jump converges more slowly: order 2.1 with an estimated error of
+  0.12 % at 0.1 m/s, and not asymptotic at 1 m/s (0.86 % between the last levels), so u_jump
+  errors below about 1 % are not resolved there.
 - **The figures' own runs differ from the study's default run**: fig2/fig3 also land steps on the
-  Fig. 2 snapshot displacements, which changes the step sequence. The committed fig3 P_max is
+  Fig. 2 snapshot displacements, which changes the step sequence. The fig3 P_max committed at the
+  time of writing is
   20.9608 nN at 0.1 m/s (the study's default run: 20.9208 nN) and 23.9227 nN at 1 m/s
   (23.9237 nN): against the references, **0.874 % and 0.262 %**, still within 1 %.
 - **Recommendation:** keep the default for the paper figures: P_max within 0.7 % in the study's
   runs and 0.9 % in fig3's own (the reference's error included) is well inside the 10 % level at which the figures are compared with the
-  paper. For results quoted to 0.1 %, use 80 pad elements (`p80n10s16`, 1.6x the time: worst
+  paper. For results quoted to 0.1 %, use 80 pad elements (`p80n10s16`, 1.3x the time: worst
   0.07 % over the two velocities); for 0.02 %, scale the whole mesh x 4 (about 5x). The defaults are
   not changed by this study (the snapshot tests and the seta fit depend on them).
 ";
