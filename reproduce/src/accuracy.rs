@@ -1055,8 +1055,9 @@ with 2 jobs, on the loaded machine):
   366 nN). That was the quick study's 43.8 % `pad` line of the per-knob table: a release transient
   counted as the pull-off force, not a peel path and not a discretisation error (their adhesive
   peaks, 20.775, 20.942, 20.953 nN, agree with their families). With the wall check no run of this
-  study has a whole-run maximum above its adhesive peak, and the adhesive peaks did not change (every
-  run's P_max equal to the printed digits in both runs of the study; only u_jump moved).
+  study has a whole-run maximum above its adhesive peak, and the adhesive peaks did not change: 105 of
+  the 106 runs have the same P_max bit for bit in both study runs, the 2-point adaptive rule at
+  0.1 m/s moved by 4.5e-4; u_jump moved in many.
   `runs.csv` keeps both maxima.
 - **The pad mesh sets the figures' error.** Refining the pad alone from 40 to 80 elements moves
   P_max by 0.70 % at 0.1 m/s (to within 0.02 % of the reference), the shaft and neck alone by
