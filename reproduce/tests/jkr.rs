@@ -3,7 +3,8 @@
 //! `cargo run -p reproduce --bin jkr`, and the solved Maugis-Dugdale curve), the committed
 //! pull-off table checked against it, and release-only assertions of the JKR-regime sphere and
 //! the line-contact cylinder against theory (`cargo test --release -p reproduce --test jkr --
-//! --ignored`, about 4 min on one core).
+//! --ignored`: 407 s wall for the two tests in parallel on the shared cores, the sphere test
+//! the longer).
 
 use cgcm::continuum::scenario::Formulation;
 use cgcm::continuum::theory;
@@ -115,7 +116,7 @@ fn jkr_radius(p: f64, radius: f64, es: f64) -> f64 {
 // Tolerances: pull-off within TOL_MD of Maugis-Dugdale and TOL_JKR of JKR; contact radius within
 // TOL_A of JKR's for P > 0.5 pi w R (see the constants for the measured values and why).
 #[test]
-#[ignore = "release-only: two 2340 nm spheres, about 3 min"]
+#[ignore = "release-only: two 2340 nm spheres, 407 s in release"]
 fn jkr_regime_sphere_pulloff_and_contact_radius() {
     for surface in [false, true] {
         let c = case(2340e-9, 1.94e9, false, surface);
@@ -147,7 +148,7 @@ fn jkr_regime_sphere_pulloff_and_contact_radius() {
 // nu = 0.2 (l_c / a_c = 0.23), both formulations. Reference: P_c / L = (3/4) (4 pi E* R w^2)^(1/3).
 // Tolerance TOL_CYL (see the constant).
 #[test]
-#[ignore = "release-only: two plane-strain cylinders, about 2 min"]
+#[ignore = "release-only: two plane-strain cylinders, under 4 min in release"]
 fn cylinder_pulloff_matches_line_contact_jkr() {
     for surface in [false, true] {
         let c = case(200e-9, 1e9, true, surface);

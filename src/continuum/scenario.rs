@@ -1,5 +1,7 @@
-//! The validation scene: an elastic sphere (axisymmetric) or cylinder (plane strain) above a rigid
-//! flat, held at its far side, in either CGCM formulation.
+//! The validation scenes: an elastic sphere (axisymmetric) or cylinder (plane strain) above a rigid
+//! flat, held at its far side, in either CGCM formulation ([`SphereOnFlat`]), and two equal
+//! deformable spheres or cylinders ([`SpherePair`], body force against the other body's current
+//! surface).
 //!
 //! Geometry: a cap of a ball (or cylinder) of radius `R`, lowest point at height `g0` (the
 //! zero-traction gap: the apex starts in contact, without load) above the flat `y = 0`; polar
