@@ -10,11 +10,11 @@ mod common;
 mod elements;
 #[path = "continuum/formulations.rs"]
 mod formulations;
-#[path = "continuum/pair.rs"]
-mod pair;
-#[path = "continuum/pulloff.rs"]
-mod pulloff;
 #[path = "continuum/hex.rs"]
 mod hex;
 #[path = "continuum/hex_sphere.rs"]
 mod hex_sphere;
+#[path = "continuum/pair.rs"]
+mod pair;
+#[path = "continuum/pulloff.rs"]
+mod pulloff;
