@@ -6,14 +6,20 @@
 //! - `cgcm modal SCENE [--modes N] [--out DIR]` prints the angular frequencies.
 //! - `cgcm validate SCENE` checks the scene only.
 //!
+//! A continuum scene (a `[continuum]` table, [`cgcm::scene::continuum`]) is run and validated the
+//! same way; its run writes `curve.csv` (load vs approach), `summary.json` and
+//! `scene.resolved.toml` ([`continuum`]); `modal` refuses it.
+//!
 //! Every error exits with status 1 and a message naming what failed (for bad input: the field,
 //! its value and the rule).
 
+#[path = "cgcm/continuum.rs"]
+mod continuum;
 #[path = "cgcm/output.rs"]
 mod output;
 
 use anyhow::{Context, Result};
-use cgcm::scene::{run_with, AnalysisKind, BuiltScene, History, Progress, Scene};
+use cgcm::scene::{run_with, AnalysisKind, BuiltScene, History, Progress, Scene, SceneDocument};
 use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 use output::{write_atomic, Failure, Summary};
@@ -24,7 +30,7 @@ use std::time::Instant;
 #[command(
     name = "cgcm",
     version,
-    about = "Coarse-grained contact model (Sauer 2010): rod scenes"
+    about = "Coarse-grained contact model (Sauer 2010): rod and continuum scenes"
 )]
 struct Cli {
     #[command(subcommand)]
@@ -76,10 +82,20 @@ fn main() {
     }
 }
 
-fn load(path: &Path) -> Result<Scene> {
+fn load_document(path: &Path) -> Result<SceneDocument> {
     let text = std::fs::read_to_string(path)
         .with_context(|| format!("reading scene {}", path.display()))?;
-    Scene::from_toml_str(&text).with_context(|| format!("scene {}", path.display()))
+    SceneDocument::from_toml_str(&text).with_context(|| format!("scene {}", path.display()))
+}
+
+fn load(path: &Path) -> Result<Scene> {
+    match load_document(path)? {
+        SceneDocument::Rod(s) => Ok(s),
+        SceneDocument::Continuum(_) => anyhow::bail!(
+            "scene {}: a continuum scene has no modal analysis (use `cgcm run`)",
+            path.display()
+        ),
+    }
 }
 
 fn load_built(path: &Path) -> Result<BuiltScene> {
@@ -90,7 +106,12 @@ fn load_built(path: &Path) -> Result<BuiltScene> {
 }
 
 fn cmd_validate(path: &Path) -> Result<()> {
-    let scene = load(path)?;
+    let scene = match load_document(path)? {
+        SceneDocument::Rod(s) => s,
+        SceneDocument::Continuum(c) => {
+            return continuum::validate(&c).with_context(|| format!("scene {}", path.display()))
+        }
+    };
     scene
         .validate()
         .with_context(|| format!("scene {}", path.display()))?;
@@ -145,7 +166,13 @@ fn cmd_modal(path: &Path, modes: Option<usize>, out: Option<&Path>) -> Result<()
 
 fn cmd_run(path: &Path, out: &Path, quiet: bool) -> Result<()> {
     let start = Instant::now();
-    let mut built = load_built(path)?;
+    let scene = match load_document(path)? {
+        SceneDocument::Rod(s) => s,
+        SceneDocument::Continuum(c) => return continuum::run(path, &c, out),
+    };
+    let mut built = scene
+        .build()
+        .with_context(|| format!("scene {}", path.display()))?;
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     output::remove_stale(out)?;
     let resolved = built.scene.resolved_toml()?;

@@ -22,10 +22,12 @@
 //! [`Inertia`]: crate::model::Inertia
 
 mod build;
+pub mod continuum;
 mod run;
 mod validate;
 
 pub use build::{BuiltScene, Locator, ReactionColumn, ReleasedLoad};
+pub use continuum::{ContinuumScene, SceneDocument};
 pub use run::{run, run_with, AnalysisKind, Frame, History, HistoryStep, Progress, RunFailure};
 
 use crate::adhesion::{LineLoadQuadrature, MomentTreatment};
@@ -462,73 +464,7 @@ impl Scene {
     /// the dotted path of the field (e.g. `segments[0].elements`), the text written there and the
     /// parser's message with the line. Parsing does not validate values: see [`Scene::validate`].
     pub fn from_toml_str(text: &str) -> Result<Scene> {
-        let de = toml::Deserializer::new(text);
-        serde_path_to_error::deserialize(de).map_err(|e| {
-            let path = e.path().to_string();
-            let inner = e.into_inner();
-            let (value, line) = match inner.span() {
-                Some(span) => {
-                    let written = text.get(span.clone()).unwrap_or("").trim();
-                    let line = text[..span.start.min(text.len())].matches('\n').count() + 1;
-                    (written.to_string(), Some(line))
-                }
-                None => (String::new(), None),
-            };
-            let mut message = inner.message().trim().to_string();
-            let mut path = path;
-            if let Some(rest) = message.strip_prefix(AT_PREFIX) {
-                if let Some((sub, msg)) = rest.split_once("`) ") {
-                    if !sub.is_empty() && sub != "." {
-                        path = format!("{path}.{sub}");
-                    }
-                    message = msg.to_string();
-                }
-            }
-            // Inside a buffered (internally tagged) table the path ends at the table: the
-            // message still names an unknown key.
-            let unknown = message
-                .strip_prefix("unknown field `")
-                .and_then(|m| m.split_once('`'))
-                .map(|(k, _)| k.to_string());
-            let mut value = value;
-            if let Some(k) = &unknown {
-                if !(path == *k || path.ends_with(&format!(".{k}"))) {
-                    path = if path == "." || path.is_empty() {
-                        k.clone()
-                    } else {
-                        format!("{path}.{k}")
-                    };
-                }
-                value = k.clone();
-            }
-            let top = path == "." || path.is_empty();
-            // A missing field is named by the message, not the path (which ends at its table).
-            let missing = message
-                .strip_prefix("missing field `")
-                .and_then(|m| m.strip_suffix('`'))
-                .map(str::to_string);
-            let field = match (&missing, top) {
-                (Some(m), true) => m.clone(),
-                (Some(m), false) => format!("{path}.{m}"),
-                (None, true) => "(scene)".to_string(),
-                (None, false) => path,
-            };
-            let value = if missing.is_some() {
-                String::new()
-            } else {
-                value
-            };
-            let rule = match line {
-                Some(l) => format!("{message} (line {l})"),
-                None => message,
-            };
-            let value = if value.is_empty() {
-                "(missing)".into()
-            } else {
-                shorten(&value)
-            };
-            Error::invalid(field, value, rule)
-        })
+        parse_toml(text)
     }
 
     /// The scene with every default filled in explicitly (section ends, orders, tolerances,
@@ -628,6 +564,78 @@ impl Scene {
             Analysis::Dynamic(_) => AnalysisKind::Dynamic,
         }
     }
+}
+
+/// Parse a TOML document into `T` with the error mapping of [`Scene::from_toml_str`] (dotted
+/// field path, the text written there, the parser's message with the line).
+pub(crate) fn parse_toml<T: serde::de::DeserializeOwned>(text: &str) -> Result<T> {
+    let de = toml::Deserializer::new(text);
+    serde_path_to_error::deserialize(de).map_err(|e| {
+        let path = e.path().to_string();
+        let inner = e.into_inner();
+        let (value, line) = match inner.span() {
+            Some(span) => {
+                let written = text.get(span.clone()).unwrap_or("").trim();
+                let line = text[..span.start.min(text.len())].matches('\n').count() + 1;
+                (written.to_string(), Some(line))
+            }
+            None => (String::new(), None),
+        };
+        let mut message = inner.message().trim().to_string();
+        let mut path = path;
+        if let Some(rest) = message.strip_prefix(AT_PREFIX) {
+            if let Some((sub, msg)) = rest.split_once("`) ") {
+                if !sub.is_empty() && sub != "." {
+                    path = format!("{path}.{sub}");
+                }
+                message = msg.to_string();
+            }
+        }
+        // Inside a buffered (internally tagged) table the path ends at the table: the
+        // message still names an unknown key.
+        let unknown = message
+            .strip_prefix("unknown field `")
+            .and_then(|m| m.split_once('`'))
+            .map(|(k, _)| k.to_string());
+        let mut value = value;
+        if let Some(k) = &unknown {
+            if !(path == *k || path.ends_with(&format!(".{k}"))) {
+                path = if path == "." || path.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{path}.{k}")
+                };
+            }
+            value = k.clone();
+        }
+        let top = path == "." || path.is_empty();
+        // A missing field is named by the message, not the path (which ends at its table).
+        let missing = message
+            .strip_prefix("missing field `")
+            .and_then(|m| m.strip_suffix('`'))
+            .map(str::to_string);
+        let field = match (&missing, top) {
+            (Some(m), true) => m.clone(),
+            (Some(m), false) => format!("{path}.{m}"),
+            (None, true) => "(scene)".to_string(),
+            (None, false) => path,
+        };
+        let value = if missing.is_some() {
+            String::new()
+        } else {
+            value
+        };
+        let rule = match line {
+            Some(l) => format!("{message} (line {l})"),
+            None => message,
+        };
+        let value = if value.is_empty() {
+            "(missing)".into()
+        } else {
+            shorten(&value)
+        };
+        Error::invalid(field, value, rule)
+    })
 }
 
 fn shorten(s: &str) -> String {

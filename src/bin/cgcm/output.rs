@@ -48,6 +48,7 @@ pub const OUTPUTS: &[&str] = &[
     "frames.pvd",
     "frames.partial.pvd",
     "scene.resolved.toml",
+    "curve.csv",
 ];
 
 /// Remove the outputs of an earlier run in `dir` (only the files `cgcm run` writes), so that a
@@ -170,7 +171,7 @@ pub fn modes_csv(omega: &[f64]) -> Result<Vec<u8>> {
 }
 
 /// Shortest round-trip decimal form of a number (deterministic).
-fn num(x: f64) -> String {
+pub fn num(x: f64) -> String {
     format!("{x:?}")
 }
 
