@@ -560,3 +560,199 @@ fn pluck_scene_damping_from_mode_one() {
     );
     assert_eq!(built.damping, Some((0.0, 2.0 * 0.01 / omega)));
 }
+
+/// A small valid continuum scene: a sphere on a rigid flat, every optional key left out but the
+/// neighbour and formulation.
+const CONTINUUM: &str = r#"
+title = "base continuum"
+
+[continuum]
+shape = "sphere"
+radius = 10e-9
+young = 200e9
+poisson = 0.2
+mesh_size = 0.25e-9
+depth = 5e-9
+neighbour = "rigid_flat"
+formulation = "body_force"
+
+[continuum.path]
+push = 0.3e-9
+pull = 2e-9
+step = 0.1e-9
+"#;
+
+/// The same with the equal deformable body as neighbour.
+const CONTINUUM_PAIR: &str = r#"
+title = "base continuum pair"
+
+[continuum]
+shape = "sphere"
+radius = 10e-9
+young = 200e9
+poisson = 0.2
+mesh_size = 0.25e-9
+depth = 5e-9
+neighbour = "equal_body"
+
+[continuum.path]
+push = 0.3e-9
+pull = 2e-9
+step = 0.1e-9
+"#;
+
+#[rustfmt::skip]
+const CONTINUUM_CASES: &[Case] = &[
+    // --- mutual exclusion with the rod sections, parsing
+    Case("segments beside continuum", CONTINUUM, &[("segments", Some("[]"))], "segments", "(given)", "mutually exclusive"),
+    Case("analysis beside continuum", CONTINUUM, &[("analysis", Some("{ kind = \"static\" }"))], "analysis", "(given)", "mutually exclusive"),
+    Case("continuum in a rod scene", STATIC, &[("continuum", Some("{ shape = \"sphere\" }"))], "segments", "(given)", "mutually exclusive"),
+    Case("unknown continuum key", CONTINUUM, &[("continuum.colour", Some("\"red\""))], "continuum.colour", "colour", "unknown field"),
+    Case("unknown top-level key", CONTINUUM, &[("colour", Some("\"red\""))], "colour", "colour", "unknown field"),
+    Case("unknown shape", CONTINUUM, &[("continuum.shape", Some("\"cube\""))], "continuum.shape", "cube", "unknown variant"),
+    Case("unknown neighbour", CONTINUUM, &[("continuum.neighbour", Some("\"rigid_sphere\""))], "continuum.neighbour", "rigid_sphere", "unknown variant"),
+    Case("unknown formulation", CONTINUUM, &[("continuum.formulation", Some("\"volume\""))], "continuum.formulation", "volume", "unknown variant"),
+    Case("unknown density", CONTINUUM, &[("continuum.formulation", Some("\"surface\"")), ("continuum.density", Some("\"half\""))], "continuum.density", "half", "unknown variant"),
+    Case("missing radius", CONTINUUM, &[("continuum.radius", None)], "continuum.radius", "(missing)", "missing field"),
+    Case("missing path", CONTINUUM, &[("continuum.path", None)], "continuum.path", "(missing)", "missing field"),
+    Case("missing step", CONTINUUM, &[("continuum.path.step", None)], "continuum.path.step", "(missing)", "missing field"),
+    Case("unknown path key", CONTINUUM, &[("continuum.path.speed", Some("1.0"))], "continuum.path.speed", "speed", "unknown field"),
+    // --- values
+    Case("empty continuum title", CONTINUUM, &[("title", Some("\"\""))], "title", "\"\"", "must not be empty"),
+    Case("zero radius", CONTINUUM, &[("continuum.radius", Some("0.0"))], "continuum.radius", "0", "finite positive number [m]"),
+    Case("negative young", CONTINUUM, &[("continuum.young", Some("-1.0"))], "continuum.young", "-1", "finite positive number [Pa]"),
+    Case("poisson 0.5", CONTINUUM, &[("continuum.poisson", Some("0.5"))], "continuum.poisson", "0.5", "(-1, 0.5)"),
+    Case("order 3", CONTINUUM, &[("continuum.order", Some("3"))], "continuum.order", "3", "1 (Q4) or 2 (Q9)"),
+    Case("zero Hamaker constant", CONTINUUM, &[("continuum.hamaker", Some("0.0"))], "continuum.hamaker", "0", "[J]"),
+    Case("negative r0", CONTINUUM, &[("continuum.r0", Some("-1e-9"))], "continuum.r0", "-0.000000001", "[m]"),
+    Case("zero mesh size", CONTINUUM, &[("continuum.mesh_size", Some("0.0"))], "continuum.mesh_size", "0", "finite positive number [m]"),
+    Case("psi_max beyond pi/2", CONTINUUM, &[("continuum.psi_max", Some("2.0"))], "continuum.psi_max", "2", "(0, pi/2]"),
+    Case("negative fine extent", CONTINUUM, &[("continuum.fine_extent", Some("-1e-9"))], "continuum.fine_extent", "-0.000000001", "finite positive number [m]"),
+    Case("fine extent below mesh size", CONTINUUM, &[("continuum.fine_extent", Some("0.1e-9"))], "continuum.fine_extent", "0.0000000001", "at least mesh_size"),
+    Case("fine extent beyond the cap", CONTINUUM, &[("continuum.fine_extent", Some("20e-9"))], "continuum.fine_extent", "0.00000002", "below the cap's arc"),
+    Case("zero depth", CONTINUUM, &[("continuum.depth", Some("0.0"))], "continuum.depth", "0", "finite positive number [m]"),
+    Case("depth within four layers", CONTINUUM, &[("continuum.depth", Some("1e-9"))], "continuum.depth", "0.000000001", "four fine layers"),
+    Case("depth beyond the radius", CONTINUUM, &[("continuum.depth", Some("10e-9"))], "continuum.depth", "0.00000001", "below the radius"),
+    Case("growth below 1", CONTINUUM, &[("continuum.growth", Some("0.5"))], "continuum.growth", "0.5", "[1, 3]"),
+    Case("density with body force", CONTINUUM, &[("continuum.density", Some("\"full\""))], "continuum.density", "full", "only the `surface` formulation"),
+    Case("surface against an equal body", CONTINUUM_PAIR, &[("continuum.formulation", Some("\"surface\""))], "continuum.formulation", "surface", "`body_force` only"),
+    Case("zero cutoff", CONTINUUM, &[("continuum.cutoff", Some("0.0"))], "continuum.cutoff", "0", "finite positive number [m]"),
+    Case("cutoff inside g0", CONTINUUM, &[("continuum.cutoff", Some("0.1e-9"))], "continuum.cutoff", "0.0000000001", "zero-traction gap"),
+    Case("zero Gauss points", CONTINUUM, &[("continuum.gauss", Some("0"))], "continuum.gauss", "0", "1..=64"),
+    Case("65 Gauss points", CONTINUUM, &[("continuum.gauss", Some("65"))], "continuum.gauss", "65", "1..=64"),
+    Case("pairing radius on a flat", CONTINUUM, &[("continuum.pairing_radius", Some("6e-9"))], "continuum.pairing_radius", "0.000000006", "only the `equal_body`"),
+    Case("pairing radius below cutoff", CONTINUUM_PAIR, &[("continuum.pairing_radius", Some("1e-9"))], "continuum.pairing_radius", "0.000000001", "at least the cutoff"),
+    Case("zero continuation fraction", CONTINUUM, &[("continuum.continuation", Some("[0.0, 1.0]"))], "continuum.continuation[0]", "0", "finite positive"),
+    Case("descending continuation", CONTINUUM, &[("continuum.continuation", Some("[0.5, 0.2, 1.0]"))], "continuum.continuation", "[0.5, 0.2, 1.0]", "ascend and end at 1"),
+    Case("continuation short of 1", CONTINUUM, &[("continuum.continuation", Some("[0.5, 0.9]"))], "continuum.continuation", "[0.5, 0.9]", "ascend and end at 1"),
+    Case("negative push", CONTINUUM, &[("continuum.path.push", Some("-1e-9"))], "continuum.path.push", "-0.000000001", ">= 0 [m]"),
+    Case("zero pull", CONTINUUM, &[("continuum.path.pull", Some("0.0"))], "continuum.path.pull", "0", "finite positive number [m]"),
+    Case("zero step", CONTINUUM, &[("continuum.path.step", Some("0.0"))], "continuum.path.step", "0", "finite positive number [m]"),
+    Case("step beyond the path", CONTINUUM, &[("continuum.path.step", Some("3e-9"))], "continuum.path.step", "0.000000003", "at most push + pull"),
+];
+
+/// Goal: every rule of the continuum scene format reports the field path, its value and the rule,
+/// and a `[continuum]` table is refused beside the rod sections.
+/// Setup: two small valid bases (a sphere on a flat and an equal pair), each case breaking one
+/// rule; parsed with `SceneDocument::from_toml_str`, then validated and built.
+/// Reference: the rule texts in `src/scene/continuum.rs`. Tolerance: exact field path; value and
+/// rule by substring.
+#[test]
+fn every_continuum_rule_names_field_value_and_rule() {
+    use cgcm::scene::SceneDocument;
+    let check = |text: &str| -> cgcm::Result<()> {
+        match SceneDocument::from_toml_str(text)? {
+            SceneDocument::Continuum(c) => c.validate().and_then(|_| c.build().map(|_| ())),
+            SceneDocument::Rod(s) => s.validate().and_then(|_| s.build().map(|_| ())),
+        }
+    };
+    for base in [CONTINUUM, CONTINUUM_PAIR] {
+        check(base).unwrap_or_else(|e| panic!("{e}"));
+        assert!(matches!(
+            SceneDocument::from_toml_str(base).unwrap(),
+            SceneDocument::Continuum(_)
+        ));
+    }
+    let mut failures = Vec::new();
+    for &Case(name, base, edits, want_field, want_value, want_rule) in CONTINUUM_CASES {
+        let text = edited(base, edits);
+        match check(&text) {
+            Err(Error::InvalidInput { field, value, rule }) => {
+                if field != want_field || !value.contains(want_value) || !rule.contains(want_rule) {
+                    failures.push(format!(
+                        "{name}: got `{field}` = {value}: {rule}\n    want `{want_field}` = \
+                         ..{want_value}..: ..{want_rule}.."
+                    ));
+                }
+            }
+            Err(other) => failures.push(format!("{name}: not InvalidInput: {other}")),
+            Ok(()) => failures.push(format!("{name}: accepted")),
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "{} case(s) failed:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
+}
+
+/// Goal: the continuum scene maps onto the library's `SphereOnFlat` field by field, with the
+/// documented defaults, and its resolved form round-trips.
+/// Setup: the continuum base with every optional key left out but neighbour and formulation.
+/// Reference: the defaults documented on `ContinuumSpec` (order 1, psi_max 1, growth 1.2, the
+/// paper's law, cutoff 12.5 r0 = 5 nm, 8 Gauss points; fine extent max(1.5 a0, sqrt(4 R nm)) with
+/// the JKR zero-load radius a0 = (9 pi w R^2 / (2 E*))^(1/3)). Tolerance: exact (1e-12 relative
+/// on the computed fine extent).
+#[test]
+fn continuum_scene_maps_onto_sphere_on_flat() {
+    use cgcm::continuum::scenario::Formulation;
+    use cgcm::continuum::solid::Analysis as Kin;
+    use cgcm::scene::SceneDocument;
+    let SceneDocument::Continuum(c) = SceneDocument::from_toml_str(CONTINUUM).unwrap() else {
+        panic!("a continuum scene")
+    };
+    let s = c.sphere_on_flat().unwrap();
+    let law = cgcm::potential::HamakerLaw::PAPER;
+    assert_eq!(s.radius, 10e-9);
+    assert_eq!(
+        s.material,
+        cgcm::continuum::NeoHookean::from_young_poisson(200e9, 0.2)
+    );
+    assert_eq!(s.law, law);
+    assert_eq!(s.analysis, Kin::Axisymmetric);
+    assert_eq!(s.formulation, Formulation::BodyForce);
+    assert_eq!((s.order, s.gauss), (1, 8));
+    assert_eq!((s.fine_size, s.depth), (0.25e-9, 5e-9));
+    assert_eq!((s.psi_max, s.growth), (1.0, 1.2));
+    assert!((s.cutoff - 5e-9).abs() < 1e-20);
+    let es = 200e9 / (1.0 - 0.04);
+    let w = law.work_of_adhesion();
+    let a0 = (9.0 * std::f64::consts::PI * w * 1e-16 / (2.0 * es)).cbrt();
+    let fe = (1.5 * a0).max((4e-18f64 * 10e-9).sqrt());
+    assert!((s.fine_extent / fe - 1.0).abs() < 1e-12);
+    let text = c.resolved_toml().unwrap();
+    let SceneDocument::Continuum(back) = SceneDocument::from_toml_str(&text).unwrap() else {
+        panic!("resolved continuum scene")
+    };
+    assert_eq!(back, c.resolved());
+    assert_eq!(back.sphere_on_flat().unwrap(), s);
+    // a cylinder in the surface formulation with the full density
+    let cyl = edited(
+        CONTINUUM,
+        &[
+            ("continuum.shape", Some("\"cylinder\"")),
+            ("continuum.formulation", Some("\"surface\"")),
+            ("continuum.density", Some("\"full\"")),
+        ],
+    );
+    let SceneDocument::Continuum(c) = SceneDocument::from_toml_str(&cyl).unwrap() else {
+        panic!("a continuum scene")
+    };
+    let s = c.sphere_on_flat().unwrap();
+    assert_eq!(s.analysis, Kin::PlaneStrain { thickness: 1.0 });
+    assert_eq!(
+        s.formulation,
+        Formulation::Surface(cgcm::continuum::SurfaceDensity::Full)
+    );
+}
