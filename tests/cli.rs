@@ -319,3 +319,128 @@ fn spatula_scene_runs_and_matches_the_library_pulloff() {
         lib.analysis.p_max
     );
 }
+
+/// Goal: `cgcm run` on the shipped continuum scene writes the load-vs-approach CSV and a summary
+/// whose pull-off is the library's `SphereOnFlat` run with the same parameters.
+/// Setup: `reproduce/scenes/sphere_on_flat.toml` (R = 10 nm, E = 200 GPa, nu = 0.2, paper law,
+/// body force, axisymmetric Q4, h = 0.25 nm, D = 5 nm; push 0.3 nm, pull to 2 nm in 0.1 nm
+/// steps). Reference: the same scene written here by hand as a `SphereOnFlat` (fine extent the
+/// documented default max(1.5 a0, sqrt(4 R nm))), started by `initial_contact` with the jkr
+/// command's fractions and driven by `follow_displacement` with the settings documented in
+/// `cgcm::scene::continuum`. Tolerance: 1e-9 relative (the same arithmetic, so it agrees to
+/// rounding; the binary and this test may be built at different optimisation levels). Also: the
+/// normalised pull-off lies between JKR (1.5) and DMT (2), the Maugis-Dugdale bracket.
+#[test]
+fn sphere_on_flat_scene_runs_and_matches_the_library_pulloff() {
+    use cgcm::continuum::path::{follow_displacement, PathSettings};
+    use cgcm::continuum::scenario::{Formulation, SphereOnFlat};
+    let dir = tempfile::tempdir().unwrap();
+    let scene = shipped_path("sphere_on_flat.toml");
+    let out = cgcm(&["validate", &scene]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(text(&out.stdout).contains("continuum sphere on rigid_flat"));
+    let out = cgcm_out("run", &scene, dir.path(), &[]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    for f in ["curve.csv", "summary.json", "scene.resolved.toml"] {
+        assert!(dir.path().join(f).exists(), "{f} missing");
+    }
+    let curve = std::fs::read_to_string(dir.path().join("curve.csv")).unwrap();
+    let mut lines = curve.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "point,delta,approach,pull,contact_radius"
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    let p_csv = rows.iter().map(|r| r[3]).fold(f64::NEG_INFINITY, f64::max);
+    let min_delta = rows.iter().map(|r| r[1]).fold(f64::INFINITY, f64::min);
+    assert!((min_delta + 0.3e-9).abs() < 1e-15, "push to {min_delta:e}");
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("summary.json")).unwrap()).unwrap();
+    let p_sum = summary["pulloff"].as_f64().unwrap();
+    // serde_json's default float parser is not correctly rounded (1 ulp off at most)
+    assert!(
+        (p_sum / p_csv - 1.0).abs() < 1e-15,
+        "{p_sum:e} vs {p_csv:e}"
+    );
+
+    let law = cgcm::potential::HamakerLaw::PAPER;
+    let (r, e, nu) = (10e-9, 200e9, 0.2);
+    let w = law.work_of_adhesion();
+    let a0 = (9.0 * std::f64::consts::PI * w * r * r / (2.0 * e / (1.0 - nu * nu))).cbrt();
+    let lib = SphereOnFlat {
+        radius: r,
+        material: cgcm::continuum::NeoHookean::from_young_poisson(e, nu),
+        law,
+        analysis: cgcm::continuum::solid::Analysis::Axisymmetric,
+        formulation: Formulation::BodyForce,
+        order: 1,
+        fine_extent: (1.5 * a0).max((4e-18f64 * r).sqrt()),
+        fine_size: 0.25e-9,
+        depth: 5e-9,
+        psi_max: 1.0,
+        growth: 1.2,
+        cutoff: 5e-9,
+        gauss: 8,
+    };
+    let settings = PathSettings {
+        newton: cgcm::solve::NewtonSettings {
+            max_iterations: 30,
+            rel_tol: 1e-8,
+            force_floor: 1e-9 * std::f64::consts::PI * r * w,
+            max_increment: Some(0.05e-9),
+            ..Default::default()
+        },
+        min_step: 0.02 * 0.1e-9,
+    };
+    let mut targets = vec![0.0, -0.1e-9, -0.2e-9, -0.3e-9];
+    targets.extend((1..=23).map(|k| -0.3e-9 + 2.3e-9 * k as f64 / 23.0));
+    let sm = lib.build().unwrap();
+    let fractions = [
+        0.01, 0.016, 0.025, 0.04, 0.065, 0.1, 0.16, 0.25, 0.4, 0.6, 0.8, 1.0,
+    ];
+    let u0 = lib.initial_contact(&fractions, &settings).unwrap();
+    let path = follow_displacement(&sm.model, &u0, &sm.driven, &targets, &settings).unwrap();
+    let p_lib = path
+        .points
+        .iter()
+        .map(|p| p.reaction)
+        .fold(f64::NEG_INFINITY, f64::max);
+    assert_eq!(rows.len(), path.points.len());
+    let rel = (p_sum / p_lib - 1.0).abs();
+    assert!(
+        rel < 1e-9,
+        "scene {p_sum:e} vs library {p_lib:e} ({rel:.2e})"
+    );
+    let norm = summary["theory"]["normalised_pulloff"].as_f64().unwrap();
+    assert!((norm / (p_lib / (std::f64::consts::PI * r * w)) - 1.0).abs() < 1e-9);
+    assert!(norm > 1.5 && norm < 2.0, "P / (pi R w) = {norm}");
+}
+
+/// Goal: a continuum table beside rod sections is refused by the CLI, naming the field and the
+/// rule, with exit status 1. Setup: the shipped continuum scene with a `[[segments]]` entry
+/// appended. Reference: the rule text of `SceneDocument::from_toml_str`. Tolerance: substrings.
+#[test]
+fn continuum_beside_rod_sections_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut s = std::fs::read_to_string(shipped_path("sphere_on_flat.toml")).unwrap();
+    s.push_str("\n[[segments]]\nname = \"x\"\n");
+    let path = dir.path().join("mixed.toml");
+    std::fs::write(&path, s).unwrap();
+    for cmd in ["validate", "run"] {
+        let mut args = vec![cmd, path.to_str().unwrap()];
+        let out_dir = dir.path().join("out");
+        if cmd == "run" {
+            args.extend(["--out", out_dir.to_str().unwrap()]);
+        }
+        let out = cgcm(&args);
+        assert_eq!(out.status.code(), Some(1));
+        let err = text(&out.stderr);
+        assert!(
+            err.contains("segments") && err.contains("mutually exclusive"),
+            "{err}"
+        );
+        assert!(!out_dir.join("summary.json").exists());
+    }
+}
