@@ -16,5 +16,7 @@ mod hex;
 mod hex_sphere;
 #[path = "continuum/pair.rs"]
 mod pair;
+#[path = "continuum/pair_surface.rs"]
+mod pair_surface;
 #[path = "continuum/pulloff.rs"]
 mod pulloff;

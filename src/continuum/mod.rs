@@ -12,6 +12,8 @@
 //!   (the twin of the axisymmetric scene); dof 2 of a 3-D node is `u_z`.
 //! - [`pair`]: a deformable neighbour: the body force of one solid against the current surface of
 //!   another (closest-point projection onto its surface segments), and [`scenario::SpherePair`].
+//! - [`pair_surface`]: the surface-traction twin of [`pair`] (paper eq. 4, 7), the reaction lumped
+//!   onto the other body's closest segment.
 //! - [`path`]: displacement control of a far face with step cut-back, ending at the limit point.
 //!
 //! The 2-D solids use dofs 0 and 1 of the model's three dofs per node; dof 2 is fixed.
@@ -24,6 +26,7 @@ pub mod material;
 pub mod mesh;
 pub mod neighbour;
 pub mod pair;
+pub mod pair_surface;
 pub mod path;
 pub mod scenario;
 pub mod solid;

@@ -192,14 +192,14 @@ pub struct DeformablePairAdhesion {
     active: AtomicUsize,
 }
 
-fn bbox(xs: impl Iterator<Item = Vector2<f64>>) -> [f64; 4] {
+pub(crate) fn bbox(xs: impl Iterator<Item = Vector2<f64>>) -> [f64; 4] {
     xs.fold(
         [f64::INFINITY, f64::INFINITY, -f64::INFINITY, -f64::INFINITY],
         |b, x| [b[0].min(x.x), b[1].min(x.y), b[2].max(x.x), b[3].max(x.y)],
     )
 }
 
-fn bbox_distance(a: &[f64; 4], b: &[f64; 4]) -> f64 {
+pub(crate) fn bbox_distance(a: &[f64; 4], b: &[f64; 4]) -> f64 {
     let dx = (a[0] - b[2]).max(b[0] - a[2]).max(0.0);
     let dy = (a[1] - b[3]).max(b[1] - a[3]).max(0.0);
     dx.hypot(dy)

@@ -1,7 +1,7 @@
 //! The validation scenes: an elastic sphere (axisymmetric) or cylinder (plane strain) above a rigid
 //! flat, held at its far side, in either CGCM formulation ([`SphereOnFlat`]), and two equal
-//! deformable spheres or cylinders ([`SpherePair`], body force against the other body's current
-//! surface).
+//! deformable spheres or cylinders ([`SpherePair`], body force or surface traction against the
+//! other body's current surface).
 //!
 //! Geometry: a cap of a ball (or cylinder) of radius `R`, lowest point at height `g0` (the
 //! zero-traction gap: the apex starts in contact, without load) above the flat `y = 0`; polar
@@ -16,6 +16,7 @@ use super::adhesion::{AdhesionSettings, BodyForceAdhesion, SurfaceAdhesion, Surf
 use super::mesh::{two_zone, QuadMesh};
 use super::neighbour::RigidNeighbour;
 use super::pair::{DeformablePairAdhesion, PairSettings};
+use super::pair_surface::SurfacePairAdhesion;
 use super::path::{follow_displacement, PathEnd, PathSettings};
 use super::solid::{Analysis, SolidBody};
 use super::NeoHookean;
@@ -236,9 +237,11 @@ impl SphereModel {
 
 /// Two identical elastic spheres (axisymmetric) or cylinders (plane strain), apexes `g0` apart on
 /// the axis, symmetric about `y = 0`: the upper body is the cap of [`SphereOnFlat`] with its
-/// lowest point at `g0 / 2`, the lower body its mirror image. The adhesion is the body force of
-/// the upper body's contact layers against the lower body's current surface
-/// ([`super::pair::DeformablePairAdhesion`]; the `formulation` of `sphere` is not used). The upper
+/// lowest point at `g0 / 2`, the lower body its mirror image. The adhesion ([`Self::build`]) is the
+/// body force of the upper body's contact layers against the lower body's current surface
+/// ([`super::pair::DeformablePairAdhesion`]; the `formulation` of `sphere` is not used), or, with
+/// [`Self::build_formulation`], either formulation: the surface traction of the upper body's
+/// contact edges against that surface ([`super::pair_surface::SurfacePairAdhesion`]). The upper
 /// grip is driven (`driven`), the lower grip is fixed; both axes have `u_x = 0`. In small-strain
 /// contact theory this pair is one sphere of radius `R / 2` and contact modulus `E* / 2` on a
 /// rigid flat (`1 / R = 1 / R1 + 1 / R2`, `1 / E* = 1 / E1* + 1 / E2*`).
@@ -251,8 +254,16 @@ pub struct SpherePair {
 }
 
 impl SpherePair {
-    /// Build the model. `surface` of the result is the upper body's surface (row 0).
+    /// Build the model with the body force. `surface` of the result is the upper body's surface
+    /// (row 0).
     pub fn build(&self) -> Result<SphereModel> {
+        self.build_formulation(Formulation::BodyForce)
+    }
+
+    /// Build the model with the given formulation of the upper body against the lower body's
+    /// current surface (`sphere.formulation` is not used; `sphere.gauss` is the Gauss points per
+    /// direction of an element or per edge).
+    pub fn build_formulation(&self, formulation: Formulation) -> Result<SphereModel> {
         let sp = &self.sphere;
         crate::error::require_positive("pair.sphere.radius", sp.radius, "m")?;
         crate::error::require_positive("pair.sphere.fine_size", sp.fine_size, "m")?;
@@ -308,19 +319,31 @@ impl SpherePair {
         let layers = depths.iter().filter(|&&d| d < sp.cutoff).count();
         // the lower surface traversed toward the axis, so that the lower body is on its left
         let lower_surface: Vec<usize> = upper.row(0).iter().rev().map(|&a| a + off).collect();
-        let adhesion = DeformablePairAdhesion::new(
-            PairSettings {
-                law: sp.law,
-                gauss: sp.gauss,
-                cutoff: sp.cutoff,
-                pairing_radius: self.pairing_radius,
-            },
-            sp.analysis,
-            p,
-            &nodes,
-            upper.contact_layer_elements(layers),
-            &lower_surface,
-        )?;
+        let settings = PairSettings {
+            law: sp.law,
+            gauss: sp.gauss,
+            cutoff: sp.cutoff,
+            pairing_radius: self.pairing_radius,
+        };
+        let adhesion: Box<dyn Effect> = match formulation {
+            Formulation::BodyForce => Box::new(DeformablePairAdhesion::new(
+                settings,
+                sp.analysis,
+                p,
+                &nodes,
+                upper.contact_layer_elements(layers),
+                &lower_surface,
+            )?),
+            Formulation::Surface(density) => Box::new(SurfacePairAdhesion::new(
+                settings,
+                density,
+                sp.analysis,
+                p,
+                &nodes,
+                upper.contact_edges(),
+                &lower_surface,
+            )?),
+        };
         let mut cons: Vec<Constraint> = (0..nodes.len())
             .map(|a| Constraint {
                 dof: dof(a, 2),
@@ -351,7 +374,7 @@ impl SpherePair {
         let surface = upper.row(0);
         let model = Model::new(
             nodes,
-            vec![Box::new(solid_u), Box::new(solid_l), Box::new(adhesion)],
+            vec![Box::new(solid_u), Box::new(solid_l), adhesion],
             cons,
         )?;
         Ok(SphereModel {

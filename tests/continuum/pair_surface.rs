@@ -1,0 +1,382 @@
+//! The surface-traction CGCM against a deformable neighbour (`cgcm::continuum::pair_surface`):
+//! FD check of its tangent w.r.t. both bodies, its residual against the rigid-neighbour surface
+//! formulation on a straight neighbour, force and moment balance, and two equal spheres against
+//! the body-force pair and the equivalent single sphere (R / 2, E* / 2) on a rigid flat.
+
+use super::common::{residual, residual_tangent, tangent_fd_error, Rng};
+use cgcm::continuum::adhesion::AdhesionSettings;
+use cgcm::continuum::mesh::QuadMesh;
+use cgcm::continuum::pair::PairSettings;
+use cgcm::continuum::pair_surface::SurfacePairAdhesion;
+use cgcm::continuum::path::{follow_displacement, PathSettings};
+use cgcm::continuum::scenario::{Formulation, SphereOnFlat, SpherePair};
+use cgcm::continuum::solid::Analysis;
+use cgcm::continuum::{NeoHookean, RigidNeighbour, SurfaceAdhesion, SurfaceDensity};
+use cgcm::model::Effect;
+use cgcm::potential::HamakerLaw;
+use cgcm::solve::NewtonSettings;
+use nalgebra::Vector2;
+use std::f64::consts::PI;
+
+const LAW: HamakerLaw = HamakerLaw::PAPER;
+const DENSITIES: [SurfaceDensity; 2] = [SurfaceDensity::Projected, SurfaceDensity::Full];
+
+/// The roof polyline of `pair.rs` (body below, traversed toward -x), convex node at x = 0.1 nm,
+/// shifted by `dx`.
+fn roof(dx: f64) -> Vec<Vector2<f64>> {
+    [1.4, 0.5, 0.1, -0.6, -1.5]
+        .iter()
+        .map(|&x: &f64| Vector2::new(x * 1e-9 + dx, -0.3 * (x - 0.1).abs() * 1e-9))
+        .collect()
+}
+
+/// A 3 x 2 block (order 1 or 2) with its bottom at y = 0.3 nm over x in [-0.9, 0.9] nm + dx, the
+/// neighbour's nodes `other` appended. Returns (nodes, block mesh, neighbour surface indices).
+fn block_and(
+    order: usize,
+    dx: f64,
+    other: Vec<Vector2<f64>>,
+) -> (Vec<Vector2<f64>>, QuadMesh, Vec<usize>) {
+    let xs = [0.0, 0.6e-9, 1.2e-9, 1.8e-9];
+    let ys = [0.0, 0.3e-9, 0.7e-9];
+    let mesh = QuadMesh::rectangle(-0.9e-9 + dx, 0.3e-9, &xs, &ys, order);
+    let mut nodes = mesh.nodes.clone();
+    let off = nodes.len();
+    nodes.extend(other);
+    let surface: Vec<usize> = (off..nodes.len()).collect();
+    (nodes, mesh, surface)
+}
+
+fn settings(gauss: usize) -> PairSettings {
+    PairSettings {
+        law: LAW,
+        gauss,
+        cutoff: 5e-9,
+        pairing_radius: 5e-9,
+    }
+}
+
+/// The analyses of the checks; the axisymmetric block is shifted 2 nm off the axis.
+fn analyses() -> [(Analysis, f64); 2] {
+    [
+        (Analysis::PlaneStrain { thickness: 1e-8 }, 0.0),
+        (Analysis::Axisymmetric, 2e-9),
+    ]
+}
+
+/// Goal: the tangent is the exact derivative of the residual with respect to the dofs of both
+/// bodies (the edge nodes of body k and the segment nodes of body l), for both densities, with
+/// Gauss points projecting onto segment interiors and onto the roof's convex node; total forces
+/// equal and opposite. Setup: the block's bottom edges (Q4 and Q9, plane strain and
+/// axisymmetric) 0.3 nm above the roof polyline, random displacements of 0.03 nm of every node,
+/// 8 Gauss points per edge. Reference: central differences of the residual, h = 1e-15 m
+/// (truncation (h / r)^2 ~ 1e-11, round-off 1e-16 r0 / h ~ 3e-11). Tolerance 1e-6 of the
+/// largest tangent entry (the task's bound). Balance: to 1e-9 of the largest nodal force
+/// (round-off of sums of ~100 terms); axisymmetric radial forces are not balanced (hoop).
+#[test]
+fn pair_surface_tangent_matches_finite_differences_and_forces_balance() {
+    for order in [1, 2] {
+        for (analysis, dx) in analyses() {
+            let (nodes, mesh, surface) = block_and(order, dx, roof(dx));
+            let n = 3 * nodes.len();
+            let mut rng = Rng(11);
+            let u: Vec<f64> = (0..n)
+                .map(|i| if i % 3 == 2 { 0.0 } else { 0.03e-9 * rng.sym() })
+                .collect();
+            for density in DENSITIES {
+                let eff = SurfacePairAdhesion::new(
+                    settings(8),
+                    density,
+                    analysis,
+                    order,
+                    &nodes,
+                    mesh.contact_edges(),
+                    &surface,
+                )
+                .unwrap();
+                let ek = tangent_fd_error(&eff, n, &u, 1e-15);
+                let tag = format!("order {order} {analysis:?} {density:?}");
+                assert!(ek < 1e-6, "{tag}: tangent {ek:.3e}");
+                let r = residual(&eff, n, &u);
+                let fmax = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                // both bodies carry forces
+                let fl = surface
+                    .iter()
+                    .map(|&a| r[3 * a + 1].abs())
+                    .fold(0.0, f64::max);
+                assert!(fl > 0.1 * fmax, "{tag}: body l force {fl} of {fmax}");
+                for c in 0..2 {
+                    if c == 1 || matches!(analysis, Analysis::PlaneStrain { .. }) {
+                        let total: f64 = (0..nodes.len()).map(|a| r[3 * a + c]).sum();
+                        assert!(
+                            total.abs() < 1e-9 * fmax,
+                            "{tag}: balance {c}: {total:.3e} of {fmax:.3e}"
+                        );
+                    }
+                }
+                assert!(eff.active_count().unwrap() > 0);
+            }
+        }
+    }
+}
+
+/// Goal: the reaction on body l acts at the closest point: with the projected density the forces
+/// on k (at x) and on l (at x_p, distributed by the segment's linear shape functions) are
+/// collinear along n_p, so the total moment of all nodal forces vanishes; a wrong `xi_p` would
+/// leave a moment of order |f| * segment length. Setup: the perturbed block over the roof in
+/// plane strain (Q4, Q9), moment about the origin of the nodal forces at the current positions.
+/// Reference: zero. Tolerance 1e-9 of (largest nodal force x 1 nm), round-off; and the full
+/// density, whose force has a part tangential to n_p, shows a moment above that bound (so the
+/// check can fail).
+#[test]
+fn pair_surface_projected_density_carries_no_couple() {
+    for order in [1, 2] {
+        let (nodes, mesh, surface) = block_and(order, 0.0, roof(0.0));
+        let n = 3 * nodes.len();
+        let mut rng = Rng(5);
+        let u: Vec<f64> = (0..n)
+            .map(|i| if i % 3 == 2 { 0.0 } else { 0.03e-9 * rng.sym() })
+            .collect();
+        for density in DENSITIES {
+            let eff = SurfacePairAdhesion::new(
+                settings(8),
+                density,
+                Analysis::PlaneStrain { thickness: 1e-8 },
+                order,
+                &nodes,
+                mesh.contact_edges(),
+                &surface,
+            )
+            .unwrap();
+            let r = residual(&eff, n, &u);
+            let fmax = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let moment: f64 = (0..nodes.len())
+                .map(|a| {
+                    let x = nodes[a] + Vector2::new(u[3 * a], u[3 * a + 1]);
+                    x.x * r[3 * a + 1] - x.y * r[3 * a]
+                })
+                .sum();
+            let rel = moment.abs() / (fmax * 1e-9);
+            match density {
+                SurfaceDensity::Projected => {
+                    assert!(rel < 1e-9, "order {order}: moment {rel:.3e}")
+                }
+                SurfaceDensity::Full => {
+                    assert!(rel > 1e-6, "order {order}: full-density moment {rel:.3e}")
+                }
+            }
+        }
+    }
+}
+
+/// Goal: on a straight neighbour the residual on body k is that of the rigid-neighbour surface
+/// formulation (an independent implementation of eq. 4, 7), and body l receives minus its total.
+/// Setup: the perturbed block (only its nodes move) over a straight polyline y = 0 of 0.25 nm
+/// segments from x = 5 nm to -5 nm (body below), Q4 and Q9, plane strain and axisymmetric, both
+/// densities, 8 Gauss points. Reference: `SurfaceAdhesion` with the flat `y = 0`. Tolerance 1e-12
+/// of the largest nodal force (the same Gauss points and formulas; round-off only).
+#[test]
+fn pair_surface_residual_matches_rigid_flat_surface_formulation() {
+    for order in [1, 2] {
+        for (analysis, dx) in analyses() {
+            let line: Vec<Vector2<f64>> = (0..=40)
+                .map(|k| Vector2::new(5e-9 - 0.25e-9 * k as f64 + dx, 0.0))
+                .collect();
+            let (nodes, mesh, surface) = block_and(order, dx, line);
+            let n = 3 * nodes.len();
+            let mut rng = Rng(3);
+            let nk = mesh.nodes.len();
+            let u: Vec<f64> = (0..n)
+                .map(|i| {
+                    if i % 3 == 2 || i / 3 >= nk {
+                        0.0
+                    } else {
+                        0.03e-9 * rng.sym()
+                    }
+                })
+                .collect();
+            for density in DENSITIES {
+                let tag = format!("order {order} {analysis:?} {density:?}");
+                let pair = SurfacePairAdhesion::new(
+                    settings(8),
+                    density,
+                    analysis,
+                    order,
+                    &nodes,
+                    mesh.contact_edges(),
+                    &surface,
+                )
+                .unwrap();
+                let rigid = SurfaceAdhesion::new(
+                    AdhesionSettings {
+                        law: LAW,
+                        neighbour: RigidNeighbour::Flat { height: 0.0 },
+                        gauss: 8,
+                        cutoff: 5e-9,
+                        curvature_factors: false,
+                    },
+                    density,
+                    analysis,
+                    order,
+                    &nodes,
+                    mesh.contact_edges(),
+                )
+                .unwrap();
+                let (rp, _) = residual_tangent(&pair, n, &u);
+                let rr = residual(&rigid, n, &u);
+                let fmax = rr.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                assert!(fmax > 0.0);
+                for a in 0..nk {
+                    for c in 0..2 {
+                        let (p, q) = (rp[3 * a + c], rr[3 * a + c]);
+                        assert!(
+                            (p - q).abs() < 1e-12 * fmax,
+                            "{tag}: node {a}.{c}: {p} vs {q}"
+                        );
+                    }
+                }
+                let total_k: f64 = (0..nk).map(|a| rr[3 * a + 1]).sum();
+                let total_l: f64 = surface.iter().map(|&a| rp[3 * a + 1]).sum();
+                assert!(
+                    (total_k + total_l).abs() < 1e-12 * fmax,
+                    "{tag}: {total_k} vs {total_l}"
+                );
+            }
+        }
+    }
+}
+
+/// Bad input names the field.
+#[test]
+fn pair_surface_bad_input_names_the_field() {
+    let (nodes, mesh, surface) = block_and(1, 0.0, roof(0.0));
+    let ps = Analysis::PlaneStrain { thickness: 1e-8 };
+    let mk = |st: PairSettings, order: usize, edges: Vec<Vec<usize>>, surf: &[usize]| {
+        SurfacePairAdhesion::new(
+            st,
+            SurfaceDensity::Projected,
+            ps,
+            order,
+            &nodes,
+            edges,
+            surf,
+        )
+        .unwrap_err()
+        .to_string()
+    };
+    let mut st = settings(4);
+    st.pairing_radius = 1e-9;
+    assert!(mk(st, 1, mesh.contact_edges(), &surface).contains("pair.pairing_radius"));
+    assert!(mk(settings(0), 1, mesh.contact_edges(), &surface).contains("pair.gauss"));
+    assert!(mk(settings(4), 2, mesh.contact_edges(), &surface).contains("pair.edges[0]"));
+    assert!(mk(settings(4), 1, mesh.contact_edges(), &surface[..1]).contains("pair.surface"));
+    // interpenetration is an error, not a number
+    let eff = SurfacePairAdhesion::new(
+        settings(4),
+        SurfaceDensity::Projected,
+        ps,
+        1,
+        &nodes,
+        mesh.contact_edges(),
+        &surface,
+    )
+    .unwrap();
+    let n = 3 * nodes.len();
+    let mut down = vec![0.0; n];
+    for a in 0..mesh.nodes.len() {
+        down[3 * a + 1] = -0.5e-9;
+    }
+    let z = vec![0.0; n];
+    let mut r = vec![0.0; n];
+    let e = eff
+        .assemble(&super::common::state(&down, &z), &mut r, None)
+        .unwrap_err();
+    assert!(e.to_string().contains("inside the neighbour"), "{e}");
+}
+
+fn sphere(radius: f64, young: f64, formulation: Formulation) -> SphereOnFlat {
+    SphereOnFlat {
+        radius,
+        material: NeoHookean::from_young_poisson(young, 0.2),
+        law: LAW,
+        analysis: Analysis::Axisymmetric,
+        formulation,
+        order: 1,
+        fine_extent: 6e-9,
+        fine_size: 0.25e-9,
+        depth: 0.5 * radius,
+        psi_max: 1.0,
+        growth: 1.25,
+        cutoff: 5e-9,
+        gauss: 6,
+    }
+}
+
+/// Largest pull force on a push (0.2 nm) then pull path of the driven dofs (as in `pair.rs`).
+fn path_pulloff(model: &cgcm::model::Model, driven: &[usize], scale: f64, pull: f64) -> f64 {
+    let step = pull / 40.0;
+    let mut targets = vec![0.0, -0.1e-9, -0.2e-9];
+    targets.extend((1..=44).map(|k| -0.2e-9 + step * k as f64));
+    let settings = PathSettings {
+        newton: NewtonSettings {
+            max_iterations: 30,
+            rel_tol: 1e-8,
+            force_floor: 1e-9 * scale,
+            max_increment: Some(0.05e-9),
+            ..NewtonSettings::default()
+        },
+        min_step: 0.02 * step,
+    };
+    let n = model.n_dofs();
+    let path = follow_displacement(model, &vec![0.0; n], driven, &targets, &settings).unwrap();
+    path.points
+        .iter()
+        .map(|p| p.reaction)
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
+/// Goal: two equal spheres with the surface formulation (projected density, paper eq. 7) adhere
+/// like the body-force pair and like their small-strain equivalent, one sphere of R / 2 and
+/// E* / 2 on a rigid flat in the same surface formulation. Setup: as `pair.rs`'s
+/// `two_equal_spheres_match_the_equivalent_sphere_on_a_flat` (R = 20 nm, E = 10 GPa, nu = 0.2,
+/// Q4, 0.25 nm over 6 nm; equivalent R = 10 nm, E = 5 GPa, mu_T = 0.28), 6 Gauss points per edge.
+/// References: the body-force pair (`SpherePair::build`) and the equivalent sphere on the flat in
+/// the same surface formulation. Measured (deterministic, any profile): surface pair
+/// 1.8445, body-force pair 1.8873 (-2.27 %), equivalent 1.8283 (+0.88 %) in units of pi w R / 2.
+/// The -2.27 % decomposes as the lumping (surface vs body force on the rigid flat, +0.8 % here:
+/// 1.8283 vs the body-force equivalent 1.8873 / 1.041) and the different offsets of the two pair
+/// formulations from the equivalent: the body-force pair integrates the flat law over the depth
+/// of the upper body against the curved lower surface (+4.1 %, `pair.rs`), while the surface pair
+/// and its equivalent integrate T over the same gap profile `2 x^2 / (2 R)` (to leading order),
+/// leaving only the projection's O(r / R) terms (+0.88 %). Tolerances: vs the body-force pair
+/// within 3 % (the sum of those two effects with margin for their higher orders), vs the
+/// equivalent above it by less than 2 % (the flat law overestimates a curved neighbour's
+/// attraction, so the sign is fixed; 2 % is about twice the measured offset).
+#[test]
+fn pair_surface_two_equal_spheres_match_body_force_pair_and_equivalent() {
+    let (r, e) = (20e-9, 10e9);
+    let projected = Formulation::Surface(SurfaceDensity::Projected);
+    let pair = SpherePair {
+        sphere: sphere(r, e, projected),
+        pairing_radius: 6e-9,
+    };
+    let scale = PI * LAW.work_of_adhesion() * 0.5 * r;
+    let ps = pair.build_formulation(projected).unwrap();
+    let pb = pair.build_formulation(Formulation::BodyForce).unwrap();
+    let single = sphere(0.5 * r, 0.5 * e, projected).build().unwrap();
+    let p_surf = path_pulloff(&ps.model, &ps.driven, scale, 2e-9) / scale;
+    let p_body = path_pulloff(&pb.model, &pb.driven, scale, 2e-9) / scale;
+    let p_single = path_pulloff(&single.model, &single.driven, scale, 2e-9) / scale;
+    let (d_body, d_single) = (p_surf / p_body - 1.0, p_surf / p_single - 1.0);
+    eprintln!(
+        "surface pair {p_surf:.4}, body-force pair {p_body:.4} ({:+.2} %), equivalent surface \
+         sphere {p_single:.4} ({:+.2} %) [pi w R/2]",
+        100.0 * d_body,
+        100.0 * d_single
+    );
+    assert!(d_body.abs() < 0.03, "vs body-force pair: {d_body}");
+    assert!(
+        d_single > 0.0 && d_single < 0.02,
+        "vs equivalent: {d_single}"
+    );
+}
