@@ -633,6 +633,9 @@ const CONTINUUM_CASES: &[Case] = &[
     Case("zero depth", CONTINUUM, &[("continuum.depth", Some("0.0"))], "continuum.depth", "0", "finite positive number [m]"),
     Case("depth within four layers", CONTINUUM, &[("continuum.depth", Some("1e-9"))], "continuum.depth", "0.000000001", "four fine layers"),
     Case("depth beyond the radius", CONTINUUM, &[("continuum.depth", Some("10e-9"))], "continuum.depth", "0.00000001", "below the radius"),
+    Case("mesh too fine", CONTINUUM, &[("continuum.mesh_size", Some("1e-15")), ("continuum.fine_extent", Some("2e-9")), ("continuum.depth", Some("5e-9"))], "continuum.mesh_size", "0.000000000000001", "at most 2e5 ("),
+    Case("uniform mesh too fine", CONTINUUM, &[("continuum.radius", Some("1e-3")), ("continuum.depth", Some("1e-4")), ("continuum.growth", Some("1.0"))], "continuum.mesh_size", "0.00000000025", "at most 2e5 ("),
+    Case("too many path steps", CONTINUUM, &[("continuum.path.step", Some("1e-20"))], "continuum.path.step", "0.00000000000000000001", "at most 1e5"),
     Case("growth below 1", CONTINUUM, &[("continuum.growth", Some("0.5"))], "continuum.growth", "0.5", "[1, 3]"),
     Case("density with body force", CONTINUUM, &[("continuum.density", Some("\"full\""))], "continuum.density", "full", "only the `surface` formulation"),
     Case("surface against an equal body", CONTINUUM_PAIR, &[("continuum.formulation", Some("\"surface\""))], "continuum.formulation", "surface", "`body_force` only"),
@@ -731,6 +734,20 @@ fn continuum_scene_maps_onto_sphere_on_flat() {
     let a0 = (9.0 * std::f64::consts::PI * w * 1e-16 / (2.0 * es)).cbrt();
     let fe = (1.5 * a0).max((4e-18f64 * 10e-9).sqrt());
     assert!((s.fine_extent / fe - 1.0).abs() < 1e-12);
+    // the element estimate of the mesh-size rule against the built mesh (the rule's guard is
+    // meant to be within a factor 2)
+    for (h, g) in [(0.25e-9, 1.2), (0.1e-9, 1.05), (0.5e-9, 1.0)] {
+        let mut m = c.clone();
+        m.continuum.mesh_size = h;
+        m.continuum.fine_extent = Some(2e-9);
+        m.continuum.growth = Some(g);
+        let built = m.build().unwrap().mesh.elements.len() as f64;
+        let est = cgcm::scene::continuum::estimated_elements(2e-9 / h, 10e-9 / h, 5e-9 / h, g);
+        assert!(
+            est / built > 0.5 && est / built < 2.0,
+            "h {h:e} growth {g}: estimate {est} vs {built} elements"
+        );
+    }
     let text = c.resolved_toml().unwrap();
     let SceneDocument::Continuum(back) = SceneDocument::from_toml_str(&text).unwrap() else {
         panic!("resolved continuum scene")

@@ -60,6 +60,29 @@ pub const DEFAULT_CONTINUATION: [f64; 12] = [
 /// Default adhesion cutoff in units of r0: 12.5 r0 = 5 nm at the paper's r0 (the jkr command's).
 pub const DEFAULT_CUTOFF_R0: f64 = 12.5;
 
+/// Largest mesh a continuum scene may ask for (elements of the body, estimated by
+/// [`estimated_elements`]): a guard against a typo building a mesh that does not fit in memory.
+pub const MAX_ELEMENTS: f64 = 2e5;
+
+/// Largest number of path targets (push plus pull) of a continuum scene.
+pub const MAX_PATH_STEPS: f64 = 1e5;
+
+/// Elements of the cap mesh, estimated from the fine elements `n_fine = fine_extent / h`, the arc
+/// `psi_max R / h` and the depth `D / h` in units of the fine size `h`: along each direction the
+/// uniform part plus the geometric part with ratio `g`, whose count for a length `L` (in units of
+/// `h`) is `ln(1 + L (g - 1)) / ln g` (`L` when `g = 1`).
+pub fn estimated_elements(n_fine: f64, arc: f64, depth: f64, growth: f64) -> f64 {
+    let graded = |l: f64| {
+        let l = l.max(0.0);
+        if growth > 1.0 + 1e-12 {
+            (1.0 + l * (growth - 1.0)).ln() / growth.ln()
+        } else {
+            l
+        }
+    };
+    (n_fine.ceil() + graded(arc - n_fine.ceil()) + 1.0) * (4.0 + graded(depth - 4.0) + 1.0)
+}
+
 /// A scene file: a rod scene or a continuum scene.
 #[derive(Debug, Clone, PartialEq)]
 pub enum SceneDocument {
@@ -401,6 +424,23 @@ impl ContinuumScene {
                 return Err(Error::invalid(f("growth"), g, "must lie in [1, 3]"));
             }
         }
+        let growth = rc.growth.expect("resolved");
+        let elements = estimated_elements(
+            fe / c.mesh_size,
+            psi_max * c.radius / c.mesh_size,
+            c.depth / c.mesh_size,
+            growth,
+        );
+        if elements > MAX_ELEMENTS {
+            return Err(Error::invalid(
+                f("mesh_size"),
+                c.mesh_size,
+                format!(
+                    "the mesh would have about {elements:.3e} elements; at most {MAX_ELEMENTS:e} \
+                     (coarsen the mesh, shorten fine_extent, or raise growth)"
+                ),
+            ));
+        }
         let nb = rc.neighbour.expect("resolved");
         let form = rc.formulation.expect("resolved");
         if let Some(d) = c.density {
@@ -470,6 +510,14 @@ impl ContinuumScene {
         require_non_negative("continuum.path.push", p.push, "m")?;
         require_positive("continuum.path.pull", p.pull, "m")?;
         require_positive("continuum.path.step", p.step, "m")?;
+        let steps = (p.push + p.pull) / p.step;
+        if steps > MAX_PATH_STEPS {
+            return Err(Error::invalid(
+                "continuum.path.step",
+                p.step,
+                format!("gives {steps:.3e} path steps; at most {MAX_PATH_STEPS:e}"),
+            ));
+        }
         if p.step > p.push + p.pull {
             return Err(Error::invalid(
                 "continuum.path.step",
