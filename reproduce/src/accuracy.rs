@@ -1239,6 +1239,10 @@ pub fn seta_adhesive_peak(result: &SetaPullOffResult) -> (f64, f64) {
 
 /// What the seta study shows (kept with the code that measured it).
 const SETA_NOTE: &str = "
+- **Data**: run at commit 8830819 with the law fitted to the fig3 data committed then; commit
+  f0b5a54 regenerated fig3 after the wall check and refitted fig5's law (RMS 1.04 -> 1.77 % of
+  P_max), so these seta numbers are of the previous law until `accuracy` is re-run (the spatula
+  study is not affected: it does not read fig3).
 - **The seta mesh is converged at the figures' fidelity**: at a fixed 20 nm step, stalk 8 / branch 2
   elements (the default) and 16 / 4 and 32 / 8 agree within 1e-5 at 0.1 m/s and 1.2e-3 at 1 m/s;
   the half mesh (4 / 1) is off by 1.6 % and 0.4 %.
