@@ -10,8 +10,9 @@
 //! scene carries a step budget (`max_steps = 400`): a valid but tiny `dt` (say 1e-300 s) would
 //! otherwise make a legitimately endless run. A mutated dynamic scene is run when its budget is
 //! still at most 400 steps (a mutation can drop or change it; then it is only parsed, validated
-//! and built). 64 cases, a few seconds.
-use cgcm::scene::{run, Analysis, Scene};
+//! and built). 64 cases, a few seconds. A small continuum scene is mutated the same way (64 cases);
+//! it is run when it stays small (at most 20 path targets and 1000 dofs).
+use cgcm::scene::{run, Analysis, Scene, SceneDocument};
 use cgcm::solve::Termination;
 use proptest::prelude::*;
 
@@ -188,5 +189,65 @@ proptest! {
     #[test]
     fn mutated_scenes_never_panic((dynamic, numbers, drop) in mutation()) {
         exercise(&mutate(if dynamic { DYNAMIC } else { STATIC }, &numbers, drop));
+    }
+}
+
+/// A small continuum scene (a sphere on a rigid flat, coarse: 0.5 nm elements, 9 path targets).
+const CONTINUUM: &str = r#"
+title = "fuzz continuum"
+
+[continuum]
+shape = "sphere"
+radius = 10e-9
+young = 200e9
+poisson = 0.2
+order = 1
+mesh_size = 0.5e-9
+fine_extent = 3e-9
+depth = 4e-9
+psi_max = 1.0
+growth = 1.3
+hamaker = 1e-19
+r0 = 0.4e-9
+cutoff = 5e-9
+gauss = 4
+
+[continuum.path]
+push = 0.2e-9
+pull = 0.5e-9
+step = 0.1e-9
+"#;
+
+/// Parse, validate, build and (when small: at most 20 path targets and 1000 dofs) run a continuum
+/// scene; any `Err` on the way is a clean failure.
+fn exercise_continuum(text: &str) -> bool {
+    let Ok(SceneDocument::Continuum(c)) = SceneDocument::from_toml_str(text) else {
+        return false;
+    };
+    if c.validate().is_err() {
+        return false;
+    }
+    let Ok(sm) = c.build() else {
+        return false;
+    };
+    if c.targets().len() <= 20 && sm.model.n_dofs() <= 1000 {
+        return c.run().is_ok();
+    }
+    false
+}
+
+#[test]
+fn the_unmutated_continuum_scene_runs() {
+    assert!(exercise_continuum(CONTINUUM));
+    assert!(number_spans(CONTINUUM).len() > 10);
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+
+    // A mutated continuum scene runs or fails cleanly (a panic fails the property).
+    #[test]
+    fn mutated_continuum_scenes_never_panic((_unused, numbers, drop) in mutation()) {
+        exercise_continuum(&mutate(CONTINUUM, &numbers, drop));
     }
 }
