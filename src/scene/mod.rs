@@ -11,6 +11,10 @@
 //! a dynamic analysis may ask); a static or modal scene therefore never builds an [`Inertia`]
 //! effect, and a modal analysis takes the consistent mass straight from the rod.
 //!
+//! A document with a top-level `[continuum]` table is instead a continuum scene (an elastic sphere
+//! or cylinder against a rigid flat or an equal body, [`continuum`]); [`SceneDocument`] reads
+//! either kind, and refuses rod sections beside `[continuum]`.
+//!
 //! Units are SI throughout: m, rad, N, N m, Pa, kg/m^3, s. The format, field by field, is
 //! documented on the types below and in `reproduce/scenes/README.md`.
 //!
