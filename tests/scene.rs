@@ -773,3 +773,42 @@ fn continuum_scene_maps_onto_sphere_on_flat() {
         Formulation::Surface(cgcm::continuum::SurfaceDensity::Full)
     );
 }
+
+/// Goal: a scene with the `equal_body` neighbour builds the deformable pair (two bodies) and runs
+/// the push-pull path, comparing with theory as one body of R/2 and E*/2 on a flat.
+/// Setup: the pair base coarsened to 0.5 nm elements, pull to 1 nm. Reference: the pair model has
+/// twice the flat model's dofs (the mirror body); the summary's effective radius and modulus are
+/// R/2 and E*/2 (`cgcm::scene::continuum` module docs); the path reaches every target or a limit
+/// point after the pull-off. Tolerance: exact counts, 1e-12 relative on R/2 and E*/2. The
+/// pull-off itself is not compared with theory here: at this radius the pair and its small-strain
+/// equivalent (R = 5 nm on a flat) differ by 7-10 % in the CGCM (measured with the CLI, cutoff 2
+/// and 5 nm), which this test does not explain.
+#[test]
+fn equal_body_scene_builds_the_pair_and_runs() {
+    use cgcm::scene::SceneDocument;
+    let coarse = [
+        ("continuum.mesh_size", Some("0.5e-9")),
+        ("continuum.path.pull", Some("1e-9")),
+    ];
+    let parse = |text: &str| match SceneDocument::from_toml_str(text).unwrap() {
+        SceneDocument::Continuum(c) => c,
+        SceneDocument::Rod(_) => panic!("a continuum scene"),
+    };
+    let pair = parse(&edited(CONTINUUM_PAIR, &coarse));
+    let flat = parse(&edited(CONTINUUM, &coarse));
+    let (np, nf) = (
+        pair.build().unwrap().model.n_dofs(),
+        flat.build().unwrap().model.n_dofs(),
+    );
+    assert_eq!(np, 2 * nf);
+    let run = pair.run().unwrap();
+    assert_eq!(run.dofs, np);
+    assert!(run.pulloff > 0.0, "pull-off {:e}", run.pulloff);
+    let t = &run.theory;
+    assert!((t.effective_radius / 5e-9 - 1.0).abs() < 1e-12);
+    assert!((t.effective_modulus / (0.5 * 200e9 / 0.96) - 1.0).abs() < 1e-12);
+    assert_eq!(run.points.first().map(|p| p.delta), Some(0.0));
+    if !run.limit_point {
+        assert_eq!(run.points.len(), pair.targets().len());
+    }
+}
