@@ -48,6 +48,15 @@
 //! the body-force pair (`T = beta_k Phi_l`). (4) Body l's surface is the polyline of its nodes
 //! (a chord approximation of a Q9 edge).
 //!
+//! **Which density.** Both are offered as against a rigid neighbour. On the pair they differ more
+//! than on a flat: the full density is the exact resultant `-int T n_k da` of body k's body force
+//! (divergence theorem), and the projected one keeps only `T (n_p . nu) n_p`, which drops the part
+//! of `T nu` tangential to `n_p`; on a flat that part is horizontal, but between two curved
+//! surfaces `n_k` and `n_p` are tilted by about twice the polar angle and the axial force loses
+//! `O(psi^2)`. Two equal spheres (R = 20 nm, E = 10 GPa, Q4, `tests/continuum/pair_surface.rs`):
+//! pull-off 1.9057 (full), 1.8445 (projected), 1.8873 (body-force pair) in pi w R / 2, i.e. full
+//! +0.98 %, projected -2.27 % from the body force (+0.4 % and +0.8 % on the equivalent flat).
+//!
 //! **Pairing, cutoff, failures** as in [`super::pair`]: edge e of k is paired at build time with
 //! the segments of l within `pairing_radius` in the reference configuration; a Gauss point whose
 //! true closest segment is unpaired is an error naming the edge; an edge whose nodes are all beyond

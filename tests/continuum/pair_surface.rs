@@ -96,6 +96,7 @@ fn pair_surface_tangent_matches_finite_differences_and_forces_balance() {
                 .unwrap();
                 let ek = tangent_fd_error(&eff, n, &u, 1e-15);
                 let tag = format!("order {order} {analysis:?} {density:?}");
+                eprintln!("{tag}: tangent FD error {ek:.2e}");
                 assert!(ek < 1e-6, "{tag}: tangent {ek:.3e}");
                 let r = residual(&eff, n, &u);
                 let fmax = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
@@ -335,48 +336,97 @@ fn path_pulloff(model: &cgcm::model::Model, driven: &[usize], scale: f64, pull: 
         .fold(f64::NEG_INFINITY, f64::max)
 }
 
-/// Goal: two equal spheres with the surface formulation (projected density, paper eq. 7) adhere
-/// like the body-force pair and like their small-strain equivalent, one sphere of R / 2 and
-/// E* / 2 on a rigid flat in the same surface formulation. Setup: as `pair.rs`'s
-/// `two_equal_spheres_match_the_equivalent_sphere_on_a_flat` (R = 20 nm, E = 10 GPa, nu = 0.2,
-/// Q4, 0.25 nm over 6 nm; equivalent R = 10 nm, E = 5 GPa, mu_T = 0.28), 6 Gauss points per edge.
-/// References: the body-force pair (`SpherePair::build`) and the equivalent sphere on the flat in
-/// the same surface formulation. Measured (deterministic, any profile): surface pair
-/// 1.8445, body-force pair 1.8873 (-2.27 %), equivalent 1.8283 (+0.88 %) in units of pi w R / 2.
-/// The -2.27 % decomposes as the lumping (surface vs body force on the rigid flat, +0.8 % here:
-/// 1.8283 vs the body-force equivalent 1.8873 / 1.041) and the different offsets of the two pair
-/// formulations from the equivalent: the body-force pair integrates the flat law over the depth
-/// of the upper body against the curved lower surface (+4.1 %, `pair.rs`), while the surface pair
-/// and its equivalent integrate T over the same gap profile `2 x^2 / (2 R)` (to leading order),
-/// leaving only the projection's O(r / R) terms (+0.88 %). Tolerances: vs the body-force pair
-/// within 3 % (the sum of those two effects with margin for their higher orders), vs the
-/// equivalent above it by less than 2 % (the flat law overestimates a curved neighbour's
-/// attraction, so the sign is fixed; 2 % is about twice the measured offset).
-#[test]
-fn pair_surface_two_equal_spheres_match_body_force_pair_and_equivalent() {
+/// Pull-offs (units of pi w R / 2) at R = 20 nm, E = 10 GPa: the pair in `formulation` and the
+/// equivalent sphere (R / 2, E / 2) on the rigid flat in the surface formulation `equivalent`.
+fn spheres(formulation: Formulation) -> f64 {
     let (r, e) = (20e-9, 10e9);
-    let projected = Formulation::Surface(SurfaceDensity::Projected);
     let pair = SpherePair {
-        sphere: sphere(r, e, projected),
+        sphere: sphere(r, e, formulation),
         pairing_radius: 6e-9,
     };
     let scale = PI * LAW.work_of_adhesion() * 0.5 * r;
-    let ps = pair.build_formulation(projected).unwrap();
-    let pb = pair.build_formulation(Formulation::BodyForce).unwrap();
-    let single = sphere(0.5 * r, 0.5 * e, projected).build().unwrap();
-    let p_surf = path_pulloff(&ps.model, &ps.driven, scale, 2e-9) / scale;
-    let p_body = path_pulloff(&pb.model, &pb.driven, scale, 2e-9) / scale;
-    let p_single = path_pulloff(&single.model, &single.driven, scale, 2e-9) / scale;
-    let (d_body, d_single) = (p_surf / p_body - 1.0, p_surf / p_single - 1.0);
+    let pm = pair.build_formulation(formulation).unwrap();
+    path_pulloff(&pm.model, &pm.driven, scale, 2e-9) / scale
+}
+
+fn equivalent(formulation: Formulation) -> f64 {
+    let (r, e) = (20e-9, 10e9);
+    let scale = PI * LAW.work_of_adhesion() * 0.5 * r;
+    let sm = sphere(0.5 * r, 0.5 * e, formulation).build().unwrap();
+    path_pulloff(&sm.model, &sm.driven, scale, 2e-9) / scale
+}
+
+const PROJECTED: Formulation = Formulation::Surface(SurfaceDensity::Projected);
+
+/// Goal: two equal spheres with the surface formulation (projected density, paper eq. 7) adhere
+/// like their small-strain equivalent, one sphere of R / 2 and E* / 2 on a rigid flat in the same
+/// surface formulation (Johnson, *Contact Mechanics*, 1985, Sec. 4.2). Setup: as `pair.rs`'s
+/// `two_equal_spheres_match_the_equivalent_sphere_on_a_flat` (R = 20 nm, E = 10 GPa, nu = 0.2,
+/// Q4, 0.25 nm over 6 nm; equivalent R = 10 nm, E = 5 GPa, mu_T = 0.28), 6 Gauss points per edge.
+/// Measured (deterministic): pair 1.8445, equivalent 1.8283 (+0.88 %) in units of pi w R / 2.
+/// Two O(x^2 / R^2) effects of the tilt between the upper normal n_k and the lower normal n_p
+/// (about twice the polar angle psi) enter with opposite signs: the flat law's overestimate of a
+/// curved neighbour's attraction (+4.1 % for the body-force pair, `pair.rs`; +4.7 % for the
+/// full density, [`pair_surface_spheres_against_body_force_pair_and_full_density`]) and the
+/// projected density's factor n_p . n_k ~ cos 2 psi on the pair (on the flat n_p . n_k = n_k,y,
+/// and the axial force equals the full density's). Tolerance: above the equivalent by less than
+/// 2 % (about twice the measured offset; the sign as measured).
+#[test]
+fn pair_surface_two_equal_spheres_match_the_equivalent_sphere() {
+    let (p_pair, p_single) = (spheres(PROJECTED), equivalent(PROJECTED));
+    let d = p_pair / p_single - 1.0;
     eprintln!(
-        "surface pair {p_surf:.4}, body-force pair {p_body:.4} ({:+.2} %), equivalent surface \
-         sphere {p_single:.4} ({:+.2} %) [pi w R/2]",
-        100.0 * d_body,
-        100.0 * d_single
+        "surface pair {p_pair:.4}, equivalent {p_single:.4} ({:+.2} %) [pi w R/2]",
+        100.0 * d
     );
-    assert!(d_body.abs() < 0.03, "vs body-force pair: {d_body}");
+    assert!(d > 0.0 && d < 0.02, "pair {p_pair}, equivalent {p_single}");
+}
+
+/// Goal: the surface pair against the body-force pair of the same spheres, for both densities,
+/// and each pair against its equivalent sphere in the same formulation. Setup: as
+/// [`pair_surface_two_equal_spheres_match_the_equivalent_sphere`]. Measured (pi w R / 2):
+/// body-force pair 1.8873, equivalent 1.8132; full-density pair 1.9057 (+0.98 % vs body force),
+/// equivalent 1.8204; projected pair 1.8445 (-2.27 % vs body force). The full density is the
+/// exact resultant `-int T n_k da` of the body force (divergence theorem; module docs of
+/// `adhesion`), so it tracks the body-force pair (on the flat: 1.8204 vs 1.8132, +0.4 %) and is
+/// offset from its equivalent like it (+4.7 % vs +4.1 %). The projected density drops the part of
+/// `-T n_k` tangential to n_p, which on the pair (n_k, n_p tilted by ~2 psi) is an O(psi^2) loss
+/// of axial force. Tolerances: full vs body-force pair within 2 % (twice measured; the lumping
+/// alone gives 0.4 % on the flat), projected vs body-force pair within 3 % (measured 2.27 %);
+/// full pair and body-force pair above their equivalents by less than 6 % (`pair.rs` bounds the
+/// body-force pair at 5 %; the full pair measured 4.7 %).
+/// Release-only (five sphere paths; 18.6 s in release on the shared 2-core machine):
+/// `cargo test --release --test continuum -- --ignored pair_surface_`.
+#[test]
+#[ignore = "release-only: five sphere paths, about 20 s in release, more in the test profile"]
+fn pair_surface_spheres_against_body_force_pair_and_full_density() {
+    let full = Formulation::Surface(SurfaceDensity::Full);
+    let body = Formulation::BodyForce;
+    let (p_proj, p_body, p_full) = (spheres(PROJECTED), spheres(body), spheres(full));
+    let (e_body, e_full) = (equivalent(body), equivalent(full));
+    let d_proj = p_proj / p_body - 1.0;
+    let d_full = p_full / p_body - 1.0;
+    let (o_body, o_full) = (p_body / e_body - 1.0, p_full / e_full - 1.0);
+    eprintln!(
+        "body-force pair {p_body:.4} (equivalent {e_body:.4}, {:+.2} %), full-density pair \
+         {p_full:.4} ({:+.2} % vs body force; equivalent {e_full:.4}, {:+.2} %), projected pair \
+         {p_proj:.4} ({:+.2} % vs body force) [pi w R/2]",
+        100.0 * o_body,
+        100.0 * d_full,
+        100.0 * o_full,
+        100.0 * d_proj
+    );
+    assert!(d_full.abs() < 0.02, "full vs body-force pair: {d_full}");
     assert!(
-        d_single > 0.0 && d_single < 0.02,
-        "vs equivalent: {d_single}"
+        d_proj.abs() < 0.03,
+        "projected vs body-force pair: {d_proj}"
+    );
+    assert!(
+        o_body > 0.0 && o_body < 0.06,
+        "body-force pair vs equivalent: {o_body}"
+    );
+    assert!(
+        o_full > 0.0 && o_full < 0.06,
+        "full pair vs equivalent: {o_full}"
     );
 }
