@@ -40,8 +40,10 @@
 //! **What is neglected.** (1) As against a rigid neighbour, the lumping drops the through-
 //! thickness strain of body k's interaction layer. (2) There is no potential: even the full
 //! density, which is the variation of `int_Omega_k T dv` with respect to body k's nodes (the
-//! divergence theorem), would in its exact variation with respect to body l's nodes be a volume
-//! integral over body k (`int T'(r) dr/dq_l dv`). The lumped reaction above has the same
+//! divergence theorem, when the edges close body k's boundary or the rest of it lies beyond the
+//! cutoff; checked by finite differences in `tests/continuum/pair_surface.rs`), would in its
+//! exact variation with respect to body l's nodes be a volume integral over body k
+//! (`int T'(r) dr/dq_l dv`). The lumped reaction above has the same
 //! resultant (translation invariance) but is distributed by the surface point's projection, so the
 //! residual is not a gradient and the consistent tangent (w.r.t. the dofs of both bodies) is
 //! unsymmetric. (3) Body l carries no integral of its own: the interaction is counted once, as in

@@ -1,16 +1,18 @@
 //! The surface-traction CGCM against a deformable neighbour (`cgcm::continuum::pair_surface`):
-//! FD check of its tangent w.r.t. both bodies, its residual against the rigid-neighbour surface
+//! FD check of its tangent w.r.t. both bodies, of its full-density residual against the gradient
+//! of body k's current-volume energy, its residual against the rigid-neighbour surface
 //! formulation on a straight neighbour, force and moment balance, and two equal spheres against
 //! the body-force pair and the equivalent single sphere (R / 2, E* / 2) on a rigid flat.
 
 use super::common::{residual, residual_tangent, tangent_fd_error, Rng};
 use cgcm::continuum::adhesion::AdhesionSettings;
 use cgcm::continuum::mesh::QuadMesh;
+use cgcm::continuum::neighbour::energy_density;
 use cgcm::continuum::pair::PairSettings;
 use cgcm::continuum::pair_surface::SurfacePairAdhesion;
 use cgcm::continuum::path::{follow_displacement, PathSettings};
 use cgcm::continuum::scenario::{Formulation, SphereOnFlat, SpherePair};
-use cgcm::continuum::solid::Analysis;
+use cgcm::continuum::solid::{quad_points, Analysis};
 use cgcm::continuum::{NeoHookean, RigidNeighbour, SurfaceAdhesion, SurfaceDensity};
 use cgcm::model::Effect;
 use cgcm::potential::HamakerLaw;
@@ -243,6 +245,96 @@ fn pair_surface_residual_matches_rigid_flat_surface_formulation() {
                     "{tag}: {total_k} vs {total_l}"
                 );
             }
+        }
+    }
+}
+
+/// The closed boundary of a rectangle mesh as edges (`order + 1` nodes), counterclockwise (the
+/// body on the left): bottom, right, top, left.
+fn boundary_edges(mesh: &QuadMesh) -> Vec<Vec<usize>> {
+    let (ni, nj, p) = (mesh.ni, mesh.nj, mesh.order);
+    let mut loop_nodes: Vec<usize> = (0..ni).map(|i| mesh.node(i, 0)).collect();
+    loop_nodes.extend((1..nj).map(|j| mesh.node(ni - 1, j)));
+    loop_nodes.extend((0..ni - 1).rev().map(|i| mesh.node(i, nj - 1)));
+    loop_nodes.extend((0..nj - 1).rev().map(|j| mesh.node(0, j)));
+    (0..(loop_nodes.len() - 1) / p)
+        .map(|e| loop_nodes[p * e..=p * e + p].to_vec())
+        .collect()
+}
+
+/// Goal: the full density is the variation of `int_Omega_k T dv` over body k's current volume
+/// (module docs of `adhesion`: the divergence theorem), so over the closed boundary of body k its
+/// residual on k's nodes is the gradient of that volume integral. Setup: the perturbed block
+/// (only its nodes move; Q4 and Q9, plane strain and axisymmetric) over the straight polyline
+/// y = 0 (body l, fixed), all boundary edges with GV = 20 Gauss points. Reference: central
+/// differences (h = 1e-15 m) of `int T(y) dv` over the current elements, GV x GV Gauss points (T
+/// is analytic on each element, its singularity y = 0 about one element height away, so both
+/// rules converge geometrically; measured errors <= 3.8e-10 at 20 points, while 12 points left
+/// 1.3e-8 for Q9, whose perturbed mid nodes bring the singularity of the map closer). Tolerance
+/// 1e-8 of the largest nodal force (FD round-off 1e-16 r0 / h ~ 3e-11, plus the quadrature).
+#[test]
+fn pair_surface_full_density_residual_is_the_volume_energy_gradient() {
+    const GV: usize = 20;
+    for order in [1, 2] {
+        for (analysis, dx) in analyses() {
+            let line: Vec<Vector2<f64>> = (0..=40)
+                .map(|k| Vector2::new(5e-9 - 0.25e-9 * k as f64 + dx, 0.0))
+                .collect();
+            let (nodes, mesh, surface) = block_and(order, dx, line);
+            let n = 3 * nodes.len();
+            let nk = mesh.nodes.len();
+            let mut rng = Rng(17);
+            let u: Vec<f64> = (0..n)
+                .map(|i| {
+                    if i % 3 == 2 || i / 3 >= nk {
+                        0.0
+                    } else {
+                        0.03e-9 * rng.sym()
+                    }
+                })
+                .collect();
+            let eff = SurfacePairAdhesion::new(
+                settings(GV),
+                SurfaceDensity::Full,
+                analysis,
+                order,
+                &nodes,
+                boundary_edges(&mesh),
+                &surface,
+            )
+            .unwrap();
+            let r = residual(&eff, n, &u);
+            let energy = |u: &[f64]| -> f64 {
+                mesh.elements
+                    .iter()
+                    .map(|c| {
+                        let xe: Vec<Vector2<f64>> = c
+                            .iter()
+                            .map(|&a| nodes[a] + Vector2::new(u[3 * a], u[3 * a + 1]))
+                            .collect();
+                        quad_points(order, &xe, GV, &analysis)
+                            .iter()
+                            .map(|q| {
+                                energy_density(&LAW, q.x0.y, f64::INFINITY, false)[0] * q.weight
+                            })
+                            .sum::<f64>()
+                    })
+                    .sum()
+            };
+            let fmax = (0..nk)
+                .flat_map(|a| [r[3 * a], r[3 * a + 1]])
+                .fold(0.0f64, |m, v| m.max(v.abs()));
+            let h = 1e-15;
+            let mut err = 0.0f64;
+            for j in (0..3 * nk).filter(|j| j % 3 != 2) {
+                let (mut up, mut um) = (u.clone(), u.clone());
+                up[j] += h;
+                um[j] -= h;
+                let fd = (energy(&up) - energy(&um)) / (2.0 * h);
+                err = err.max((fd - r[j]).abs() / fmax);
+            }
+            eprintln!("order {order} {analysis:?}: residual vs volume-energy FD {err:.2e}");
+            assert!(err < 1e-8, "order {order} {analysis:?}: {err:.3e}");
         }
     }
 }
