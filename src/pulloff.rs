@@ -8,10 +8,11 @@
 //! with `zeta = 5 %` of the first mode from a modal analysis (paper Sec. 5). The run continues past
 //! jump-off to the end displacement (Fig. 3a shows the curve to 250 nm).
 //!
-//! Jump-off is data: [`PullOffCurve::analyse`] finds `P_max`, the displacement where it occurs and
-//! the jump-off displacement `u_jump`, defined as the first pull displacement at which the lowest
-//! point of the pad is farther than [`DETACHED_GAP_R0`] `r0` from the substrate (the traction there
-//! is below 5 % of its maximum), i.e. the last adhering point has let go.
+//! Jump-off is data: [`PullOffCurve::analyse`] finds `P_max` (the largest reaction before jump-off),
+//! the displacement where it occurs and the jump-off displacement `u_jump`, defined as the first
+//! pull displacement at which the lowest point of the pad is farther than [`DETACHED_GAP_R0`] `r0`
+//! from the substrate (the traction there is below 5 % of its maximum), i.e. the last adhering point
+//! has let go.
 
 use crate::adhesion::{
     AdhesionLineLoad, FlatSubstrate, LineLoadElement, LineLoadQuadrature, MomentTreatment,
@@ -158,7 +159,10 @@ pub struct PullOffCurve {
 /// Headline numbers of a pull-off curve.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct PullOffAnalysis {
-    /// Maximum pull-off force [N].
+    /// Maximum pull-off force [N]: the largest reaction before jump-off (over the whole run if the
+    /// pad never detached). The free spatula's ringing after release can swing the reaction higher
+    /// (measured: 37.2 nN 0.16 nm after release against an adhesive peak of 20.8 nN with a finer
+    /// pad mesh), which is not adhesion.
     pub p_max: f64,
     /// Pull displacement at P_max [m].
     pub u_at_p_max: f64,
@@ -169,18 +173,22 @@ pub struct PullOffAnalysis {
 impl PullOffCurve {
     /// P_max, where it is, and the jump-off displacement (see the module docs).
     pub fn analyse(&self, law: &HamakerLaw) -> PullOffAnalysis {
+        let jump = self
+            .samples
+            .iter()
+            .position(|s| s.min_gap > DETACHED_GAP_R0 * law.r0);
+        let u_jump = jump.map_or(f64::NAN, |i| self.samples[i].u);
+        let attached = match jump {
+            Some(i) if i > 0 => &self.samples[..i],
+            _ => &self.samples[..],
+        };
         let (mut p_max, mut u_at) = (f64::NEG_INFINITY, f64::NAN);
-        for s in &self.samples {
+        for s in attached {
             if s.p > p_max {
                 p_max = s.p;
                 u_at = s.u;
             }
         }
-        let u_jump = self
-            .samples
-            .iter()
-            .find(|s| s.min_gap > DETACHED_GAP_R0 * law.r0)
-            .map_or(f64::NAN, |s| s.u);
         PullOffAnalysis {
             p_max,
             u_at_p_max: u_at,
