@@ -376,7 +376,7 @@ fn sphere_on_flat_scene_runs_and_matches_the_library_pulloff() {
         analysis: cgcm::continuum::solid::Analysis::Axisymmetric,
         formulation: Formulation::BodyForce,
         order: 1,
-        fine_extent: (1.5 * a0).max((4e-18f64 * r).sqrt()),
+        fine_extent: (1.5 * a0).max((4e-9f64 * r).sqrt()),
         fine_size: 0.25e-9,
         depth: 5e-9,
         psi_max: 1.0,

@@ -630,6 +630,7 @@ const CONTINUUM_CASES: &[Case] = &[
     Case("negative fine extent", CONTINUUM, &[("continuum.fine_extent", Some("-1e-9"))], "continuum.fine_extent", "-0.000000001", "finite positive number [m]"),
     Case("fine extent below mesh size", CONTINUUM, &[("continuum.fine_extent", Some("0.1e-9"))], "continuum.fine_extent", "0.0000000001", "at least mesh_size"),
     Case("fine extent beyond the cap", CONTINUUM, &[("continuum.fine_extent", Some("20e-9"))], "continuum.fine_extent", "0.00000002", "below the cap's arc"),
+    Case("default fine extent beyond the cap", CONTINUUM, &[("continuum.psi_max", Some("0.5"))], "continuum.fine_extent", "0.0000000063", "psi_max R (5e-9 m) (this is the default"),
     Case("zero depth", CONTINUUM, &[("continuum.depth", Some("0.0"))], "continuum.depth", "0", "finite positive number [m]"),
     Case("depth within four layers", CONTINUUM, &[("continuum.depth", Some("1e-9"))], "continuum.depth", "0.000000001", "four fine layers"),
     Case("depth beyond the radius", CONTINUUM, &[("continuum.depth", Some("10e-9"))], "continuum.depth", "0.00000001", "below the radius"),
@@ -732,7 +733,7 @@ fn continuum_scene_maps_onto_sphere_on_flat() {
     let es = 200e9 / (1.0 - 0.04);
     let w = law.work_of_adhesion();
     let a0 = (9.0 * std::f64::consts::PI * w * 1e-16 / (2.0 * es)).cbrt();
-    let fe = (1.5 * a0).max((4e-18f64 * 10e-9).sqrt());
+    let fe = (1.5 * a0).max((4e-9f64 * 10e-9).sqrt());
     assert!((s.fine_extent / fe - 1.0).abs() < 1e-12);
     // the element estimate of the mesh-size rule against the built mesh (the rule's guard is
     // meant to be within a factor 2)

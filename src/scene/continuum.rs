@@ -314,7 +314,7 @@ impl ContinuumScene {
         let c = &mut s.continuum;
         let law = self.continuum.law();
         c.order.get_or_insert(1);
-        let fe = (1.5 * self.continuum.jkr_contact_radius()).max((4e-18 * c.radius).sqrt());
+        let fe = (1.5 * self.continuum.jkr_contact_radius()).max((4e-9 * c.radius).sqrt());
         c.fine_extent.get_or_insert(fe);
         c.psi_max.get_or_insert(1.0);
         c.growth.get_or_insert(1.2);
@@ -389,11 +389,17 @@ impl ContinuumScene {
             require_positive(&f("fine_extent"), fe, "m")?;
         }
         let fe = rc.fine_extent.expect("resolved");
+        // a default fine extent (computed from R, E*, w) that breaks a rule says so
+        let default = if c.fine_extent.is_none() {
+            " (this is the default max(1.5 a0, sqrt(4 R nm)); give fine_extent)"
+        } else {
+            ""
+        };
         if fe < c.mesh_size {
             return Err(Error::invalid(
                 f("fine_extent"),
                 fe,
-                format!("must be at least mesh_size ({:e} m)", c.mesh_size),
+                format!("must be at least mesh_size ({:e} m){default}", c.mesh_size),
             ));
         }
         if fe >= psi_max * c.radius {
@@ -401,7 +407,7 @@ impl ContinuumScene {
                 f("fine_extent"),
                 fe,
                 format!(
-                    "must be below the cap's arc psi_max R ({:e} m)",
+                    "must be below the cap's arc psi_max R ({:e} m){default}",
                     psi_max * c.radius
                 ),
             ));
