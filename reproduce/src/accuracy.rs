@@ -1239,30 +1239,25 @@ pub fn seta_adhesive_peak(result: &SetaPullOffResult) -> (f64, f64) {
 
 /// What the seta study shows (kept with the code that measured it).
 const SETA_NOTE: &str = "
-- **Data**: run at commit 8830819 with the law fitted to the fig3 data committed then; commit
-  f0b5a54 regenerated fig3 after the wall check and refitted fig5's law (RMS 1.04 -> 1.77 % of
-  P_max), so these seta numbers are of the previous law until `accuracy` is re-run (the spatula
-  study is not affected: it does not read fig3).
-- **The seta mesh is converged at the figures' fidelity**: at a fixed 20 nm step, stalk 8 / branch 2
-  elements (the default) and 16 / 4 and 32 / 8 agree within 1e-5 at 0.1 m/s and 1.2e-3 at 1 m/s;
-  the half mesh (4 / 1) is off by 1.6 % and 0.4 %.
-- **At 1 m/s the step converges**: P_max 1.7493, 1.7421, 1.7333, 1.7321, 1.7322 uN at steps 80, 40,
-  20, 10, 5 nm (first order, then below 1e-4); the reference's estimated error is 2.4e-3 %, and the
-  figures' setting is within 0.08 %.
-- **At 0.1 m/s P_max scatters with the step without converging**: 1.0046, 1.0440, 1.0562, 1.0289,
-  1.0441 uN at steps 80 ... 5 nm, with the peak at the same place (u = 6.09 ... 6.11 um for steps
-  of 40 nm and below). The ladder is not asymptotic, so the reference is the finest run with the
-  last difference (2.1 %) as its error: the figures' seta P_max at 0.1 m/s is good to about 2 %,
-  and this study cannot tell more. What the peak is (`reproduce/examples/seta_probe.rs`, steps
-  80, 40, 30, 20, 15, 10, 7, 5 nm): at it 10 of the 16 tips are attached, 6 having let go since
-  u = 4.28 ... 4.32 um, and the tip count does not change in the steps around it, while P falls by
-  up to 25 % in the next step (1.0718 -> 0.8047 uN at 30 nm): the peak is a crest of the stalk's
-  ringing after the earlier tip releases. The sum of the tip forces (P less inertia and damping)
-  scatters as much (its largest value 1.003, 1.018, 1.073, 1.030, 1.059 uN at 80 ... 5 nm, against
-  1.8035, 1.8082, 1.8083, 1.8083 uN at 40 ... 5 nm at 1 m/s), so the tips' own state depends on the
-  step sequence (the release times move by up to 1 %, u_first_detach = 4.28 ... 4.32 um), not only
-  the sampling of the reaction. A converged seta P_max at 0.1 m/s needs the release sequence and
-  the ringing resolved (much smaller steps, or a step control on the tip events); not done here.
+- **Data**: run after f0b5a54 (fig3 regenerated after the wall check, fig5's law refitted to it),
+  i.e. with the law the figures use now.
+- **At 1 m/s mesh and step converge**: at a fixed 20 nm step, stalk 4 / 8 (default) / 16 / 32
+  elements give P_max 1.7379, 1.7333, 1.7313, 1.7313 uN (the default is 0.11 % from the finest
+  mesh); at the default mesh the steps 80, 40, 20, 10, 5 nm give 1.7493, 1.7421, 1.7333, 1.7321,
+  1.7322 uN (first order, then below 1e-4); the figures' setting is within 0.08 % of the reference.
+- **At 0.1 m/s P_max scatters with mesh and step without converging**: at 20 nm, stalk 4 / 8 / 16 /
+  32 give 1.0443, 1.0563, 1.0356, 1.0709 uN; at the default mesh the steps 80 ... 5 nm give 1.0394,
+  1.0440, 1.0563, 1.0291, 1.0441 uN, with the peak at the same place (u = 6.09 ... 6.11 um for
+  steps of 40 nm and below). The ladder is not asymptotic, so the reference is the finest run with
+  the last difference (2.1 %) as its error: the figures' seta P_max at 0.1 m/s is good to about
+  2-3 %, and this study cannot tell more. What the peak is (`reproduce/examples/seta_probe.rs`):
+  at it 10 of the 16 tips are attached, 6 having let go since u = 4.28 ... 4.32 um, and the tip
+  count does not change in the steps around it, while P falls by up to 25 % in the next step: the
+  peak is a crest of the stalk's ringing after the earlier tip releases. The sum of the tip forces
+  (P less inertia and damping) scatters as much, so the tips' own state depends on the step
+  sequence (the release times move by up to 1 %), not only the sampling of the reaction. A
+  converged seta P_max at 0.1 m/s needs the release sequence and the ringing resolved (much
+  smaller steps, or a step control on the tip events); not done here.
 ";
 
 /// One row of `seta_runs.csv`.
