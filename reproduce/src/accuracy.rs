@@ -1047,8 +1047,8 @@ const RECOMMENDATION_NOTE: &str = "
 What the study shows (full study, numbers from `runs.csv`; run at commit 8830819 in 446 s wall
 with 2 jobs, on the loaded machine):
 
-- **P_max is the adhesive peak** (the largest reaction before jump-off). The whole-run maximum that
-  `PullOffAnalysis` reports can also contain a swing of the released spatula: in the same study run
+- **P_max is the adhesive peak** (the largest reaction before jump-off). The whole-run maximum (what
+  `PullOffAnalysis` reported until this study; it now reports the adhesive peak too) can contain a swing of the released spatula: in the same study run
   at commit 57aecfe, before the dynamics' wall-clearance check (commit dcadaa2), three runs at
   0.1 m/s had it after jump-off and above the peak (`p80n10s16`: 37.2 nN at u = 190.91 nm, 0.16 nm
   after jump-off, the pad already 91.6 nm from the wall; `adaptive3/1`: 55.0 nN; `gauss4`:
