@@ -196,6 +196,38 @@ impl BodyForceAdhesion {
     }
 }
 
+/// Element contribution `(dofs, energy, fe, ke)` of a CGCM effect that evaluates element by element.
+pub(crate) type ElementOut<'o> = dyn FnMut(&[usize], f64, &[f64], Option<&[f64]>) + 'o;
+
+/// `Effect::assemble` of an element-by-element CGCM effect (body force in 2-D, 3-D and against a
+/// deformable body): scatter every contribution into the residual and, when asked, the matrix.
+pub(crate) fn assemble_elements(
+    r: &mut [f64],
+    k: Option<&mut MatrixSink>,
+    evaluate: impl FnOnce(&mut ElementOut, bool) -> Result<()>,
+) -> Result<()> {
+    let with_k = k.is_some();
+    let mut sink = k;
+    let mut out = |dofs: &[usize], _: f64, fe: &[f64], ke: Option<&[f64]>| {
+        for (i, &d) in dofs.iter().enumerate() {
+            r[d] += fe[i];
+        }
+        if let (Some(sk), Some(ke)) = (sink.as_deref_mut(), ke) {
+            sk.add_block(dofs, ke);
+        }
+    };
+    evaluate(&mut out, with_k)
+}
+
+/// `Effect::energy` of an element-by-element CGCM effect: the sum of the element energies.
+pub(crate) fn adhesion_energy(
+    evaluate: impl FnOnce(&mut ElementOut) -> Result<()>,
+) -> Option<(EnergyKind, f64)> {
+    let mut w = 0.0;
+    evaluate(&mut |_, e, _, _| w += e).ok()?;
+    Some((EnergyKind::Adhesion, w))
+}
+
 impl Effect for BodyForceAdhesion {
     fn name(&self) -> &str {
         "adhesion_body_force"
@@ -206,26 +238,11 @@ impl Effect for BodyForceAdhesion {
     }
 
     fn assemble(&self, s: &State, r: &mut [f64], k: Option<&mut MatrixSink>) -> Result<()> {
-        let with_k = k.is_some();
-        let mut sink = k;
-        self.evaluate(
-            s,
-            |dofs, _, fe, ke| {
-                for (i, &d) in dofs.iter().enumerate() {
-                    r[d] += fe[i];
-                }
-                if let (Some(sk), Some(ke)) = (sink.as_deref_mut(), ke) {
-                    sk.add_block(dofs, ke);
-                }
-            },
-            with_k,
-        )
+        assemble_elements(r, k, |out, with_k| self.evaluate(s, out, with_k))
     }
 
     fn energy(&self, s: &State) -> Option<(EnergyKind, f64)> {
-        let mut w = 0.0;
-        self.evaluate(s, |_, e, _, _| w += e, false).ok()?;
-        Some((EnergyKind::Adhesion, w))
+        adhesion_energy(|out| self.evaluate(s, out, false))
     }
 
     fn active_count(&self) -> Option<usize> {

@@ -388,26 +388,11 @@ impl Effect for DeformablePairAdhesion {
     }
 
     fn assemble(&self, s: &State, r: &mut [f64], k: Option<&mut MatrixSink>) -> Result<()> {
-        let with_k = k.is_some();
-        let mut sink = k;
-        self.evaluate(
-            s,
-            |dofs, _, fe, ke| {
-                for (i, &d) in dofs.iter().enumerate() {
-                    r[d] += fe[i];
-                }
-                if let (Some(sk), Some(ke)) = (sink.as_deref_mut(), ke) {
-                    sk.add_block(dofs, ke);
-                }
-            },
-            with_k,
-        )
+        super::adhesion::assemble_elements(r, k, |out, with_k| self.evaluate(s, out, with_k))
     }
 
     fn energy(&self, s: &State) -> Option<(EnergyKind, f64)> {
-        let mut w = 0.0;
-        self.evaluate(s, |_, e, _, _| w += e, false).ok()?;
-        Some((EnergyKind::Adhesion, w))
+        super::adhesion::adhesion_energy(|out| self.evaluate(s, out, false))
     }
 
     fn active_count(&self) -> Option<usize> {
