@@ -369,22 +369,37 @@ impl DeformablePairAdhesion {
     }
 }
 
+/// The coupling groups of a pair effect: for each own element (or edge) `conn` and each neighbour
+/// segment paired with it, the in-plane dofs of both (the fixed sparsity pattern of the pairing).
+pub(crate) fn pair_connectivity<C: AsRef<[usize]>, S: AsRef<[usize]>>(
+    own: &[C],
+    pairs: &[Vec<usize>],
+    segments: &[S],
+    groups: &mut Vec<Vec<usize>>,
+) {
+    for (conn, paired) in own.iter().zip(pairs) {
+        let mine: Vec<usize> = conn
+            .as_ref()
+            .iter()
+            .flat_map(|&a| [dof(a, 0), dof(a, 1)])
+            .collect();
+        for &s in paired {
+            let mut g = mine.clone();
+            for &a in segments[s].as_ref() {
+                g.extend([dof(a, 0), dof(a, 1)]);
+            }
+            groups.push(g);
+        }
+    }
+}
+
 impl Effect for DeformablePairAdhesion {
     fn name(&self) -> &str {
         "adhesion_deformable_pair"
     }
 
     fn connectivity(&self, groups: &mut Vec<Vec<usize>>) {
-        for (conn, pairs) in self.elements.iter().zip(&self.pairs) {
-            let own: Vec<usize> = conn.iter().flat_map(|&a| [dof(a, 0), dof(a, 1)]).collect();
-            for &s in pairs {
-                let mut g = own.clone();
-                for &a in &self.segments[s] {
-                    g.extend([dof(a, 0), dof(a, 1)]);
-                }
-                groups.push(g);
-            }
-        }
+        pair_connectivity(&self.elements, &self.pairs, &self.segments, groups);
     }
 
     fn assemble(&self, s: &State, r: &mut [f64], k: Option<&mut MatrixSink>) -> Result<()> {

@@ -181,16 +181,7 @@ impl Effect for SurfacePairAdhesion {
     }
 
     fn connectivity(&self, groups: &mut Vec<Vec<usize>>) {
-        for (conn, pairs) in self.edges.iter().zip(&self.pairs) {
-            let own: Vec<usize> = conn.iter().flat_map(|&a| [dof(a, 0), dof(a, 1)]).collect();
-            for &s in pairs {
-                let mut g = own.clone();
-                for &a in &self.segments[s] {
-                    g.extend([dof(a, 0), dof(a, 1)]);
-                }
-                groups.push(g);
-            }
-        }
+        super::pair::pair_connectivity(&self.edges, &self.pairs, &self.segments, groups);
     }
 
     fn assemble(&self, s: &State, r: &mut [f64], k: Option<&mut MatrixSink>) -> Result<()> {
