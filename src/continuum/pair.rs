@@ -179,6 +179,26 @@ pub struct PairSettings {
     pub pairing_radius: f64,
 }
 
+impl PairSettings {
+    /// Check the settings (both pair effects call this): positive cutoff and pairing radius, the
+    /// pairing radius at least the cutoff, at least one Gauss point.
+    pub fn validate(&self) -> Result<()> {
+        crate::error::require_positive("pair.cutoff", self.cutoff, "m")?;
+        crate::error::require_positive("pair.pairing_radius", self.pairing_radius, "m")?;
+        if self.pairing_radius < self.cutoff {
+            return Err(Error::invalid(
+                "pair.pairing_radius",
+                self.pairing_radius,
+                "must be at least the cutoff",
+            ));
+        }
+        if self.gauss == 0 {
+            return Err(Error::invalid("pair.gauss", 0, "must be at least 1"));
+        }
+        Ok(())
+    }
+}
+
 /// Body force (paper eq. 3, 5) of the elements of body k against the current surface of a
 /// deformable body l (see module docs).
 #[derive(Debug)]
@@ -217,18 +237,7 @@ impl DeformablePairAdhesion {
         elements: Vec<Vec<usize>>,
         surface: &[usize],
     ) -> Result<Self> {
-        crate::error::require_positive("pair.cutoff", settings.cutoff, "m")?;
-        crate::error::require_positive("pair.pairing_radius", settings.pairing_radius, "m")?;
-        if settings.pairing_radius < settings.cutoff {
-            return Err(Error::invalid(
-                "pair.pairing_radius",
-                settings.pairing_radius,
-                "must be at least the cutoff",
-            ));
-        }
-        if settings.gauss == 0 {
-            return Err(Error::invalid("pair.gauss", 0, "must be at least 1"));
-        }
+        settings.validate()?;
         if surface.len() < 2 {
             return Err(Error::invalid(
                 "pair.surface",

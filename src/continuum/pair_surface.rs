@@ -113,18 +113,7 @@ impl SurfacePairAdhesion {
         edges: Vec<Vec<usize>>,
         surface: &[usize],
     ) -> Result<Self> {
-        crate::error::require_positive("pair.cutoff", settings.cutoff, "m")?;
-        crate::error::require_positive("pair.pairing_radius", settings.pairing_radius, "m")?;
-        if settings.pairing_radius < settings.cutoff {
-            return Err(Error::invalid(
-                "pair.pairing_radius",
-                settings.pairing_radius,
-                "must be at least the cutoff",
-            ));
-        }
-        if settings.gauss == 0 {
-            return Err(Error::invalid("pair.gauss", 0, "must be at least 1"));
-        }
+        settings.validate()?;
         if !(1..=2).contains(&order) {
             return Err(Error::invalid("pair.order", order, "must be 1 or 2"));
         }
