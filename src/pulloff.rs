@@ -56,6 +56,27 @@ pub struct PullOffSettings {
     pub dynamics: DynamicSettings,
     /// Pull displacements at which the deformed shape is recorded [m] (paper Fig. 2).
     pub snapshots: Vec<f64>,
+    /// Boundary conditions of the modal analysis whose first mode sets `c_s = 2 zeta / omega_1`.
+    #[serde(default)]
+    pub modal_support: ModalSupport,
+    /// End the run once the pad has detached and the pull has gone on by `ramp_distance` more
+    /// (for studies that need only P_max and u_jump; the figures run to `end_displacement`).
+    #[serde(default)]
+    pub stop_at_jump_off: bool,
+}
+
+/// The boundary conditions of the "linear modal analysis" (paper Sec. 5) whose first mode sets the
+/// damping. The paper does not say which it used; the choice is declared with the geometry
+/// (`figures/identify`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ModalSupport {
+    /// Shaft end clamped, the rest free, no adhesion: the modes of the spatula structure alone.
+    #[default]
+    PadFree,
+    /// Shaft end clamped and the model linearised about the adhered initial equilibrium, so the
+    /// adhesion's stiffness holds the pad: the modes of the spatula as it is when the pull starts.
+    Adhered,
 }
 
 impl Default for PullOffSettings {
@@ -91,6 +112,8 @@ impl Default for PullOffSettings {
                 ..DynamicSettings::default()
             },
             snapshots: vec![],
+            modal_support: ModalSupport::default(),
+            stop_at_jump_off: false,
         }
     }
 }
@@ -268,6 +291,10 @@ struct Recorder<'a> {
     snapshots: Vec<Snapshot>,
     progress: &'a mut dyn FnMut(f64),
     end: f64,
+    /// Stop this far past the first detached sample (None: run to the end).
+    stop_after_jump: Option<f64>,
+    detached_gap: f64,
+    u_detached: Option<f64>,
 }
 
 impl Recorder<'_> {
@@ -350,7 +377,79 @@ impl Observer for Recorder<'_> {
             self.snapshots.push(self.snapshot(model, u, target));
         }
         (self.progress)(u_pull / self.end);
-        Control::Continue
+        let gap = self.curve.last().map_or(0.0, |s| s.min_gap);
+        if self.u_detached.is_none() && gap > self.detached_gap {
+            self.u_detached = Some(u_pull);
+        }
+        match (self.stop_after_jump, self.u_detached) {
+            (Some(d), Some(u0)) if u_pull >= u0 + d => Control::Stop,
+            _ => Control::Continue,
+        }
+    }
+}
+
+/// The spatula model of a pull-off (rod and line load; shaft end held in x and rotation, its
+/// vertical motion the velocity ramp) in its initial static equilibrium, without mass or damping.
+pub struct AdheredSpatula {
+    /// The model.
+    pub model: Model,
+    /// The equilibrium displacements.
+    pub u0: Vec<f64>,
+    /// Newton iterations of the equilibrium.
+    pub initial_iterations: usize,
+}
+
+/// Build the pull-off model of `mesh` and solve its initial equilibrium: the pad adhering, the
+/// shaft end in place.
+pub fn adhered_equilibrium(
+    mesh: &SpatulaMesh,
+    settings: &PullOffSettings,
+) -> Result<AdheredSpatula> {
+    let constraints = vec![
+        Constraint {
+            dof: dof(mesh.top, 0),
+            motion: Motion::Fixed,
+        },
+        Constraint {
+            dof: dof(mesh.top, 1),
+            motion: settings.motion(),
+        },
+        Constraint {
+            dof: dof(mesh.top, 2),
+            motion: Motion::Fixed,
+        },
+    ];
+    let effects: Vec<Box<dyn Effect>> = vec![
+        Box::new(mesh.mesh.elastic_rod()),
+        Box::new(line_load_for(mesh, settings)?),
+    ];
+    let mut model = Model::new(mesh.mesh.nodes.clone(), effects, constraints)?;
+    let mut static_settings = StaticSettings {
+        steps: 1,
+        ..StaticSettings::default()
+    };
+    static_settings.newton.max_increment = Some(settings.max_newton_increment);
+    static_settings.newton.max_iterations = 100;
+    let equilibrium = solve_static(&mut model, None, &static_settings)?;
+    let last = equilibrium.last();
+    Ok(AdheredSpatula {
+        u0: last.u.clone(),
+        initial_iterations: last.newton.iterations,
+        model,
+    })
+}
+
+/// First angular frequency of the spatula under the modal boundary conditions of `settings`
+/// ([`ModalSupport`]) [rad/s].
+pub fn first_frequency_with(geometry: &SpatulaGeometry, settings: &PullOffSettings) -> Result<f64> {
+    match settings.modal_support {
+        ModalSupport::PadFree => first_frequency(geometry),
+        ModalSupport::Adhered => {
+            let mesh = geometry.build()?;
+            let AdheredSpatula { mut model, u0, .. } = adhered_equilibrium(&mesh, settings)?;
+            model.add_inertia();
+            Ok(modal_analysis(&model, &u0, 1)?.omega[0])
+        }
     }
 }
 
@@ -362,40 +461,19 @@ pub fn run_pulloff(
 ) -> Result<PullOffResult> {
     settings.validate()?;
     let mesh = geometry.build()?;
-    let omega1 = first_frequency(geometry)?;
-    let c_s = 2.0 * settings.damping_ratio / omega1;
-
+    let AdheredSpatula {
+        mut model,
+        u0,
+        initial_iterations,
+    } = adhered_equilibrium(&mesh, settings)?;
     let top_y = dof(mesh.top, 1);
     let motion = settings.motion();
-    let constraints = vec![
-        Constraint {
-            dof: dof(mesh.top, 0),
-            motion: Motion::Fixed,
-        },
-        Constraint { dof: top_y, motion },
-        Constraint {
-            dof: dof(mesh.top, 2),
-            motion: Motion::Fixed,
-        },
-    ];
-    let effects: Vec<Box<dyn Effect>> = vec![
-        Box::new(mesh.mesh.elastic_rod()),
-        Box::new(line_load_for(&mesh, settings)?),
-    ];
-    let mut model = Model::new(mesh.mesh.nodes.clone(), effects, constraints)?;
-
-    // The initial state: static equilibrium with the pad adhering and the shaft end in place.
-    let mut static_settings = StaticSettings {
-        steps: 1,
-        ..StaticSettings::default()
-    };
-    static_settings.newton.max_increment = Some(settings.max_newton_increment);
-    static_settings.newton.max_iterations = 100;
-    let equilibrium = solve_static(&mut model, None, &static_settings)?;
-    let u0 = equilibrium.last().u.clone();
-    let initial_iterations = equilibrium.last().newton.iterations;
-
     model.add_inertia();
+    let omega1 = match settings.modal_support {
+        ModalSupport::PadFree => first_frequency(geometry)?,
+        ModalSupport::Adhered => modal_analysis(&model, &u0, 1)?.omega[0],
+    };
+    let c_s = 2.0 * settings.damping_ratio / omega1;
     model.add_rayleigh_damping(0.0, c_s)?;
 
     let mut dynamics_settings = settings.dynamics.clone();
@@ -425,6 +503,9 @@ pub fn run_pulloff(
         snapshots: Vec::new(),
         progress,
         end: settings.end_displacement,
+        stop_after_jump: settings.stop_at_jump_off.then_some(settings.ramp_distance),
+        detached_gap: DETACHED_GAP_R0 * settings.law.r0,
+        u_detached: None,
     };
     let mut dynamics = Dynamics::new(&mut model, u0, dynamics_settings)?;
     let stats = dynamics.run(t_end, &output_times, &mut recorder)?;
@@ -444,15 +525,19 @@ pub fn run_pulloff(
 }
 
 /// The shaft thickness [m] that gives the spatula the first angular frequency `target` [rad/s]
-/// (paper Sec. 5: 1.61e8 rad/s), everything else as in `geometry`: a secant iteration on
-/// [`first_frequency`], which is close to linear in the thickness. Stops at a relative frequency
-/// error of 1e-6.
-pub fn calibrate_shaft_thickness(geometry: &SpatulaGeometry, target: f64) -> Result<f64> {
+/// (paper Sec. 5: 1.61e8 rad/s) under the modal boundary conditions of `settings`, everything else
+/// as in `geometry`: a secant iteration on [`first_frequency_with`], which is close to linear in
+/// the thickness. Stops at a relative frequency error of 1e-6.
+pub fn calibrate_shaft_thickness_with(
+    geometry: &SpatulaGeometry,
+    settings: &PullOffSettings,
+    target: f64,
+) -> Result<f64> {
     crate::error::require_positive("target omega_1", target, "rad/s")?;
     let omega = |h: f64| {
         let mut g = *geometry;
         g.shaft_thickness = h;
-        first_frequency(&g)
+        first_frequency_with(&g, settings)
     };
     let (mut h0, mut h1) = (geometry.shaft_thickness, 1.1 * geometry.shaft_thickness);
     let (mut f0, mut f1) = (omega(h0)? - target, omega(h1)? - target);
@@ -471,4 +556,14 @@ pub fn calibrate_shaft_thickness(geometry: &SpatulaGeometry, target: f64) -> Res
         target,
         "the shaft-thickness calibration did not converge in 30 secant steps",
     ))
+}
+
+/// [`calibrate_shaft_thickness_with`] under the pad-free modal boundary conditions (shaft end
+/// clamped, no adhesion), those of the thick-neck variant.
+pub fn calibrate_shaft_thickness(geometry: &SpatulaGeometry, target: f64) -> Result<f64> {
+    let settings = PullOffSettings {
+        modal_support: ModalSupport::PadFree,
+        ..PullOffSettings::default()
+    };
+    calibrate_shaft_thickness_with(geometry, &settings, target)
 }

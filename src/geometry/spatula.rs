@@ -34,24 +34,39 @@ use crate::rod::{Material, SectionProfile, SectionShape};
 use crate::{Error, Result};
 use nalgebra::Vector2;
 
-/// Parameters of the planar spatula model (SI units). See the module docs for their provenance.
+/// Parameters of the planar spatula model (SI units): three straight parts (shaft, neck, pad), each
+/// with a rectangular section whose out-of-plane width and in-plane thickness vary linearly along
+/// the part, so that width and thickness are piecewise linear in arc length along the whole
+/// spatula (with a jump allowed where two parts meet). See the module docs for the two named
+/// variants and the provenance of every value.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SpatulaGeometry {
-    /// Out-of-plane width of every section [m].
-    pub width: f64,
     /// Pad length along the substrate [m].
     pub pad_length: f64,
     /// Pad thickness at the heel (junction with the neck) [m].
     pub pad_thickness_heel: f64,
     /// Pad thickness at the tip [m].
     pub pad_thickness_tip: f64,
-    /// Neck length (tapered transition from shaft to pad) [m].
+    /// Pad out-of-plane width at the heel [m].
+    pub pad_width_heel: f64,
+    /// Pad out-of-plane width at the tip [m].
+    pub pad_width_tip: f64,
+    /// Neck length (the part between the shaft and the pad's heel) [m].
     pub neck_length: f64,
+    /// Neck thickness where it meets the shaft [m]; it varies linearly to the pad's heel
+    /// thickness (the neck ends in the pad's heel section, so no corner of it starts inside the
+    /// substrate).
+    pub neck_thickness_top: f64,
+    /// Neck out-of-plane width where it meets the shaft [m]; it varies linearly to the pad's heel
+    /// width.
+    pub neck_width_top: f64,
     /// Shaft length [m].
     pub shaft_length: f64,
-    /// Shaft thickness [m].
+    /// Shaft thickness (in plane) [m].
     pub shaft_thickness: f64,
+    /// Shaft out-of-plane width [m].
+    pub shaft_width: f64,
     /// Angle of shaft and neck to the substrate [rad].
     pub shaft_angle: f64,
     /// Initial gap of the pad's lower surface [m] (the equilibrium gap is solved from here).
@@ -68,28 +83,48 @@ pub struct SpatulaGeometry {
     pub order: usize,
 }
 
-/// Shaft angle to the substrate [deg], calibrated on one further paper number: the jump-off
+/// Shaft angle to the substrate [deg] of the thick-neck variant, calibrated on the jump-off
 /// displacement at v = 0.1 m/s, 191-195 nm (paper Fig. 2). Runs at 30, 33, 36 and 45 deg gave
 /// u_jump = 197.7, 193.9, 189.9 and 177.6 nm; 33 deg lies in the paper's interval.
 pub const CALIBRATED_SHAFT_ANGLE_DEG: f64 = 33.0;
 
-/// Shaft thickness calibrated so that omega_1 = 1.61e8 rad/s (paper Sec. 5) with the modal
-/// boundary conditions of the module docs, at the default mesh; see [`crate::pulloff::calibrate_shaft_thickness`]
-/// and the test that re-runs the calibration.
+/// Shaft thickness of the thick-neck variant, calibrated so that omega_1 = 1.61e8 rad/s (paper
+/// Sec. 5) with the shaft end clamped and the pad free (no adhesion), at the default mesh; see
+/// [`crate::pulloff::calibrate_shaft_thickness`] and the test that re-runs the calibration.
 pub const CALIBRATED_SHAFT_THICKNESS: f64 = 88e-9;
 
+/// The equilibrium gap of the paper's law, 15^(-1/6) r0 (derived: the zero of eq. 12).
+fn equilibrium_gap() -> f64 {
+    crate::potential::HamakerLaw::PAPER.r0 * 15f64.powf(-1.0 / 6.0)
+}
+
 impl Default for SpatulaGeometry {
+    /// The identified tape-neck spatula ([`SpatulaGeometry::tape_neck`]).
     fn default() -> Self {
+        SpatulaGeometry::tape_neck()
+    }
+}
+
+impl SpatulaGeometry {
+    /// The thick-neck spatula of the earlier figures: a 200 nm wide rod throughout, a neck tapering
+    /// from the 88 nm shaft to the 10 nm pad heel, a 200 nm pad tapering 10 -> 5 nm. Its P(u) peaks
+    /// when the heel starts to peel and falls to a peeling plateau, unlike the paper's Fig. 3; it
+    /// is kept as the named comparison variant (`figures/spatula_variants`).
+    pub fn thick_neck() -> Self {
         SpatulaGeometry {
-            width: 200e-9,
             pad_length: 200e-9,
             pad_thickness_heel: 10e-9,
             pad_thickness_tip: 5e-9,
+            pad_width_heel: 200e-9,
+            pad_width_tip: 200e-9,
             neck_length: 100e-9,
+            neck_thickness_top: CALIBRATED_SHAFT_THICKNESS,
+            neck_width_top: 200e-9,
             shaft_length: 800e-9,
             shaft_thickness: CALIBRATED_SHAFT_THICKNESS,
+            shaft_width: 200e-9,
             shaft_angle: CALIBRATED_SHAFT_ANGLE_DEG.to_radians(),
-            initial_gap: crate::potential::HamakerLaw::PAPER.r0 * 15f64.powf(-1.0 / 6.0),
+            initial_gap: equilibrium_gap(),
             material: Material::PAPER,
             pad_elements: 40,
             neck_elements: 10,
@@ -97,7 +132,73 @@ impl Default for SpatulaGeometry {
             order: 2,
         }
     }
+
+    /// The tape-neck spatula: a thin neck of the pad's thickness joins the shaft to a pad that
+    /// widens towards its tip. The values are those identified by `reproduce --bin identify`
+    /// (see the module docs for which were identified and which chosen).
+    pub fn tape_neck() -> Self {
+        SpatulaGeometry {
+            pad_length: TAPE_NECK.pad_length,
+            pad_thickness_heel: TAPE_NECK.thickness,
+            pad_thickness_tip: TAPE_NECK.thickness,
+            pad_width_heel: TAPE_NECK.width_scale * TAPE_PAD_WIDTH_HEEL,
+            pad_width_tip: TAPE_NECK.width_scale * TAPE_PAD_WIDTH_HEEL * TAPE_PAD_WIDTH_RATIO,
+            neck_length: 100e-9,
+            neck_thickness_top: TAPE_NECK.thickness,
+            neck_width_top: 100e-9,
+            shaft_length: 800e-9,
+            shaft_thickness: 100e-9,
+            shaft_width: 100e-9,
+            shaft_angle: 33f64.to_radians(),
+            initial_gap: equilibrium_gap(),
+            material: Material::PAPER,
+            pad_elements: 40,
+            neck_elements: 10,
+            shaft_elements: 16,
+            order: 2,
+        }
+    }
+
+    /// This geometry with the tape-neck parameters of `p` (tape thickness of neck and pad, pad
+    /// length, pad width scale; the width ratio tip/heel kept).
+    pub fn with_tape(mut self, p: IdentifiedSpatula) -> Self {
+        let ratio = self.pad_width_tip / self.pad_width_heel;
+        self.pad_thickness_heel = p.thickness;
+        self.pad_thickness_tip = p.thickness;
+        self.neck_thickness_top = p.thickness;
+        self.pad_length = p.pad_length;
+        self.pad_width_heel = p.width_scale * TAPE_PAD_WIDTH_HEEL;
+        self.pad_width_tip = self.pad_width_heel * ratio;
+        self
+    }
 }
+
+/// The identified parameters of the tape-neck spatula: the three that `reproduce --bin identify`
+/// fits to the declared targets (`figures/identify`).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct IdentifiedSpatula {
+    /// Thickness of the tape-like neck and the pad [m] (identified on omega_1).
+    pub thickness: f64,
+    /// Pad length [m] (identified on u_jump at 0.1 m/s).
+    pub pad_length: f64,
+    /// Pad width scale: the heel is `width_scale` x 50 nm wide (identified on P_max at 0.01 m/s).
+    pub width_scale: f64,
+}
+
+/// Pad width at the heel of the tape-neck spatula at `width_scale` = 1 [m] (chosen).
+pub const TAPE_PAD_WIDTH_HEEL: f64 = 50e-9;
+
+/// Ratio of the pad's width at its tip to that at its heel in the tape-neck spatula (chosen: the
+/// spatula pad widens from its stalk to a tip of about 200 nm, literature; its sensitivity is in
+/// `figures/identify`).
+pub const TAPE_PAD_WIDTH_RATIO: f64 = 4.6;
+
+/// The tape-neck spatula's identified values (`figures/identify/identified.json`).
+pub const TAPE_NECK: IdentifiedSpatula = IdentifiedSpatula {
+    thickness: 9.2034e-9,
+    pad_length: 132.36e-9,
+    width_scale: 1.0304,
+};
 
 /// The meshed spatula and the nodes a pull-off needs.
 #[derive(Debug, Clone)]
@@ -116,14 +217,22 @@ impl SpatulaGeometry {
     /// Check every parameter.
     pub fn validate(&self) -> Result<()> {
         use crate::error::require_positive as pos;
-        pos("spatula.width", self.width, "m")?;
-        pos("spatula.pad_length", self.pad_length, "m")?;
-        pos("spatula.pad_thickness_heel", self.pad_thickness_heel, "m")?;
-        pos("spatula.pad_thickness_tip", self.pad_thickness_tip, "m")?;
-        pos("spatula.neck_length", self.neck_length, "m")?;
-        pos("spatula.shaft_length", self.shaft_length, "m")?;
-        pos("spatula.shaft_thickness", self.shaft_thickness, "m")?;
-        pos("spatula.initial_gap", self.initial_gap, "m")?;
+        for (name, v) in [
+            ("spatula.pad_length", self.pad_length),
+            ("spatula.pad_thickness_heel", self.pad_thickness_heel),
+            ("spatula.pad_thickness_tip", self.pad_thickness_tip),
+            ("spatula.pad_width_heel", self.pad_width_heel),
+            ("spatula.pad_width_tip", self.pad_width_tip),
+            ("spatula.neck_length", self.neck_length),
+            ("spatula.neck_thickness_top", self.neck_thickness_top),
+            ("spatula.neck_width_top", self.neck_width_top),
+            ("spatula.shaft_length", self.shaft_length),
+            ("spatula.shaft_thickness", self.shaft_thickness),
+            ("spatula.shaft_width", self.shaft_width),
+            ("spatula.initial_gap", self.initial_gap),
+        ] {
+            pos(name, v, "m")?;
+        }
         if !(self.shaft_angle > 0.0 && self.shaft_angle <= std::f64::consts::FRAC_PI_2) {
             return Err(Error::invalid(
                 "spatula.shaft_angle",
@@ -143,9 +252,27 @@ impl SpatulaGeometry {
         self.material.validate("spatula.material")
     }
 
+    /// Whether the identified values of [`TAPE_NECK`] are this geometry's.
+    fn is_identified_tape_neck(&self) -> bool {
+        let t = SpatulaGeometry::tape_neck();
+        self.pad_length == t.pad_length
+            && self.pad_width_heel == t.pad_width_heel
+            && self.pad_width_tip == t.pad_width_tip
+            && self.pad_thickness_heel == t.pad_thickness_heel
+            && self.neck_thickness_top == t.neck_thickness_top
+    }
+
     /// The provenance table of this geometry's values (markdown), for figure captions.
     pub fn provenance_table(&self) -> String {
         let nm = 1e9;
+        let id = self.is_identified_tape_neck();
+        let fitted = |what: &str| {
+            if id {
+                format!("identified: {what} (figures/identify)")
+            } else {
+                "chosen (not the identified spatula)".to_string()
+            }
+        };
         let rows = [
             (
                 "E, nu, rho".to_string(),
@@ -155,51 +282,74 @@ impl SpatulaGeometry {
                     self.material.poisson_ratio,
                     self.material.density
                 ),
-                "paper Sec. 4",
-            ),
-            (
-                "width (out of plane)".into(),
-                format!("{} nm", self.width * nm),
-                "literature: pad about 200 nm wide",
+                "paper Sec. 4".to_string(),
             ),
             (
                 "pad length".into(),
-                format!("{} nm", self.pad_length * nm),
-                "literature: pad about 200 nm long",
+                format!("{:.1} nm", self.pad_length * nm),
+                fitted("u_jump(0.1 m/s) = 193 nm"),
             ),
             (
-                "pad thickness".into(),
+                "pad width".into(),
                 format!(
-                    "{} nm (heel) to {} nm (tip)",
-                    self.pad_thickness_heel * nm,
-                    self.pad_thickness_tip * nm
+                    "{:.1} nm (heel) to {:.1} nm (tip)",
+                    self.pad_width_heel * nm,
+                    self.pad_width_tip * nm
                 ),
-                "literature 5-15 nm; paper: a few nm",
+                fitted("P_max(0.01 m/s) = 8 nN; the tip/heel ratio is chosen"),
             ),
             (
-                "neck length".into(),
-                format!("{} nm, tapering shaft to pad", self.neck_length * nm),
-                "chosen",
+                "pad and neck thickness".into(),
+                format!(
+                    "pad {:.2} nm (heel) to {:.2} nm (tip), neck {:.2} nm at the shaft",
+                    self.pad_thickness_heel * nm,
+                    self.pad_thickness_tip * nm,
+                    self.neck_thickness_top * nm
+                ),
+                fitted("omega_1 = 1.61e8 rad/s, shaft end clamped, pad free"),
+            ),
+            (
+                "neck".into(),
+                format!(
+                    "{} nm long, {:.1} -> {:.1} nm wide (shaft to heel)",
+                    self.neck_length * nm,
+                    self.neck_width_top * nm,
+                    self.pad_width_heel * nm
+                ),
+                "chosen".into(),
             ),
             (
                 "shaft length".into(),
                 format!("{} nm", self.shaft_length * nm),
-                "paper: spatulae about 1 um long",
+                "paper: spatulae about 1 um long (shaft + neck)".into(),
+            ),
+            (
+                "shaft section".into(),
+                format!(
+                    "{:.1} nm thick, {:.1} nm wide",
+                    self.shaft_thickness * nm,
+                    self.shaft_width * nm
+                ),
+                if id {
+                    "paper: cross-section about 100 nm".into()
+                } else {
+                    "thickness calibrated: omega_1 = 1.61e8 rad/s with the pad free (paper Sec. 5)"
+                        .into()
+                },
             ),
             (
                 "shaft angle".into(),
                 format!("{:.1} deg", self.shaft_angle.to_degrees()),
-                "calibrated: jump-off 191-195 nm at 0.1 m/s (paper Fig. 2)",
-            ),
-            (
-                "shaft thickness".into(),
-                format!("{} nm", self.shaft_thickness * nm),
-                "calibrated: omega_1 = 1.61e8 rad/s (paper Sec. 5)",
+                if id {
+                    "chosen (its sensitivity: figures/identify)".into()
+                } else {
+                    "calibrated: jump-off 191-195 nm at 0.1 m/s (paper Fig. 2)".into()
+                },
             ),
             (
                 "initial gap".into(),
                 format!("{:.4} nm", self.initial_gap * nm),
-                "equilibrium gap 15^(-1/6) r0 (derived)",
+                "equilibrium gap 15^(-1/6) r0 (derived)".into(),
             ),
             (
                 "mesh".into(),
@@ -207,7 +357,7 @@ impl SpatulaGeometry {
                     "{} + {} + {} elements of order {} (shaft, neck, pad)",
                     self.shaft_elements, self.neck_elements, self.pad_elements, self.order
                 ),
-                "chosen (see figures/accuracy)",
+                "chosen (see figures/accuracy)".into(),
             ),
         ];
         let mut t = String::from("| parameter | value | provenance |\n|---|---|---|\n");
@@ -217,36 +367,36 @@ impl SpatulaGeometry {
         t
     }
 
+    /// Centre of the pad's heel section [m]: its lower surface at the initial gap.
+    fn heel_point(&self) -> Vector2<f64> {
+        Vector2::new(0.0, self.initial_gap + 0.5 * self.pad_thickness_heel)
+    }
+
     /// Reference position of the pulled shaft end [m].
     pub fn top_point(&self) -> Vector2<f64> {
         let (c, s) = (self.shaft_angle.cos(), self.shaft_angle.sin());
-        let heel = Vector2::new(0.0, self.initial_gap + 0.5 * self.pad_thickness_heel);
-        heel + (self.neck_length + self.shaft_length) * Vector2::new(-c, s)
+        self.heel_point() + (self.neck_length + self.shaft_length) * Vector2::new(-c, s)
     }
 
-    /// Mesh the spatula: shaft (top to neck), neck, pad (heel to tip).
-    pub fn build(&self) -> Result<SpatulaMesh> {
-        self.validate()?;
+    /// The three parts as rod segments: shaft (top to neck), neck, pad (heel to tip).
+    pub fn segments(&self) -> [Segment; 3] {
         let (c, s) = (self.shaft_angle.cos(), self.shaft_angle.sin());
         let dir = Vector2::new(-c, s); // from the heel up the shaft
-        let heel = Vector2::new(0.0, self.initial_gap + 0.5 * self.pad_thickness_heel);
+        let heel = self.heel_point();
         let neck_top = heel + self.neck_length * dir;
         let top = neck_top + self.shaft_length * dir;
-        let rect = |t: f64| SectionShape::Rectangle {
-            width: self.width,
-            thickness: t,
-        };
+        let rect = |width: f64, thickness: f64| SectionShape::Rectangle { width, thickness };
         // The pad's centreline follows its taper so that its lower surface lies at the initial gap.
         let tip = Vector2::new(
             self.pad_length,
             self.initial_gap + 0.5 * self.pad_thickness_tip,
         );
-        let segments = [
+        [
             Segment::polyline(
                 vec![top, neck_top],
                 self.shaft_elements,
                 self.order,
-                SectionProfile::uniform(rect(self.shaft_thickness)),
+                SectionProfile::uniform(rect(self.shaft_width, self.shaft_thickness)),
                 self.material,
             ),
             Segment::polyline(
@@ -254,8 +404,8 @@ impl SpatulaGeometry {
                 self.neck_elements,
                 self.order,
                 SectionProfile {
-                    start: rect(self.shaft_thickness),
-                    end: rect(self.pad_thickness_heel),
+                    start: rect(self.neck_width_top, self.neck_thickness_top),
+                    end: rect(self.pad_width_heel, self.pad_thickness_heel),
                 },
                 self.material,
             ),
@@ -264,13 +414,18 @@ impl SpatulaGeometry {
                 self.pad_elements,
                 self.order,
                 SectionProfile {
-                    start: rect(self.pad_thickness_heel),
-                    end: rect(self.pad_thickness_tip),
+                    start: rect(self.pad_width_heel, self.pad_thickness_heel),
+                    end: rect(self.pad_width_tip, self.pad_thickness_tip),
                 },
                 self.material,
             ),
-        ];
-        let mesh = mesh_segments(&segments)?;
+        ]
+    }
+
+    /// Mesh the spatula: shaft (top to neck), neck, pad (heel to tip).
+    pub fn build(&self) -> Result<SpatulaMesh> {
+        self.validate()?;
+        let mesh = mesh_segments(&self.segments())?;
         let top = mesh.segment_nodes[0][0];
         let pad_nodes = mesh.segment_nodes[2].clone();
         let pad_elements = mesh.segment_elements[2].clone();

@@ -1,0 +1,123 @@
+//! The spatula geometry identified as a declared inverse problem (see `reproduce::identify`):
+//! targets, the Nelder-Mead fit, the sensitivity table, the first-order spread of the predictions,
+//! and the two modal boundary conditions side by side. Writes `figures/identify/`.
+//!
+//! `--max-iters N` bounds the Nelder-Mead iterations (default 40), `--step` sizes the initial
+//! simplex (default 3 %); `--render` redraws the folder from its `results.json`.
+use anyhow::Context;
+use cgcm::geometry::spatula::{SpatulaGeometry, TAPE_NECK};
+use cgcm::pulloff::{first_frequency_with, run_pulloff, ModalSupport};
+use clap::Parser;
+use rayon::prelude::*;
+use reproduce::identify::{self, Features};
+use reproduce::output::figures_dir;
+
+#[derive(Parser)]
+struct Args {
+    /// Bound on the Nelder-Mead iterations.
+    #[arg(long, default_value_t = 40)]
+    max_iters: u64,
+    /// Relative size of the initial simplex around the library's TAPE_NECK.
+    #[arg(long, default_value_t = 0.03)]
+    step: f64,
+    /// Redraw figures/identify from its results.json instead of computing.
+    #[arg(long)]
+    render: bool,
+}
+
+fn main() -> anyhow::Result<()> {
+    let args = Args::parse();
+    let dir = figures_dir().join("identify");
+    let results: identify::StudyResults = if args.render {
+        let text = std::fs::read_to_string(dir.join("results.json"))
+            .context("reading figures/identify/results.json (run without --render first)")?;
+        serde_json::from_str(&text)?
+    } else {
+        compute(args.max_iters, args.step)?
+    };
+    identify::write_study(&dir, &results)?;
+    eprintln!("identify: wrote {}", dir.display());
+    Ok(())
+}
+
+fn compute(max_iters: u64, step: f64) -> anyhow::Result<identify::StudyResults> {
+    let t = std::time::Instant::now();
+    let base = SpatulaGeometry::tape_neck();
+    eprintln!(
+        "identify: Nelder-Mead from the library's TAPE_NECK ({max_iters} iterations at most)"
+    );
+    let id = identify::identify(
+        base,
+        TAPE_NECK,
+        step,
+        max_iters,
+        Box::new(|e| {
+            eprintln!(
+                "  h = {:.3} nm, L = {:.2} nm, s = {:.4}: cost {:.4e}{}",
+                e.params.thickness * 1e9,
+                e.params.pad_length * 1e9,
+                e.params.width_scale,
+                e.cost,
+                e.features.map_or(String::new(), |f| format!(
+                    " (omega1 {:.4e}, u_jump {:.2} nm, P_max {:.3}/{:.3}/{:.3} nN)",
+                    f.omega1,
+                    f.u_jump[1] * 1e9,
+                    f.p_max[0] * 1e9,
+                    f.p_max[1] * 1e9,
+                    f.p_max[2] * 1e9
+                ))
+            )
+        }),
+    )?;
+    let g = base.with_tape(id.params);
+    eprintln!("identify: sensitivity (central differences, +-5 %) ...");
+    let sens = identify::sensitivity(&g, &id.features, 0.05, &|k| eprintln!("  {k}"))?;
+    eprintln!("identify: the adhered modal support for comparison ...");
+    let adhered = adhered_comparison(&g)?;
+    Ok(identify::StudyResults {
+        identified: id.params,
+        features: id.features,
+        cost: id.cost,
+        iterations: id.iterations,
+        history: id.history,
+        knobs: identify::knobs()
+            .iter()
+            .map(|k| identify::KnobValue {
+                name: k.name.to_string(),
+                identified: k.identified,
+                value: (k.get)(&g),
+            })
+            .collect(),
+        feature_names: id
+            .features
+            .named()
+            .iter()
+            .map(|(n, _)| n.to_string())
+            .collect(),
+        sensitivity: sens,
+        adhered,
+        wall_seconds: t.elapsed().as_secs_f64(),
+    })
+}
+
+/// omega_1 and P_max at the three velocities when c_s comes from the adhered modal analysis.
+fn adhered_comparison(g: &SpatulaGeometry) -> anyhow::Result<Features> {
+    let settings = |v| cgcm::pulloff::PullOffSettings {
+        modal_support: ModalSupport::Adhered,
+        ..identify::settings(v)
+    };
+    let omega1 = first_frequency_with(g, &settings(0.1))?;
+    let runs: Vec<_> = identify::VELOCITIES
+        .par_iter()
+        .map(|&v| run_pulloff(g, &settings(v), &mut |_| {}))
+        .collect::<Result<_, _>>()?;
+    let pick = |f: &dyn Fn(&cgcm::pulloff::PullOffAnalysis) -> f64| {
+        [0, 1, 2].map(|i| f(&runs[i].analysis))
+    };
+    Ok(Features {
+        omega1,
+        p_max: pick(&|a| a.p_max),
+        u_at_p_max: pick(&|a| a.u_at_p_max),
+        u_jump: pick(&|a| a.u_jump),
+    })
+}

@@ -1,0 +1,745 @@
+//! The spatula geometry as a declared inverse problem (`cargo run --release -p reproduce --bin
+//! identify`, writes `figures/identify/`).
+//!
+//! The paper's spatula geometry (Sauer 2009) is not available, so the tape-neck family of
+//! [`cgcm::geometry::spatula`] is fitted to a few of the paper's numbers and every other number the
+//! paper states is a prediction, printed beside the paper's value.
+//!
+//! **Declared targets** (at most four paper numbers):
+//! 1. omega_1 = 1.61e8 rad/s (paper Sec. 5), under the declared modal boundary conditions: shaft
+//!    end clamped, pad free, no adhesion ([`ModalSupport::PadFree`]); so c_s = 2 zeta / omega_1 =
+//!    0.621 ns follows;
+//! 2. u_jump(0.1 m/s) = 193 nm, the middle of the paper's 191-195 nm (Fig. 2);
+//! 3. P_max(0.01 m/s) = 8 nN, the lower end of the paper's "between 8 and 17 nN" (Sec. 5);
+//! 4. the shape: P_max reached at u >= 0.85 u_jump at 0.01, 0.1 and 1 m/s ("increases up to
+//!    maximum value Pmax and then drops sharply, due to the jump-off").
+//!
+//! **Identified parameters**: the tape thickness h of neck and pad, the pad length L and the pad
+//! width scale s (heel s x 50 nm, tip 4.6 times wider). Everything else is chosen (module docs of
+//! the geometry) and its influence measured by the sensitivity table.
+//!
+//! **Objective**: the sum of squared residuals, each divided by its tolerance (omega_1: 0.25 %;
+//! u_jump: 0.5 nm; P_max: 0.1 nN; the shape: 0.01 of u_jump below 0.85), minimised by argmin's
+//! Nelder-Mead in the normalised parameters (h / 10 nm, L / 100 nm, s), started from the
+//! library's [`TAPE_NECK`] with a simplex of `step` (relative) in each coordinate.
+//!
+//! **Held-out predictions**: P_max at 1 m/s (paper: 17 nN, the upper end of the range), the rate
+//! ratio P_max(1)/P_max(0.01) (paper about 2.1), u_jump at 0.01 and 1 m/s; the full seven-velocity
+//! curve, its quadratic fit and the Fig. 2 sequence are in `figures/fig3`, `figures/fig2`.
+//!
+//! **Spread**: the chosen parameters are moved one at a time and the three identified ones re-fitted
+//! (to first order, from the sensitivity matrix: dp = -J_tp^-1 J_tc dc), which gives how far each
+//! prediction moves across geometries that meet the targets equally well.
+
+#[allow(unused_imports)]
+use cgcm::geometry::spatula::TAPE_NECK;
+use cgcm::geometry::spatula::{IdentifiedSpatula, SpatulaGeometry, TAPE_PAD_WIDTH_HEEL};
+use cgcm::pulloff::{first_frequency_with, run_pulloff, ModalSupport, PullOffSettings};
+use rayon::prelude::*;
+use std::sync::Mutex;
+
+/// Paper Sec. 5: the first angular frequency of the spatula [rad/s].
+pub const OMEGA1_TARGET: f64 = 1.61e8;
+/// Paper Fig. 2: jump-off between 191 and 195 nm at 0.1 m/s; the target is the middle [m].
+pub const U_JUMP_TARGET: f64 = 193e-9;
+/// Paper Sec. 5: P_max between 8 and 17 nN over 0.01 ... 1 m/s; the lower end is the target at
+/// 0.01 m/s [N].
+pub const P_MAX_SLOW_TARGET: f64 = 8e-9;
+/// Paper Sec. 5: the upper end of the range, at 1 m/s (held out) [N].
+pub const P_MAX_FAST_PAPER: f64 = 17e-9;
+/// The shape rule: P_max at u >= this fraction of u_jump.
+pub const SHAPE_FRACTION: f64 = 0.85;
+/// The velocities the study runs [m/s].
+pub const VELOCITIES: [f64; 3] = [0.01, 0.1, 1.0];
+
+/// What one geometry gives.
+#[derive(Debug, Clone, Copy, serde::Serialize, serde::Deserialize)]
+pub struct Features {
+    /// omega_1 under the declared modal support [rad/s].
+    pub omega1: f64,
+    /// P_max at [`VELOCITIES`] [N].
+    pub p_max: [f64; 3],
+    /// u at P_max [m].
+    pub u_at_p_max: [f64; 3],
+    /// u_jump [m] (NaN: never detached by the end of the run).
+    pub u_jump: [f64; 3],
+}
+
+impl Features {
+    /// Residuals of the targets, each divided by its tolerance (module docs).
+    pub fn residuals(&self) -> [f64; 4] {
+        let shape = (0..3)
+            .map(|i| {
+                let f = self.u_at_p_max[i] / self.u_jump[i];
+                if f.is_finite() {
+                    ((SHAPE_FRACTION - f).max(0.0) / 0.01).powi(2)
+                } else {
+                    1e4
+                }
+            })
+            .sum::<f64>()
+            .sqrt();
+        let uj = if self.u_jump[1].is_finite() {
+            (self.u_jump[1] - U_JUMP_TARGET) / 0.5e-9
+        } else {
+            // never detached: as far off as 300 nm
+            200.0
+        };
+        [
+            (self.omega1 / OMEGA1_TARGET - 1.0) / 0.0025,
+            uj,
+            (self.p_max[0] - P_MAX_SLOW_TARGET) / 0.1e-9,
+            shape,
+        ]
+    }
+
+    /// The objective: the sum of squared residuals.
+    pub fn cost(&self) -> f64 {
+        self.residuals().iter().map(|r| r * r).sum()
+    }
+
+    /// The rate ratio P_max(1 m/s) / P_max(0.01 m/s).
+    pub fn rate_ratio(&self) -> f64 {
+        self.p_max[2] / self.p_max[0]
+    }
+
+    /// The named scalar features, for tables: (name, value in display units).
+    pub fn named(&self) -> Vec<(&'static str, f64)> {
+        vec![
+            ("omega_1 [1e8 rad/s]", self.omega1 / 1e8),
+            ("u_jump(0.1) [nm]", self.u_jump[1] * 1e9),
+            ("P_max(0.01) [nN]", self.p_max[0] * 1e9),
+            ("P_max(0.1) [nN]", self.p_max[1] * 1e9),
+            ("P_max(1) [nN]", self.p_max[2] * 1e9),
+            ("P_max(1)/P_max(0.01)", self.rate_ratio()),
+            ("u_jump(0.01) [nm]", self.u_jump[0] * 1e9),
+            ("u_jump(1) [nm]", self.u_jump[2] * 1e9),
+            (
+                "min u(P_max)/u_jump",
+                (0..3)
+                    .map(|i| self.u_at_p_max[i] / self.u_jump[i])
+                    .fold(f64::INFINITY, f64::min),
+            ),
+        ]
+    }
+}
+
+/// The settings of the study's runs at velocity `v`: the figures' settings, ended once the pad has
+/// let go (P_max and u_jump do not depend on what follows).
+pub fn settings(v: f64) -> PullOffSettings {
+    PullOffSettings {
+        velocity: v,
+        modal_support: ModalSupport::PadFree,
+        stop_at_jump_off: true,
+        ..PullOffSettings::default()
+    }
+}
+
+/// Run the three velocities (in parallel) and the modal analysis of one geometry.
+pub fn evaluate(g: &SpatulaGeometry) -> anyhow::Result<Features> {
+    let omega1 = first_frequency_with(g, &settings(0.1))?;
+    let runs: Vec<_> = VELOCITIES
+        .par_iter()
+        .map(|&v| run_pulloff(g, &settings(v), &mut |_| {}))
+        .collect::<Result<_, _>>()?;
+    let pick = |f: &dyn Fn(&cgcm::pulloff::PullOffAnalysis) -> f64| {
+        [0, 1, 2].map(|i| f(&runs[i].analysis))
+    };
+    Ok(Features {
+        omega1,
+        p_max: pick(&|a| a.p_max),
+        u_at_p_max: pick(&|a| a.u_at_p_max),
+        u_jump: pick(&|a| a.u_jump),
+    })
+}
+
+/// Normalised coordinates of the identified parameters: (h / 10 nm, L / 100 nm, s).
+pub fn to_x(p: &IdentifiedSpatula) -> Vec<f64> {
+    vec![p.thickness / 10e-9, p.pad_length / 100e-9, p.width_scale]
+}
+
+/// Inverse of [`to_x`].
+pub fn from_x(x: &[f64]) -> IdentifiedSpatula {
+    IdentifiedSpatula {
+        thickness: x[0] * 10e-9,
+        pad_length: x[1] * 100e-9,
+        width_scale: x[2],
+    }
+}
+
+/// One evaluation of the objective, as recorded.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Evaluation {
+    /// Identified parameters.
+    pub params: IdentifiedSpatula,
+    /// Features (None: the run failed; cost 1e12).
+    pub features: Option<Features>,
+    /// Objective.
+    pub cost: f64,
+}
+
+/// The argmin problem: a base geometry whose tape parameters are the unknowns.
+pub struct Problem {
+    /// The geometry the tape parameters are put into.
+    pub base: SpatulaGeometry,
+    /// Every evaluation, in order.
+    pub history: Mutex<Vec<Evaluation>>,
+    /// Called after each evaluation.
+    pub progress: Box<dyn Fn(&Evaluation) + Sync + Send>,
+}
+
+impl Problem {
+    /// The geometry at normalised coordinates `x`.
+    pub fn geometry(&self, x: &[f64]) -> SpatulaGeometry {
+        self.base.with_tape(from_x(x))
+    }
+}
+
+impl argmin::core::CostFunction for Problem {
+    type Param = Vec<f64>;
+    type Output = f64;
+    fn cost(&self, x: &Vec<f64>) -> Result<f64, argmin::core::Error> {
+        let params = from_x(x);
+        let valid =
+            params.thickness > 1e-9 && params.pad_length > 20e-9 && params.width_scale > 0.05;
+        let features = if valid {
+            evaluate(&self.geometry(x)).ok()
+        } else {
+            None
+        };
+        let cost = features.map_or(1e12, |f| f.cost());
+        let e = Evaluation {
+            params,
+            features,
+            cost,
+        };
+        (self.progress)(&e);
+        self.history.lock().expect("history lock").push(e);
+        Ok(cost)
+    }
+}
+
+/// Result of one identification.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Identification {
+    /// The best parameters.
+    pub params: IdentifiedSpatula,
+    /// Their features.
+    pub features: Features,
+    /// The objective there.
+    pub cost: f64,
+    /// Nelder-Mead iterations.
+    pub iterations: u64,
+    /// Every evaluation.
+    pub history: Vec<Evaluation>,
+}
+
+/// Identify the tape parameters of `base` from the start `start` with argmin's Nelder-Mead.
+pub fn identify(
+    base: SpatulaGeometry,
+    start: IdentifiedSpatula,
+    step: f64,
+    max_iters: u64,
+    progress: Box<dyn Fn(&Evaluation) + Sync + Send>,
+) -> anyhow::Result<Identification> {
+    use argmin::core::{Executor, State};
+    use argmin::solver::neldermead::NelderMead;
+    let x0 = to_x(&start);
+    // The initial simplex: the start and a relative `step` in each coordinate.
+    let mut simplex = vec![x0.clone()];
+    for i in 0..x0.len() {
+        let mut x = x0.clone();
+        x[i] *= 1.0 + step;
+        simplex.push(x);
+    }
+    let problem = Problem {
+        base,
+        history: Mutex::new(Vec::new()),
+        progress,
+    };
+    let solver = NelderMead::new(simplex)
+        .with_sd_tolerance(0.02)
+        .map_err(|e| anyhow::anyhow!("Nelder-Mead set-up: {e}"))?;
+    let res = Executor::new(problem, solver)
+        .configure(|state| state.max_iters(max_iters))
+        .run()
+        .map_err(|e| anyhow::anyhow!("Nelder-Mead: {e}"))?;
+    let iterations = res.state().get_iter();
+    let history = res.problem.problem.as_ref().map_or_else(Vec::new, |p| {
+        p.history.lock().expect("history lock").clone()
+    });
+    let best = history
+        .iter()
+        .filter(|e| e.features.is_some())
+        .min_by(|a, b| a.cost.total_cmp(&b.cost))
+        .ok_or_else(|| anyhow::anyhow!("no evaluation of the identification succeeded"))?
+        .clone();
+    Ok(Identification {
+        params: best.params,
+        features: best.features.expect("filtered"),
+        cost: best.cost,
+        iterations,
+        history,
+    })
+}
+
+/// A parameter of the sensitivity study: its name, its value in `g`, and `g` with it set.
+pub struct Knob {
+    /// Name.
+    pub name: &'static str,
+    /// Whether the identification fits it (else chosen).
+    pub identified: bool,
+    /// Read it.
+    pub get: fn(&SpatulaGeometry) -> f64,
+    /// Set it.
+    pub set: fn(&mut SpatulaGeometry, f64),
+}
+
+/// The knobs: the three identified ones first, then the chosen ones.
+pub fn knobs() -> Vec<Knob> {
+    vec![
+        Knob {
+            name: "tape thickness h",
+            identified: true,
+            get: |g| g.pad_thickness_heel,
+            set: |g, v| {
+                g.pad_thickness_heel = v;
+                g.pad_thickness_tip = v;
+                g.neck_thickness_top = v;
+            },
+        },
+        Knob {
+            name: "pad length L",
+            identified: true,
+            get: |g| g.pad_length,
+            set: |g, v| g.pad_length = v,
+        },
+        Knob {
+            name: "pad width scale s",
+            identified: true,
+            get: |g| g.pad_width_heel / TAPE_PAD_WIDTH_HEEL,
+            set: |g, v| {
+                let ratio = g.pad_width_tip / g.pad_width_heel;
+                g.pad_width_heel = v * TAPE_PAD_WIDTH_HEEL;
+                g.pad_width_tip = ratio * g.pad_width_heel;
+            },
+        },
+        Knob {
+            name: "pad width ratio tip/heel",
+            identified: false,
+            get: |g| g.pad_width_tip / g.pad_width_heel,
+            set: |g, v| g.pad_width_tip = v * g.pad_width_heel,
+        },
+        Knob {
+            name: "pad tip thickness",
+            identified: false,
+            get: |g| g.pad_thickness_tip,
+            set: |g, v| g.pad_thickness_tip = v,
+        },
+        Knob {
+            name: "neck length",
+            identified: false,
+            get: |g| g.neck_length,
+            set: |g, v| g.neck_length = v,
+        },
+        Knob {
+            name: "neck width at the shaft",
+            identified: false,
+            get: |g| g.neck_width_top,
+            set: |g, v| g.neck_width_top = v,
+        },
+        Knob {
+            name: "shaft angle",
+            identified: false,
+            get: |g| g.shaft_angle,
+            set: |g, v| g.shaft_angle = v,
+        },
+        Knob {
+            name: "shaft thickness",
+            identified: false,
+            get: |g| g.shaft_thickness,
+            set: |g, v| g.shaft_thickness = v,
+        },
+        Knob {
+            name: "shaft length",
+            identified: false,
+            get: |g| g.shaft_length,
+            set: |g, v| g.shaft_length = v,
+        },
+    ]
+}
+
+/// Normalised sensitivities (p / F) dF / dp by central differences with a relative step `rel`,
+/// one row per knob, one column per [`Features::named`] entry.
+pub fn sensitivity(
+    g: &SpatulaGeometry,
+    at: &Features,
+    rel: f64,
+    progress: &(dyn Fn(&str) + Sync),
+) -> anyhow::Result<Vec<Vec<f64>>> {
+    let base = at.named();
+    let mut rows = Vec::new();
+    for k in knobs() {
+        progress(k.name);
+        let p0 = (k.get)(g);
+        let mut f = Vec::new();
+        for sgn in [1.0, -1.0] {
+            let mut gg = *g;
+            (k.set)(&mut gg, p0 * (1.0 + sgn * rel));
+            f.push(evaluate(&gg)?.named());
+        }
+        rows.push(
+            (0..base.len())
+                .map(|j| (f[0][j].1 - f[1][j].1) / (2.0 * rel) / base[j].1)
+                .collect(),
+        );
+    }
+    Ok(rows)
+}
+
+/// A knob's value at the identified geometry.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub struct KnobValue {
+    /// Name.
+    pub name: String,
+    /// Identified (else chosen).
+    pub identified: bool,
+    /// Value (SI, radians for the angle).
+    pub value: f64,
+}
+
+/// Everything the study computes (`figures/identify/results.json`).
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub struct StudyResults {
+    /// The identified parameters.
+    pub identified: IdentifiedSpatula,
+    /// Their features.
+    pub features: Features,
+    /// The objective there.
+    pub cost: f64,
+    /// Nelder-Mead iterations.
+    pub iterations: u64,
+    /// Every evaluation.
+    #[serde(skip_deserializing)]
+    pub history: Vec<Evaluation>,
+    /// The knobs at the identified geometry.
+    pub knobs: Vec<KnobValue>,
+    /// Column names of `sensitivity`.
+    pub feature_names: Vec<String>,
+    /// Normalised sensitivities, one row per knob.
+    pub sensitivity: Vec<Vec<f64>>,
+    /// The identified geometry with c_s from the adhered modal analysis instead.
+    pub adhered: Features,
+    /// Wall time of the study [s].
+    pub wall_seconds: f64,
+}
+
+/// Column indices in [`Features::named`] of the three equality targets.
+const TARGET_COLUMNS: [usize; 3] = [0, 1, 2];
+
+/// How far a chosen parameter is moved in the first-order spread (relative).
+pub const SPREAD: f64 = 0.2;
+
+/// First-order re-identification: moving chosen knob `c` by the relative amount `dc`, the three
+/// identified knobs move by `dp` (relative) so that the targets stay, and every feature moves by
+/// the returned relative amounts.
+pub fn refit_shift(sens: &[Vec<f64>], c: usize, dc: f64) -> Option<Vec<f64>> {
+    let j = nalgebra::Matrix3::from_fn(|t, k| sens[k][TARGET_COLUMNS[t]]);
+    let rhs = nalgebra::Vector3::from_fn(|t, _| -sens[c][TARGET_COLUMNS[t]] * dc);
+    let dp = j.lu().solve(&rhs)?;
+    Some(
+        (0..sens[c].len())
+            .map(|f| sens[c][f] * dc + (0..3).map(|k| sens[k][f] * dp[k]).sum::<f64>())
+            .collect(),
+    )
+}
+
+fn fmt(x: f64) -> String {
+    if !x.is_finite() {
+        "-".into()
+    } else if x.abs() >= 100.0 {
+        format!("{x:.1}")
+    } else {
+        format!("{x:.3}")
+    }
+}
+
+/// Write `figures/identify/` from the study's results.
+pub fn write_study(dir: &std::path::Path, r: &StudyResults) -> anyhow::Result<()> {
+    use crate::output::{csv_text, write_atomic};
+    let json = serde_json::to_string_pretty(r)?;
+    // The history is kept in history.csv; results.json keeps it too for --render of the plot.
+    write_atomic(&dir.join("results.json"), json.as_bytes())?;
+    if !r.history.is_empty() {
+        let rows: Vec<Vec<f64>> = r
+            .history
+            .iter()
+            .enumerate()
+            .map(|(i, e)| {
+                let f = e.features;
+                vec![
+                    i as f64,
+                    e.params.thickness,
+                    e.params.pad_length,
+                    e.params.width_scale,
+                    e.cost,
+                    f.map_or(f64::NAN, |f| f.omega1),
+                    f.map_or(f64::NAN, |f| f.u_jump[1]),
+                    f.map_or(f64::NAN, |f| f.p_max[0]),
+                    f.map_or(f64::NAN, |f| f.p_max[2]),
+                ]
+            })
+            .collect();
+        write_atomic(
+            &dir.join("history.csv"),
+            csv_text(
+                &[
+                    "evaluation",
+                    "thickness_m",
+                    "pad_length_m",
+                    "width_scale",
+                    "cost",
+                    "omega1_rad_s",
+                    "u_jump_v0.1_m",
+                    "p_max_v0.01_n",
+                    "p_max_v1_n",
+                ],
+                &rows,
+            )
+            .as_bytes(),
+        )?;
+        let pts: Vec<(f64, f64)> = rows
+            .iter()
+            .filter(|r| r[4] < 1e11)
+            .map(|r| (r[0], r[4].max(1e-6).log10()))
+            .collect();
+        crate::svg::write_svg(
+            &dir.join("history.svg"),
+            &[crate::svg::Chart {
+                title: "Nelder-Mead: objective per evaluation".into(),
+                x_label: "evaluation".into(),
+                y_label: "log10 objective".into(),
+                series: vec![crate::svg::Series::markers("objective", pts)],
+                equal_aspect: false,
+            }],
+            640,
+            420,
+        )?;
+    }
+    // Sensitivity table.
+    let mut sens_csv = String::from("knob,identified,value");
+    for n in &r.feature_names {
+        sens_csv.push_str(&format!(",\"{n}\""));
+    }
+    sens_csv.push('\n');
+    for (k, row) in r.knobs.iter().zip(&r.sensitivity) {
+        sens_csv.push_str(&format!("{},{},{:e}", k.name, k.identified, k.value));
+        for v in row {
+            sens_csv.push_str(&format!(",{v:e}"));
+        }
+        sens_csv.push('\n');
+    }
+    write_atomic(&dir.join("sensitivity.csv"), sens_csv.as_bytes())?;
+    write_atomic(&dir.join("README.md"), caption(r).as_bytes())?;
+    Ok(())
+}
+
+fn caption(r: &StudyResults) -> String {
+    let f = &r.features;
+    let named = f.named();
+    let mut s = String::from(
+        "# Identification of the spatula geometry (a declared inverse problem)\n\n\
+         Regenerate: `cargo run --release -p reproduce --bin identify` (`--render` redraws from \
+         `results.json`). The method, the targets and the objective are in the module docs of \
+         `reproduce/src/identify.rs`; the geometry family in `src/geometry/spatula.rs`.\n\n",
+    );
+    let p = r.identified;
+    s.push_str(&format!(
+        "Identified (argmin Nelder-Mead, {} iterations, {} evaluations, objective {:.3e}, {:.0} s wall): \
+         tape thickness h = {:.3} nm, pad length L = {:.2} nm, pad width scale s = {:.4} \
+         (heel {:.1} nm, tip {:.1} nm wide).\n\n",
+        r.iterations,
+        r.history.len(),
+        r.cost,
+        r.wall_seconds,
+        p.thickness * 1e9,
+        p.pad_length * 1e9,
+        p.width_scale,
+        r.knobs.iter().find(|k| k.name == "pad width scale s").map_or(f64::NAN, |k| k.value) * TAPE_PAD_WIDTH_HEEL * 1e9,
+        r.knobs.iter().find(|k| k.name == "pad width scale s").map_or(f64::NAN, |k| k.value)
+            * TAPE_PAD_WIDTH_HEEL
+            * r.knobs.iter().find(|k| k.name == "pad width ratio tip/heel").map_or(f64::NAN, |k| k.value)
+            * 1e9,
+    ));
+    s.push_str("## Targets (fitted) and predictions (held out)\n\n| quantity | role | paper | cgcm | miss |\n|---|---|---|---|---|\n");
+    let row = |s: &mut String, q: &str, role: &str, paper: f64, ours: f64| {
+        s.push_str(&format!(
+            "| {q} | {role} | {} | {} | {:+.1} % |\n",
+            fmt(paper),
+            fmt(ours),
+            (ours / paper - 1.0) * 100.0
+        ));
+    };
+    row(
+        &mut s,
+        "omega_1 [1e8 rad/s] (pad free)",
+        "target",
+        1.61,
+        f.omega1 / 1e8,
+    );
+    row(
+        &mut s,
+        "u_jump(0.1 m/s) [nm]",
+        "target (191-195)",
+        193.0,
+        f.u_jump[1] * 1e9,
+    );
+    row(
+        &mut s,
+        "P_max(0.01 m/s) [nN]",
+        "target (lower end of 8-17)",
+        8.0,
+        f.p_max[0] * 1e9,
+    );
+    s.push_str(&format!(
+        "| min u(P_max)/u_jump | target: >= {SHAPE_FRACTION} | rises to P_max just before jump-off | {:.3} | - |\n",
+        named[8].1
+    ));
+    row(
+        &mut s,
+        "c_s [ns]",
+        "follows from omega_1",
+        0.621,
+        0.1 / f.omega1 * 1e9,
+    );
+    row(
+        &mut s,
+        "P_max(1 m/s) [nN]",
+        "prediction (upper end of 8-17)",
+        17.0,
+        f.p_max[2] * 1e9,
+    );
+    row(
+        &mut s,
+        "P_max(1)/P_max(0.01)",
+        "prediction",
+        17.0 / 8.0,
+        f.rate_ratio(),
+    );
+    s.push_str(&format!(
+        "| P_max(0.1 m/s) [nN] | prediction | within 8-17 | {} | - |\n| u_jump(0.01), u_jump(1) [nm] | prediction | \"similar\" to 0.1 m/s | {}, {} | - |\n\n",
+        fmt(f.p_max[1] * 1e9),
+        fmt(f.u_jump[0] * 1e9),
+        fmt(f.u_jump[2] * 1e9)
+    ));
+    s.push_str(
+        "The seven-velocity P_max(v), its quadratic fit and the Fig. 2 sequence are held-out \
+         predictions too: `figures/fig3`, `figures/fig2` (their captions give the numbers).\n\n",
+    );
+    // Sensitivity.
+    s.push_str("## Sensitivity: (p / F) dF/dp at the identified geometry (central differences, +-5 %)\n\n| knob | role | value |");
+    for n in &r.feature_names {
+        s.push_str(&format!(" {n} |"));
+    }
+    s.push_str("\n|---|---|---|");
+    for _ in &r.feature_names {
+        s.push_str("---|");
+    }
+    s.push('\n');
+    for (k, row) in r.knobs.iter().zip(&r.sensitivity) {
+        let v = if k.name == "shaft angle" {
+            format!("{:.1} deg", k.value.to_degrees())
+        } else if k.value < 1e-3 {
+            format!("{:.2} nm", k.value * 1e9)
+        } else {
+            format!("{:.3}", k.value)
+        };
+        s.push_str(&format!(
+            "| {} | {} | {} |",
+            k.name,
+            if k.identified { "identified" } else { "chosen" },
+            v
+        ));
+        for x in row {
+            s.push_str(&format!(" {x:+.2} |"));
+        }
+        s.push('\n');
+    }
+    // Identifiability.
+    let j = nalgebra::Matrix3::from_fn(|t, k| r.sensitivity[k][TARGET_COLUMNS[t]]);
+    let sv = j.svd(false, false).singular_values;
+    s.push_str(&format!(
+        "\n**Identifiability.** The 3 x 3 block of the three equality targets against the three \
+         identified knobs has singular values {:.3}, {:.3}, {:.3} (condition number {:.1}): the \
+         targets fix the three parameters. ",
+        sv[0],
+        sv[1],
+        sv[2],
+        sv[0] / sv[2]
+    ));
+    s.push_str(
+        "omega_1 is set by the tape thickness (the pad-free first mode is the neck and pad \
+         flapping, omega ~ h); P_max(0.01) mostly by the width; u_jump by the pad length, with the \
+         chosen knobs trading against them as the table shows.\n\n",
+    );
+    // Spread.
+    s.push_str(&format!(
+        "## Spread of the predictions over geometries that meet the targets equally well\n\n\
+         Each chosen knob moved by +-{:.0} % with the three identified ones re-fitted to first \
+         order (dp = -J_tp^-1 J_tc dc from the sensitivity table), so the targets stay: the \
+         resulting predictions.\n\n| chosen knob moved | P_max(1) [nN] | rate ratio | P_max(0.1) [nN] | min u(P_max)/u_jump |\n|---|---|---|---|---|\n",
+        SPREAD * 100.0
+    ));
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for (c, k) in r.knobs.iter().enumerate().filter(|(_, k)| !k.identified) {
+        for dc in [-SPREAD, SPREAD] {
+            if let Some(d) = refit_shift(&r.sensitivity, c, dc) {
+                let p1 = named[4].1 * (1.0 + d[4]);
+                let rr = named[5].1 * (1.0 + d[5]);
+                lo[0] = lo[0].min(p1);
+                hi[0] = hi[0].max(p1);
+                lo[1] = lo[1].min(rr);
+                hi[1] = hi[1].max(rr);
+                s.push_str(&format!(
+                    "| {} {:+.0} % | {:.2} | {:.3} | {:.2} | {:.3} |\n",
+                    k.name,
+                    dc * 100.0,
+                    p1,
+                    rr,
+                    named[3].1 * (1.0 + d[3]),
+                    named[8].1 * (1.0 + d[8])
+                ));
+            }
+        }
+    }
+    s.push_str(&format!(
+        "\nSo P_max(1 m/s) = {:.2} nN with a first-order band {:.2}-{:.2} nN (paper 17 nN), the rate \
+         ratio {:.3} within {:.3}-{:.3} (paper about 2.1). First order only: the band is a \
+         linearisation about the identified point, not a re-run.\n\n",
+        named[4].1, lo[0], hi[0], named[5].1, lo[1], hi[1]
+    ));
+    // Modal choice.
+    let a = &r.adhered;
+    s.push_str(&format!(
+        "## Which modal analysis drives c_s\n\n\
+         The figures use the pad-free first mode (shaft end clamped, no adhesion): omega_1 = {:.4e} \
+         rad/s, c_s = 2 zeta / omega_1 = {:.4} ns (paper: 1.61e8 rad/s and 0.621 ns, both). \
+         Linearised about the adhered equilibrium instead (the adhesion stiffness holding the pad), \
+         the same geometry has omega_1 = {:.4e} rad/s and c_s = {:.4} ns, and P_max = {:.2}, {:.2}, \
+         {:.2} nN at 0.01, 0.1, 1 m/s (rate ratio {:.3}) against {:.2}, {:.2}, {:.2} nN (ratio \
+         {:.3}) with the pad-free c_s: the damping sets most of the rate effect.\n",
+        f.omega1,
+        0.1 / f.omega1 * 1e9,
+        a.omega1,
+        0.1 / a.omega1 * 1e9,
+        a.p_max[0] * 1e9,
+        a.p_max[1] * 1e9,
+        a.p_max[2] * 1e9,
+        a.rate_ratio(),
+        f.p_max[0] * 1e9,
+        f.p_max[1] * 1e9,
+        f.p_max[2] * 1e9,
+        f.rate_ratio()
+    ));
+    s
+}
