@@ -147,6 +147,11 @@ pub struct Snapshot {
     pub u: f64,
     /// Node positions [m], per segment in order along it (shaft, neck, pad).
     pub segments: Vec<Vec<[f64; 2]>>,
+    /// Section rotation theta [rad] at each node of `segments` (reference angle plus the rotation
+    /// dof): the thickness direction is a2 = (-sin theta, cos theta).
+    pub rotations: Vec<Vec<f64>>,
+    /// Section thickness h [m] at each node of `segments` (the section edges are x +- h/2 a2).
+    pub thicknesses: Vec<Vec<f64>>,
 }
 
 /// A recorded pull-off curve and its analysis.
@@ -301,9 +306,36 @@ impl Recorder<'_> {
                     .collect()
             })
             .collect();
+        // Rotation and thickness per node, from the first element of its segment that holds it
+        // (as in `min_gap`); a node shared by two segments takes each segment's own section.
+        let (mut rotations, mut thicknesses) = (Vec::new(), Vec::new());
+        for (nodes, range) in self
+            .mesh
+            .mesh
+            .segment_nodes
+            .iter()
+            .zip(&self.mesh.mesh.segment_elements)
+        {
+            let elements = &self.mesh.mesh.elements[range.clone()];
+            let section = |n: usize| {
+                elements.iter().find_map(|e| {
+                    let k = e.nodes().iter().position(|&m| m == n)?;
+                    let xi = crate::rod::shape::node_coordinates(e.order())[k];
+                    Some((e.reference_angles()[k] + u[dof(n, 2)], e.thickness_at(xi)))
+                })
+            };
+            let (th, h): (Vec<f64>, Vec<f64>) = nodes
+                .iter()
+                .map(|&n| section(n).unwrap_or((f64::NAN, f64::NAN)))
+                .unzip();
+            rotations.push(th);
+            thicknesses.push(h);
+        }
         Snapshot {
             u: u_pull,
             segments,
+            rotations,
+            thicknesses,
         }
     }
 }
