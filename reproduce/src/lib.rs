@@ -6,6 +6,7 @@ pub mod continuum;
 pub mod output;
 pub mod plot;
 pub mod quasistatic;
+pub mod rod_drawing;
 pub mod seta;
 pub mod spatula;
 pub mod svg;

@@ -1,9 +1,10 @@
 //! Figures 2 and 3 of the paper: the spatula pull-off (compute, then render from the data).
 
 use crate::output::{csv_text, write_atomic, write_svg_atomic};
+use crate::rod_drawing::{extent, peel_front, write_frames, Frame, Layout, Section};
 use crate::svg::{write_svg, Chart, Series};
 use cgcm::geometry::spatula::SpatulaGeometry;
-use cgcm::pulloff::{run_pulloff, PullOffResult, PullOffSettings};
+use cgcm::pulloff::{run_pulloff, PullOffResult, PullOffSettings, Snapshot, DETACHED_GAP_R0};
 use rayon::prelude::*;
 use std::path::Path;
 
@@ -317,6 +318,35 @@ fn fig3_caption(s: &Fig3Summary) -> String {
     t
 }
 
+/// The Fig. 2 frame of a snapshot, in nm: segments as filled outlines, the peel front where the
+/// heel-most pad node within `attached_gap` [m] of the substrate is.
+pub fn fig2_frame(s: &Snapshot, attached_gap: f64) -> Frame {
+    let segments: Vec<Vec<Section>> = s
+        .segments
+        .iter()
+        .zip(s.rotations.iter().zip(&s.thicknesses))
+        .map(|(pts, (th, h))| {
+            pts.iter()
+                .zip(th.iter().zip(h))
+                .map(|(p, (&theta, &h))| Section {
+                    x: [p[0] * 1e9, p[1] * 1e9],
+                    theta,
+                    thickness: h * 1e9,
+                })
+                .collect()
+        })
+        .collect();
+    let pad = segments.len() - 1;
+    let front = peel_front(&segments[pad], 0.0, attached_gap * 1e9);
+    let detached = if front.is_none() { ", detached" } else { "" };
+    Frame {
+        title: format!("u = {:.0} nm{detached}", s.u * 1e9),
+        peel_front: front.map(|i| [segments[pad][i].x[0], 0.0]),
+        zoom_segment: pad,
+        segments,
+    }
+}
+
 /// Write `figures/fig2/`: the deformed spatula at the paper's pull displacements (v = 0.1 m/s).
 pub fn write_fig2(
     dir: &Path,
@@ -326,14 +356,25 @@ pub fn write_fig2(
     let mut rows = Vec::new();
     for s in &result.snapshots {
         for (seg, pts) in s.segments.iter().enumerate() {
-            for p in pts {
-                rows.push(vec![s.u, seg as f64, p[0], p[1]]);
+            for (i, p) in pts.iter().enumerate() {
+                rows.push(vec![
+                    s.u,
+                    seg as f64,
+                    p[0],
+                    p[1],
+                    s.rotations[seg][i],
+                    s.thicknesses[seg][i],
+                ]);
             }
         }
     }
     write_atomic(
         &dir.join("shapes.csv"),
-        csv_text(&["u_m", "segment", "x_m", "y_m"], &rows).as_bytes(),
+        csv_text(
+            &["u_m", "segment", "x_m", "y_m", "theta_rad", "thickness_m"],
+            &rows,
+        )
+        .as_bytes(),
     )?;
     #[derive(serde::Serialize)]
     struct Resolved<'a> {
@@ -348,44 +389,47 @@ pub fn write_fig2(
         })?
         .as_bytes(),
     )?;
-    let panels: Vec<Chart> = result
+    let attached_gap = DETACHED_GAP_R0 * settings(0.1).law.r0;
+    let frames: Vec<Frame> = result
         .snapshots
         .iter()
-        .map(|s| Chart {
-            title: format!("u = {:.0} nm", s.u * 1e9),
-            x_label: "x [nm]".into(),
-            y_label: "y [nm]".into(),
-            series: vec![
-                Series::line(
-                    "",
-                    s.segments
-                        .iter()
-                        .flatten()
-                        .map(|p| (p[0] * 1e9, p[1] * 1e9))
-                        .collect(),
-                ),
-                Series::line("", vec![(-900.0, 0.0), (300.0, 0.0)]),
-            ],
-            equal_aspect: true,
-        })
+        .map(|s| fig2_frame(s, attached_gap))
         .collect();
-    let (top, bottom) = panels.split_at(panels.len().div_ceil(2));
-    write_svg_atomic(&dir.join("fig2_top.svg"), |p| write_svg(p, top, 380, 360))?;
+    let layout = Layout {
+        columns: 3,
+        width: 420,
+        main_height: 360,
+        zoom_height: 250,
+        unit: "nm",
+    };
+    // One scale for both files: the whole-rod panels show the box of all six frames.
+    let window = extent(&frames);
+    let (top, bottom) = frames.split_at(frames.len().div_ceil(2));
+    write_svg_atomic(&dir.join("fig2_top.svg"), |p| {
+        write_frames(p, top, window, layout)
+    })?;
     write_svg_atomic(&dir.join("fig2_bottom.svg"), |p| {
-        write_svg(p, bottom, 380, 360)
+        write_frames(p, bottom, window, layout)
     })?;
     let a = result.analysis;
     let caption = format!(
         "# Figure 2: pull-off of a gecko spatula, v = 0.1 m/s\n\n\
-         Regenerate: `cargo run --release -p reproduce --bin fig2`. `shapes.csv` holds the deformed centreline (node\n\
-         positions per segment: 0 shaft, 1 neck, 2 pad) at u = 0, 75, 152, 191, 195 and 250 nm, the paper's\n\
-         displacements; `fig2_top.svg` and `fig2_bottom.svg` draw them (the substrate is the line y = 0).\n\n\
+         Regenerate: `cargo run --release -p reproduce --bin fig2`. `shapes.csv` holds the deformed rod (per node and\n\
+         segment, 0 shaft, 1 neck, 2 pad: the centreline point, the section rotation theta_rad and the thickness\n\
+         thickness_m; the section's edges are x +- thickness/2 (-sin theta, cos theta)) at u = 0, 75, 152, 191, 195 and\n\
+         250 nm, the paper's displacements. `fig2_top.svg` (0, 75, 152 nm) and `fig2_bottom.svg` (191, 195, 250 nm) draw\n\
+         the rod as the paper does, as filled outlines of its real thickness at equal scales on both axes, on the hatched\n\
+         substrate (y = 0); below each frame, an enlargement of the pad (its window outlined in the frame, also at\n\
+         equal scales). The triangle marks the peel front: the heel-most pad node still attached, its gap to the\n\
+         substrate below {gap_r0} r0 = {gap_nm:.1} nm (`cgcm::pulloff::DETACHED_GAP_R0`).\n\n\
          Here P_max = {:.2} nN at u = {:.1} nm and the pad jumps off at u = {:.1} nm (paper: between 191 and 195 nm,\n\
          the shaft angle was calibrated on it). The pad peels from its heel towards its tip, then the spatula snaps\n\
          free and rings, damped, as in the paper's last two frames.\n",
         a.p_max * 1e9,
         a.u_at_p_max * 1e9,
-        a.u_jump * 1e9
+        a.u_jump * 1e9,
+        gap_r0 = DETACHED_GAP_R0,
+        gap_nm = attached_gap * 1e9,
     );
     write_atomic(&dir.join("README.md"), caption.as_bytes())?;
     Ok(())
