@@ -420,12 +420,27 @@ where
                     .into_font()
                     .color(&BLACK)
                     .pos(Pos::new(HPos::Left, VPos::Center));
-                ctx.draw_series(std::iter::once(Text::new(
-                    "peel front",
-                    (p[0] + 1.6 * w, p[1] - 0.55 * h),
-                    style,
+                let label = "peel front";
+                let at = (p[0] + 1.6 * w, p[1] - 0.55 * h);
+                // on a light box, so that the hatching does not run through the text
+                let (tw, th) = ctx
+                    .plotting_area()
+                    .estimate_text_size(label, &style)
+                    .map_err(err)?;
+                let (tw, th) = (
+                    d(tw as f64) / SUBPIXEL as f64,
+                    d(th as f64) / SUBPIXEL as f64,
+                );
+                ctx.draw_series(std::iter::once(Rectangle::new(
+                    [
+                        (at.0 - d(2.0), at.1 - 0.6 * th),
+                        (at.0 + tw + d(2.0), at.1 + 0.6 * th),
+                    ],
+                    WHITE.mix(0.85).filled(),
                 )))
                 .map_err(err)?;
+                ctx.draw_series(std::iter::once(Text::new(label, at, style)))
+                    .map_err(err)?;
             }
         }
     }
