@@ -8,11 +8,18 @@
 //! with `zeta = 5 %` of the first mode from a modal analysis (paper Sec. 5). The run continues past
 //! jump-off to the end displacement (Fig. 3a shows the curve to 250 nm).
 //!
-//! Jump-off is data: [`PullOffCurve::analyse`] finds `P_max` (the largest reaction before jump-off),
-//! the displacement where it occurs and the jump-off displacement `u_jump`, defined as the first
-//! pull displacement at which the lowest point of the pad is farther than [`DETACHED_GAP_R0`] `r0`
-//! from the substrate (the traction there is below 5 % of its maximum), i.e. the last adhering point
-//! has let go.
+//! Jump-off is data: [`PullOffCurve::analyse`] finds `P_max`, the displacement where it occurs and
+//! the jump-off displacement `u_jump`, defined as the first pull displacement at which the lowest
+//! point of the pad is farther than [`DETACHED_GAP_R0`] `r0` from the substrate (the traction there
+//! is below 5 % of its maximum), i.e. the last adhering point has let go. `P_max` is the largest
+//! reaction up to [`RELEASE_WINDOW_R0`] `r0` of pull before `u_jump`: the peak of the peeling
+//! branch, without the release transient. When the last part of a pad lets go, its tip is levered
+//! into the wall and snaps off within a few tenths of a nm of pull, and the reaction rings through
+//! that snap; at slow pulls a crest of that ringing can exceed the peel peak, by an amount that is
+//! not smooth in the mesh or the parameters (tape-neck spatula, 0.01 m/s: the peel peak 8.42, 8.37,
+//! 8.37 nN with 40, 80, 160 pad elements, a crest of the snap 8.61 nN with 160). The window does not
+//! move a peak that lies earlier (the thick-neck spatula's peel-onset peak, the tape-neck spatula's
+//! peak at 1 m/s, 3.5 nm before jump-off).
 
 use crate::adhesion::{
     AdhesionLineLoad, FlatSubstrate, LineLoadElement, LineLoadQuadrature, MomentTreatment,
@@ -29,6 +36,10 @@ use nalgebra::Vector2;
 
 /// Gap (in units of r0) beyond which a pad point counts as detached.
 pub const DETACHED_GAP_R0: f64 = 2.5;
+
+/// Pull (in units of r0) before `u_jump` that the P_max search leaves out: the release transient
+/// (module docs). The same 2.5 r0 = 1 nm as the detachment gap.
+pub const RELEASE_WINDOW_R0: f64 = 2.5;
 
 /// Settings of a spatula pull-off run.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -187,8 +198,8 @@ pub struct PullOffCurve {
 /// Headline numbers of a pull-off curve.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct PullOffAnalysis {
-    /// Maximum pull-off force [N]: the largest reaction before jump-off (over the whole run if the
-    /// pad never detached). The free spatula's ringing after release can swing the reaction higher
+    /// Maximum pull-off force [N]: the largest reaction up to [`RELEASE_WINDOW_R0`] r0 of pull
+    /// before jump-off (over the whole run if the pad never detached; module docs). The free spatula's ringing after release can swing the reaction higher
     /// (measured: 37.2 nN 0.16 nm after release against an adhesive peak of 20.8 nN with a finer
     /// pad mesh), which is not adhesion.
     pub p_max: f64,
@@ -207,7 +218,16 @@ impl PullOffCurve {
             .position(|s| s.min_gap > DETACHED_GAP_R0 * law.r0);
         let u_jump = jump.map_or(f64::NAN, |i| self.samples[i].u);
         let attached = match jump {
-            Some(i) if i > 0 => &self.samples[..i],
+            Some(i) if i > 0 => {
+                let before = &self.samples[..i];
+                let peel_end = u_jump - RELEASE_WINDOW_R0 * law.r0;
+                let n = before.iter().take_while(|s| s.u <= peel_end).count();
+                if n > 0 {
+                    &before[..n]
+                } else {
+                    before
+                }
+            }
             _ => &self.samples[..],
         };
         let (mut p_max, mut u_at) = (f64::NEG_INFINITY, f64::NAN);

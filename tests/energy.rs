@@ -16,7 +16,7 @@ fn run(damping_ratio: f64, max_step: f64, end: f64) -> PullOffResult {
         pad_elements: 20,
         shaft_elements: 8,
         neck_elements: 5,
-        ..SpatulaGeometry::default()
+        ..SpatulaGeometry::thick_neck()
     };
     let settings = PullOffSettings {
         velocity: 1.0,

@@ -1,15 +1,15 @@
-//! The spatula model: its calibration re-derived, and its input rules.
+//! The spatula model: its calibration and identification re-derived, and its input rules.
 
-use cgcm::geometry::spatula::{SpatulaGeometry, CALIBRATED_SHAFT_THICKNESS};
+use cgcm::geometry::spatula::{SpatulaGeometry, CALIBRATED_SHAFT_THICKNESS, TAPE_NECK};
 use cgcm::pulloff::{calibrate_shaft_thickness, first_frequency};
 
-// Goal: the committed shaft thickness is what the calibration gives. Setup: the default spatula,
-// modal boundary conditions of src/geometry/spatula.rs (shaft end clamped, no adhesion). Reference:
-// paper Sec. 5, omega_1 = 1.61e8 rad/s. Tolerance: the committed value is rounded to 1 nm, so the
-// re-derived thickness agrees to 1 % and its omega_1 to 1e-5.
+// Goal: the thick-neck variant's committed shaft thickness is what the calibration gives. Setup:
+// SpatulaGeometry::thick_neck(), shaft end clamped, no adhesion. Reference: paper Sec. 5,
+// omega_1 = 1.61e8 rad/s. Tolerance: the committed value is rounded to 1 nm, so the re-derived
+// thickness agrees to 1 % and its omega_1 to 1e-5.
 #[test]
 fn shaft_thickness_calibration_reproduces_the_paper_frequency() {
-    let g = SpatulaGeometry::default();
+    let g = SpatulaGeometry::thick_neck();
     let h = calibrate_shaft_thickness(&g, 1.61e8).unwrap();
     assert!(
         (h / CALIBRATED_SHAFT_THICKNESS - 1.0).abs() < 0.01,
@@ -66,4 +66,53 @@ fn invalid_geometry_names_field_value_and_rule() {
         assert!(msg.contains(field), "{msg}");
         assert!(msg.contains("must"), "{msg}");
     }
+}
+
+// Goal: the library's identified tape-neck constants are what `reproduce --bin identify` found.
+// Setup: figures/identify/results.json, written by that command. Reference: its `identified`
+// entry. Tolerance: the constants are typed with 5 significant digits, so 1e-12 relative.
+#[test]
+fn tape_neck_constants_are_the_identified_ones() {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("figures/identify/results.json");
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let json: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let id = &json["identified"];
+    for (name, ours) in [
+        ("thickness", TAPE_NECK.thickness),
+        ("pad_length", TAPE_NECK.pad_length),
+        ("width_scale", TAPE_NECK.width_scale),
+    ] {
+        let theirs = id[name]
+            .as_f64()
+            .unwrap_or_else(|| panic!("results.json: no identified.{name}"));
+        assert!(
+            (ours / theirs - 1.0).abs() < 1e-4,
+            "{name}: library {ours:e}, identify {theirs:e}"
+        );
+    }
+}
+
+// Goal: the figures' spatula meets the frequency target of the identification. Setup: the default
+// (tape-neck) spatula, shaft end clamped, pad free, no adhesion (the declared modal support).
+// Reference: paper Sec. 5, omega_1 = 1.61e8 rad/s. Tolerance: 1 %, the acceptance band
+// (the identification weighs omega_1 against the other targets, figures/identify).
+#[test]
+fn default_spatula_has_the_paper_first_frequency() {
+    let omega = first_frequency(&SpatulaGeometry::default()).unwrap();
+    assert!((omega / 1.61e8 - 1.0).abs() < 0.01, "omega_1 = {omega:e}");
+}
+
+// Goal: the tape-neck pad widens towards its tip and the neck ends in the pad's heel section.
+// Setup: the default mesh. Reference: the geometry's definition. Tolerance: exact up to round-off.
+#[test]
+fn tape_neck_pad_widens_and_neck_meets_the_heel() {
+    let g = SpatulaGeometry::default();
+    let m = g.build().unwrap();
+    let pad = &m.mesh.elements[m.pad_elements.clone()];
+    let (first, last) = (&pad[0], &pad[pad.len() - 1]);
+    assert!(last.width_at(1.0) > 4.0 * first.width_at(-1.0));
+    let neck_last = &m.mesh.elements[m.mesh.segment_elements[1].end - 1];
+    assert!((neck_last.thickness_at(1.0) - g.pad_thickness_heel).abs() < 1e-18);
+    assert!((neck_last.width_at(1.0) - g.pad_width_heel).abs() < 1e-18);
 }

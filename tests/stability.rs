@@ -1,5 +1,10 @@
 //! Stability suite: hard cases of the spatula model (issue 7). One module per case family; each
 //! test has a header (goal, setup, parameters, what is asserted, tolerance and why).
+//!
+//! The suite runs the thick-neck spatula (`SpatulaGeometry::thick_neck()`, `common::coarse`): its
+//! stiff neck and its peak at peel onset are the harder start and release for the numerics, and
+//! the measured numbers in the headers are that variant's. The figures' tape-neck spatula is run
+//! by `reproduce/tests/figures.rs` and `tests/spatula.rs`.
 mod stability {
     pub mod adhesion_strength;
     pub mod common;

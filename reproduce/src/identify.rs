@@ -16,12 +16,14 @@
 //!
 //! **Identified parameters**: the tape thickness h of neck and pad, the pad length L and the pad
 //! width scale s (heel s x 50 nm, tip 4.6 times wider). Everything else is chosen (module docs of
-//! the geometry) and its influence measured by the sensitivity table.
+//! the geometry) and its influence measured by the sensitivity table. omega_1 is met exactly: for
+//! every (L, s) the thickness h is solved from it by a secant iteration (the pad-free first mode
+//! is the neck and pad flapping, omega_1 ~ h), and Nelder-Mead moves (L, s) only.
 //!
-//! **Objective**: the sum of squared residuals, each divided by its tolerance (omega_1: 0.25 %;
-//! u_jump: 0.5 nm; P_max: 0.1 nN; the shape: 0.01 of u_jump below 0.85), minimised by argmin's
-//! Nelder-Mead in the normalised parameters (h / 10 nm, L / 100 nm, s), started from the
-//! library's [`TAPE_NECK`] with a simplex of `step` (relative) in each coordinate.
+//! **Objective**: the sum of squared residuals, each divided by its tolerance (omega_1: 0.25 %,
+//! met by construction; u_jump: 0.5 nm; P_max: 0.1 nN; the shape: 0.01 of u_jump below 0.85),
+//! minimised by argmin's Nelder-Mead in (L / 100 nm, s), started from the library's
+//! `TAPE_NECK` with a simplex of `step` (relative) in each coordinate.
 //!
 //! **Held-out predictions**: P_max at 1 m/s (paper: 17 nN, the upper end of the range), the rate
 //! ratio P_max(1)/P_max(0.01) (paper about 2.1), u_jump at 0.01 and 1 m/s; the full seven-velocity
@@ -31,8 +33,6 @@
 //! (to first order, from the sensitivity matrix: dp = -J_tp^-1 J_tc dc), which gives how far each
 //! prediction moves across geometries that meet the targets equally well.
 
-#[allow(unused_imports)]
-use cgcm::geometry::spatula::TAPE_NECK;
 use cgcm::geometry::spatula::{IdentifiedSpatula, SpatulaGeometry, TAPE_PAD_WIDTH_HEEL};
 use cgcm::pulloff::{first_frequency_with, run_pulloff, ModalSupport, PullOffSettings};
 use rayon::prelude::*;
@@ -153,22 +153,42 @@ pub fn evaluate(g: &SpatulaGeometry) -> anyhow::Result<Features> {
     })
 }
 
-/// Normalised coordinates of the identified parameters: (h / 10 nm, L / 100 nm, s).
+/// Normalised coordinates of the parameters Nelder-Mead moves: (L / 100 nm, s). The thickness
+/// is not among them: it is solved from the omega_1 target for each (L, s) ([`thickness_for`]).
 pub fn to_x(p: &IdentifiedSpatula) -> Vec<f64> {
-    vec![p.thickness / 10e-9, p.pad_length / 100e-9, p.width_scale]
+    vec![p.pad_length / 100e-9, p.width_scale]
 }
 
-/// Inverse of [`to_x`].
-pub fn from_x(x: &[f64]) -> IdentifiedSpatula {
-    IdentifiedSpatula {
-        thickness: x[0] * 10e-9,
-        pad_length: x[1] * 100e-9,
-        width_scale: x[2],
+/// The tape thickness h that gives `base` with pad length and width scale of `p` the target
+/// omega_1 (pad free): a secant iteration from `p.thickness` (omega_1 ~ h for the neck and pad
+/// flapping mode), to a relative frequency error of 1e-7.
+pub fn thickness_for(base: &SpatulaGeometry, p: IdentifiedSpatula) -> anyhow::Result<f64> {
+    let s = settings(0.1);
+    let omega = |h: f64| -> anyhow::Result<f64> {
+        Ok(first_frequency_with(
+            &base.with_tape(IdentifiedSpatula { thickness: h, ..p }),
+            &s,
+        )?)
+    };
+    let (mut h0, mut h1) = (p.thickness, 1.02 * p.thickness);
+    let (mut f0, mut f1) = (
+        omega(h0)? / OMEGA1_TARGET - 1.0,
+        omega(h1)? / OMEGA1_TARGET - 1.0,
+    );
+    for _ in 0..30 {
+        if f1.abs() < 1e-7 {
+            return Ok(h1);
+        }
+        let h2 = (h1 - f1 * (h1 - h0) / (f1 - f0)).clamp(0.5 * h1, 2.0 * h1);
+        (h0, f0) = (h1, f1);
+        h1 = h2;
+        f1 = omega(h1)? / OMEGA1_TARGET - 1.0;
     }
+    anyhow::bail!("the tape thickness for omega_1 = {OMEGA1_TARGET:e} rad/s did not converge (last h = {h1:e} m)")
 }
 
 /// One evaluation of the objective, as recorded.
-#[derive(Debug, Clone, serde::Serialize)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct Evaluation {
     /// Identified parameters.
     pub params: IdentifiedSpatula,
@@ -184,14 +204,24 @@ pub struct Problem {
     pub base: SpatulaGeometry,
     /// Every evaluation, in order.
     pub history: Mutex<Vec<Evaluation>>,
+    /// The thickness the last evaluation solved for (the next secant starts there).
+    pub last_thickness: Mutex<f64>,
     /// Called after each evaluation.
     pub progress: Box<dyn Fn(&Evaluation) + Sync + Send>,
 }
 
 impl Problem {
-    /// The geometry at normalised coordinates `x`.
-    pub fn geometry(&self, x: &[f64]) -> SpatulaGeometry {
-        self.base.with_tape(from_x(x))
+    /// The parameters at normalised coordinates `x`, the thickness solved from omega_1.
+    pub fn params(&self, x: &[f64]) -> anyhow::Result<IdentifiedSpatula> {
+        let start = *self.last_thickness.lock().expect("lock");
+        let mut p = IdentifiedSpatula {
+            thickness: start,
+            pad_length: x[0] * 100e-9,
+            width_scale: x[1],
+        };
+        p.thickness = thickness_for(&self.base, p)?;
+        *self.last_thickness.lock().expect("lock") = p.thickness;
+        Ok(p)
     }
 }
 
@@ -199,14 +229,15 @@ impl argmin::core::CostFunction for Problem {
     type Param = Vec<f64>;
     type Output = f64;
     fn cost(&self, x: &Vec<f64>) -> Result<f64, argmin::core::Error> {
-        let params = from_x(x);
-        let valid =
-            params.thickness > 1e-9 && params.pad_length > 20e-9 && params.width_scale > 0.05;
-        let features = if valid {
-            evaluate(&self.geometry(x)).ok()
-        } else {
-            None
+        let valid = x[0] > 0.2 && x[1] > 0.05;
+        let guess = IdentifiedSpatula {
+            thickness: *self.last_thickness.lock().expect("lock"),
+            pad_length: x[0] * 100e-9,
+            width_scale: x[1],
         };
+        let params = if valid { self.params(x).ok() } else { None };
+        let features = params.and_then(|p| evaluate(&self.base.with_tape(p)).ok());
+        let params = params.unwrap_or(guess);
         let cost = features.map_or(1e12, |f| f.cost());
         let e = Evaluation {
             params,
@@ -255,10 +286,11 @@ pub fn identify(
     let problem = Problem {
         base,
         history: Mutex::new(Vec::new()),
+        last_thickness: Mutex::new(start.thickness),
         progress,
     };
     let solver = NelderMead::new(simplex)
-        .with_sd_tolerance(0.02)
+        .with_sd_tolerance(0.01)
         .map_err(|e| anyhow::anyhow!("Nelder-Mead set-up: {e}"))?;
     let res = Executor::new(problem, solver)
         .configure(|state| state.max_iters(max_iters))
@@ -420,7 +452,6 @@ pub struct StudyResults {
     /// Nelder-Mead iterations.
     pub iterations: u64,
     /// Every evaluation.
-    #[serde(skip_deserializing)]
     pub history: Vec<Evaluation>,
     /// The knobs at the identified geometry.
     pub knobs: Vec<KnobValue>,
@@ -438,7 +469,7 @@ pub struct StudyResults {
 const TARGET_COLUMNS: [usize; 3] = [0, 1, 2];
 
 /// How far a chosen parameter is moved in the first-order spread (relative).
-pub const SPREAD: f64 = 0.2;
+pub const SPREAD: f64 = 0.05;
 
 /// First-order re-identification: moving chosen knob `c` by the relative amount `dc`, the three
 /// identified knobs move by `dp` (relative) so that the targets stay, and every feature moves by
@@ -636,6 +667,40 @@ fn caption(r: &StudyResults) -> String {
         "The seven-velocity P_max(v), its quadratic fit and the Fig. 2 sequence are held-out \
          predictions too: `figures/fig3`, `figures/fig2` (their captions give the numbers).\n\n",
     );
+    // Noise: the evaluations near the best point.
+    let near: Vec<&Features> = r
+        .history
+        .iter()
+        .filter(|e| {
+            (e.params.pad_length / p.pad_length - 1.0).abs() < 0.01
+                && (e.params.width_scale / p.width_scale - 1.0).abs() < 0.01
+        })
+        .filter_map(|e| e.features.as_ref())
+        .collect();
+    if near.len() > 1 {
+        let range = |f: &dyn Fn(&Features) -> f64| {
+            near.iter()
+                .map(|x| f(x))
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                    (a.min(v), b.max(v))
+                })
+        };
+        let (p0a, p0b) = range(&|x| x.p_max[0] * 1e9);
+        let (p1a, p1b) = range(&|x| x.p_max[1] * 1e9);
+        let (p2a, p2b) = range(&|x| x.p_max[2] * 1e9);
+        let (ua, ub) = range(&|x| x.u_jump[1] * 1e9);
+        s.push_str(&format!(
+            "**Noise of the features.** Among the {} evaluations whose L and s lie within 1 % of the \
+             best, P_max ranges {p0a:.2}-{p0b:.2} nN (0.01 m/s), {p1a:.2}-{p1b:.2} nN (0.1 m/s), \
+             {p2a:.2}-{p2b:.2} nN (1 m/s) and u_jump(0.1) {ua:.2}-{ub:.2} nm. The peak just before \
+             jump-off is set by the last elements of the widest part of the pad letting go, and at \
+             the figures' mesh and step it is not smooth in the parameters: this scatter, not the \
+             optimiser, limits how closely the targets can be met, and it is the error bar of \
+             every P_max prediction below (the sensitivities of P_max are differences of such \
+             values and carry it too).\n\n",
+            near.len()
+        ));
+    }
     // Sensitivity.
     s.push_str("## Sensitivity: (p / F) dF/dp at the identified geometry (central differences, +-5 %)\n\n| knob | role | value |");
     for n in &r.feature_names {
@@ -667,20 +732,58 @@ fn caption(r: &StudyResults) -> String {
     }
     // Identifiability.
     let j = nalgebra::Matrix3::from_fn(|t, k| r.sensitivity[k][TARGET_COLUMNS[t]]);
-    let sv = j.svd(false, false).singular_values;
+    let svd = j.svd(false, true);
+    let sv = svd.singular_values;
+    let (imin, imax) = (sv.imin(), sv.imax());
+    let vt = svd.v_t.expect("v_t requested");
+    let null: Vec<f64> = (0..3).map(|k| vt[(imin, k)]).collect();
     s.push_str(&format!(
-        "\n**Identifiability.** The 3 x 3 block of the three equality targets against the three \
-         identified knobs has singular values {:.3}, {:.3}, {:.3} (condition number {:.1}): the \
-         targets fix the three parameters. ",
+        "\n**Identifiability.** The 3 x 3 block of the three equality targets (omega_1, u_jump(0.1), \
+         P_max(0.01)) against the three identified knobs has singular values {:.3}, {:.3}, {:.3} \
+         (condition number {:.0}). ",
         sv[0],
         sv[1],
         sv[2],
-        sv[0] / sv[2]
+        sv[imax] / sv[imin]
     ));
+    // How far along the weakest direction the parameters may move while the targets move by
+    // less than their tolerances (relative: omega_1 0.25 %, u_jump 0.5 nm, P_max 0.1 nN).
+    let tol = [0.0025, 0.5 / 193.0, 0.1 / 8.0];
+    let dt: Vec<f64> = (0..3)
+        .map(|t| {
+            (0..3)
+                .map(|k| r.sensitivity[k][TARGET_COLUMNS[t]] * null[k])
+                .sum::<f64>()
+        })
+        .collect();
+    let step = (0..3)
+        .map(|t| tol[t] / dt[t].abs().max(1e-12))
+        .fold(f64::INFINITY, f64::min);
+    let along = |f: usize| (0..3).map(|k| r.sensitivity[k][f] * null[k]).sum::<f64>();
+    if sv[imin] < 0.1 * sv[imax] {
+        s.push_str(&format!(
+            "The smallest is weak: the combination dh/h : dL/L : ds/s = {:+.2} : {:+.2} : {:+.2} \
+             moves the targets by only {:.3} per unit, so the targets fix two combinations of \
+             (h, L, s) well and this one poorly. Moving along it by +-{:.1} % keeps every target \
+             within its tolerance (to first order), and moves P_max(1 m/s) by +-{:.1} %, the rate \
+             ratio by +-{:.1} %, P_max(0.1 m/s) by +-{:.1} %: that is the spread of the predictions \
+             over the geometries of this family that meet the targets equally well.\n\n",
+            null[0],
+            null[1],
+            null[2],
+            sv[imin],
+            100.0 * step,
+            100.0 * (along(4) * step).abs(),
+            100.0 * (along(5) * step).abs(),
+            100.0 * (along(3) * step).abs(),
+        ));
+    } else {
+        s.push_str("The targets fix the three parameters.\n\n");
+    }
     s.push_str(
-        "omega_1 is set by the tape thickness (the pad-free first mode is the neck and pad \
-         flapping, omega ~ h); P_max(0.01) mostly by the width; u_jump by the pad length, with the \
-         chosen knobs trading against them as the table shows.\n\n",
+        "omega_1 (the pad-free first mode is the neck and pad flapping) is raised by the tape \
+         thickness and lowered by the pad length; u_jump grows with the pad length; P_max(0.01) \
+         with the width (see the table).\n\n",
     );
     // Spread.
     s.push_str(&format!(
@@ -713,9 +816,10 @@ fn caption(r: &StudyResults) -> String {
         }
     }
     s.push_str(&format!(
-        "\nSo P_max(1 m/s) = {:.2} nN with a first-order band {:.2}-{:.2} nN (paper 17 nN), the rate \
-         ratio {:.3} within {:.3}-{:.3} (paper about 2.1). First order only: the band is a \
-         linearisation about the identified point, not a re-run.\n\n",
+        "\nSo P_max(1 m/s) = {:.2} nN with a first-order band {:.2}-{:.2} nN over these moves \
+         (paper 17 nN), the rate ratio {:.3} within {:.3}-{:.3} (paper about 2.1). First order \
+         only: a linearisation about the identified point with noisy sensitivities (above), not a \
+         re-run; where it divides by the weak singular value it overstates the spread.\n\n",
         named[4].1, lo[0], hi[0], named[5].1, lo[1], hi[1]
     ));
     // Modal choice.

@@ -379,7 +379,7 @@ fn caption(s: &QuasistaticSummary) -> String {
     t.push_str("The static path is traced by `cgcm::solve::continuation` (Riks arc length in (u_free, u_pull), the pull\n");
     t.push_str("displacement of the shaft end as unknown) from the adhering equilibrium until the pad's lowest point is\n");
     t.push_str(&format!(
-        "{STOP_GAP_R0} r0 from the substrate or, on the branch running back in u after jump-off, P has fallen below\n{STOP_FORCE_FRACTION} P_max (followed further, the connected static path re-adheres a remnant of the pad and P grows\nagain without bound: the fully detached state, P = 0, is not on it); the default spatula mesh and line load of Fig. 3.\n\n"
+        "{STOP_GAP_R0} r0 from the substrate or, on the branch running back in u after jump-off, P has fallen below\n{STOP_FORCE_FRACTION} P_max (followed further, the connected static path re-adheres a remnant of the pad and P grows\nagain without bound: the fully detached state, P = 0, is not on it); the thick-neck spatula (`SpatulaGeometry::thick_neck()`, see `figures/spatula_variants`) at the default mesh, the line load of Fig. 3.\n\n"
     ));
     t.push_str("| | P_max [nN] | u at P_max [nm] | u_jump [nm] |\n|---|---|---|---|\n");
     t.push_str(&format!(

@@ -69,9 +69,16 @@ pub fn read_spatula_curves(dir: &Path) -> anyhow::Result<Vec<PullOffCurve>> {
     Ok(curves)
 }
 
-/// The settings of the spatula-law fit used for the seta (the piecewise form's defaults).
+/// The settings of the spatula-law fit used for the seta.
 pub fn law_settings() -> PiecewiseSettings {
-    PiecewiseSettings::default()
+    // The tape-neck spatula's P(u) rises over ~185 nm to a peak 1-4 nm before jump-off (figures/fig3):
+    // the rise carries the shape, the short decay holds only a few recorded steps, so more rise
+    // and fewer, uniform decay intervals than the library default (which suits a peak at peel onset).
+    PiecewiseSettings {
+        rise_intervals: 8,
+        decay_intervals: 1,
+        decay_grading: 1.0,
+    }
 }
 
 /// Fit the spatula law (piecewise form) to the Fig. 3 curves.

@@ -262,7 +262,7 @@ fn fig3_caption(s: &Fig3Summary) -> String {
     t.push_str("settings), `fig3.svg` (a: P(u), the whole curve at 0.1 m/s and the others up to jump-off; b: P_max(v) with a\n");
     t.push_str("least-squares quadratic).\n\n");
     t.push_str(&format!(
-        "Modal analysis (shaft end clamped, no adhesion): omega_1 = {:.4e} rad/s (paper: 1.61e8, calibrated on it);\nc_s = 2 (0.05) / omega_1 = {:.4} ns (paper: 0.621 ns).\n\n",
+        "Modal analysis (shaft end clamped, pad free, no adhesion): omega_1 = {:.4e} rad/s (paper: 1.61e8, a target of the\nidentification); c_s = 2 (0.05) / omega_1 = {:.4} ns (paper: 0.621 ns).\n\n",
         s.omega1_rad_s,
         s.c_s_s * 1e9
     ));
@@ -288,32 +288,70 @@ fn fig3_caption(s: &Fig3Summary) -> String {
         s.fit_rms_n * 1e9
     ));
     let pm: Vec<f64> = s.runs.iter().map(|r| r.p_max_n * 1e9).collect();
-    let plateau = s
-        .runs
-        .iter()
-        .find(|r| (r.v_m_s - 0.1).abs() < 1e-12)
-        .map_or(f64::NAN, |r| r.p_midway_n * 1e9);
     let lo = pm.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = pm.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let at = |v: f64| s.runs.iter().find(|r| (r.v_m_s - v).abs() < 1e-12);
+    let (slow, mid, fast) = (at(0.01), at(0.1), at(1.0));
+    let p = |r: Option<&RunRow>| r.map_or(f64::NAN, |r| r.p_max_n * 1e9);
+    let uj = |r: Option<&RunRow>| r.map_or(f64::NAN, |r| r.u_jump_m * 1e9);
+    let shape = s
+        .runs
+        .iter()
+        .map(|r| r.u_at_p_max_m / r.u_jump_m)
+        .fold(f64::INFINITY, f64::min);
+    let v: Vec<f64> = s.runs.iter().map(|r| r.v_m_s).collect();
+    let pn: Vec<f64> = s.runs.iter().map(|r| r.p_max_n).collect();
+    let lin = polyfit(&v, &pn, 1);
+    let lin_rms = (v
+        .iter()
+        .zip(&pn)
+        .map(|(v, p)| (lin[0] + lin[1] * v - p).powi(2))
+        .sum::<f64>()
+        / v.len() as f64)
+        .sqrt();
+    let monotone = pn.windows(2).all(|w| w[1] > w[0]);
+    let miss = |ours: f64, paper: f64| 100.0 * (ours / paper - 1.0);
     t.push_str(&format!(
-        "## Against the paper\n\n\
-         - P_max over 0.01-1 m/s: {lo:.1}-{hi:.1} nN here; the paper reports 8-17 nN (experiments: about 10 nN per spatula,\n  \
-         Huber et al. 2005). P_max grows with v, as in the paper.\n\
-         - Jump-off at 0.1 m/s: the shaft angle was calibrated so that u_jump falls in the paper's 191-195 nm\n  \
-         (see `src/geometry/spatula.rs`); this is the one further paper number used.\n\
-         - Shape of P(u): here P rises to its maximum when the pad's heel starts to peel, falls to a peeling plateau,\n  \
-         and drops to zero at jump-off; in the paper P rises up to P_max shortly before jump-off. The likely cause is\n  \
-         the geometry, which the paper does not give (Sauer 2009 holds it): a heel with a thick neck needs a high force\n  \
-         to start peeling. The peeling plateau (P midway between P_max and jump-off: {plateau:.1} nN at 0.1 m/s)\n  \
-         compares with Kendall peeling of a 200 nm wide strip (PHYSICS.md Sec. 6: 6.1 nN at 90 deg, 12.2 nN at 60 deg).\n\
-         - Rate dependence: P_max grows by {growth:.0} % from 0.01 to 1 m/s here; the paper's grows from about 8 to 17 nN\n  \
-         (about 110 %). The rate effect comes from damping and inertia. A likely cause of the difference: our\n  \
-         P_max is set by the peel onset at the heel, a local event that the first-mode damping (5 %, stiffness\n  \
-         proportional, as in the paper) barely resists, while the paper's P_max comes at the end of peeling. The damping is the paper's own caveat (Sec. 5: \"the spatula pull-off forces depend significantly\n  \
-         on the considered damping\").\n\
-         - Time integration: generalized-alpha with rho_inf = 0.9 (see `cgcm::pulloff`), not plain Newmark: the average\n  \
-         acceleration rule lets the stiff, overdamped shaft modes ring at the Nyquist frequency and pollutes P.\n",
-        growth = 100.0 * (hi / lo - 1.0)
+        "## Against the paper: which numbers were targets, which are predictions\n\n\
+         The geometry was identified (`figures/identify`) on four declared targets; everything else here is a \
+         prediction.\n\n\
+         | quantity | role | paper | here | miss |\n|---|---|---|---|---|\n\
+         | omega_1 (shaft end clamped, pad free) | target | 1.61e8 rad/s | {w:.4e} rad/s | {mw:+.1} % |\n\
+         | u_jump at 0.1 m/s | target | 191-195 nm (193) | {uj1:.1} nm | {mu:+.1} % of 193 |\n\
+         | P_max at 0.01 m/s | target | 8 nN (lower end of the range) | {p0:.2} nN | {mp0:+.1} % |\n\
+         | shape: P_max just before jump-off | target (u(P_max) >= 0.85 u_jump) | yes | min u(P_max)/u_jump = {shape:.3} over all v | - |\n\
+         | c_s | follows from omega_1 | 0.621 ns | {cs:.4} ns | {mcs:+.1} % |\n\
+         | P_max at 1 m/s | prediction | 17 nN (upper end of the range) | {p2:.2} nN | {mp2:+.1} % |\n\
+         | P_max(1)/P_max(0.01) | prediction | about 2.1 | {rr:.3} | {mrr:+.1} % |\n\
+         | P_max over 0.01-1 m/s | prediction | 8-17 nN | {lo:.2}-{hi:.2} nN | - |\n\
+         | P_max grows with v | prediction | yes | {mono} | - |\n\
+         | P_max(v) \"not quite linear, approximated very well by a quadratic\" | prediction | yes | quadratic RMS {qr:.3} nN, linear RMS {lr:.3} nN | - |\n\
+         | P_max at 0.1 m/s | prediction | (Fig. 3b; not stated) | {p1:.2} nN | - |\n\
+         | u_jump at 0.01, 1 m/s | prediction | \"similar\" to 0.1 m/s | {uj0:.1}, {uj2:.1} nm | - |\n\n\
+         The rate effect is the weakest prediction: the damping is the paper's own caveat (Sec. 5: \"the spatula\n\
+         pull-off forces depend significantly on the considered damping\"), and `figures/identify` shows how far the\n\
+         prediction moves with the chosen parameters and with the modal boundary conditions behind c_s.\n\
+         Time integration: generalized-alpha with rho_inf = 0.9 (see `cgcm::pulloff`), not plain Newmark: the average\n\
+         acceleration rule lets the stiff, overdamped shaft modes ring at the Nyquist frequency and pollutes P.\n\
+         The earlier thick-neck spatula and the moment treatment are compared in `figures/spatula_variants`.\n",
+        w = s.omega1_rad_s,
+        mw = miss(s.omega1_rad_s, 1.61e8),
+        uj1 = uj(mid),
+        mu = miss(uj(mid), 193.0),
+        p0 = p(slow),
+        mp0 = miss(p(slow), 8.0),
+        cs = s.c_s_s * 1e9,
+        mcs = miss(s.c_s_s * 1e9, 0.621),
+        p2 = p(fast),
+        mp2 = miss(p(fast), 17.0),
+        rr = p(fast) / p(slow),
+        mrr = miss(p(fast) / p(slow), 17.0 / 8.0),
+        mono = if monotone { "yes" } else { "no (see the table)" },
+        qr = s.fit_rms_n * 1e9,
+        lr = lin_rms * 1e9,
+        p1 = p(mid),
+        uj0 = uj(slow),
+        uj2 = uj(fast),
     ));
     t
 }

@@ -1,33 +1,48 @@
-//! The gecko spatula as a planar rod: a shaft inclined to the substrate, a tapering neck, and a thin
-//! pad lying on the substrate (paper Sec. 4, Fig. 1-2).
+//! The gecko spatula as a planar rod: a shaft inclined to the substrate, a neck, and a thin pad
+//! lying on the substrate (paper Sec. 4, Fig. 1-2).
 //!
 //! Coordinates: `x` along the substrate, `y` normal to it (the substrate is the plane `y = 0`, its
 //! outward normal `+y`). The pad's lower surface starts at the equilibrium gap `g0 = 15^(-1/6) r0`;
 //! the pad runs from its heel at `x = 0` to its tip at `x = pad_length`; the neck and the shaft rise
 //! from the heel backwards (towards `-x`) at `shaft_angle` to the substrate, so that pulling the
-//! shaft end upwards peels the pad from its heel towards its tip. All sections are rectangles of
-//! constant out-of-plane width (the pad width); only the in-plane thickness varies.
+//! shaft end upwards peels the pad from its heel towards its tip. Every section is a rectangle whose
+//! out-of-plane width and in-plane thickness vary linearly along each part (shaft, neck, pad): both
+//! are piecewise linear in arc length along the spatula, with jumps allowed where the shaft meets the
+//! neck. The neck ends in the pad's heel section (so no corner of it starts inside the substrate).
 //!
-//! ## Provenance (paper Sec. 4 and PHYSICS.md Sec. 6: Sauer 2009, CMBBE 12:627, which holds the
-//! paper's geometry, is not available, so the geometry is chosen and calibrated here)
+//! ## Two named variants
+//!
+//! - [`SpatulaGeometry::tape_neck`] (the default, the figures'): a thin, tape-like neck of the pad's
+//!   thickness joins a 100 nm shaft to a pad that widens 4.6 times from heel to tip. Its P(u) rises
+//!   until just before jump-off, as in the paper's Fig. 3a, because the pad peels like a tape whose
+//!   peel force follows its local width.
+//! - [`SpatulaGeometry::thick_neck`] (the earlier figures'): a neck tapering from the 88 nm shaft to
+//!   the 10 nm heel, 200 nm wide throughout. Its P(u) peaks when the heel starts to peel and falls to
+//!   a peeling plateau (`figures/spatula_variants` compares the two).
+//!
+//! ## Provenance of the tape-neck spatula (Sauer 2009, CMBBE 12:627, which holds the paper's
+//! geometry, is not available; the geometry is identified as a declared inverse problem,
+//! `reproduce --bin identify`, `figures/identify`)
 //!
 //! | parameter | value | provenance |
 //! |---|---|---|
 //! | E, nu, rho | 2 GPa, 0.2, 1000 kg/m^3 | paper Sec. 4 |
-//! | width (out of plane) | 200 nm | literature: spatula pad about 200 nm wide (PHYSICS.md Sec. 6) |
-//! | pad length | 200 nm | literature: pad about 200 nm long |
-//! | pad thickness | 10 nm at the heel to 5 nm at the tip | literature: 5-15 nm; paper: "a few nm thick" |
-//! | neck length | 100 nm, thickness tapering from the shaft's to the pad's | chosen (a smooth transition) |
-//! | shaft length | 800 nm (neck + shaft = 0.9 um) | paper: spatulae "around 1 um long" |
-//! | shaft angle | 33 deg to the substrate | calibrated: jump-off at 191-195 nm for v = 0.1 m/s (paper Fig. 2), see [`CALIBRATED_SHAFT_ANGLE_DEG`] |
-//! | shaft thickness | calibrated: omega_1 = 1.61e8 rad/s | paper Sec. 5, see `cgcm::pulloff::calibrate_shaft_thickness` |
+//! | tape thickness h (neck and pad) | [`TAPE_NECK`] | identified: omega_1 = 1.61e8 rad/s with the shaft end clamped, pad free, no adhesion (paper Sec. 5) |
+//! | pad length | [`TAPE_NECK`] | identified: u_jump(0.1 m/s) = 193 nm (paper Fig. 2: 191-195 nm) |
+//! | pad width | heel `width_scale` x 50 nm, tip [`TAPE_PAD_WIDTH_RATIO`] times wider | scale identified: P_max(0.01 m/s) = 8 nN (paper Sec. 5: 8-17 nN); ratio chosen (literature: pad tip about 200 nm wide) |
+//! | neck | 100 nm long, 100 nm wide at the shaft narrowing to the heel, thickness h | chosen ("tape-like", like the pad) |
+//! | shaft | 800 nm long, 100 x 100 nm, at 33 deg | paper: spatulae about 1 um long, about 100 nm in cross-section; angle chosen |
 //!
-//! The calibration's modal boundary conditions: the shaft end clamped (the pulled end, whose
-//! rotation and horizontal displacement are fixed during pull-off and whose vertical motion is
-//! prescribed), the rest free and no adhesion — the modes of the spatula structure itself, as a
-//! "linear modal analysis" of the spatula suggests. This gives a shaft thickness of 88 nm, close to
-//! the paper's "cross-sectional diameter of around 100 nanometers", which the calibration was not
-//! asked to match. Every other number of the pull-off (P_max(v), the curve shapes) is a prediction.
+//! The identification also required that P_max is reached within the last 15 % of the pull before
+//! jump-off at 0.01, 0.1 and 1 m/s (the paper's shape); every other number of the pull-off (P_max at
+//! the other velocities, its rate dependence, the Fig. 2 sequence) is a prediction, and
+//! `figures/identify` gives the sensitivity of each to every parameter.
+//!
+//! The modal analysis whose first mode sets the damping ([`crate::pulloff::ModalSupport`]): the
+//! shaft end clamped (the pulled end, whose rotation and horizontal displacement are fixed during
+//! pull-off and whose vertical motion is prescribed), the rest free and no adhesion, the modes of
+//! the spatula structure itself. For the tape-neck spatula mode 1 is the neck and pad flapping
+//! (omega ~ h), for the thick-neck one the shaft bending (thickness 88 nm calibrated on it).
 
 use crate::geometry::{mesh_segments, RodMesh, Segment};
 use crate::rod::{Material, SectionProfile, SectionShape};
@@ -195,9 +210,9 @@ pub const TAPE_PAD_WIDTH_RATIO: f64 = 4.6;
 
 /// The tape-neck spatula's identified values (`figures/identify/identified.json`).
 pub const TAPE_NECK: IdentifiedSpatula = IdentifiedSpatula {
-    thickness: 9.2034e-9,
-    pad_length: 132.36e-9,
-    width_scale: 1.0304,
+    thickness: 1.2547222903057749e-08,
+    pad_length: 1.626401301861737e-07,
+    width_scale: 0.8887801706753926,
 };
 
 /// The meshed spatula and the nodes a pull-off needs.

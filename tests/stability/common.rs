@@ -16,7 +16,7 @@ pub fn coarse() -> SpatulaGeometry {
         pad_elements: 20,
         shaft_elements: 8,
         neck_elements: 5,
-        ..SpatulaGeometry::default()
+        ..SpatulaGeometry::thick_neck()
     }
 }
 

@@ -1,6 +1,7 @@
 //! Regenerate every figure: runs each figure command of this crate in turn, as
 //! `cargo run --release -p reproduce --bin NAME` (so each is built and up to date). The
-//! work-precision study (`accuracy`, ~25 min) is not part of it: run it on its own.
+//! work-precision study (`accuracy`, ~25 min) and the geometry identification (`identify`, ~10 min,
+//! whose result the library's `TAPE_NECK` holds) are not part of it: run them on their own.
 use std::process::Command;
 
 /// The figure commands, in order.
@@ -9,6 +10,7 @@ const FIGURES: &[&str] = &[
     "verify_rod",
     "fig2",
     "fig3",
+    "spatula_variants",
     "fig1",
     "fig4",
     "fig5",

@@ -1,11 +1,14 @@
 //! The quasi-static spatula pull-off past jump-off (arc-length continuation) against the slow
-//! dynamic pull-offs: figures/quasistatic/.
+//! dynamic pull-offs of the thick-neck spatula: figures/quasistatic/.
 use cgcm::geometry::spatula::SpatulaGeometry;
 use reproduce::{output::figures_dir, quasistatic};
 
 fn main() -> anyhow::Result<()> {
     let t = std::time::Instant::now();
-    let geometry = SpatulaGeometry::default();
+    // The thick-neck variant: for the tape-neck spatula of the figures the continuation from the
+    // adhering state follows a branch on which P keeps growing (277.8 nN at u = 530.7 nm, measured)
+    // instead of the peel that the slow dynamic pulls show; that branch is not yet understood.
+    let geometry = SpatulaGeometry::thick_neck();
     let s = quasistatic::trace_static(&geometry)?;
     eprintln!(
         "quasistatic: static path {} points in {:.1} s; slow dynamic runs {:?} m/s ...",
