@@ -9,6 +9,12 @@ Each generator is a module in verification/python/ exposing ``generate(outdir) -
 writes only below ``outdir/<name>/``. A generator whose module does not exist yet is skipped with a
 message. The check compares numbers with a relative tolerance (--rtol) and every other token and every
 ``#`` comment line exactly, and reports missing and extra files; it exits 1 on any difference.
+
+A column that is a small difference of large numbers (e.g. a relative change |x1 - x0| / |x0|) is
+ill-conditioned: the last bit of x0 and x1, which numpy's SIMD kernels may set differently on another
+machine, moves it in proportion to the size of x0 and x1, not to its own. Its generator declares that
+size in a header line ``# check scale: <column>=<scale>, ...``; such an entry v is then compared to
+within ``max(rtol |v|, ROUNDOFF scale)``, i.e. a difference is judged against what it differences.
 """
 
 from __future__ import annotations
@@ -42,6 +48,26 @@ DEFAULT_RTOL = 1e-9
 # to that floor (round-off on a value that should be ~0 is not a difference).
 SCALE_FLOOR = 1e-6
 MAX_REPORTED = 5
+# Relative rounding allowed on the quantities a declared difference column differences ("# check
+# scale:" header line): some 1e4 ulp, ample for last-bit differences of elementwise kernels in sums
+# of condition number up to ~100, and 1e3 below the smallest such difference committed (2.7e-11).
+ROUNDOFF = 1e-12
+CHECK_SCALE_PREFIX = "# check scale:"
+
+
+def declared_scales(lines: list[str]) -> dict[str, float]:
+    """Column name -> scale of what it differences, from ``# check scale: a=1, b=2.5 (comment)``."""
+    scales: dict[str, float] = {}
+    for line in lines:
+        if not line.startswith(CHECK_SCALE_PREFIX):
+            continue
+        body = line[len(CHECK_SCALE_PREFIX) :].split("(")[0]
+        for item in body.split(","):
+            name, _, value = item.strip().partition("=")
+            if not name or _number(value) is None:
+                raise ValueError(f"malformed {CHECK_SCALE_PREFIX!r} entry {item.strip()!r} in {line!r}")
+            scales[name.strip()] = float(value)
+    return scales
 
 
 def select(only: list[str] | None) -> list[str]:
@@ -118,6 +144,14 @@ def compare_text_table(new: pathlib.Path, old: pathlib.Path, rtol: float) -> lis
     if len(a) != len(b):
         problems.append(f"line count {len(a)} (regenerated) vs {len(b)} (committed)")
     n = min(len(a), len(b))
+    # Declared difference scales, by column index (from the committed file: its header is what the
+    # regenerated one is compared against; a changed header line is reported below anyway).
+    names = next((_split(line) for line in b if not line.startswith("#")), [])
+    declared = declared_scales(b)
+    unknown = sorted(set(declared) - set(names))
+    if unknown:
+        problems.append(f"{CHECK_SCALE_PREFIX!r} names unknown column(s): {', '.join(unknown)}")
+    diff_scale = {j: declared[c] for j, c in enumerate(names) if c in declared}
     # Column scales over numeric rows, for the floor on tiny entries.
     scale: dict[int, float] = {}
     for lines in (a, b):
@@ -149,13 +183,19 @@ def compare_text_table(new: pathlib.Path, old: pathlib.Path, rtol: float) -> lis
                 continue
             ref = max(abs(vx), abs(vy), SCALE_FLOOR * scale.get(j, 0.0))
             rel = abs(vx - vy) / ref if ref > 0 else math.inf
-            worst = max(worst, rel)
-            if not rel <= rtol:
+            # a declared difference column: also within ROUNDOFF of the size of what it differences
+            allowed = max(rtol, ROUNDOFF * diff_scale[j] / ref) if j in diff_scale and ref > 0 else rtol
+            worst = max(worst, rel / allowed * rtol)
+            if not rel <= allowed:
                 problems.append(
                     f"line {i + 1}, field {j + 1}: {x} (new) vs {y} (committed), rel. diff {rel:.2e}"
+                    f" (allowed {allowed:.2e})"
                 )
     if problems:
-        problems.append(f"largest numeric relative difference {worst:.2e} (tolerance {rtol:g})")
+        problems.append(
+            f"largest numeric relative difference {worst:.2e} (tolerance {rtol:g}; declared difference "
+            "columns scaled to the same tolerance)"
+        )
     return problems
 
 

@@ -44,7 +44,12 @@ Conventions (the Rust tests in verification/tests/coarse_graining/ase_slabs.rs r
 - Units in the files: SI (m, J, N, J/m^2, Pa).
 
 Run: ``python verification/python/ase_slabs.py`` (writes verification/data/ase/), or through
-``verification/generate.py``. Deterministic: no random numbers, fixed summation order, single thread.
+``verification/generate.py``. Deterministic: no random numbers, single thread, every lattice sum
+correctly rounded (``math.fsum``, so numpy's summation order does not enter). What can still differ
+between machines is the last bit of numpy's elementwise ``**`` and ``exp`` kernels, which
+numpy picks by the CPU's SIMD extensions; the columns of ``convergence.csv`` are small differences
+of large sums, so their header declares the size of what they difference, and ``generate.py --check``
+compares them to that scale (see ``generate.py``).
 """
 
 from __future__ import annotations
@@ -73,6 +78,11 @@ Z_OVER_R0 = [1.0, 1.25, 1.5, 2.0, 2.5, 3.0]
 G_OVER_R0 = [1.0, 1.25, 1.5, 2.0, 2.5, 3.0]
 SLAB_THICKNESS = 2.0 * R0  # nm, target thickness of the upper slab (N = round(L/d) layers)
 NM = 1e-9
+# convergence.csv: columns that are relative differences of two sums, and the header line through
+# which verification/generate.py --check learns the size of what they difference.
+CHANGE_COLUMNS = ["energy_change_cutoff", "force_change_cutoff", "energy_change_no_tail",
+                  "force_change_no_tail"]
+CHECK_SCALE_PREFIX = "check scale:"
 LATTICES = {
     # name: (builder, atoms per conventional cube, layer spacing d / a)
     "fcc100": (fcc100, 4, 0.5),
@@ -150,7 +160,8 @@ def pair_sum(points: np.ndarray, atoms: np.ndarray, eps: float, r_on: float, rc:
     energies, forces = [], []
     for p in points:
         d = p - atoms
-        r2 = np.einsum("ij,ij->i", d, d)
+        # Squares added in a fixed order (einsum's kernel depends on the CPU's SIMD width).
+        r2 = d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1] + d[:, 2] * d[:, 2]
         m = r2 < rc * rc
         r = np.sqrt(r2[m])
         x6 = (R0 / r) ** 6
@@ -160,9 +171,10 @@ def pair_sum(points: np.ndarray, atoms: np.ndarray, eps: float, r_on: float, rc:
             s, ds = switch(r, r_on, rc)
         else:
             s, ds = np.ones_like(r), np.zeros_like(r)
-        energies.append(float(np.sum(phi * s)))
+        # Correctly rounded sums (math.fsum): independent of numpy's summation order and blocking.
+        energies.append(math.fsum(phi * s))
         # force on the point: -d(phi S)/dr * dz / r
-        forces.append(float(np.sum(-(dphi * s + phi * ds) * d[m, 2] / r)))
+        forces.append(math.fsum(-(dphi * s + phi * ds) * d[m, 2] / r))
     return np.array(energies), np.array(forces)
 
 
@@ -208,7 +220,7 @@ class Setup:
         """Energy [J/nm^2] and normal force [J/nm^3] per area on the upper slab at gap g [nm]."""
         pts = self.upper + np.array([0.0, 0.0, g])  # lowest layer at g + d above the top layer
         e, f = self.energy_force(pts, tail_correction)
-        return float(np.sum(e)) / self.cell_area, float(np.sum(f)) / self.cell_area
+        return math.fsum(e) / self.cell_area, math.fsum(f) / self.cell_area
 
 
 def header(lines: list[str]) -> str:
@@ -344,9 +356,12 @@ def generate(outdir: pathlib.Path) -> list[pathlib.Path]:
         [f"convergence of the sums: relative changes when (r_on, r_c) grows by {GROW:g} (both with tail "
          "correction), and when the tail correction is dropped",
          "lattice_id: 0 = fcc100, 1 = bcc100; kind: 0 = probe (x = z/r0), 1 = slabs (x = g/r0)",
-         *ase_cross_check()],
-        ["lattice_id", "kind", "a_over_r0", "x_over_r0", "energy_change_cutoff", "force_change_cutoff",
-         "energy_change_no_tail", "force_change_no_tail"],
+         *ase_cross_check(),
+         f"{CHECK_SCALE_PREFIX} "
+         + ", ".join(f"{c}=1" for c in CHANGE_COLUMNS)
+         + " (relative differences |x1 - x0| / |x0| of sums: a last-bit change in x0 or x1 moves them "
+         "in proportion to 1, not to their own size)"],
+        ["lattice_id", "kind", "a_over_r0", "x_over_r0", *CHANGE_COLUMNS],
         conv_rows,
     )
     written.append(p)
