@@ -444,3 +444,44 @@ fn continuum_beside_rod_sections_is_refused() {
         assert!(!out_dir.join("summary.json").exists());
     }
 }
+
+/// Goal: the output bytes do not depend on the number of threads: every file of the spatula
+/// scene is identical with one rayon thread and with two (the library's sparse LU runs
+/// sequentially whatever the pool; with faer's default global parallelism 53 files differed, by up
+/// to 6e-8 relative in `pull.R_y`).
+/// Setup: `reproduce/scenes/spatula.toml` (the shipped pull-off at 0.1 m/s to 250 nm) run with
+/// `RAYON_NUM_THREADS=1` and `=2` into fresh directories.
+/// Reference: the one-thread run. Tolerance: byte equality.
+#[test]
+fn output_bytes_do_not_depend_on_the_thread_count() {
+    let run = |threads: &str| {
+        let dir = tempfile::tempdir().unwrap();
+        let out = Command::new(env!("CARGO_BIN_EXE_cgcm"))
+            .args(["run", &shipped_path("spatula.toml"), "--quiet", "--out"])
+            .arg(dir.path())
+            .env("RAYON_NUM_THREADS", threads)
+            .output()
+            .expect("the cgcm binary runs");
+        assert!(out.status.success(), "{threads}: {}", text(&out.stderr));
+        let f = files(dir.path());
+        (dir, f)
+    };
+    let (_a, one) = run("1");
+    let (_b, two) = run("2");
+    assert_eq!(
+        one.keys().collect::<Vec<_>>(),
+        two.keys().collect::<Vec<_>>()
+    );
+    let differing: Vec<_> = one
+        .iter()
+        .filter(|(k, v)| *v != &two[*k])
+        .map(|(k, _)| k.display().to_string())
+        .collect();
+    assert!(
+        differing.is_empty(),
+        "{} of {} files differ between 1 and 2 threads: {:?}",
+        differing.len(),
+        one.len(),
+        &differing[..differing.len().min(5)]
+    );
+}

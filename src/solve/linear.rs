@@ -15,12 +15,21 @@
 //! Constrained dofs are eliminated by replacing their rows and columns with those of the identity
 //! (the increments of constrained dofs are zero in every Newton iteration: the prescribed values are
 //! imposed before the iteration starts). This keeps the pattern fixed.
+//!
+//! **Bit-identical across thread counts.** faer's high-level solvers (`Lu::try_new_with_symbolic`,
+//! `solve_in_place`, dense `llt` and `self_adjoint_eigen`) take their parallelism from faer's
+//! global setting, by default rayon with as many threads as rayon's pool (`RAYON_NUM_THREADS`), so
+//! the last bits of a factorisation or eigensolve, and so of a whole pull-off, depended on the
+//! thread count (53 of 56 output files of the spatula scene differed between 1 and 2 threads).
+//! The library calls faer's lower-level kernels instead, with the fixed parallelism
+//! [`fixed_par`]: the same degree whatever the pool (and a library never reads or changes a
+//! process-wide setting). Callers parallelise across independent runs instead (the figure sweeps).
 
 use crate::model::Pattern;
-use faer::linalg::solvers::Solve;
-use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::sparse::linalg::lu::{factorize_symbolic_lu, NumericLu, SymbolicLu};
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
-use faer::MatMut;
+use faer::{Conj, MatMut, Par};
 
 /// The backend of [`LinearSolver::new`] (every Newton solve of the library).
 ///
@@ -34,6 +43,15 @@ use faer::MatMut;
 /// 0.01 m/s, 0.39 -> 0.30 s at 1 m/s), with identical P_max, u_jump and step counts in those runs.
 /// Switching to `Auto` is a one-line change to make together with a regenerated snapshot.
 pub const DEFAULT_BACKEND: LinearBackend = LinearBackend::Sparse;
+
+/// The parallelism the library gives faer's kernels: a fixed degree of two, so that results do
+/// not depend on the thread count (module docs). faer splits its blocked kernels by the degree, not
+/// by the threads that happen to run them, so any pool (one thread included) gives the same bits.
+/// Two, not one: the committed figure data and work counts were computed with faer's default on a
+/// 2-core machine, which resolved to a degree of two.
+pub(crate) fn fixed_par() -> Par {
+    Par::rayon(2)
+}
 
 /// Largest half-bandwidth for which [`LinearBackend::Auto`] picks the banded LU.
 pub const MAX_AUTO_BANDWIDTH: usize = 32;
@@ -306,7 +324,8 @@ impl LinearSolver {
             None => {
                 let symbolic_matrix = pattern.to_faer();
                 let symbolic_lu =
-                    SymbolicLu::try_new(symbolic_matrix.as_ref()).map_err(|e| format!("{e:?}"))?;
+                    factorize_symbolic_lu(symbolic_matrix.as_ref(), Default::default())
+                        .map_err(|e| format!("{e:?}"))?;
                 Backend::Sparse {
                     symbolic_matrix,
                     symbolic_lu,
@@ -370,10 +389,25 @@ impl LinearSolver {
                 symbolic_lu,
             } => {
                 let mat = SparseColMatRef::new(symbolic_matrix.as_ref(), &self.work);
-                let lu = Lu::try_new_with_symbolic(symbolic_lu.clone(), mat)
+                // A fixed degree on purpose: see the module docs.
+                let par = fixed_par();
+                let mut buffer = MemBuffer::try_new(StackReq::any_of(&[
+                    symbolic_lu.factorize_numeric_lu_scratch::<f64>(par, Default::default()),
+                    symbolic_lu.solve_in_place_scratch::<f64>(1, par),
+                ]))
+                .map_err(|e| format!("{e:?}"))?;
+                let stack = MemStack::new(&mut buffer);
+                let mut numeric = NumericLu::<usize, f64>::new();
+                let lu = symbolic_lu
+                    .factorize_numeric_lu(&mut numeric, mat, par, stack, Default::default())
                     .map_err(|e| format!("{e:?}"))?;
                 let n = b.len();
-                lu.solve_in_place(MatMut::from_column_major_slice_mut(b, n, 1));
+                lu.solve_in_place_with_conj(
+                    Conj::No,
+                    MatMut::from_column_major_slice_mut(b, n, 1),
+                    par,
+                    stack,
+                );
             }
             Backend::Banded(band) => {
                 band.ab.iter_mut().for_each(|x| *x = 0.0);

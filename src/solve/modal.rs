@@ -12,7 +12,11 @@
 
 use crate::model::{Model, State};
 use crate::{Error, Result};
-use faer::{Mat, Side};
+use faer::diag::Diag;
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::cholesky::llt::factor::{cholesky_in_place, cholesky_in_place_scratch};
+use faer::linalg::evd::{self_adjoint_evd, self_adjoint_evd_scratch, ComputeEigenvectors};
+use faer::Mat;
 
 /// The lowest modes of a model.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -73,13 +77,10 @@ pub fn modal_analysis(model: &Model, u: &[f64], count: usize) -> Result<Modes> {
     // relative accuracy ~eps. Reducing with M instead (below) makes them the smallest eigenvalues of
     // a matrix whose largest one is the stiffest (shear / rotary-inertia) mode, so their relative
     // error is ~eps (omega_max/omega_1)^2, 1e-4 and worse for a slender rod (L/h = 1000).
-    if let Ok(k_llt) = kd.llt(Side::Lower) {
-        let lk = k_llt.L().to_owned();
+    if let Ok(lk) = cholesky_lower(&kd) {
         let b = reduce(&lk, &md);
-        let eig = b
-            .self_adjoint_eigen(Side::Lower)
-            .map_err(|e| Error::Modal(format!("eigensolver failed: {e:?}")))?;
-        let (s_vals, uvec) = (eig.S(), eig.U());
+        let (s_diag, uvec) = eigen_sequential(&b)?;
+        let s_vals = s_diag.as_ref();
         let count = count.min(nf);
         let mut modes = Modes {
             omega: Vec::with_capacity(count),
@@ -114,10 +115,8 @@ pub fn modal_analysis(model: &Model, u: &[f64], count: usize) -> Result<Modes> {
         return Ok(modes);
     }
     // Fallback (indefinite or singular tangent): reduce with the mass.
-    let llt = md
-        .llt(Side::Lower)
+    let l = cholesky_lower(&md)
         .map_err(|e| Error::Modal(format!("mass matrix is not positive definite: {e:?}")))?;
-    let l = llt.L().to_owned();
     // A = L^-1 K L^-T
     let mut x = kd.clone();
     faer::linalg::triangular_solve::solve_lower_triangular_in_place(
@@ -132,11 +131,8 @@ pub fn modal_analysis(model: &Model, u: &[f64], count: usize) -> Result<Modes> {
         faer::Par::Seq,
     );
     let a = (&y + y.transpose()) * 0.5;
-    let eig = a
-        .self_adjoint_eigen(Side::Lower)
-        .map_err(|e| Error::Modal(format!("eigensolver failed: {e:?}")))?;
-    let s_vals = eig.S();
-    let uvec = eig.U();
+    let (s_diag, uvec) = eigen_sequential(&a)?;
+    let s_vals = s_diag.as_ref();
     let count = count.min(nf);
     let mut modes = Modes {
         omega: Vec::with_capacity(count),
@@ -170,6 +166,58 @@ pub fn modal_analysis(model: &Model, u: &[f64], count: usize) -> Result<Modes> {
 }
 
 /// `L^-1 A L^-T` for a lower-triangular `L` and symmetric `A`, symmetrised.
+/// The lower Cholesky factor `L` of the symmetric `a` (`a = L L^T`; its lower triangle is read).
+/// With the library's fixed parallelism ([`super::linear::fixed_par`]): faer's high-level `llt`
+/// and `self_adjoint_eigen` take faer's global parallelism (rayon with `RAYON_NUM_THREADS`
+/// threads by default), which made the last bits, and so c_s from a damping ratio and a whole
+/// pull-off, depend on the thread count.
+fn cholesky_lower(
+    a: &Mat<f64>,
+) -> std::result::Result<Mat<f64>, faer::linalg::cholesky::llt::factor::LltError> {
+    let n = a.nrows();
+    let mut l = Mat::<f64>::zeros(n, n);
+    l.as_mut().copy_from_triangular_lower(a.as_ref());
+    let par = super::linear::fixed_par();
+    let mut mem = MemBuffer::new(cholesky_in_place_scratch::<f64>(n, par, Default::default()));
+    cholesky_in_place(
+        l.as_mut(),
+        Default::default(),
+        par,
+        MemStack::new(&mut mem),
+        Default::default(),
+    )?;
+    for j in 1..n {
+        for i in 0..j {
+            l[(i, j)] = 0.0;
+        }
+    }
+    Ok(l)
+}
+
+/// Eigenvalues (ascending) and eigenvectors of the symmetric `a` (lower triangle), with the
+/// library's fixed parallelism (see [`cholesky_lower`]).
+fn eigen_sequential(a: &Mat<f64>) -> Result<(Diag<f64>, Mat<f64>)> {
+    let n = a.nrows();
+    let (mut s, mut u) = (Diag::<f64>::zeros(n), Mat::<f64>::zeros(n, n));
+    let par = super::linear::fixed_par();
+    let mut mem = MemBuffer::new(self_adjoint_evd_scratch::<f64>(
+        n,
+        ComputeEigenvectors::Yes,
+        par,
+        Default::default(),
+    ));
+    self_adjoint_evd(
+        a.as_ref(),
+        s.as_mut(),
+        Some(u.as_mut()),
+        par,
+        MemStack::new(&mut mem),
+        Default::default(),
+    )
+    .map_err(|e| Error::Modal(format!("eigensolver failed: {e:?}")))?;
+    Ok((s, u))
+}
+
 fn reduce(l: &Mat<f64>, a: &Mat<f64>) -> Mat<f64> {
     let mut x = a.clone();
     faer::linalg::triangular_solve::solve_lower_triangular_in_place(
