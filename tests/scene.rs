@@ -194,6 +194,8 @@ const CASES: &[Case] = &[
     Case("non-finite point", STATIC, &[("segments[0].points[1]", Some("[nan, 0.0]"))], "segments[0].points[1]", "NaN", "must be finite [m]"),
     Case("repeated point", STATIC, &[("segments[0].points", Some("[[0.0, 0.0], [1.0, 0.0], [1.0, 0.0]]"))], "segments[0].points[2]", "[1, 0]", "must differ from the previous point"),
     Case("too few elements", STATIC, &[("segments[0].points", Some("[[0.0, 0.0], [0.5, 0.0], [1.0, 0.0]]")), ("segments[0].elements", Some("1"))], "segments[0].elements", "1", "at least one element per straight piece (2)"),
+    Case("a million elements", STATIC, &[("segments[0].elements", Some("1000000"))], "segments[0].elements", "1000000", "at most 200000 elements"),
+    Case("a billion elements", STATIC, &[("segments[0].elements", Some("1000000000"))], "segments[0].elements", "1000000000", "at most 200000 elements"),
     Case("order 4", STATIC, &[("segments[0].order", Some("4"))], "segments[0].order", "4", "must be 1, 2 or 3"),
     Case("negative E", STATIC, &[("segments[0].material.youngs_modulus", Some("-1.0"))], "segments[0].material.youngs_modulus", "-1", "finite positive number [Pa]"),
     Case("nu = 0.5", STATIC, &[("segments[0].material.poisson_ratio", Some("0.5"))], "segments[0].material.poisson_ratio", "0.5", "(-1, 0.5)"),
@@ -811,5 +813,54 @@ fn equal_body_scene_builds_the_pair_and_runs() {
     assert_eq!(run.points.first().map(|p| p.delta), Some(0.0));
     if !run.limit_point {
         assert_eq!(run.points.len(), pair.targets().len());
+    }
+}
+
+/// Goal: a rod structure of the largest allowed size is meshed, joints included, and one element
+/// more is refused with the rule (the coincident-node search is a hash grid: with the former scan
+/// of all nodes 1e5 elements took 84 s and 1e6 did not finish).
+/// Setup: two straight order-1 segments of `MAX_ROD_ELEMENTS / 2` elements joined at (1, 0).
+/// Reference: node count `MAX_ROD_ELEMENTS + 1` (one shared joint). Tolerance: exact.
+#[test]
+fn largest_rod_structure_meshes_and_one_more_element_is_refused() {
+    use cgcm::geometry::{mesh_segments, Segment, MAX_ROD_ELEMENTS};
+    use cgcm::rod::{Material, SectionProfile, SectionShape};
+    use nalgebra::Vector2;
+    let seg = |a: [f64; 2], b: [f64; 2], elements: usize| {
+        Segment::polyline(
+            vec![Vector2::new(a[0], a[1]), Vector2::new(b[0], b[1])],
+            elements,
+            1,
+            SectionProfile::uniform(SectionShape::Rectangle {
+                width: 1e-3,
+                thickness: 1e-4,
+            }),
+            Material::PAPER,
+        )
+    };
+    let half = MAX_ROD_ELEMENTS / 2;
+    let mesh = mesh_segments(&[
+        seg([0.0, 0.0], [1.0, 0.0], half),
+        seg([1.0, 0.0], [1.0, 1.0], half),
+    ])
+    .unwrap();
+    assert_eq!(mesh.elements.len(), MAX_ROD_ELEMENTS);
+    assert_eq!(mesh.nodes.len(), MAX_ROD_ELEMENTS + 1);
+    assert_eq!(mesh.segment_nodes[1][0], half);
+    let err = mesh_segments(&[
+        seg([0.0, 0.0], [1.0, 0.0], half),
+        seg([1.0, 0.0], [1.0, 1.0], half + 1),
+    ])
+    .unwrap_err();
+    match err {
+        Error::InvalidInput { field, value, rule } => {
+            assert_eq!(field, "segments[1].elements");
+            assert_eq!(value, (half + 1).to_string());
+            assert!(
+                rule.contains(&format!("at most {MAX_ROD_ELEMENTS}")),
+                "{rule}"
+            );
+        }
+        other => panic!("not InvalidInput: {other}"),
     }
 }

@@ -6,5 +6,5 @@ pub mod seta;
 
 /// The point type of the geometry API (re-exported so users need not depend on nalgebra).
 pub use nalgebra::Vector2;
-pub use rod_mesh::{mesh_segments, CircularArc, RodMesh, Segment};
+pub use rod_mesh::{mesh_segments, CircularArc, RodMesh, Segment, MAX_ROD_ELEMENTS};
 pub mod spatula;

@@ -10,7 +10,10 @@
 //!
 //! Nodes of different segments (or a segment's end and its own start) that coincide within
 //! `1e-9` times the structure's length scale (bounding-box diagonal of all points) are merged into
-//! one node: a rigid joint.
+//! one node: a rigid joint. The coincidence search hashes nodes into a grid of cells of that
+//! tolerance, so meshing costs `O(n)` in the number of nodes (expected), and a structure may have at
+//! most [`MAX_ROD_ELEMENTS`] elements in all (a guard against a typo building a mesh that does not
+//! fit in memory, as continuum scenes have).
 //!
 //! Each element's section fraction range `[t0, t1]` is its arc-length range along the segment
 //! divided by the segment length, so a [`SectionProfile`] tapers linearly along the whole segment.
@@ -18,7 +21,14 @@
 use crate::rod::{Material, RodElement, SectionProfile};
 use crate::{Error, Result};
 use nalgebra::Vector2;
+use std::cmp::{Ordering, Reverse};
+use std::collections::{BinaryHeap, HashMap};
 use std::f64::consts::FRAC_PI_2;
+
+/// Largest number of elements of a meshed rod structure (all segments together). The default
+/// spatula has 66 and the seta tree some thousands; at this size the mesh alone takes some hundred
+/// MB and each Newton iteration seconds.
+pub const MAX_ROD_ELEMENTS: usize = 200_000;
 
 /// A circular arc from `start_angle` to `end_angle` (polar angles of the points about `center`,
 /// counter-clockwise if `end_angle > start_angle`).
@@ -141,6 +151,13 @@ impl Segment {
                 "must be at least 1",
             ));
         }
+        if self.elements > MAX_ROD_ELEMENTS {
+            return Err(Error::invalid(
+                format!("{field}.elements"),
+                self.elements,
+                format!("a rod structure may have at most {MAX_ROD_ELEMENTS} elements"),
+            ));
+        }
         self.profile.validate(&format!("{field}.profile"))?;
         self.material.validate(&format!("{field}.material"))?;
         let length = self.length();
@@ -253,44 +270,108 @@ impl Segment {
 
 /// Share `total` elements among pieces of the given lengths: proportional to length (largest
 /// remainder), at least 1 each. Requires `total >= lens.len()`.
+///
+/// Starting from `max(floor(ideal), 1)`, elements are added one at a time to the piece of largest
+/// deficit `ideal - count` (ties: the earlier piece), or taken one at a time from the piece of
+/// smallest deficit that has more than one (ties: the earlier piece). Heaps keyed on (deficit,
+/// reversed index) make each pick `O(log n)`.
 fn allocate(lens: &[f64], total: usize) -> Vec<usize> {
+    /// Deficit with a total order (deficits are finite: lengths are validated positive).
+    #[derive(PartialEq)]
+    struct Deficit(f64);
+    impl Eq for Deficit {}
+    impl PartialOrd for Deficit {
+        fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+            Some(self.cmp(other))
+        }
+    }
+    impl Ord for Deficit {
+        fn cmp(&self, other: &Self) -> Ordering {
+            self.0.total_cmp(&other.0)
+        }
+    }
     let sum: f64 = lens.iter().sum();
     let ideal: Vec<f64> = lens.iter().map(|l| total as f64 * l / sum).collect();
     let mut counts: Vec<usize> = ideal.iter().map(|x| (x.floor() as usize).max(1)).collect();
-    // deficit of piece i: ideal - count; ties go to the earlier piece
-    let pick = |counts: &[usize], want_max: bool| -> usize {
-        let mut best = usize::MAX;
-        for i in 0..counts.len() {
-            if !want_max && counts[i] <= 1 {
-                continue;
-            }
-            let d = ideal[i] - counts[i] as f64;
-            let better = match best {
-                usize::MAX => true,
-                b => {
-                    let db = ideal[b] - counts[b] as f64;
-                    if want_max {
-                        d > db
-                    } else {
-                        d < db
-                    }
-                }
-            };
-            if better {
-                best = i;
+    let deficit = |counts: &[usize], i: usize| Deficit(ideal[i] - counts[i] as f64);
+    let mut assigned: usize = counts.iter().sum();
+    if assigned < total {
+        // max-heap on deficit, then on the smaller index
+        let mut heap: BinaryHeap<(Deficit, Reverse<usize>)> = (0..counts.len())
+            .map(|i| (deficit(&counts, i), Reverse(i)))
+            .collect();
+        while assigned < total {
+            let (_, Reverse(i)) = heap.pop().expect("at least one piece");
+            counts[i] += 1;
+            assigned += 1;
+            heap.push((deficit(&counts, i), Reverse(i)));
+        }
+    } else if assigned > total {
+        // min-heap on deficit, then on the smaller index, over pieces with more than one element
+        let mut heap: BinaryHeap<Reverse<(Deficit, usize)>> = (0..counts.len())
+            .filter(|&i| counts[i] > 1)
+            .map(|i| Reverse((deficit(&counts, i), i)))
+            .collect();
+        while assigned > total {
+            let Reverse((_, i)) = heap.pop().expect("total >= number of pieces");
+            counts[i] -= 1;
+            assigned -= 1;
+            if counts[i] > 1 {
+                heap.push(Reverse((deficit(&counts, i), i)));
             }
         }
-        best
-    };
-    while counts.iter().sum::<usize>() < total {
-        let i = pick(&counts, true);
-        counts[i] += 1;
-    }
-    while counts.iter().sum::<usize>() > total {
-        let i = pick(&counts, false);
-        counts[i] -= 1;
     }
     counts
+}
+
+/// Coincident-node search: a hash grid of cells of twice the merge tolerance. A point within `tol`
+/// of a node lies in the node's cell or in one of its eight neighbours.
+struct NodeGrid {
+    origin: Vector2<f64>,
+    cell: f64,
+    tol: f64,
+    cells: HashMap<(i64, i64), Vec<usize>>,
+}
+
+impl NodeGrid {
+    fn new(origin: Vector2<f64>, tol: f64) -> Self {
+        NodeGrid {
+            origin,
+            // twice the tolerance: points within it differ by at most half a cell, robustly one
+            // cell apart at most whatever the rounding of the cell index
+            cell: (2.0 * tol).max(f64::MIN_POSITIVE),
+            tol,
+            cells: HashMap::new(),
+        }
+    }
+
+    fn key(&self, x: &Vector2<f64>) -> (i64, i64) {
+        let k = (x - self.origin) / self.cell;
+        (k.x.floor() as i64, k.y.floor() as i64)
+    }
+
+    /// The lowest-id node within `tol` of `x`, or a new node at `x`.
+    fn find_or_insert(&mut self, nodes: &mut Vec<Vector2<f64>>, x: &Vector2<f64>) -> usize {
+        let (kx, ky) = self.key(x);
+        let mut found: Option<usize> = None;
+        for dx in -1..=1 {
+            for dy in -1..=1 {
+                if let Some(ids) = self.cells.get(&(kx + dx, ky + dy)) {
+                    for &id in ids {
+                        if (x - nodes[id]).norm() <= self.tol && found.is_none_or(|f| id < f) {
+                            found = Some(id);
+                        }
+                    }
+                }
+            }
+        }
+        found.unwrap_or_else(|| {
+            nodes.push(*x);
+            let id = nodes.len() - 1;
+            self.cells.entry((kx, ky)).or_default().push(id);
+            id
+        })
+    }
 }
 
 /// A meshed rod structure.
@@ -337,8 +418,20 @@ pub fn mesh_segments(segments: &[Segment]) -> Result<RodMesh> {
     if segments.is_empty() {
         return Err(Error::invalid("segments", 0, "needs at least one segment"));
     }
+    let mut total_elements = 0usize;
     for (i, s) in segments.iter().enumerate() {
         s.validate(&format!("segments[{i}]"))?;
+        total_elements += s.elements;
+        if total_elements > MAX_ROD_ELEMENTS {
+            return Err(Error::invalid(
+                format!("segments[{i}].elements"),
+                s.elements,
+                format!(
+                    "brings the structure to {total_elements} elements; a rod structure may have \
+                     at most {MAX_ROD_ELEMENTS}"
+                ),
+            ));
+        }
     }
     let samples: Vec<_> = segments.iter().map(Segment::sample).collect();
     let (mut lo, mut hi) = (
@@ -358,18 +451,11 @@ pub fn mesh_segments(segments: &[Segment]) -> Result<RodMesh> {
         segment_nodes: Vec::with_capacity(segments.len()),
         segment_elements: Vec::with_capacity(segments.len()),
     };
+    let mut grid = NodeGrid::new(lo, tol);
     for (si, (seg, (pos, arc_len, theta))) in segments.iter().zip(&samples).enumerate() {
         let ids: Vec<usize> = pos
             .iter()
-            .map(
-                |x| match mesh.nodes.iter().position(|y| (x - y).norm() <= tol) {
-                    Some(id) => id,
-                    None => {
-                        mesh.nodes.push(*x);
-                        mesh.nodes.len() - 1
-                    }
-                },
-            )
+            .map(|x| grid.find_or_insert(&mut mesh.nodes, x))
             .collect();
         let total = *arc_len.last().expect("at least two nodes");
         let p = seg.order;
@@ -461,6 +547,108 @@ mod tests {
         assert_eq!(e1.nodes()[1], e2.nodes()[0]);
         assert!((e2.reference_angles()[0] - FRAC_PI_2).abs() < 1e-15);
         assert!(e1.reference_angles()[1].abs() < 1e-15);
+    }
+
+    /// The allocation by linear scans that `allocate` replaced (quadratic in the number of pieces).
+    fn allocate_by_scans(lens: &[f64], total: usize) -> Vec<usize> {
+        let sum: f64 = lens.iter().sum();
+        let ideal: Vec<f64> = lens.iter().map(|l| total as f64 * l / sum).collect();
+        let mut counts: Vec<usize> = ideal.iter().map(|x| (x.floor() as usize).max(1)).collect();
+        let pick = |counts: &[usize], want_max: bool| -> usize {
+            let mut best = usize::MAX;
+            for i in 0..counts.len() {
+                if !want_max && counts[i] <= 1 {
+                    continue;
+                }
+                let d = ideal[i] - counts[i] as f64;
+                let better = match best {
+                    usize::MAX => true,
+                    b => {
+                        let db = ideal[b] - counts[b] as f64;
+                        if want_max {
+                            d > db
+                        } else {
+                            d < db
+                        }
+                    }
+                };
+                if better {
+                    best = i;
+                }
+            }
+            best
+        };
+        while counts.iter().sum::<usize>() < total {
+            let i = pick(&counts, true);
+            counts[i] += 1;
+        }
+        while counts.iter().sum::<usize>() > total {
+            let i = pick(&counts, false);
+            counts[i] -= 1;
+        }
+        counts
+    }
+
+    /// Goal: the heap allocation shares elements exactly as the linear scans did (same counts,
+    /// same tie-breaking), on polylines with short pieces (clamped to one element), equal pieces
+    /// (ties) and long ones. Setup: lengths from a fixed linear congruential sequence.
+    #[test]
+    fn allocate_matches_the_linear_scans() {
+        let mut state = 12345u64;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for case in 0..300 {
+            let pieces = 1 + case % 23;
+            let lens: Vec<f64> = (0..pieces)
+                .map(|i| match case % 3 {
+                    0 => 1.0,                             // all equal: ties everywhere
+                    1 => 1e-3 + next() * next() * 10.0,   // some much shorter than others
+                    _ => (1 + (i * 7) % 5) as f64 * 0.25, // repeated lengths
+                })
+                .collect();
+            for total in [pieces, pieces + 1, 2 * pieces + 3, 10 * pieces + 7] {
+                assert_eq!(
+                    allocate(&lens, total),
+                    allocate_by_scans(&lens, total),
+                    "lens {lens:?}, total {total}"
+                );
+            }
+        }
+    }
+
+    /// Goal: coincident nodes are found by the grid as by the linear search: the end of one
+    /// segment, the start of another and a point within the tolerance share a node; points just
+    /// beyond it do not. Setup: three segments meeting at (1, 0), one ending 0.5e-9 L away (merged)
+    /// and one starting 2e-9 L away (not merged; L = bounding-box diagonal).
+    #[test]
+    fn grid_merges_within_the_tolerance_only() {
+        let m = Material::PAPER;
+        let seg = |a: (f64, f64), b: (f64, f64)| {
+            Segment::polyline(
+                vec![Vector2::new(a.0, a.1), Vector2::new(b.0, b.1)],
+                3,
+                1,
+                rect(),
+                m,
+            )
+        };
+        let diag = (1.0f64 + 1.0).sqrt(); // bounding box [0, 1] x [0, 1]
+        let mesh = mesh_segments(&[
+            seg((0.0, 0.0), (1.0, 0.0)),
+            seg((1.0, 0.0), (1.0, 1.0)),
+            seg((0.0, 1.0), (1.0 + 0.5e-9 * diag, 0.0)),
+            seg((1.0, 2e-9 * diag), (0.5, 1.0)),
+        ])
+        .unwrap();
+        let end = *mesh.segment_nodes[0].last().unwrap();
+        assert_eq!(mesh.segment_nodes[1][0], end);
+        assert_eq!(*mesh.segment_nodes[2].last().unwrap(), end);
+        assert_ne!(mesh.segment_nodes[3][0], end);
+        assert_eq!(mesh.nodes.len(), 4 * 4 - 2);
     }
 
     #[test]
