@@ -485,3 +485,130 @@ fn output_bytes_do_not_depend_on_the_thread_count() {
         &differing[..differing.len().min(5)]
     );
 }
+
+/// The shipped pluck scene with `end_time` (0.5 s) and optional extra analysis keys replaced.
+fn pluck_with(end_time: &str, extra: &str) -> String {
+    let text = std::fs::read_to_string(shipped_path("pluck.toml")).unwrap();
+    assert!(text.contains("end_time = 0.5\n"));
+    text.replace(
+        "end_time = 0.5\n",
+        &format!("end_time = {end_time}\n{extra}"),
+    )
+}
+
+/// Goal: SIGINT or SIGTERM sent to a running `cgcm run` stops it after its current step: it
+/// exits with 128 + the signal, writes the history so far as `probes.partial.csv` and a
+/// `summary.partial.json` with `"status": "interrupted"`; the results of the earlier run in the
+/// same directory stay in place while it runs and are replaced only when it ends; stray
+/// temporaries of a killed run are removed and none of its own is left.
+/// Setup: an elastica run into the directory, a stray `.probes.csv.tmp-<pid>` file and staging
+/// directory of a process id above Linux's largest (never alive), then the pluck scene with an
+/// end time of 1e4 s (hours of steps), sent the signal with `kill` once its staging directory holds
+/// the resolved scene (it is then solving). Reference: exit codes 130 and 143. Tolerance: exact.
+#[test]
+fn interrupted_run_keeps_earlier_results_until_it_ends_and_writes_its_history() {
+    let scenes = tempfile::tempdir().unwrap();
+    let long = scenes.path().join("long.toml");
+    std::fs::write(&long, pluck_with("1e4", "")).unwrap();
+    for (signal, code) in [("INT", 130), ("TERM", 143)] {
+        let dir = tempfile::tempdir().unwrap();
+        let first = cgcm_out("run", &shipped_path("elastica.toml"), dir.path(), &[]);
+        assert!(first.status.success(), "{}", text(&first.stderr));
+        let before = std::fs::read(dir.path().join("summary.json")).unwrap();
+        let dead = 4_194_305; // above pid_max's largest value 2^22
+        std::fs::write(dir.path().join(format!(".probes.csv.tmp-{dead}")), b"x").unwrap();
+        std::fs::create_dir(dir.path().join(format!(".cgcm-run.tmp-{dead}"))).unwrap();
+
+        let mut child = Command::new(env!("CARGO_BIN_EXE_cgcm"))
+            .args(["run", long.to_str().unwrap(), "--quiet", "--out"])
+            .arg(dir.path())
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        let staged = dir
+            .path()
+            .join(format!(".cgcm-run.tmp-{}", child.id()))
+            .join("scene.resolved.toml");
+        let mut polls = 0;
+        while !staged.exists() {
+            assert!(child.try_wait().unwrap().is_none(), "cgcm ended early");
+            assert!(polls < 6000, "no staging directory after 10 min");
+            polls += 1;
+            std::thread::sleep(std::time::Duration::from_millis(100));
+        }
+        // The earlier results are in place while the run goes on; the stray ones are gone.
+        assert_eq!(
+            std::fs::read(dir.path().join("summary.json")).unwrap(),
+            before
+        );
+        assert!(!dir.path().join(format!(".probes.csv.tmp-{dead}")).exists());
+        assert!(!dir.path().join(format!(".cgcm-run.tmp-{dead}")).exists());
+
+        let kill = Command::new("kill")
+            .args([&format!("-{signal}"), &child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(kill.success());
+        let out = child.wait_with_output().unwrap();
+        let err = text(&out.stderr);
+        assert_eq!(out.status.code(), Some(code), "SIG{signal}: {err}");
+        assert!(
+            err.contains(&format!("interrupted by SIG{signal}")),
+            "{err}"
+        );
+
+        let summary: serde_json::Value = serde_json::from_slice(
+            &std::fs::read(dir.path().join("summary.partial.json")).unwrap(),
+        )
+        .unwrap();
+        assert_eq!(summary["status"], "interrupted");
+        assert!(summary["failure"]["error"]
+            .as_str()
+            .unwrap()
+            .contains(&format!("SIG{signal}")));
+        let steps = summary["steps"].as_u64().unwrap();
+        assert!(steps >= 1);
+        let probes = std::fs::read_to_string(dir.path().join("probes.partial.csv")).unwrap();
+        assert_eq!(
+            probes.lines().count() as u64,
+            1 + steps + 1,
+            "header, step 0, steps"
+        );
+        let all = files(dir.path());
+        for complete in ["summary.json", "probes.csv", "nodes.csv"] {
+            assert!(!all.contains_key(Path::new(complete)), "{complete} left");
+        }
+        assert!(all.contains_key(Path::new("scene.resolved.toml")));
+        assert!(
+            all.keys().all(|p| !p.to_string_lossy().contains(".tmp-")),
+            "{:?}",
+            all.keys().collect::<Vec<_>>()
+        );
+        assert!(std::fs::read_dir(dir.path()).unwrap().all(|e| !e
+            .unwrap()
+            .file_name()
+            .to_string_lossy()
+            .contains(".tmp-")));
+    }
+}
+
+/// Goal: a dynamic run that stops at its step budget says so: `"status": "step_budget"` in the
+/// summary (not `"complete"`) and a warning on the terminal.
+/// Setup: the pluck scene with `max_steps = 5` (its 0.5 s need 500 steps of 1 ms).
+/// Reference: the `Termination::StepBudget` of the run. Tolerance: exact.
+#[test]
+fn step_budget_stop_is_not_reported_as_complete() {
+    let scenes = tempfile::tempdir().unwrap();
+    let scene = scenes.path().join("budget.toml");
+    std::fs::write(&scene, pluck_with("0.5", "max_steps = 5\n")).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let out = cgcm_out("run", scene.to_str().unwrap(), dir.path(), &["--quiet"]);
+    let err = text(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(err.contains("step budget"), "{err}");
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["status"], "step_budget");
+    assert_eq!(summary["steps"], 5);
+}

@@ -3,6 +3,10 @@
 //! - `cgcm run SCENE --out DIR` runs the scene's analysis and writes `probes.csv`, `nodes.csv`,
 //!   `summary.json`, `scene.resolved.toml`, and `modes.csv` (modal) or `frames/*.vtk` with the
 //!   ParaView series `frames.pvd` (dynamic). A failed run writes what it had as `*.partial.*`.
+//!   The files are written into a staging directory and moved into DIR when the run ends, so the
+//!   results of an earlier run stay in place until then. SIGINT or SIGTERM stops the run after its
+//!   current step: it writes the history so far as `*.partial.*` with `"status": "interrupted"`
+//!   and exits with 130 (SIGINT) or 143 (SIGTERM); a second signal exits at once.
 //! - `cgcm modal SCENE [--modes N] [--out DIR]` prints the angular frequencies.
 //! - `cgcm validate SCENE` checks the scene only.
 //!
@@ -19,10 +23,13 @@ mod continuum;
 mod output;
 
 use anyhow::{Context, Result};
-use cgcm::scene::{run_with, AnalysisKind, BuiltScene, History, Progress, Scene, SceneDocument};
+use cgcm::scene::{
+    run_until, run_with, AnalysisKind, BuiltScene, History, Progress, Scene, SceneDocument,
+};
+use cgcm::solve::{Control, Termination};
 use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
-use output::{write_atomic, Failure, Summary};
+use output::{write_atomic, Failure, RunEnd, Staging, Summary};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -43,7 +50,8 @@ enum Command {
     Run {
         /// The scene file (TOML).
         scene: PathBuf,
-        /// Output directory (created if missing; earlier cgcm outputs in it are replaced).
+        /// Output directory (created if missing; earlier cgcm outputs in it are replaced when
+        /// the run ends).
         #[arg(long)]
         out: PathBuf,
         /// Do not draw a progress bar (it is never drawn when stderr is not a terminal).
@@ -79,6 +87,57 @@ fn main() {
     if let Err(e) = result {
         eprintln!("error: {e:#}");
         std::process::exit(1);
+    }
+}
+
+/// SIGINT / SIGTERM: the first one asks the run to stop after its current step, a second one
+/// exits at once (status 1).
+mod signals {
+    use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+    use std::sync::Arc;
+
+    pub struct Signals {
+        received: Arc<AtomicUsize>,
+    }
+
+    impl Signals {
+        #[cfg(unix)]
+        pub fn install() -> anyhow::Result<Self> {
+            use signal_hook::consts::{SIGINT, SIGTERM};
+            let received = Arc::new(AtomicUsize::new(0));
+            let stop = Arc::new(AtomicBool::new(false));
+            for sig in [SIGINT, SIGTERM] {
+                // registered first, so it sees `stop` as the previous signal left it
+                signal_hook::flag::register_conditional_shutdown(sig, 1, Arc::clone(&stop))?;
+                signal_hook::flag::register(sig, Arc::clone(&stop))?;
+                signal_hook::flag::register_usize(sig, Arc::clone(&received), sig as usize)?;
+            }
+            Ok(Signals { received })
+        }
+
+        #[cfg(not(unix))]
+        pub fn install() -> anyhow::Result<Self> {
+            Ok(Signals {
+                received: Arc::new(AtomicUsize::new(0)),
+            })
+        }
+
+        /// The signal received, if any.
+        pub fn received(&self) -> Option<i32> {
+            match self.received.load(Ordering::Relaxed) {
+                0 => None,
+                s => Some(s as i32),
+            }
+        }
+    }
+
+    /// The signal's name.
+    pub fn name(sig: i32) -> &'static str {
+        match sig {
+            2 => "SIGINT",
+            15 => "SIGTERM",
+            _ => "a signal",
+        }
     }
 }
 
@@ -174,9 +233,12 @@ fn cmd_run(path: &Path, out: &Path, quiet: bool) -> Result<()> {
         .build()
         .with_context(|| format!("scene {}", path.display()))?;
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
-    output::remove_stale(out)?;
+    output::remove_stray(out)?;
+    let signals = signals::Signals::install().context("installing the signal handlers")?;
+    let staging = Staging::new(out)?;
+    let stage = staging.dir.clone();
     let resolved = built.scene.resolved_toml()?;
-    write_atomic(&out.join("scene.resolved.toml"), resolved.as_bytes())?;
+    write_atomic(&stage.join("scene.resolved.toml"), resolved.as_bytes())?;
 
     let kind = built.scene.analysis_kind();
     let bar = (kind == AnalysisKind::Dynamic && !quiet).then(|| {
@@ -189,7 +251,7 @@ fn cmd_run(path: &Path, out: &Path, quiet: bool) -> Result<()> {
         );
         bar
     });
-    let mut on_step = |p: &Progress| {
+    let on_step = |p: &Progress| {
         if let Some(bar) = &bar {
             if p.end_time > 0.0 {
                 bar.set_position((1000.0 * p.time / p.end_time).round() as u64);
@@ -197,14 +259,47 @@ fn cmd_run(path: &Path, out: &Path, quiet: bool) -> Result<()> {
             bar.set_message(format!("step {} t = {:.4e} s", p.step, p.time));
         }
     };
-    let result = run_with(&mut built, &mut on_step);
+    let result = run_until(&mut built, &mut |p| {
+        on_step(p);
+        if signals.received().is_some() {
+            Control::Stop
+        } else {
+            Control::Continue
+        }
+    });
     if let Some(bar) = &bar {
         bar.finish_and_clear();
     }
     let solve_time = start.elapsed();
+    let how_far = |h: &History, error: String| {
+        let last = h.last();
+        Failure {
+            error,
+            last_step: last.map(|s| s.step),
+            last_time: last.map(|s| s.time),
+            last_load_factor: last.map(|s| s.load_factor),
+        }
+    };
     match result {
+        Ok(history) if history.termination == Some(Termination::Observer) => {
+            let sig = signals.received().unwrap_or(2);
+            let name = signals::name(sig);
+            let info = how_far(&history, format!("interrupted by {name}"));
+            let (step, time) = (info.last_step, info.last_time);
+            write_results(&stage, &built, &history, RunEnd::Interrupted(info))
+                .context("writing the partial results of the interrupted run")?;
+            staging.commit(out)?;
+            eprintln!(
+                "interrupted by {name} after step {} (t = {:e} s); the history so far is in {}",
+                step.unwrap_or(0),
+                time.unwrap_or(0.0),
+                out.join("probes.partial.csv").display()
+            );
+            std::process::exit(128 + sig);
+        }
         Ok(history) => {
-            write_results(out, &built, &history, None)?;
+            write_results(&stage, &built, &history, RunEnd::Finished)?;
+            staging.commit(out)?;
             report(&built, &history);
             eprintln!(
                 "wrote {} in {:.2} s (build and solve {:.2} s)",
@@ -216,15 +311,10 @@ fn cmd_run(path: &Path, out: &Path, quiet: bool) -> Result<()> {
         }
         Err(failure) => {
             let h = &failure.history;
-            let last = h.last();
-            let info = Failure {
-                error: failure.error.to_string(),
-                last_step: last.map(|s| s.step),
-                last_time: last.map(|s| s.time),
-                last_load_factor: last.map(|s| s.load_factor),
-            };
-            write_results(out, &built, h, Some(info))
+            let info = how_far(h, failure.error.to_string());
+            write_results(&stage, &built, h, RunEnd::Failed(info))
                 .context("writing the partial results of the failed run")?;
+            staging.commit(out)?;
             Err(anyhow::anyhow!("{failure}")).with_context(|| {
                 format!(
                     "run of {} failed; the history up to the last accepted step is in {}",
@@ -236,14 +326,9 @@ fn cmd_run(path: &Path, out: &Path, quiet: bool) -> Result<()> {
     }
 }
 
-/// Write the results; with `failure`, under the `.partial` names.
-fn write_results(
-    out: &Path,
-    built: &BuiltScene,
-    history: &History,
-    failure: Option<Failure>,
-) -> Result<()> {
-    let partial = failure.is_some();
+/// Write the results; of a failed or interrupted run, under the `.partial` names.
+fn write_results(out: &Path, built: &BuiltScene, history: &History, end: RunEnd) -> Result<()> {
+    let partial = end.partial();
     let name = |stem: &str, ext: &str| {
         if partial {
             out.join(format!("{stem}.partial.{ext}"))
@@ -270,12 +355,21 @@ fn write_results(
         output::write_frames(out, built, &history.frames, pvd)?;
     }
     // The summary goes last: its presence says every other file of the run is in place.
-    let summary = Summary::new(built, history, failure);
+    let summary = Summary::new(built, history, end);
     write_atomic(&name("summary", "json"), &summary.to_json()?)?;
     Ok(())
 }
 
 fn report(built: &BuiltScene, history: &History) {
+    if history.termination == Some(Termination::StepBudget) {
+        let last = history.last();
+        eprintln!(
+            "warning: the run stopped at its step budget (analysis.max_steps) at t = {:e} s, \
+             before its end time {:e} s; summary.json says \"status\": \"step_budget\"",
+            last.map_or(0.0, |s| s.time),
+            history.end_time.unwrap_or(f64::NAN)
+        );
+    }
     println!(
         "{}: {} analysis, {} step(s), {} Newton iteration(s), {} rejected",
         built.scene.title,

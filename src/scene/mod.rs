@@ -32,7 +32,9 @@ mod validate;
 
 pub use build::{BuiltScene, Locator, ReactionColumn, ReleasedLoad};
 pub use continuum::{ContinuumScene, SceneDocument};
-pub use run::{run, run_with, AnalysisKind, Frame, History, HistoryStep, Progress, RunFailure};
+pub use run::{
+    run, run_until, run_with, AnalysisKind, Frame, History, HistoryStep, Progress, RunFailure,
+};
 
 use crate::adhesion::{LineLoadQuadrature, MomentTreatment};
 use crate::rod::{Material, SectionProfile, SectionShape};

@@ -5,7 +5,9 @@
 //! moment [N m] (the force the support applies to the structure), the energies [J] and the Newton
 //! iterations. Dynamic runs also keep the full displacement vector at each output time (frames).
 //! A failed run returns the history up to the last accepted step with the structured error
-//! ([`RunFailure`]), so nothing computed is lost.
+//! ([`RunFailure`]), so nothing computed is lost. A run driven by [`run_until`] can be stopped
+//! after any accepted step (e.g. on a signal); it then ends normally with
+//! [`Termination::Observer`] and the history so far.
 
 use super::{Analysis, BuiltScene, DynamicSpec};
 use crate::model::{EnergyKind, Model, State};
@@ -94,7 +96,8 @@ pub struct History {
     pub equilibrium_steps: usize,
     /// Planned end time [s] of a dynamic run.
     pub end_time: Option<f64>,
-    /// Why a dynamic run ended.
+    /// Why a dynamic run ended; for a static or modal run stopped by the [`run_until`] callback,
+    /// [`Termination::Observer`] (`None` if it ran to its end).
     pub termination: Option<Termination>,
     /// Dynamics: the largest |energy balance - initial balance| seen [J].
     pub max_balance_error: Option<f64>,
@@ -176,6 +179,21 @@ pub fn run_with(
     built: &mut BuiltScene,
     progress: &mut dyn FnMut(&Progress),
 ) -> std::result::Result<History, RunFailure> {
+    run_until(built, &mut |p| {
+        progress(p);
+        Control::Continue
+    })
+}
+
+/// Run the scene's analysis, calling `progress` after every accepted step; a
+/// [`Control::Stop`] ends the run there, with the history so far and
+/// `termination = Some(Termination::Observer)` (a modal analysis stopped during its static
+/// equilibrium computes no modes). The static equilibrium that a dynamic run starts from is not
+/// interrupted.
+pub fn run_until(
+    built: &mut BuiltScene,
+    progress: &mut dyn FnMut(&Progress) -> Control,
+) -> std::result::Result<History, RunFailure> {
     let kind = built.scene.analysis_kind();
     let mut history = History {
         kind,
@@ -194,10 +212,7 @@ pub fn run_with(
     let result = match built.scene.analysis.clone() {
         Analysis::Static(s) => {
             let rec = Recorder::new(built);
-            static_path(&mut built.model, &s, &rec, &mut history, true, &mut |p| {
-                progress(p)
-            })
-            .map(|_| ())
+            static_path(&mut built.model, &s, &rec, &mut history, true, progress)
         }
         Analysis::Modal(m) => {
             let rec = Recorder::new(built);
@@ -206,6 +221,9 @@ pub fn run_with(
                     Some(s) => {
                         static_path(&mut built.model, s, &rec, &mut history, true, progress)?;
                         history.equilibrium_steps = history.steps.len().saturating_sub(1);
+                        if history.termination == Some(Termination::Observer) {
+                            return Ok(());
+                        }
                         history.u.clone()
                     }
                     None => vec![0.0; built.model.n_dofs()],
@@ -277,7 +295,7 @@ fn static_path(
     rec: &Recorder,
     history: &mut History,
     record_start: bool,
-    progress: &mut dyn FnMut(&Progress),
+    progress: &mut dyn FnMut(&Progress) -> Control,
 ) -> Result<()> {
     let n = model.n_dofs();
     let zero = vec![0.0; n];
@@ -327,13 +345,17 @@ fn static_path(
                 });
                 history.u.clone_from(&u);
                 rejected = 0;
-                progress(&Progress {
+                let control = progress(&Progress {
                     kind: history.kind,
                     step,
                     time: 0.0,
                     end_time: 0.0,
                     load_factor: lambda,
                 });
+                if control == Control::Stop && lambda < 1.0 - 1e-12 {
+                    history.termination = Some(Termination::Observer);
+                    return Ok(());
+                }
             }
             Err(e) => {
                 rejected += 1;
@@ -429,7 +451,7 @@ fn dynamic(
     built: &mut BuiltScene,
     d: &DynamicSpec,
     history: &mut History,
-    progress: &mut dyn FnMut(&Progress),
+    progress: &mut dyn FnMut(&Progress) -> Control,
 ) -> Result<()> {
     let (t_end, outputs) = schedule(built, d)?;
     history.end_time = Some(t_end);
@@ -440,7 +462,9 @@ fn dynamic(
                 steps: Vec::new(),
                 ..history.clone()
             };
-            static_path(&mut built.model, s, &rec, &mut eq, false, &mut |_| {})?;
+            static_path(&mut built.model, s, &rec, &mut eq, false, &mut |_| {
+                Control::Continue
+            })?;
             history.equilibrium_steps = eq.steps.len();
             eq.u
         }
@@ -483,7 +507,7 @@ struct DynamicObserver<'a> {
     outputs: &'a [f64],
     next_output: usize,
     t_end: f64,
-    progress: &'a mut dyn FnMut(&Progress),
+    progress: &'a mut dyn FnMut(&Progress) -> Control,
 }
 
 impl Observer for DynamicObserver<'_> {
@@ -552,7 +576,6 @@ impl Observer for DynamicObserver<'_> {
             time: record.time,
             end_time: self.t_end,
             load_factor: 1.0,
-        });
-        Control::Continue
+        })
     }
 }

@@ -3,6 +3,11 @@
 //! Every file is written to a temporary file in its target directory and renamed into place, so a
 //! file with the final name is always complete. No timestamps or timings go into files: two
 //! identical runs give identical bytes.
+//!
+//! A run writes into a fresh staging directory inside its output directory ([`Staging`]) and
+//! moves its files into place only when it ends (completed, failed or interrupted), so the results
+//! of an earlier run stay in place until then. Temporaries and staging directories that a killed
+//! run left behind are removed by the next run ([`remove_stray`]).
 
 use anyhow::{Context, Result};
 use cgcm::scene::{AnalysisKind, BuiltScene, Frame, History};
@@ -50,6 +55,114 @@ pub const OUTPUTS: &[&str] = &[
     "scene.resolved.toml",
     "curve.csv",
 ];
+
+/// Prefix of the staging directory of a run (followed by its process id).
+pub const STAGING_PREFIX: &str = ".cgcm-run.tmp-";
+
+/// A run's staging directory `out/.cgcm-run.tmp-<pid>`: the run writes here; [`Staging::commit`]
+/// moves the files into `out`.
+pub struct Staging {
+    /// The staging directory.
+    pub dir: PathBuf,
+}
+
+impl Staging {
+    /// Create an empty staging directory in `out`.
+    pub fn new(out: &Path) -> Result<Self> {
+        let dir = out.join(format!("{STAGING_PREFIX}{}", std::process::id()));
+        if dir.exists() {
+            std::fs::remove_dir_all(&dir).with_context(|| format!("removing {}", dir.display()))?;
+        }
+        std::fs::create_dir(&dir).with_context(|| format!("creating {}", dir.display()))?;
+        Ok(Staging { dir })
+    }
+
+    /// Replace the earlier outputs in `out` by the staged files: stale outputs are removed, the
+    /// frames moved first, then the other files, the summary last (its presence says every other
+    /// file is in place); the staging directory is removed.
+    pub fn commit(self, out: &Path) -> Result<()> {
+        remove_stale(out)?;
+        let staged_frames = self.dir.join("frames");
+        if staged_frames.is_dir() {
+            let frames = out.join("frames");
+            std::fs::create_dir_all(&frames)
+                .with_context(|| format!("creating {}", frames.display()))?;
+            for entry in std::fs::read_dir(&staged_frames)? {
+                let p = entry?.path();
+                let name = p.file_name().expect("a directory entry has a name");
+                rename(&p, &frames.join(name))?;
+            }
+        }
+        let mut files: Vec<PathBuf> = std::fs::read_dir(&self.dir)?
+            .map(|e| e.map(|e| e.path()))
+            .collect::<std::io::Result<_>>()?;
+        files.retain(|p| p.is_file());
+        // summaries last
+        files.sort_by_key(|p| {
+            let summary = p
+                .file_name()
+                .is_some_and(|n| n.to_string_lossy().starts_with("summary."));
+            (summary, p.clone())
+        });
+        for p in files {
+            let name = p.file_name().expect("a directory entry has a name");
+            rename(&p, &out.join(name))?;
+        }
+        std::fs::remove_dir_all(&self.dir)
+            .with_context(|| format!("removing {}", self.dir.display()))
+    }
+}
+
+fn rename(from: &Path, to: &Path) -> Result<()> {
+    std::fs::rename(from, to)
+        .with_context(|| format!("moving {} to {}", from.display(), to.display()))
+}
+
+/// Is the process `pid` running? Where that cannot be told (no `/proc`), assume it is, so that
+/// nothing of a live run is removed.
+fn alive(pid: u32) -> bool {
+    let proc = Path::new("/proc");
+    !proc.join("self").exists() || proc.join(pid.to_string()).exists()
+}
+
+/// The process id at the end of a temporary's name (`.<name>.tmp-<pid>` or
+/// `.cgcm-run.tmp-<pid>`), if it has that form.
+fn temporary_pid(name: &str) -> Option<u32> {
+    let (head, pid) = name.rsplit_once(".tmp-")?;
+    (name.starts_with('.') && !head.is_empty())
+        .then(|| pid.parse().ok())
+        .flatten()
+}
+
+/// Remove what runs that were killed left in `out`: staging directories and `.*.tmp-<pid>` files
+/// (in `out` and `out/frames`) of processes that no longer run.
+pub fn remove_stray(out: &Path) -> Result<()> {
+    for dir in [out.to_path_buf(), out.join("frames")] {
+        if !dir.is_dir() {
+            continue;
+        }
+        for entry in std::fs::read_dir(&dir)? {
+            let p = entry?.path();
+            let name = p.file_name().map(|n| n.to_string_lossy().into_owned());
+            let Some(pid) = name.as_deref().and_then(temporary_pid) else {
+                continue;
+            };
+            if pid == std::process::id() || alive(pid) {
+                continue;
+            }
+            let staging = name.is_some_and(|n| n.starts_with(STAGING_PREFIX));
+            if staging && p.is_dir() {
+                std::fs::remove_dir_all(&p)
+            } else if p.is_file() {
+                std::fs::remove_file(&p)
+            } else {
+                Ok(())
+            }
+            .with_context(|| format!("removing the stray temporary {}", p.display()))?;
+        }
+    }
+    Ok(())
+}
 
 /// Remove the outputs of an earlier run in `dir` (only the files `cgcm run` writes), so that a
 /// failed run cannot leave an older complete-looking file beside its partial ones.
@@ -183,7 +296,24 @@ pub struct ProbeValues {
     rotation: f64,
 }
 
-/// How far a failed run got.
+/// How a run ended, for the summary's `status`.
+pub enum RunEnd {
+    /// It ran to its end (`"complete"`), or stopped at its step budget (`"step_budget"`).
+    Finished,
+    /// It failed (`"failed"`).
+    Failed(Failure),
+    /// A signal stopped it (`"interrupted"`).
+    Interrupted(Failure),
+}
+
+impl RunEnd {
+    /// Are its results partial (written under the `.partial` names)?
+    pub fn partial(&self) -> bool {
+        !matches!(self, RunEnd::Finished)
+    }
+}
+
+/// How far a failed or interrupted run got.
 #[derive(Serialize)]
 pub struct Failure {
     /// The error message.
@@ -230,8 +360,8 @@ pub struct Summary {
 }
 
 impl Summary {
-    /// The summary of a run (complete if `failure` is `None`).
-    pub fn new(built: &BuiltScene, history: &History, failure: Option<Failure>) -> Self {
+    /// The summary of a run.
+    pub fn new(built: &BuiltScene, history: &History, end: RunEnd) -> Self {
         let last = history.last();
         let final_probes = history
             .probe_names
@@ -260,11 +390,7 @@ impl Summary {
         Summary {
             title: built.scene.title.clone(),
             analysis: history.kind.name(),
-            status: if failure.is_some() {
-                "failed"
-            } else {
-                "complete"
-            },
+            status: status(history, &end),
             nodes: built.mesh.nodes.len(),
             elements: built.mesh.elements.len(),
             dofs: built.model.n_dofs(),
@@ -284,7 +410,10 @@ impl Summary {
             final_reactions,
             omega_rad_s: history.omega.clone(),
             frames: history.frames.len(),
-            failure,
+            failure: match end {
+                RunEnd::Finished => None,
+                RunEnd::Failed(f) | RunEnd::Interrupted(f) => Some(f),
+            },
         }
     }
 
@@ -293,6 +422,19 @@ impl Summary {
         let mut s = serde_json::to_string_pretty(self)?;
         s.push('\n');
         Ok(s.into_bytes())
+    }
+}
+
+/// The summary's `status`: `complete`, `step_budget` (a dynamic run whose budget of steps ran out
+/// before its end time), `failed` or `interrupted`.
+pub fn status(history: &History, end: &RunEnd) -> &'static str {
+    match end {
+        RunEnd::Failed(_) => "failed",
+        RunEnd::Interrupted(_) => "interrupted",
+        RunEnd::Finished => match history.termination {
+            Some(cgcm::solve::Termination::StepBudget) => "step_budget",
+            _ => "complete",
+        },
     }
 }
 
