@@ -612,3 +612,48 @@ fn step_budget_stop_is_not_reported_as_complete() {
     assert_eq!(summary["status"], "step_budget");
     assert_eq!(summary["steps"], 5);
 }
+
+/// Goal: `cgcm modal` whose stdout is a closed pipe (`cgcm modal X | head`) writes `modes.csv`
+/// and ends like other Unix tools, by SIGPIPE and without a panic; `--modes` beyond the model's
+/// free dofs is refused with the number.
+/// Setup: `tapered_modal.toml` (40 order-2 elements, clamped: 240 free dofs); stdout is a pipe
+/// whose read end is closed before the process starts, so its first line cannot be written.
+/// Reference: 240 free dofs. Tolerance: exact.
+#[test]
+#[cfg(unix)]
+fn modal_into_a_closed_pipe_writes_modes_and_ends_quietly_and_too_many_modes_are_refused() {
+    use std::os::unix::process::ExitStatusExt;
+    let dir = tempfile::tempdir().unwrap();
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader);
+    let out = Command::new(env!("CARGO_BIN_EXE_cgcm"))
+        .args([
+            "modal",
+            &shipped_path("tapered_modal.toml"),
+            "--modes",
+            "240",
+        ])
+        .arg("--out")
+        .arg(dir.path())
+        .stdout(writer)
+        .output()
+        .unwrap();
+    let err = text(&out.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(out.status.signal(), Some(13), "{:?}: {err}", out.status);
+    let modes = std::fs::read_to_string(dir.path().join("modes.csv")).unwrap();
+    assert_eq!(modes.lines().count(), 1 + 240);
+
+    let out = cgcm(&[
+        "modal",
+        &shipped_path("tapered_modal.toml"),
+        "--modes",
+        "100000",
+    ]);
+    let err = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("--modes 100000") && err.contains("240 free dofs"),
+        "{err}"
+    );
+}

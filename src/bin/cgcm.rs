@@ -17,6 +17,14 @@
 //! Every error exits with status 1 and a message naming what failed (for bad input: the field,
 //! its value and the rule).
 
+/// `println!` that ends the process like other Unix tools when stdout is a closed pipe
+/// (`cgcm modal X | head`): by SIGPIPE's default action, silently, instead of a panic.
+macro_rules! out {
+    ($($arg:tt)*) => {
+        $crate::print_line(format_args!($($arg)*))
+    };
+}
+
 #[path = "cgcm/continuum.rs"]
 mod continuum;
 #[path = "cgcm/output.rs"]
@@ -141,6 +149,23 @@ mod signals {
     }
 }
 
+/// Write one line to stdout (see [`out!`]).
+fn print_line(args: std::fmt::Arguments) {
+    use std::io::Write as _;
+    if let Err(e) = writeln!(std::io::stdout().lock(), "{args}") {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            #[cfg(unix)]
+            {
+                let _ =
+                    signal_hook::low_level::emulate_default_handler(signal_hook::consts::SIGPIPE);
+            }
+            std::process::exit(141);
+        }
+        eprintln!("error: writing to stdout: {e}");
+        std::process::exit(1);
+    }
+}
+
 fn load_document(path: &Path) -> Result<SceneDocument> {
     let text = std::fs::read_to_string(path)
         .with_context(|| format!("reading scene {}", path.display()))?;
@@ -174,7 +199,7 @@ fn cmd_validate(path: &Path) -> Result<()> {
     scene
         .validate()
         .with_context(|| format!("scene {}", path.display()))?;
-    println!(
+    out!(
         "ok: {} ({} analysis, {} segment(s), {} probe(s))",
         scene.title,
         scene.analysis_kind().name(),
@@ -201,24 +226,35 @@ fn cmd_modal(path: &Path, modes: Option<usize>, out: Option<&Path>) -> Result<()
                 })
                 .unwrap_or(5);
             anyhow::ensure!(n >= 1, "--modes must be at least 1");
+            let free = built
+                .model
+                .constrained_mask()
+                .iter()
+                .filter(|&&c| !c)
+                .count();
+            anyhow::ensure!(
+                n <= free,
+                "--modes {n}: the model has {free} free dofs, so at most {free} modes"
+            );
             let zero = vec![0.0; built.model.n_dofs()];
             cgcm::solve::modal_analysis(&built.model, &zero, n)
                 .context("modal analysis about the reference state")?
                 .omega
         }
     };
-    println!("{:>4}  {:>16}  {:>16}", "mode", "omega [rad/s]", "f [Hz]");
+    // The file first: a reader that closes stdout early (`| head`) must not cost it.
+    if let Some(dir) = out {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        write_atomic(&dir.join("modes.csv"), &output::modes_csv(&omega)?)?;
+    }
+    out!("{:>4}  {:>16}  {:>16}", "mode", "omega [rad/s]", "f [Hz]");
     for (i, w) in omega.iter().enumerate() {
-        println!(
+        out!(
             "{:>4}  {:>16.9e}  {:>16.9e}",
             i + 1,
             w,
             w / (2.0 * std::f64::consts::PI)
         );
-    }
-    if let Some(dir) = out {
-        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-        write_atomic(&dir.join("modes.csv"), &output::modes_csv(&omega)?)?;
     }
     Ok(())
 }
@@ -370,7 +406,7 @@ fn report(built: &BuiltScene, history: &History) {
             history.end_time.unwrap_or(f64::NAN)
         );
     }
-    println!(
+    out!(
         "{}: {} analysis, {} step(s), {} Newton iteration(s), {} rejected",
         built.scene.title,
         history.kind.name(),
@@ -380,16 +416,18 @@ fn report(built: &BuiltScene, history: &History) {
     );
     if let Some(last) = history.last() {
         for (name, p) in history.probe_names.iter().zip(&last.probes) {
-            println!(
+            out!(
                 "  {name}: u_x = {:.6e} m, u_y = {:.6e} m, rotation = {:.6e} rad",
-                p[0], p[1], p[2]
+                p[0],
+                p[1],
+                p[2]
             );
         }
         for (c, r) in history.reaction_columns.iter().zip(&last.reactions) {
-            println!("  {c} = {r:.6e}");
+            out!("  {c} = {r:.6e}");
         }
     }
     for (i, w) in history.omega.iter().enumerate() {
-        println!("  mode {}: omega = {w:.9e} rad/s", i + 1);
+        out!("  mode {}: omega = {w:.9e} rad/s", i + 1);
     }
 }

@@ -56,7 +56,7 @@ fn name<T: Serialize>(x: &T) -> String {
 pub fn validate(scene: &ContinuumScene) -> Result<()> {
     let sm = scene.build()?;
     let c = &scene.resolved().continuum;
-    println!(
+    out!(
         "ok: {} (continuum {} on {}, {} formulation, {} dofs, {} path targets)",
         scene.title,
         name(&c.shape),
@@ -113,7 +113,7 @@ pub fn run(path: &Path, scene: &ContinuumScene, out: &Path) -> Result<()> {
     // The summary goes last: its presence says every other file of the run is in place.
     write_atomic(&out.join("summary.json"), json.as_bytes())?;
     let t = &result.theory;
-    println!(
+    out!(
         "{}: continuum, {} point(s), {} Newton iteration(s), {} rejected, {}",
         scene.title,
         result.points.len(),
@@ -121,7 +121,7 @@ pub fn run(path: &Path, scene: &ContinuumScene, out: &Path) -> Result<()> {
         result.rejected,
         summary.end
     );
-    println!(
+    out!(
         "  pull-off P = {:.6e} {}, {} = {:.4} (JKR {:.4}{}{}), Tabor {:.3}",
         result.pulloff,
         summary.pulloff_unit,
