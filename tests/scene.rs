@@ -221,6 +221,9 @@ const CASES: &[Case] = &[
     Case("repeated fix", STATIC, &[("supports[0].kind", None), ("supports[0].fix", Some("[\"x\", \"x\"]"))], "supports[0].fix", "\"x\", \"x\"", "must not repeat"),
     Case("normal without roller", STATIC, &[("supports[0].normal", Some("\"x\""))], "supports[0].normal", "x", "only a `roller`"),
     Case("rotation normal", STATIC, &[("supports[0].kind", Some("\"roller\"")), ("supports[0].normal", Some("\"rotation\""))], "supports[0].normal", "rotation", "must be x or y"),
+    Case("no support at all", STATIC, &[("supports", Some("[]")), ("prescribed", None)], "supports", "0 held dof(s)", "translate and rotate freely: nothing holds it"),
+    Case("pinned only: free rotation", STATIC, &[("supports[0].kind", Some("\"pinned\"")), ("prescribed", None)], "supports", "2 held dof(s)", "can rotate about"),
+    Case("x held twice: free y", STATIC, &[("supports[0].kind", None), ("supports[0].fix", Some("[\"x\", \"rotation\"]"))], "supports", "3 held dof(s)", "can translate along (0.000, 1.000)"),
     Case("dof fixed twice", STATIC, &[("supports[1]", Some("{ at = \"root\", fix = [\"y\"] }"))], "supports[1]", "y", "already constrained by `supports[0]`"),
     // --- prescribed motions
     Case("non-finite value", STATIC, &[("prescribed[0].value", Some("nan"))], "prescribed[0].value", "NaN", "must be finite"),
@@ -863,4 +866,39 @@ fn largest_rod_structure_meshes_and_one_more_element_is_refused() {
         }
         other => panic!("not InvalidInput: {other}"),
     }
+}
+
+/// Goal: a segment that touches nothing else and has no support is refused before any solve,
+/// naming it and the number of parts; the same segment with its own clamp is accepted (two
+/// independent parts, each held).
+/// Setup: the static base beam and a second beam 0.5 m above it, loaded, first without, then with
+/// a clamp. Reference: the rigid-body rule of `src/scene/rigid.rs`. Tolerance: exact substrings.
+#[test]
+fn a_disconnected_unsupported_segment_is_refused_naming_it() {
+    let loose = concat!(
+        "\n[[segments]]\nname = \"loose\"\npoints = [[0.0, 0.5], [1.0, 0.5]]\nelements = 2\n",
+        support::beam_material!(),
+    );
+    let text = format!("{STATIC}{loose}");
+    let err = Scene::from_toml_str(&text).unwrap().validate().unwrap_err();
+    match err {
+        Error::InvalidInput { field, value, rule } => {
+            assert_eq!(field, "supports");
+            assert_eq!(value, "0 held dof(s) on that part");
+            assert!(
+                rule.contains("2 unconnected parts; the part of segment(s) `loose`")
+                    && rule.contains("nothing holds it"),
+                "{rule}"
+            );
+        }
+        other => panic!("not InvalidInput: {other}"),
+    }
+    let held = format!(
+        "{text}\n[[probes]]\nname = \"loose_end\"\npoint = [0.0, 0.5]\n\n[[supports]]\n\
+         at = \"loose_end\"\nkind = \"clamped\"\n"
+    );
+    Scene::from_toml_str(&held)
+        .unwrap()
+        .validate()
+        .unwrap_or_else(|e| panic!("{e}"));
 }

@@ -10,7 +10,9 @@
 //!
 //! Nodes of different segments (or a segment's end and its own start) that coincide within
 //! `1e-9` times the structure's length scale (bounding-box diagonal of all points) are merged into
-//! one node: a rigid joint. The coincidence search hashes nodes into a grid of cells of that
+//! one node: a rigid joint. This holds for interior nodes too: two segments that cross where both
+//! have a node are joined there rigidly; where they cross between nodes they are not joined (and
+//! pass through each other). The coincidence search hashes nodes into a grid of cells of that
 //! tolerance, so meshing costs `O(n)` in the number of nodes (expected), and a structure may have at
 //! most [`MAX_ROD_ELEMENTS`] elements in all (a guard against a typo building a mesh that does not
 //! fit in memory, as continuum scenes have).

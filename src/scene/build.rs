@@ -215,13 +215,15 @@ impl Scene {
         for (i, l) in self.loads.iter().enumerate() {
             loads.push(locate(&format!("loads[{i}]"), &l.at, &l.point)?);
         }
-        Ok(Prepared {
+        let prep = Prepared {
             mesh,
             probes,
             constraints,
             reactions,
             loads,
-        })
+        };
+        self.check_rigid_modes(&prep)?;
+        Ok(prep)
     }
 
     /// Validate and build the model with exactly the effects the scene asks for: the elastic rod,

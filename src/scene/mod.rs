@@ -27,6 +27,7 @@
 
 mod build;
 pub mod continuum;
+mod rigid;
 mod run;
 mod validate;
 
