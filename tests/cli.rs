@@ -318,6 +318,52 @@ fn spatula_scene_runs_and_matches_the_library_pulloff() {
         "scene P_max {p_max:e} vs library {:e} ({rel:.2e})",
         lib.analysis.p_max
     );
+    // The summary and the terminal report the peak of the pull's reaction, P_max, where it is
+    // and why the run ended; the peak is well before the end (the pad jumped off).
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("summary.json")).unwrap()).unwrap();
+    let peak = &summary["peak_reactions"]["pull.R_y"];
+    let value = peak["value"].as_f64().unwrap();
+    assert!(
+        (value / p_max - 1.0).abs() < 1e-12,
+        "{value:e} vs {p_max:e}"
+    );
+    let u = peak["displacement"].as_f64().unwrap();
+    assert!((100e-9..150e-9).contains(&u), "u at P_max {u:e}");
+    assert_eq!(peak["at_last_step"], false);
+    let stdout = text(&out.stdout);
+    assert!(stdout.contains("peak pull.R_y = "), "{stdout}");
+    assert!(stdout.contains("ended at its end time"), "{stdout}");
+    assert!(!text(&out.stderr).contains("still rising"));
+}
+
+/// Goal: a pull-off that ends before its force peaks says so: the summary's peak is marked
+/// `at_last_step` and the terminal warns that the true peak may lie beyond the end.
+/// Setup: the spatula scene ended at 50 nm of pull (its force peaks near 126 nm).
+/// Reference: the monotonic rise of P(u) before the peak (figures/fig3). Tolerance: exact.
+#[test]
+fn pulloff_cut_off_before_its_peak_warns() {
+    let text_in = std::fs::read_to_string(shipped_path("spatula.toml")).unwrap();
+    let old = "end_displacement = { probe = \"top\", value = 250e-9 }";
+    assert!(text_in.contains(old));
+    let scenes = tempfile::tempdir().unwrap();
+    let scene = scenes.path().join("short.toml");
+    std::fs::write(
+        &scene,
+        text_in.replace(old, "end_displacement = { probe = \"top\", value = 50e-9 }"),
+    )
+    .unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let out = cgcm_out("run", scene.to_str().unwrap(), dir.path(), &["--quiet"]);
+    let err = text(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(
+        err.contains("warning: the peak of pull.R_y is its last recorded value"),
+        "{err}"
+    );
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["peak_reactions"]["pull.R_y"]["at_last_step"], true);
 }
 
 /// Goal: `cgcm run` on the shipped continuum scene writes the load-vs-approach CSV and a summary

@@ -430,4 +430,27 @@ fn report(built: &BuiltScene, history: &History) {
     for (i, w) in history.omega.iter().enumerate() {
         out!("  mode {}: omega = {w:.9e} rad/s", i + 1);
     }
+    for (column, peak) in output::peaks(built, history) {
+        out!(
+            "  peak {column} = {:.6e} at displacement {:.6e} (t = {:.6e} s, step {})",
+            peak.value,
+            peak.displacement,
+            peak.time,
+            peak.step
+        );
+        if peak.at_last_step {
+            eprintln!(
+                "warning: the peak of {column} is its last recorded value: the run ended while it \
+                 was still rising (still attached?), so the true peak may lie beyond the end"
+            );
+        }
+    }
+    if let Some(t) = history.termination {
+        let why = match t {
+            Termination::EndTime => "its end time",
+            Termination::StepBudget => "its step budget (analysis.max_steps)",
+            Termination::Observer => "a stop request",
+        };
+        out!("  ended at {why}");
+    }
 }

@@ -352,6 +352,8 @@ pub struct Summary {
     damping: Option<BTreeMap<&'static str, f64>>,
     final_probes: BTreeMap<String, ProbeValues>,
     final_reactions: BTreeMap<String, f64>,
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    peak_reactions: BTreeMap<String, Peak>,
     #[serde(skip_serializing_if = "Vec::is_empty")]
     omega_rad_s: Vec<f64>,
     frames: usize,
@@ -408,6 +410,7 @@ impl Summary {
             damping,
             final_probes,
             final_reactions,
+            peak_reactions: peaks(built, history),
             omega_rad_s: history.omega.clone(),
             frames: history.frames.len(),
             failure: match end {
@@ -423,6 +426,69 @@ impl Summary {
         s.push('\n');
         Ok(s.into_bytes())
     }
+}
+
+/// The peak of the reaction of a velocity-driven motion: a pull-off's P_max.
+#[derive(Serialize)]
+pub struct Peak {
+    /// Largest reaction in the direction of the motion (sign of its velocity) [N or N m]: the
+    /// force the support needs to pull; for a pull-off, P_max.
+    pub value: f64,
+    /// The motion's displacement there [m or rad].
+    pub displacement: f64,
+    /// Its time [s].
+    pub time: f64,
+    /// Its step.
+    pub step: usize,
+    /// The peak is the last recorded step: the run ended while the reaction was still rising, so
+    /// the true peak (and a jump-off) may lie beyond the end.
+    pub at_last_step: bool,
+}
+
+/// The peak reaction of every velocity-driven motion of a dynamic run, by reaction column.
+pub fn peaks(built: &BuiltScene, history: &History) -> BTreeMap<String, Peak> {
+    let mut out = BTreeMap::new();
+    if history.kind != AnalysisKind::Dynamic || history.steps.len() < 2 {
+        return out;
+    }
+    for (j, r) in built.reactions.iter().enumerate() {
+        let Some(motion) = built
+            .model
+            .constraints()
+            .iter()
+            .find(|c| c.dof == r.dof)
+            .map(|c| c.motion)
+        else {
+            continue;
+        };
+        let cgcm::model::Motion::VelocityRamp { velocity, .. } = motion else {
+            continue;
+        };
+        let sign = velocity.signum();
+        let (k, step) = history
+            .steps
+            .iter()
+            .enumerate()
+            .fold(
+                None,
+                |best: Option<(usize, &cgcm::scene::HistoryStep)>, (k, s)| match best {
+                    Some((_, b)) if sign * b.reactions[j] >= sign * s.reactions[j] => best,
+                    _ => Some((k, s)),
+                },
+            )
+            .expect("at least two steps");
+        out.insert(
+            r.column(),
+            Peak {
+                value: sign * step.reactions[j],
+                displacement: motion.at_time(step.time).0,
+                time: step.time,
+                step: step.step,
+                at_last_step: k + 1 == history.steps.len(),
+            },
+        );
+    }
+    out
 }
 
 /// The summary's `status`: `complete`, `step_budget` (a dynamic run whose budget of steps ran out
