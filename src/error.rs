@@ -18,8 +18,9 @@ pub enum Error {
     },
     /// Newton's method did not reach the tolerance.
     #[error(
-        "Newton did not converge at step {step} (t = {time:.6e}, load factor {load_factor:.6}): \
-         residual {residual:.3e} (tolerance {tolerance:.3e}) after {iterations} iterations"
+        "Newton did not converge at step {step} ({}): residual {residual:.3e} (tolerance \
+         {tolerance:.3e}) after {iterations} iterations",
+        step_place(*time, *load_factor)
     )]
     NewtonDiverged {
         /// Step number (1-based) of the failing step.
@@ -37,8 +38,9 @@ pub enum Error {
     },
     /// The step size fell below its minimum after repeated cut-backs.
     #[error(
-        "step size {dt:.3e} fell below the minimum {dt_min:.3e} at step {step} \
-         (t = {time:.6e}, load factor {load_factor:.6}); last residual {residual:.3e}"
+        "step size {dt:.3e} fell below the minimum {dt_min:.3e} at step {step} ({}); last \
+         residual {residual:.3e}; the last attempt: {reason}",
+        step_place(*time, *load_factor)
     )]
     StepTooSmall {
         /// Step number (1-based) of the failing step.
@@ -53,6 +55,8 @@ pub enum Error {
         dt_min: f64,
         /// Last residual norm [N].
         residual: f64,
+        /// Why the last attempt failed (the Newton error, or the rule that refused its state).
+        reason: String,
     },
     /// The linear solve failed (singular or structurally singular tangent).
     #[error("singular tangent at step {step} (t = {time:.6e}), iteration {iteration}: {detail}")]
@@ -134,4 +138,14 @@ pub fn require_ratio_below_one(field: &str, value: f64) -> Result<()> {
         return Err(Error::invalid(field, value, "must be below 1"));
     }
     Ok(())
+}
+
+/// Where a step is, for messages: the load factor in statics (whose time is always 0), the time
+/// (and the load factor, 1 in dynamics) otherwise.
+fn step_place(time: f64, load_factor: f64) -> String {
+    if time == 0.0 {
+        format!("load factor {load_factor:.6}")
+    } else {
+        format!("t = {time:.6e} s, load factor {load_factor:.6}")
+    }
 }

@@ -78,7 +78,12 @@ fn run_elastica_writes_csv_and_summary() {
             .unwrap_or_else(|| panic!("{name}"))
     };
     let rows: Vec<csv::StringRecord> = rd.records().map(Result::unwrap).collect();
-    assert_eq!(rows.len(), 18, "step 0 + 17 accepted steps (one cut-back)");
+    // 10 steps asked; one cut-back (0.3 -> 0.35), then back to 0.1 after two easy steps
+    assert_eq!(
+        rows.len(),
+        12,
+        "step 0 + 11 accepted steps (one cut-back, grown back)"
+    );
     let last = rows.last().unwrap();
     let get = |name: &str| last[col(name)].parse::<f64>().unwrap();
     assert_eq!(get("load_factor"), 1.0);
@@ -91,7 +96,7 @@ fn run_elastica_writes_csv_and_summary() {
         serde_json::from_slice(&std::fs::read(dir.path().join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["status"], "complete");
     assert_eq!(summary["analysis"], "static");
-    assert_eq!(summary["steps"], 17);
+    assert_eq!(summary["steps"], 11);
     assert_eq!(
         summary["final_probes"]["tip"]["u_y"].as_f64(),
         Some(get("tip.u_y"))

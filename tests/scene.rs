@@ -524,7 +524,14 @@ fn failed_run_keeps_the_history() {
         "accepted steps kept: {}",
         f.history.steps.len()
     );
-    assert!(f.to_string().contains("last accepted: step"));
+    let msg = f.to_string();
+    assert!(msg.contains("last accepted: step"), "{msg}");
+    // Why the last attempt failed, and no time in a static message (it is always 0).
+    assert!(
+        msg.contains("the last attempt: Newton did not converge"),
+        "{msg}"
+    );
+    assert!(!msg.contains("t = "), "{msg}");
 }
 
 fn shipped(name: &str) -> Scene {

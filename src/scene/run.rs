@@ -138,10 +138,15 @@ pub struct RunFailure {
 impl std::fmt::Display for RunFailure {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self.history.last() {
+            Some(s) if self.history.kind == AnalysisKind::Dynamic => write!(
+                f,
+                "{} (last accepted: step {}, t = {:e} s)",
+                self.error, s.step, s.time
+            ),
             Some(s) => write!(
                 f,
-                "{} (last accepted: step {}, t = {:e} s, load factor {})",
-                self.error, s.step, s.time, s.load_factor
+                "{} (last accepted: step {}, load factor {})",
+                self.error, s.step, s.load_factor
             ),
             None => write!(f, "{}", self.error),
         }
@@ -287,7 +292,7 @@ fn stored_energies(model: &Model, s: &State) -> Energies {
 /// Quasi-static load stepping from `u = 0`, recording every accepted step.
 ///
 /// This is the loop of [`crate::solve::solve_static`] (equal steps, halved on failure down to
-/// `min_increment`), driven here step by step so that a failure keeps the path recorded so far;
+/// `min_increment`, doubled again after two easy accepted steps, up to `1 / steps`), driven here step by step so that a failure keeps the path recorded so far;
 /// it must stay in step with that function.
 fn static_path(
     model: &mut Model,
@@ -316,9 +321,16 @@ fn static_path(
         });
     }
     let mut ws = Workspace::new(model)?;
-    let (mut lambda, mut dl, mut step, mut rejected) = (0.0, 1.0 / settings.steps as f64, 0, 0);
+    let dl0 = 1.0 / settings.steps as f64;
+    let (mut lambda, mut dl, mut step, mut rejected) = (0.0, dl0, 0, 0);
+    let mut easy = 0;
     while lambda < 1.0 - 1e-12 {
-        let target = (lambda + dl).min(1.0);
+        // the last step lands on 1 exactly, not on a sum of increments 1e-16 short of it
+        let target = if lambda + dl >= 1.0 - 1e-12 {
+            1.0
+        } else {
+            lambda + dl
+        };
         let mut trial = u.clone();
         impose_static(model, &mut trial, target);
         let at = StepInfo {
@@ -345,6 +357,13 @@ fn static_path(
                 });
                 history.u.clone_from(&u);
                 rejected = 0;
+                dl = crate::solve::statics::grown_increment(
+                    dl,
+                    dl0,
+                    &mut easy,
+                    report.iterations,
+                    settings.newton.max_iterations,
+                );
                 let control = progress(&Progress {
                     kind: history.kind,
                     step,
@@ -360,6 +379,7 @@ fn static_path(
             Err(e) => {
                 rejected += 1;
                 dl *= 0.5;
+                easy = 0;
                 if dl < settings.min_increment {
                     let residual = match e {
                         Error::NewtonDiverged { residual, .. } => residual,
@@ -372,6 +392,7 @@ fn static_path(
                         dt: dl,
                         dt_min: settings.min_increment,
                         residual,
+                        reason: e.to_string(),
                     });
                 }
             }

@@ -600,6 +600,7 @@ pub fn continuation(
                             dt: ds,
                             dt_min: settings.min_arc_length,
                             residual,
+                            reason: e.to_string(),
                         });
                     }
                 }

@@ -676,6 +676,9 @@ impl<'m> Dynamics<'m> {
                             dt: new_dt,
                             dt_min: self.settings.dt_min,
                             residual: 0.0,
+                            reason: "its converged state lay deeper in the repulsive wall than \
+                                     min_wall_clearance allows"
+                                .into(),
                         });
                     }
                     self.dt = new_dt;
@@ -765,6 +768,7 @@ impl<'m> Dynamics<'m> {
                             dt: new_dt,
                             dt_min: self.settings.dt_min,
                             residual,
+                            reason: e.to_string(),
                         });
                     }
                     self.dt = new_dt;

@@ -1,5 +1,6 @@
 //! Quasi-static load stepping: the load factor `lambda` goes from 0 to 1, scaling dead loads and
-//! prescribed values, with Newton at each step and cut-back on failure.
+//! prescribed values, with Newton at each step, cut-back on failure and growth back to the asked
+//! step after two easy accepted steps ([`grown_increment`]).
 
 use super::newton::{newton, NewtonReport, NewtonSettings, StepInfo, Workspace};
 use crate::model::{Model, State};
@@ -65,6 +66,32 @@ pub fn impose_static(model: &Model, u: &mut [f64], lambda: f64) {
     }
 }
 
+/// The load increment after an accepted step that took `iterations` of at most `max_iterations`
+/// Newton iterations: after a cut-back, the increment doubles again (up to the asked
+/// `dl0 = 1 / steps`) once two steps in a row were easy (at most half the iterations allowed), so
+/// one hard stretch of the path does not leave the rest at its smallest step, while a path that
+/// stays hard keeps its step (growing it would only be refused again). `easy` counts the easy
+/// steps since the increment last changed.
+pub(crate) fn grown_increment(
+    dl: f64,
+    dl0: f64,
+    easy: &mut usize,
+    iterations: usize,
+    max_iterations: usize,
+) -> f64 {
+    if 2 * iterations <= max_iterations {
+        *easy += 1;
+    } else {
+        *easy = 0;
+    }
+    if dl < dl0 && *easy >= 2 {
+        *easy = 0;
+        (2.0 * dl).min(dl0)
+    } else {
+        dl
+    }
+}
+
 /// Follow the load factor from 0 to 1 starting at `u0` (or zero).
 pub fn solve_static(
     model: &mut Model,
@@ -78,14 +105,21 @@ pub fn solve_static(
     let mut ws = Workspace::new(model)?;
     let mut u = u0.map_or_else(|| vec![0.0; n], <[f64]>::to_vec);
     let mut lambda = 0.0;
-    let mut dl = 1.0 / settings.steps as f64;
+    let dl0 = 1.0 / settings.steps as f64;
+    let mut dl = dl0;
+    let mut easy = 0;
     let mut path = StaticPath {
         steps: Vec::new(),
         rejected: 0,
     };
     let mut step = 0;
     while lambda < 1.0 - 1e-12 {
-        let target = (lambda + dl).min(1.0);
+        // the last step lands on 1 exactly, not on a sum of increments 1e-16 short of it
+        let target = if lambda + dl >= 1.0 - 1e-12 {
+            1.0
+        } else {
+            lambda + dl
+        };
         let mut trial = u.clone();
         impose_static(model, &mut trial, target);
         let at = StepInfo {
@@ -109,16 +143,25 @@ pub fn solve_static(
                     c_a: 0.0,
                 };
                 model.commit(&s);
+                let iterations = report.iterations;
                 path.steps.push(StaticStep {
                     load_factor: lambda,
                     newton: report,
                     u: u.clone(),
                     reactions: ws.r.clone(),
                 });
+                dl = grown_increment(
+                    dl,
+                    dl0,
+                    &mut easy,
+                    iterations,
+                    settings.newton.max_iterations,
+                );
             }
             Err(e) => {
                 path.rejected += 1;
                 dl *= 0.5;
+                easy = 0;
                 if dl < settings.min_increment {
                     let residual = match e {
                         Error::NewtonDiverged { residual, .. } => residual,
@@ -131,10 +174,42 @@ pub fn solve_static(
                         dt: dl,
                         dt_min: settings.min_increment,
                         residual,
+                        reason: e.to_string(),
                     });
                 }
             }
         }
     }
     Ok(path)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::grown_increment;
+
+    /// Goal: after cut-backs the increment returns to the asked one by doubling after every two
+    /// easy steps, is never grown past it, and a hard step (more than half the allowed
+    /// iterations) resets the count. Setup: 1200 steps asked (dl0 = 1/1200), cut back three times
+    /// to dl0/8, then easy steps of 3 of 30 iterations. Reference: the rule in the doc comment.
+    #[test]
+    fn increment_grows_back_after_easy_steps_only() {
+        let dl0 = 1.0 / 1200.0;
+        let mut dl = dl0 / 8.0;
+        let mut easy = 0;
+        let mut trace = Vec::new();
+        for _ in 0..8 {
+            dl = grown_increment(dl, dl0, &mut easy, 3, 30);
+            trace.push(dl / dl0);
+        }
+        assert_eq!(trace, [0.125, 0.25, 0.25, 0.5, 0.5, 1.0, 1.0, 1.0]);
+        // a hard step (16 of 30 iterations) between two easy ones: no growth yet
+        let mut dl = dl0 / 2.0;
+        let mut easy = 0;
+        dl = grown_increment(dl, dl0, &mut easy, 3, 30);
+        dl = grown_increment(dl, dl0, &mut easy, 16, 30);
+        dl = grown_increment(dl, dl0, &mut easy, 3, 30);
+        assert_eq!(dl, dl0 / 2.0);
+        dl = grown_increment(dl, dl0, &mut easy, 3, 30);
+        assert_eq!(dl, dl0);
+    }
 }
