@@ -78,7 +78,12 @@ fn run_elastica_writes_csv_and_summary() {
             .unwrap_or_else(|| panic!("{name}"))
     };
     let rows: Vec<csv::StringRecord> = rd.records().map(Result::unwrap).collect();
-    assert_eq!(rows.len(), 18, "step 0 + 17 accepted steps (one cut-back)");
+    // 10 steps asked; one cut-back (0.3 -> 0.35), then back to 0.1 after two easy steps
+    assert_eq!(
+        rows.len(),
+        12,
+        "step 0 + 11 accepted steps (one cut-back, grown back)"
+    );
     let last = rows.last().unwrap();
     let get = |name: &str| last[col(name)].parse::<f64>().unwrap();
     assert_eq!(get("load_factor"), 1.0);
@@ -91,7 +96,7 @@ fn run_elastica_writes_csv_and_summary() {
         serde_json::from_slice(&std::fs::read(dir.path().join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["status"], "complete");
     assert_eq!(summary["analysis"], "static");
-    assert_eq!(summary["steps"], 17);
+    assert_eq!(summary["steps"], 11);
     assert_eq!(
         summary["final_probes"]["tip"]["u_y"].as_f64(),
         Some(get("tip.u_y"))
@@ -318,6 +323,52 @@ fn spatula_scene_runs_and_matches_the_library_pulloff() {
         "scene P_max {p_max:e} vs library {:e} ({rel:.2e})",
         lib.analysis.p_max
     );
+    // The summary and the terminal report the peak of the pull's reaction, P_max, where it is
+    // and why the run ended; the peak is well before the end (the pad jumped off).
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("summary.json")).unwrap()).unwrap();
+    let peak = &summary["peak_reactions"]["pull.R_y"];
+    let value = peak["value"].as_f64().unwrap();
+    assert!(
+        (value / p_max - 1.0).abs() < 1e-12,
+        "{value:e} vs {p_max:e}"
+    );
+    let u = peak["displacement"].as_f64().unwrap();
+    assert!((100e-9..150e-9).contains(&u), "u at P_max {u:e}");
+    assert_eq!(peak["at_last_step"], false);
+    let stdout = text(&out.stdout);
+    assert!(stdout.contains("peak pull.R_y = "), "{stdout}");
+    assert!(stdout.contains("ended at its end time"), "{stdout}");
+    assert!(!text(&out.stderr).contains("still rising"));
+}
+
+/// Goal: a pull-off that ends before its force peaks says so: the summary's peak is marked
+/// `at_last_step` and the terminal warns that the true peak may lie beyond the end.
+/// Setup: the spatula scene ended at 50 nm of pull (its force peaks near 126 nm).
+/// Reference: the monotonic rise of P(u) before the peak (figures/fig3). Tolerance: exact.
+#[test]
+fn pulloff_cut_off_before_its_peak_warns() {
+    let text_in = std::fs::read_to_string(shipped_path("spatula.toml")).unwrap();
+    let old = "end_displacement = { probe = \"top\", value = 250e-9 }";
+    assert!(text_in.contains(old));
+    let scenes = tempfile::tempdir().unwrap();
+    let scene = scenes.path().join("short.toml");
+    std::fs::write(
+        &scene,
+        text_in.replace(old, "end_displacement = { probe = \"top\", value = 50e-9 }"),
+    )
+    .unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let out = cgcm_out("run", scene.to_str().unwrap(), dir.path(), &["--quiet"]);
+    let err = text(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(
+        err.contains("warning: the peak of pull.R_y is its last recorded value"),
+        "{err}"
+    );
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["peak_reactions"]["pull.R_y"]["at_last_step"], true);
 }
 
 /// Goal: `cgcm run` on the shipped continuum scene writes the load-vs-approach CSV and a summary
@@ -443,4 +494,217 @@ fn continuum_beside_rod_sections_is_refused() {
         );
         assert!(!out_dir.join("summary.json").exists());
     }
+}
+
+/// Goal: the output bytes do not depend on the number of threads: every file of the spatula
+/// scene is identical with one rayon thread and with two (the library's sparse LU runs
+/// sequentially whatever the pool; with faer's default global parallelism 53 files differed, by up
+/// to 6e-8 relative in `pull.R_y`).
+/// Setup: `reproduce/scenes/spatula.toml` (the shipped pull-off at 0.1 m/s to 250 nm) run with
+/// `RAYON_NUM_THREADS=1` and `=2` into fresh directories.
+/// Reference: the one-thread run. Tolerance: byte equality.
+#[test]
+fn output_bytes_do_not_depend_on_the_thread_count() {
+    let run = |threads: &str| {
+        let dir = tempfile::tempdir().unwrap();
+        let out = Command::new(env!("CARGO_BIN_EXE_cgcm"))
+            .args(["run", &shipped_path("spatula.toml"), "--quiet", "--out"])
+            .arg(dir.path())
+            .env("RAYON_NUM_THREADS", threads)
+            .output()
+            .expect("the cgcm binary runs");
+        assert!(out.status.success(), "{threads}: {}", text(&out.stderr));
+        let f = files(dir.path());
+        (dir, f)
+    };
+    let (_a, one) = run("1");
+    let (_b, two) = run("2");
+    assert_eq!(
+        one.keys().collect::<Vec<_>>(),
+        two.keys().collect::<Vec<_>>()
+    );
+    let differing: Vec<_> = one
+        .iter()
+        .filter(|(k, v)| *v != &two[*k])
+        .map(|(k, _)| k.display().to_string())
+        .collect();
+    assert!(
+        differing.is_empty(),
+        "{} of {} files differ between 1 and 2 threads: {:?}",
+        differing.len(),
+        one.len(),
+        &differing[..differing.len().min(5)]
+    );
+}
+
+/// The shipped pluck scene with `end_time` (0.5 s) and optional extra analysis keys replaced.
+fn pluck_with(end_time: &str, extra: &str) -> String {
+    let text = std::fs::read_to_string(shipped_path("pluck.toml")).unwrap();
+    assert!(text.contains("end_time = 0.5\n"));
+    text.replace(
+        "end_time = 0.5\n",
+        &format!("end_time = {end_time}\n{extra}"),
+    )
+}
+
+/// Goal: SIGINT or SIGTERM sent to a running `cgcm run` stops it after its current step: it
+/// exits with 128 + the signal, writes the history so far as `probes.partial.csv` and a
+/// `summary.partial.json` with `"status": "interrupted"`; the results of the earlier run in the
+/// same directory stay in place while it runs and are replaced only when it ends; stray
+/// temporaries of a killed run are removed and none of its own is left.
+/// Setup: an elastica run into the directory, a stray `.probes.csv.tmp-<pid>` file and staging
+/// directory of a process id above Linux's largest (never alive), then the pluck scene with an
+/// end time of 1e4 s (hours of steps), sent the signal with `kill` once its staging directory holds
+/// the resolved scene (it is then solving). Reference: exit codes 130 and 143. Tolerance: exact.
+#[test]
+fn interrupted_run_keeps_earlier_results_until_it_ends_and_writes_its_history() {
+    let scenes = tempfile::tempdir().unwrap();
+    let long = scenes.path().join("long.toml");
+    std::fs::write(&long, pluck_with("1e4", "")).unwrap();
+    for (signal, code) in [("INT", 130), ("TERM", 143)] {
+        let dir = tempfile::tempdir().unwrap();
+        let first = cgcm_out("run", &shipped_path("elastica.toml"), dir.path(), &[]);
+        assert!(first.status.success(), "{}", text(&first.stderr));
+        let before = std::fs::read(dir.path().join("summary.json")).unwrap();
+        let dead = 4_194_305; // above pid_max's largest value 2^22
+        std::fs::write(dir.path().join(format!(".probes.csv.tmp-{dead}")), b"x").unwrap();
+        std::fs::create_dir(dir.path().join(format!(".cgcm-run.tmp-{dead}"))).unwrap();
+
+        let mut child = Command::new(env!("CARGO_BIN_EXE_cgcm"))
+            .args(["run", long.to_str().unwrap(), "--quiet", "--out"])
+            .arg(dir.path())
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        let staged = dir
+            .path()
+            .join(format!(".cgcm-run.tmp-{}", child.id()))
+            .join("scene.resolved.toml");
+        let mut polls = 0;
+        while !staged.exists() {
+            assert!(child.try_wait().unwrap().is_none(), "cgcm ended early");
+            assert!(polls < 6000, "no staging directory after 10 min");
+            polls += 1;
+            std::thread::sleep(std::time::Duration::from_millis(100));
+        }
+        // The earlier results are in place while the run goes on; the stray ones are gone.
+        assert_eq!(
+            std::fs::read(dir.path().join("summary.json")).unwrap(),
+            before
+        );
+        assert!(!dir.path().join(format!(".probes.csv.tmp-{dead}")).exists());
+        assert!(!dir.path().join(format!(".cgcm-run.tmp-{dead}")).exists());
+
+        let kill = Command::new("kill")
+            .args([&format!("-{signal}"), &child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(kill.success());
+        let out = child.wait_with_output().unwrap();
+        let err = text(&out.stderr);
+        assert_eq!(out.status.code(), Some(code), "SIG{signal}: {err}");
+        assert!(
+            err.contains(&format!("interrupted by SIG{signal}")),
+            "{err}"
+        );
+
+        let summary: serde_json::Value = serde_json::from_slice(
+            &std::fs::read(dir.path().join("summary.partial.json")).unwrap(),
+        )
+        .unwrap();
+        assert_eq!(summary["status"], "interrupted");
+        assert!(summary["failure"]["error"]
+            .as_str()
+            .unwrap()
+            .contains(&format!("SIG{signal}")));
+        let steps = summary["steps"].as_u64().unwrap();
+        assert!(steps >= 1);
+        let probes = std::fs::read_to_string(dir.path().join("probes.partial.csv")).unwrap();
+        assert_eq!(
+            probes.lines().count() as u64,
+            1 + steps + 1,
+            "header, step 0, steps"
+        );
+        let all = files(dir.path());
+        for complete in ["summary.json", "probes.csv", "nodes.csv"] {
+            assert!(!all.contains_key(Path::new(complete)), "{complete} left");
+        }
+        assert!(all.contains_key(Path::new("scene.resolved.toml")));
+        assert!(
+            all.keys().all(|p| !p.to_string_lossy().contains(".tmp-")),
+            "{:?}",
+            all.keys().collect::<Vec<_>>()
+        );
+        assert!(std::fs::read_dir(dir.path()).unwrap().all(|e| !e
+            .unwrap()
+            .file_name()
+            .to_string_lossy()
+            .contains(".tmp-")));
+    }
+}
+
+/// Goal: a dynamic run that stops at its step budget says so: `"status": "step_budget"` in the
+/// summary (not `"complete"`) and a warning on the terminal.
+/// Setup: the pluck scene with `max_steps = 5` (its 0.5 s need 500 steps of 1 ms).
+/// Reference: the `Termination::StepBudget` of the run. Tolerance: exact.
+#[test]
+fn step_budget_stop_is_not_reported_as_complete() {
+    let scenes = tempfile::tempdir().unwrap();
+    let scene = scenes.path().join("budget.toml");
+    std::fs::write(&scene, pluck_with("0.5", "max_steps = 5\n")).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let out = cgcm_out("run", scene.to_str().unwrap(), dir.path(), &["--quiet"]);
+    let err = text(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(err.contains("step budget"), "{err}");
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["status"], "step_budget");
+    assert_eq!(summary["steps"], 5);
+}
+
+/// Goal: `cgcm modal` whose stdout is a closed pipe (`cgcm modal X | head`) writes `modes.csv`
+/// and ends like other Unix tools, by SIGPIPE and without a panic; `--modes` beyond the model's
+/// free dofs is refused with the number.
+/// Setup: `tapered_modal.toml` (40 order-2 elements, clamped: 240 free dofs); stdout is a pipe
+/// whose read end is closed before the process starts, so its first line cannot be written.
+/// Reference: 240 free dofs. Tolerance: exact.
+#[test]
+#[cfg(unix)]
+fn modal_into_a_closed_pipe_writes_modes_and_ends_quietly_and_too_many_modes_are_refused() {
+    use std::os::unix::process::ExitStatusExt;
+    let dir = tempfile::tempdir().unwrap();
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader);
+    let out = Command::new(env!("CARGO_BIN_EXE_cgcm"))
+        .args([
+            "modal",
+            &shipped_path("tapered_modal.toml"),
+            "--modes",
+            "240",
+        ])
+        .arg("--out")
+        .arg(dir.path())
+        .stdout(writer)
+        .output()
+        .unwrap();
+    let err = text(&out.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(out.status.signal(), Some(13), "{:?}: {err}", out.status);
+    let modes = std::fs::read_to_string(dir.path().join("modes.csv")).unwrap();
+    assert_eq!(modes.lines().count(), 1 + 240);
+
+    let out = cgcm(&[
+        "modal",
+        &shipped_path("tapered_modal.toml"),
+        "--modes",
+        "100000",
+    ]);
+    let err = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("--modes 100000") && err.contains("240 free dofs"),
+        "{err}"
+    );
 }

@@ -194,6 +194,8 @@ const CASES: &[Case] = &[
     Case("non-finite point", STATIC, &[("segments[0].points[1]", Some("[nan, 0.0]"))], "segments[0].points[1]", "NaN", "must be finite [m]"),
     Case("repeated point", STATIC, &[("segments[0].points", Some("[[0.0, 0.0], [1.0, 0.0], [1.0, 0.0]]"))], "segments[0].points[2]", "[1, 0]", "must differ from the previous point"),
     Case("too few elements", STATIC, &[("segments[0].points", Some("[[0.0, 0.0], [0.5, 0.0], [1.0, 0.0]]")), ("segments[0].elements", Some("1"))], "segments[0].elements", "1", "at least one element per straight piece (2)"),
+    Case("a million elements", STATIC, &[("segments[0].elements", Some("1000000"))], "segments[0].elements", "1000000", "at most 200000 elements"),
+    Case("a billion elements", STATIC, &[("segments[0].elements", Some("1000000000"))], "segments[0].elements", "1000000000", "at most 200000 elements"),
     Case("order 4", STATIC, &[("segments[0].order", Some("4"))], "segments[0].order", "4", "must be 1, 2 or 3"),
     Case("negative E", STATIC, &[("segments[0].material.youngs_modulus", Some("-1.0"))], "segments[0].material.youngs_modulus", "-1", "finite positive number [Pa]"),
     Case("nu = 0.5", STATIC, &[("segments[0].material.poisson_ratio", Some("0.5"))], "segments[0].material.poisson_ratio", "0.5", "(-1, 0.5)"),
@@ -219,6 +221,9 @@ const CASES: &[Case] = &[
     Case("repeated fix", STATIC, &[("supports[0].kind", None), ("supports[0].fix", Some("[\"x\", \"x\"]"))], "supports[0].fix", "\"x\", \"x\"", "must not repeat"),
     Case("normal without roller", STATIC, &[("supports[0].normal", Some("\"x\""))], "supports[0].normal", "x", "only a `roller`"),
     Case("rotation normal", STATIC, &[("supports[0].kind", Some("\"roller\"")), ("supports[0].normal", Some("\"rotation\""))], "supports[0].normal", "rotation", "must be x or y"),
+    Case("no support at all", STATIC, &[("supports", Some("[]")), ("prescribed", None)], "supports", "0 held dof(s)", "translate and rotate freely: nothing holds it"),
+    Case("pinned only: free rotation", STATIC, &[("supports[0].kind", Some("\"pinned\"")), ("prescribed", None)], "supports", "2 held dof(s)", "can rotate about"),
+    Case("x held twice: free y", STATIC, &[("supports[0].kind", None), ("supports[0].fix", Some("[\"x\", \"rotation\"]"))], "supports", "3 held dof(s)", "can translate along (0.000, 1.000)"),
     Case("dof fixed twice", STATIC, &[("supports[1]", Some("{ at = \"root\", fix = [\"y\"] }"))], "supports[1]", "y", "already constrained by `supports[0]`"),
     // --- prescribed motions
     Case("non-finite value", STATIC, &[("prescribed[0].value", Some("nan"))], "prescribed[0].value", "NaN", "must be finite"),
@@ -519,7 +524,14 @@ fn failed_run_keeps_the_history() {
         "accepted steps kept: {}",
         f.history.steps.len()
     );
-    assert!(f.to_string().contains("last accepted: step"));
+    let msg = f.to_string();
+    assert!(msg.contains("last accepted: step"), "{msg}");
+    // Why the last attempt failed, and no time in a static message (it is always 0).
+    assert!(
+        msg.contains("the last attempt: Newton did not converge"),
+        "{msg}"
+    );
+    assert!(!msg.contains("t = "), "{msg}");
 }
 
 fn shipped(name: &str) -> Scene {
@@ -812,4 +824,88 @@ fn equal_body_scene_builds_the_pair_and_runs() {
     if !run.limit_point {
         assert_eq!(run.points.len(), pair.targets().len());
     }
+}
+
+/// Goal: a rod structure of the largest allowed size is meshed, joints included, and one element
+/// more is refused with the rule (the coincident-node search is a hash grid: with the former scan
+/// of all nodes 1e5 elements took 84 s and 1e6 did not finish).
+/// Setup: two straight order-1 segments of `MAX_ROD_ELEMENTS / 2` elements joined at (1, 0).
+/// Reference: node count `MAX_ROD_ELEMENTS + 1` (one shared joint). Tolerance: exact.
+#[test]
+fn largest_rod_structure_meshes_and_one_more_element_is_refused() {
+    use cgcm::geometry::{mesh_segments, Segment, MAX_ROD_ELEMENTS};
+    use cgcm::rod::{Material, SectionProfile, SectionShape};
+    use nalgebra::Vector2;
+    let seg = |a: [f64; 2], b: [f64; 2], elements: usize| {
+        Segment::polyline(
+            vec![Vector2::new(a[0], a[1]), Vector2::new(b[0], b[1])],
+            elements,
+            1,
+            SectionProfile::uniform(SectionShape::Rectangle {
+                width: 1e-3,
+                thickness: 1e-4,
+            }),
+            Material::PAPER,
+        )
+    };
+    let half = MAX_ROD_ELEMENTS / 2;
+    let mesh = mesh_segments(&[
+        seg([0.0, 0.0], [1.0, 0.0], half),
+        seg([1.0, 0.0], [1.0, 1.0], half),
+    ])
+    .unwrap();
+    assert_eq!(mesh.elements.len(), MAX_ROD_ELEMENTS);
+    assert_eq!(mesh.nodes.len(), MAX_ROD_ELEMENTS + 1);
+    assert_eq!(mesh.segment_nodes[1][0], half);
+    let err = mesh_segments(&[
+        seg([0.0, 0.0], [1.0, 0.0], half),
+        seg([1.0, 0.0], [1.0, 1.0], half + 1),
+    ])
+    .unwrap_err();
+    match err {
+        Error::InvalidInput { field, value, rule } => {
+            assert_eq!(field, "segments[1].elements");
+            assert_eq!(value, (half + 1).to_string());
+            assert!(
+                rule.contains(&format!("at most {MAX_ROD_ELEMENTS}")),
+                "{rule}"
+            );
+        }
+        other => panic!("not InvalidInput: {other}"),
+    }
+}
+
+/// Goal: a segment that touches nothing else and has no support is refused before any solve,
+/// naming it and the number of parts; the same segment with its own clamp is accepted (two
+/// independent parts, each held).
+/// Setup: the static base beam and a second beam 0.5 m above it, loaded, first without, then with
+/// a clamp. Reference: the rigid-body rule of `src/scene/rigid.rs`. Tolerance: exact substrings.
+#[test]
+fn a_disconnected_unsupported_segment_is_refused_naming_it() {
+    let loose = concat!(
+        "\n[[segments]]\nname = \"loose\"\npoints = [[0.0, 0.5], [1.0, 0.5]]\nelements = 2\n",
+        support::beam_material!(),
+    );
+    let text = format!("{STATIC}{loose}");
+    let err = Scene::from_toml_str(&text).unwrap().validate().unwrap_err();
+    match err {
+        Error::InvalidInput { field, value, rule } => {
+            assert_eq!(field, "supports");
+            assert_eq!(value, "0 held dof(s) on that part");
+            assert!(
+                rule.contains("2 unconnected parts; the part of segment(s) `loose`")
+                    && rule.contains("nothing holds it"),
+                "{rule}"
+            );
+        }
+        other => panic!("not InvalidInput: {other}"),
+    }
+    let held = format!(
+        "{text}\n[[probes]]\nname = \"loose_end\"\npoint = [0.0, 0.5]\n\n[[supports]]\n\
+         at = \"loose_end\"\nkind = \"clamped\"\n"
+    );
+    Scene::from_toml_str(&held)
+        .unwrap()
+        .validate()
+        .unwrap_or_else(|e| panic!("{e}"));
 }

@@ -3,6 +3,10 @@
 //! - `cgcm run SCENE --out DIR` runs the scene's analysis and writes `probes.csv`, `nodes.csv`,
 //!   `summary.json`, `scene.resolved.toml`, and `modes.csv` (modal) or `frames/*.vtk` with the
 //!   ParaView series `frames.pvd` (dynamic). A failed run writes what it had as `*.partial.*`.
+//!   The files are written into a staging directory and moved into DIR when the run ends, so the
+//!   results of an earlier run stay in place until then. SIGINT or SIGTERM stops the run after its
+//!   current step: it writes the history so far as `*.partial.*` with `"status": "interrupted"`
+//!   and exits with 130 (SIGINT) or 143 (SIGTERM); a second signal exits at once.
 //! - `cgcm modal SCENE [--modes N] [--out DIR]` prints the angular frequencies.
 //! - `cgcm validate SCENE` checks the scene only.
 //!
@@ -13,16 +17,27 @@
 //! Every error exits with status 1 and a message naming what failed (for bad input: the field,
 //! its value and the rule).
 
+/// `println!` that ends the process like other Unix tools when stdout is a closed pipe
+/// (`cgcm modal X | head`): by SIGPIPE's default action, silently, instead of a panic.
+macro_rules! out {
+    ($($arg:tt)*) => {
+        $crate::print_line(format_args!($($arg)*))
+    };
+}
+
 #[path = "cgcm/continuum.rs"]
 mod continuum;
 #[path = "cgcm/output.rs"]
 mod output;
 
 use anyhow::{Context, Result};
-use cgcm::scene::{run_with, AnalysisKind, BuiltScene, History, Progress, Scene, SceneDocument};
+use cgcm::scene::{
+    run_until, run_with, AnalysisKind, BuiltScene, History, Progress, Scene, SceneDocument,
+};
+use cgcm::solve::{Control, Termination};
 use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
-use output::{write_atomic, Failure, Summary};
+use output::{write_atomic, Failure, RunEnd, Staging, Summary};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -43,7 +58,8 @@ enum Command {
     Run {
         /// The scene file (TOML).
         scene: PathBuf,
-        /// Output directory (created if missing; earlier cgcm outputs in it are replaced).
+        /// Output directory (created if missing; earlier cgcm outputs in it are replaced when
+        /// the run ends).
         #[arg(long)]
         out: PathBuf,
         /// Do not draw a progress bar (it is never drawn when stderr is not a terminal).
@@ -82,6 +98,74 @@ fn main() {
     }
 }
 
+/// SIGINT / SIGTERM: the first one asks the run to stop after its current step, a second one
+/// exits at once (status 1).
+mod signals {
+    use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+    use std::sync::Arc;
+
+    pub struct Signals {
+        received: Arc<AtomicUsize>,
+    }
+
+    impl Signals {
+        #[cfg(unix)]
+        pub fn install() -> anyhow::Result<Self> {
+            use signal_hook::consts::{SIGINT, SIGTERM};
+            let received = Arc::new(AtomicUsize::new(0));
+            let stop = Arc::new(AtomicBool::new(false));
+            for sig in [SIGINT, SIGTERM] {
+                // registered first, so it sees `stop` as the previous signal left it
+                signal_hook::flag::register_conditional_shutdown(sig, 1, Arc::clone(&stop))?;
+                signal_hook::flag::register(sig, Arc::clone(&stop))?;
+                signal_hook::flag::register_usize(sig, Arc::clone(&received), sig as usize)?;
+            }
+            Ok(Signals { received })
+        }
+
+        #[cfg(not(unix))]
+        pub fn install() -> anyhow::Result<Self> {
+            Ok(Signals {
+                received: Arc::new(AtomicUsize::new(0)),
+            })
+        }
+
+        /// The signal received, if any.
+        pub fn received(&self) -> Option<i32> {
+            match self.received.load(Ordering::Relaxed) {
+                0 => None,
+                s => Some(s as i32),
+            }
+        }
+    }
+
+    /// The signal's name.
+    pub fn name(sig: i32) -> &'static str {
+        match sig {
+            2 => "SIGINT",
+            15 => "SIGTERM",
+            _ => "a signal",
+        }
+    }
+}
+
+/// Write one line to stdout (see [`out!`]).
+fn print_line(args: std::fmt::Arguments) {
+    use std::io::Write as _;
+    if let Err(e) = writeln!(std::io::stdout().lock(), "{args}") {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            #[cfg(unix)]
+            {
+                let _ =
+                    signal_hook::low_level::emulate_default_handler(signal_hook::consts::SIGPIPE);
+            }
+            std::process::exit(141);
+        }
+        eprintln!("error: writing to stdout: {e}");
+        std::process::exit(1);
+    }
+}
+
 fn load_document(path: &Path) -> Result<SceneDocument> {
     let text = std::fs::read_to_string(path)
         .with_context(|| format!("reading scene {}", path.display()))?;
@@ -115,7 +199,7 @@ fn cmd_validate(path: &Path) -> Result<()> {
     scene
         .validate()
         .with_context(|| format!("scene {}", path.display()))?;
-    println!(
+    out!(
         "ok: {} ({} analysis, {} segment(s), {} probe(s))",
         scene.title,
         scene.analysis_kind().name(),
@@ -142,24 +226,35 @@ fn cmd_modal(path: &Path, modes: Option<usize>, out: Option<&Path>) -> Result<()
                 })
                 .unwrap_or(5);
             anyhow::ensure!(n >= 1, "--modes must be at least 1");
+            let free = built
+                .model
+                .constrained_mask()
+                .iter()
+                .filter(|&&c| !c)
+                .count();
+            anyhow::ensure!(
+                n <= free,
+                "--modes {n}: the model has {free} free dofs, so at most {free} modes"
+            );
             let zero = vec![0.0; built.model.n_dofs()];
             cgcm::solve::modal_analysis(&built.model, &zero, n)
                 .context("modal analysis about the reference state")?
                 .omega
         }
     };
-    println!("{:>4}  {:>16}  {:>16}", "mode", "omega [rad/s]", "f [Hz]");
+    // The file first: a reader that closes stdout early (`| head`) must not cost it.
+    if let Some(dir) = out {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        write_atomic(&dir.join("modes.csv"), &output::modes_csv(&omega)?)?;
+    }
+    out!("{:>4}  {:>16}  {:>16}", "mode", "omega [rad/s]", "f [Hz]");
     for (i, w) in omega.iter().enumerate() {
-        println!(
+        out!(
             "{:>4}  {:>16.9e}  {:>16.9e}",
             i + 1,
             w,
             w / (2.0 * std::f64::consts::PI)
         );
-    }
-    if let Some(dir) = out {
-        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-        write_atomic(&dir.join("modes.csv"), &output::modes_csv(&omega)?)?;
     }
     Ok(())
 }
@@ -174,9 +269,12 @@ fn cmd_run(path: &Path, out: &Path, quiet: bool) -> Result<()> {
         .build()
         .with_context(|| format!("scene {}", path.display()))?;
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
-    output::remove_stale(out)?;
+    output::remove_stray(out)?;
+    let signals = signals::Signals::install().context("installing the signal handlers")?;
+    let staging = Staging::new(out)?;
+    let stage = staging.dir.clone();
     let resolved = built.scene.resolved_toml()?;
-    write_atomic(&out.join("scene.resolved.toml"), resolved.as_bytes())?;
+    write_atomic(&stage.join("scene.resolved.toml"), resolved.as_bytes())?;
 
     let kind = built.scene.analysis_kind();
     let bar = (kind == AnalysisKind::Dynamic && !quiet).then(|| {
@@ -189,7 +287,7 @@ fn cmd_run(path: &Path, out: &Path, quiet: bool) -> Result<()> {
         );
         bar
     });
-    let mut on_step = |p: &Progress| {
+    let on_step = |p: &Progress| {
         if let Some(bar) = &bar {
             if p.end_time > 0.0 {
                 bar.set_position((1000.0 * p.time / p.end_time).round() as u64);
@@ -197,14 +295,47 @@ fn cmd_run(path: &Path, out: &Path, quiet: bool) -> Result<()> {
             bar.set_message(format!("step {} t = {:.4e} s", p.step, p.time));
         }
     };
-    let result = run_with(&mut built, &mut on_step);
+    let result = run_until(&mut built, &mut |p| {
+        on_step(p);
+        if signals.received().is_some() {
+            Control::Stop
+        } else {
+            Control::Continue
+        }
+    });
     if let Some(bar) = &bar {
         bar.finish_and_clear();
     }
     let solve_time = start.elapsed();
+    let how_far = |h: &History, error: String| {
+        let last = h.last();
+        Failure {
+            error,
+            last_step: last.map(|s| s.step),
+            last_time: last.map(|s| s.time),
+            last_load_factor: last.map(|s| s.load_factor),
+        }
+    };
     match result {
+        Ok(history) if history.termination == Some(Termination::Observer) => {
+            let sig = signals.received().unwrap_or(2);
+            let name = signals::name(sig);
+            let info = how_far(&history, format!("interrupted by {name}"));
+            let (step, time) = (info.last_step, info.last_time);
+            write_results(&stage, &built, &history, RunEnd::Interrupted(info))
+                .context("writing the partial results of the interrupted run")?;
+            staging.commit(out)?;
+            eprintln!(
+                "interrupted by {name} after step {} (t = {:e} s); the history so far is in {}",
+                step.unwrap_or(0),
+                time.unwrap_or(0.0),
+                out.join("probes.partial.csv").display()
+            );
+            std::process::exit(128 + sig);
+        }
         Ok(history) => {
-            write_results(out, &built, &history, None)?;
+            write_results(&stage, &built, &history, RunEnd::Finished)?;
+            staging.commit(out)?;
             report(&built, &history);
             eprintln!(
                 "wrote {} in {:.2} s (build and solve {:.2} s)",
@@ -216,15 +347,10 @@ fn cmd_run(path: &Path, out: &Path, quiet: bool) -> Result<()> {
         }
         Err(failure) => {
             let h = &failure.history;
-            let last = h.last();
-            let info = Failure {
-                error: failure.error.to_string(),
-                last_step: last.map(|s| s.step),
-                last_time: last.map(|s| s.time),
-                last_load_factor: last.map(|s| s.load_factor),
-            };
-            write_results(out, &built, h, Some(info))
+            let info = how_far(h, failure.error.to_string());
+            write_results(&stage, &built, h, RunEnd::Failed(info))
                 .context("writing the partial results of the failed run")?;
+            staging.commit(out)?;
             Err(anyhow::anyhow!("{failure}")).with_context(|| {
                 format!(
                     "run of {} failed; the history up to the last accepted step is in {}",
@@ -236,14 +362,9 @@ fn cmd_run(path: &Path, out: &Path, quiet: bool) -> Result<()> {
     }
 }
 
-/// Write the results; with `failure`, under the `.partial` names.
-fn write_results(
-    out: &Path,
-    built: &BuiltScene,
-    history: &History,
-    failure: Option<Failure>,
-) -> Result<()> {
-    let partial = failure.is_some();
+/// Write the results; of a failed or interrupted run, under the `.partial` names.
+fn write_results(out: &Path, built: &BuiltScene, history: &History, end: RunEnd) -> Result<()> {
+    let partial = end.partial();
     let name = |stem: &str, ext: &str| {
         if partial {
             out.join(format!("{stem}.partial.{ext}"))
@@ -270,13 +391,22 @@ fn write_results(
         output::write_frames(out, built, &history.frames, pvd)?;
     }
     // The summary goes last: its presence says every other file of the run is in place.
-    let summary = Summary::new(built, history, failure);
+    let summary = Summary::new(built, history, end);
     write_atomic(&name("summary", "json"), &summary.to_json()?)?;
     Ok(())
 }
 
 fn report(built: &BuiltScene, history: &History) {
-    println!(
+    if history.termination == Some(Termination::StepBudget) {
+        let last = history.last();
+        eprintln!(
+            "warning: the run stopped at its step budget (analysis.max_steps) at t = {:e} s, \
+             before its end time {:e} s; summary.json says \"status\": \"step_budget\"",
+            last.map_or(0.0, |s| s.time),
+            history.end_time.unwrap_or(f64::NAN)
+        );
+    }
+    out!(
         "{}: {} analysis, {} step(s), {} Newton iteration(s), {} rejected",
         built.scene.title,
         history.kind.name(),
@@ -286,16 +416,41 @@ fn report(built: &BuiltScene, history: &History) {
     );
     if let Some(last) = history.last() {
         for (name, p) in history.probe_names.iter().zip(&last.probes) {
-            println!(
+            out!(
                 "  {name}: u_x = {:.6e} m, u_y = {:.6e} m, rotation = {:.6e} rad",
-                p[0], p[1], p[2]
+                p[0],
+                p[1],
+                p[2]
             );
         }
         for (c, r) in history.reaction_columns.iter().zip(&last.reactions) {
-            println!("  {c} = {r:.6e}");
+            out!("  {c} = {r:.6e}");
         }
     }
     for (i, w) in history.omega.iter().enumerate() {
-        println!("  mode {}: omega = {w:.9e} rad/s", i + 1);
+        out!("  mode {}: omega = {w:.9e} rad/s", i + 1);
+    }
+    for (column, peak) in output::peaks(built, history) {
+        out!(
+            "  peak {column} = {:.6e} at displacement {:.6e} (t = {:.6e} s, step {})",
+            peak.value,
+            peak.displacement,
+            peak.time,
+            peak.step
+        );
+        if peak.at_last_step {
+            eprintln!(
+                "warning: the peak of {column} is its last recorded value: the run ended while it \
+                 was still rising (still attached?), so the true peak may lie beyond the end"
+            );
+        }
+    }
+    if let Some(t) = history.termination {
+        let why = match t {
+            Termination::EndTime => "its end time",
+            Termination::StepBudget => "its step budget (analysis.max_steps)",
+            Termination::Observer => "a stop request",
+        };
+        out!("  ended at {why}");
     }
 }

@@ -5,7 +5,9 @@
 //! moment [N m] (the force the support applies to the structure), the energies [J] and the Newton
 //! iterations. Dynamic runs also keep the full displacement vector at each output time (frames).
 //! A failed run returns the history up to the last accepted step with the structured error
-//! ([`RunFailure`]), so nothing computed is lost.
+//! ([`RunFailure`]), so nothing computed is lost. A run driven by [`run_until`] can be stopped
+//! after any accepted step (e.g. on a signal); it then ends normally with
+//! [`Termination::Observer`] and the history so far.
 
 use super::{Analysis, BuiltScene, DynamicSpec};
 use crate::model::{EnergyKind, Model, State};
@@ -94,7 +96,8 @@ pub struct History {
     pub equilibrium_steps: usize,
     /// Planned end time [s] of a dynamic run.
     pub end_time: Option<f64>,
-    /// Why a dynamic run ended.
+    /// Why a dynamic run ended; for a static or modal run stopped by the [`run_until`] callback,
+    /// [`Termination::Observer`] (`None` if it ran to its end).
     pub termination: Option<Termination>,
     /// Dynamics: the largest |energy balance - initial balance| seen [J].
     pub max_balance_error: Option<f64>,
@@ -135,10 +138,15 @@ pub struct RunFailure {
 impl std::fmt::Display for RunFailure {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self.history.last() {
+            Some(s) if self.history.kind == AnalysisKind::Dynamic => write!(
+                f,
+                "{} (last accepted: step {}, t = {:e} s)",
+                self.error, s.step, s.time
+            ),
             Some(s) => write!(
                 f,
-                "{} (last accepted: step {}, t = {:e} s, load factor {})",
-                self.error, s.step, s.time, s.load_factor
+                "{} (last accepted: step {}, load factor {})",
+                self.error, s.step, s.load_factor
             ),
             None => write!(f, "{}", self.error),
         }
@@ -176,6 +184,21 @@ pub fn run_with(
     built: &mut BuiltScene,
     progress: &mut dyn FnMut(&Progress),
 ) -> std::result::Result<History, RunFailure> {
+    run_until(built, &mut |p| {
+        progress(p);
+        Control::Continue
+    })
+}
+
+/// Run the scene's analysis, calling `progress` after every accepted step; a
+/// [`Control::Stop`] ends the run there, with the history so far and
+/// `termination = Some(Termination::Observer)` (a modal analysis stopped during its static
+/// equilibrium computes no modes). The static equilibrium that a dynamic run starts from is not
+/// interrupted.
+pub fn run_until(
+    built: &mut BuiltScene,
+    progress: &mut dyn FnMut(&Progress) -> Control,
+) -> std::result::Result<History, RunFailure> {
     let kind = built.scene.analysis_kind();
     let mut history = History {
         kind,
@@ -194,10 +217,7 @@ pub fn run_with(
     let result = match built.scene.analysis.clone() {
         Analysis::Static(s) => {
             let rec = Recorder::new(built);
-            static_path(&mut built.model, &s, &rec, &mut history, true, &mut |p| {
-                progress(p)
-            })
-            .map(|_| ())
+            static_path(&mut built.model, &s, &rec, &mut history, true, progress)
         }
         Analysis::Modal(m) => {
             let rec = Recorder::new(built);
@@ -206,6 +226,9 @@ pub fn run_with(
                     Some(s) => {
                         static_path(&mut built.model, s, &rec, &mut history, true, progress)?;
                         history.equilibrium_steps = history.steps.len().saturating_sub(1);
+                        if history.termination == Some(Termination::Observer) {
+                            return Ok(());
+                        }
                         history.u.clone()
                     }
                     None => vec![0.0; built.model.n_dofs()],
@@ -269,7 +292,7 @@ fn stored_energies(model: &Model, s: &State) -> Energies {
 /// Quasi-static load stepping from `u = 0`, recording every accepted step.
 ///
 /// This is the loop of [`crate::solve::solve_static`] (equal steps, halved on failure down to
-/// `min_increment`), driven here step by step so that a failure keeps the path recorded so far;
+/// `min_increment`, doubled again after two easy accepted steps, up to `1 / steps`), driven here step by step so that a failure keeps the path recorded so far;
 /// it must stay in step with that function.
 fn static_path(
     model: &mut Model,
@@ -277,7 +300,7 @@ fn static_path(
     rec: &Recorder,
     history: &mut History,
     record_start: bool,
-    progress: &mut dyn FnMut(&Progress),
+    progress: &mut dyn FnMut(&Progress) -> Control,
 ) -> Result<()> {
     let n = model.n_dofs();
     let zero = vec![0.0; n];
@@ -298,9 +321,16 @@ fn static_path(
         });
     }
     let mut ws = Workspace::new(model)?;
-    let (mut lambda, mut dl, mut step, mut rejected) = (0.0, 1.0 / settings.steps as f64, 0, 0);
+    let dl0 = 1.0 / settings.steps as f64;
+    let (mut lambda, mut dl, mut step, mut rejected) = (0.0, dl0, 0, 0);
+    let mut easy = 0;
     while lambda < 1.0 - 1e-12 {
-        let target = (lambda + dl).min(1.0);
+        // the last step lands on 1 exactly, not on a sum of increments 1e-16 short of it
+        let target = if lambda + dl >= 1.0 - 1e-12 {
+            1.0
+        } else {
+            lambda + dl
+        };
         let mut trial = u.clone();
         impose_static(model, &mut trial, target);
         let at = StepInfo {
@@ -327,17 +357,29 @@ fn static_path(
                 });
                 history.u.clone_from(&u);
                 rejected = 0;
-                progress(&Progress {
+                dl = crate::solve::statics::grown_increment(
+                    dl,
+                    dl0,
+                    &mut easy,
+                    report.iterations,
+                    settings.newton.max_iterations,
+                );
+                let control = progress(&Progress {
                     kind: history.kind,
                     step,
                     time: 0.0,
                     end_time: 0.0,
                     load_factor: lambda,
                 });
+                if control == Control::Stop && lambda < 1.0 - 1e-12 {
+                    history.termination = Some(Termination::Observer);
+                    return Ok(());
+                }
             }
             Err(e) => {
                 rejected += 1;
                 dl *= 0.5;
+                easy = 0;
                 if dl < settings.min_increment {
                     let residual = match e {
                         Error::NewtonDiverged { residual, .. } => residual,
@@ -350,6 +392,7 @@ fn static_path(
                         dt: dl,
                         dt_min: settings.min_increment,
                         residual,
+                        reason: e.to_string(),
                     });
                 }
             }
@@ -429,7 +472,7 @@ fn dynamic(
     built: &mut BuiltScene,
     d: &DynamicSpec,
     history: &mut History,
-    progress: &mut dyn FnMut(&Progress),
+    progress: &mut dyn FnMut(&Progress) -> Control,
 ) -> Result<()> {
     let (t_end, outputs) = schedule(built, d)?;
     history.end_time = Some(t_end);
@@ -440,7 +483,9 @@ fn dynamic(
                 steps: Vec::new(),
                 ..history.clone()
             };
-            static_path(&mut built.model, s, &rec, &mut eq, false, &mut |_| {})?;
+            static_path(&mut built.model, s, &rec, &mut eq, false, &mut |_| {
+                Control::Continue
+            })?;
             history.equilibrium_steps = eq.steps.len();
             eq.u
         }
@@ -483,7 +528,7 @@ struct DynamicObserver<'a> {
     outputs: &'a [f64],
     next_output: usize,
     t_end: f64,
-    progress: &'a mut dyn FnMut(&Progress),
+    progress: &'a mut dyn FnMut(&Progress) -> Control,
 }
 
 impl Observer for DynamicObserver<'_> {
@@ -552,7 +597,6 @@ impl Observer for DynamicObserver<'_> {
             time: record.time,
             end_time: self.t_end,
             load_factor: 1.0,
-        });
-        Control::Continue
+        })
     }
 }
