@@ -99,9 +99,20 @@ impl Error {
     ) -> Self {
         Error::InvalidInput {
             field: field.into(),
-            value: value.to_string(),
+            value: readable(value.to_string()),
             rule: rule.into(),
         }
+    }
+}
+
+/// A small decimal as written by `f64`'s `Display` (`0.0000000000000000001`) in scientific
+/// notation (`1e-19`, Rust's shortest round-trip form); any other text as it is.
+fn readable(value: String) -> String {
+    match value.parse::<f64>() {
+        Ok(x) if value.contains('.') && x != 0.0 && x.is_finite() && x.abs() < 1e-3 => {
+            format!("{x:e}")
+        }
+        _ => value,
     }
 }
 
