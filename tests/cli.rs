@@ -333,8 +333,9 @@ fn spatula_scene_runs_and_matches_the_library_pulloff() {
         (value / p_max - 1.0).abs() < 1e-12,
         "{value:e} vs {p_max:e}"
     );
+    // The tape-neck spatula peaks a few nm before its jump-off at about 193 nm (figures/fig3).
     let u = peak["displacement"].as_f64().unwrap();
-    assert!((100e-9..150e-9).contains(&u), "u at P_max {u:e}");
+    assert!((150e-9..200e-9).contains(&u), "u at P_max {u:e}");
     assert_eq!(peak["at_last_step"], false);
     let stdout = text(&out.stdout);
     assert!(stdout.contains("peak pull.R_y = "), "{stdout}");

@@ -261,21 +261,11 @@ pub fn cases(v: f64, quick: bool) -> Vec<Case> {
     out
 }
 
-/// The adhesive peak of a run: the largest reaction before jump-off and the pull displacement
-/// where it occurs, `(P_max, u_at_P_max)` (the whole run if the pad never detached; see the
-/// module docs for why the post-jump-off ringing is left out).
+/// The adhesive peak of a run, `(P_max, u_at_P_max)`: the library's analysis
+/// ([`cgcm::pulloff::PullOffCurve::analyse`]: the largest reaction up to the release window before
+/// jump-off, the whole run if the pad never detached), so the study measures the figures' P_max.
 pub fn adhesive_peak(result: &PullOffResult) -> (f64, f64) {
-    let u_jump = result.analysis.u_jump;
-    let (mut p, mut u) = (f64::NEG_INFINITY, f64::NAN);
-    for s in &result.curve.samples {
-        if u_jump.is_finite() && s.u >= u_jump {
-            break;
-        }
-        if s.p > p {
-            (p, u) = (s.p, s.u);
-        }
-    }
-    (p, u)
+    (result.analysis.p_max, result.analysis.u_at_p_max)
 }
 
 /// CPU time of the calling thread [s], if the platform tells it.

@@ -597,11 +597,12 @@ fn fig5_caption(s: &Fig5Summary) -> String {
     t.push_str("## The spatula law (paper eq. 15)\n\n");
     t.push_str(&format!(
         "Fitted by least squares to the Fig. 3 spatula curves up to each jump-off (`figures/fig3`), piecewise form of\n\
-         `cgcm::adhesion::tip_law::piecewise`: per data velocity a cubic spline in u on a coordinate with the peak (the\n\
-         heel's peel onset) at a fixed place, C0 there, linear in log10 v between the data velocities, P(0) = 0, and\n\
+         `cgcm::adhesion::tip_law::piecewise`: per data velocity a cubic spline in u on a coordinate with the peak at a\n\
+         fixed place, C0 there, linear in log10 v between the data velocities, P(0) = 0, and\n\
          P = 0 past u_jump(v). Overall RMS residual {:.2} % of P_max; the global polynomial of degrees 6 in u and 2\n\
          in v (the paper's \"polynomial on a least squares basis\") gives {:.1} % on the same data, because it cannot\n\
-         follow the drop from the peak to the peeling plateau within a few nm:\n\n",
+         follow the sharp drop at the jump-off; most of either residual is the ringing of the pad's final snap in the\n\
+         last nm before u_jump, which neither smooth form follows:\n\n",
         100.0 * s.law_rms_rel,
         100.0 * s.polynomial_rms_rel
     ));

@@ -266,6 +266,7 @@ fn fig3_caption(s: &Fig3Summary) -> String {
         s.omega1_rad_s,
         s.c_s_s * 1e9
     ));
+    t.push_str("P_max is the largest reaction up to 2.5 r0 = 1 nm of pull before jump-off (the peak of the peeling branch,\nwithout the ringing of the pad's final snap; `cgcm::pulloff` module docs give the measured reason). u_jump: the\nfirst pull at which the pad's lowest point is 2.5 r0 from the substrate.\n\n");
     t.push_str("| v [m/s] | P_max [nN] | u at P_max [nm] | u_jump [nm] | steps | rejected | Newton iterations |\n|---|---|---|---|---|---|---|\n");
     for r in &s.runs {
         t.push_str(&format!(
@@ -450,6 +451,14 @@ pub fn write_fig2(
         write_frames(p, bottom, window, layout)
     })?;
     let a = result.analysis;
+    // How far the heel slides towards the shaft on the frictionless substrate before jump-off.
+    let heel_x = |s: &Snapshot| s.segments[2][0][0];
+    let slide = result
+        .snapshots
+        .iter()
+        .filter(|s| s.u < a.u_jump)
+        .map(|s| heel_x(&result.snapshots[0]) - heel_x(s))
+        .fold(0.0, f64::max);
     let caption = format!(
         "# Figure 2: pull-off of a gecko spatula, v = 0.1 m/s\n\n\
          Regenerate: `cargo run --release -p reproduce --bin fig2`. `shapes.csv` holds the deformed rod (per node and\n\
@@ -461,11 +470,14 @@ pub fn write_fig2(
          equal scales). The triangle marks the peel front: the heel-most pad node still attached, its gap to the\n\
          substrate below {gap_r0} r0 = {gap_nm:.1} nm (`cgcm::pulloff::DETACHED_GAP_R0`).\n\n\
          Here P_max = {:.2} nN at u = {:.1} nm and the pad jumps off at u = {:.1} nm (paper: between 191 and 195 nm,\n\
-         the shaft angle was calibrated on it). The pad peels from its heel towards its tip, then the spatula snaps\n\
-         free and rings, damped, as in the paper's last two frames.\n",
+         a target of the geometry's identification, `figures/identify`; the frames themselves are predictions). The pad\n\
+         peels from its heel towards its tip and, the substrate being frictionless (the paper's model has no friction\n\
+         either, Sec. 4), slides towards the shaft as it peels: its heel moves {slide:.1} nm in -x before jump-off. Then the\n\
+         spatula snaps free and rings, damped, as in the paper's last two frames.\n",
         a.p_max * 1e9,
         a.u_at_p_max * 1e9,
         a.u_jump * 1e9,
+        slide = slide * 1e9,
         gap_r0 = DETACHED_GAP_R0,
         gap_nm = attached_gap * 1e9,
     );
