@@ -284,13 +284,15 @@ fn modal_prints_frequencies() {
 }
 
 // Goal: the user-facing spatula pull-off (paper Fig. 2-3) through the CLI: a progress-reporting
-// dynamic run writing the probe history, VTK frames with a .pvd series and a summary, whose pull-off
-// force agrees with the library's builder-based run of the same spatula (cgcm::pulloff).
+// dynamic run writing the probe history, VTK frames with a .pvd series and a summary, that is the
+// library's spatula (cgcm::pulloff) with the same damping, step for step.
 // Setup: reproduce/scenes/spatula.toml (SpatulaGeometry::default() written out as segments,
-// v = 0.1 m/s to 250 nm). Reference: cgcm::pulloff::run_pulloff on SpatulaGeometry::default() with
-// the default settings. Tolerance 3 % on P_max: the scene applies adhesion to the pad only (the
-// builder to every element, the neck's lower end included), takes c_s from a modal analysis with the
-// scene's supports, and lands on 50 output frames; each moves P_max by a fraction of a percent.
+// v = 0.1 m/s to 250 nm, damping 5 % of the first mode of the structure without adhesion).
+// Reference: cgcm::pulloff::run_pulloff on SpatulaGeometry::default() with the default settings
+// (figures/fig3's model), its steps landed on the scene's 50 output times (the scene lands on its
+// frames, the figure on the Fig. 2 displacements; nothing else differs). Tolerance: 1e-9 of P_max
+// on the reaction at every common time (the same arithmetic; the binary and this test may be built
+// at different optimisation levels), and the same c_s to 1e-12.
 #[test]
 fn spatula_scene_runs_and_matches_the_library_pulloff() {
     let dir = tempfile::tempdir().unwrap();
@@ -308,19 +310,49 @@ fn spatula_scene_runs_and_matches_the_library_pulloff() {
     let mut lines = probes.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     let col = header.iter().position(|h| *h == "pull.R_y").unwrap();
-    let p_max = lines
-        .map(|l| l.split(',').nth(col).unwrap().parse::<f64>().unwrap())
-        .fold(f64::NEG_INFINITY, f64::max);
+    let tcol = header.iter().position(|h| *h == "time").unwrap();
+    let rows: Vec<(f64, f64)> = lines
+        .map(|l| {
+            let v: Vec<&str> = l.split(',').collect();
+            (
+                v[tcol].parse::<f64>().unwrap(),
+                v[col].parse::<f64>().unwrap(),
+            )
+        })
+        .collect();
+    let p_max = rows.iter().map(|r| r.1).fold(f64::NEG_INFINITY, f64::max);
+    let base = cgcm::pulloff::PullOffSettings::default();
+    let motion = base.motion();
+    let t_end = motion.time_of_displacement(base.end_displacement).unwrap();
+    let snapshots: Vec<f64> = (1..=50)
+        .map(|k| motion.at_time(t_end * k as f64 / 50.0).0)
+        .collect();
     let lib = cgcm::pulloff::run_pulloff(
         &cgcm::geometry::spatula::SpatulaGeometry::default(),
-        &cgcm::pulloff::PullOffSettings::default(),
+        &cgcm::pulloff::PullOffSettings { snapshots, ..base },
         &mut |_| {},
     )
     .unwrap();
-    let rel = (p_max / lib.analysis.p_max - 1.0).abs();
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("summary.json")).unwrap()).unwrap();
+    let c_s = summary["damping"]["c_s_s"].as_f64().unwrap_or(f64::NAN);
     assert!(
-        rel < 0.03,
-        "scene P_max {p_max:e} vs library {:e} ({rel:.2e})",
+        (c_s / lib.c_s - 1.0).abs() < 1e-12,
+        "scene c_s {c_s:e} vs library {:e}",
+        lib.c_s
+    );
+    let mut worst: f64 = 0.0;
+    let mut common = 0;
+    for s in &lib.curve.samples {
+        if let Some(r) = rows.iter().find(|r| (r.0 - s.time).abs() <= 1e-12 * t_end) {
+            worst = worst.max((r.1 - s.p).abs());
+            common += 1;
+        }
+    }
+    assert!(common > 100, "only {common} common times");
+    assert!(
+        worst < 1e-9 * lib.analysis.p_max,
+        "scene vs library reaction: worst difference {worst:e} N over {common} common times (P_max {:e})",
         lib.analysis.p_max
     );
     // The summary and the terminal report the peak of the pull's reaction, P_max, where it is

@@ -253,6 +253,7 @@ const CASES: &[Case] = &[
     Case("ratio above 1", DYNAMIC, &[("effects.damping", Some("{ ratio = 1.5 }"))], "effects.damping.ratio", "1.5", "(0, 1)"),
     Case("mode 0", DYNAMIC, &[("effects.damping", Some("{ ratio = 0.05, mode = 0 }"))], "effects.damping.mode", "0", "numbered from 1"),
     Case("mode without ratio", DYNAMIC, &[("effects.damping.mode", Some("2"))], "effects.damping.mode", "2", "only with `ratio`"),
+    Case("without_adhesion without ratio", DYNAMIC, &[("effects.damping.without_adhesion", Some("true"))], "effects.damping.without_adhesion", "true", "only with `ratio`"),
     Case("empty damping", DYNAMIC, &[("effects.damping", Some("{}"))], "effects.damping", "{}", "give `c_s`"),
     Case("negative c_s", DYNAMIC, &[("effects.damping.c_s", Some("-1.0"))], "effects.damping.c_s", "-1", ">= 0 [s]"),
     Case("negative c_m", DYNAMIC, &[("effects.damping.c_m", Some("-1.0"))], "effects.damping.c_m", "-1", ">= 0 [1/s]"),

@@ -1034,7 +1034,13 @@ pub fn recommendation(study: &Study) -> String {
 
 /// The judgment on top of the numbers (kept with the code that measured them).
 const RECOMMENDATION_NOTE: &str = "
-What the study shows (full study, numbers from `runs.csv`; run at commit 8830819 in 446 s wall
+**Stale below.** The tables above are this run's (the identified tape-neck spatula). The notes that
+follow were written for the earlier thick-neck spatula and are kept until they are rewritten; on the
+tape-neck spatula P_max converges (order 6.1 at 0.1 m/s, 4.0 at 1 m/s), but u_jump at 1 m/s does not:
+the finest level detaches at 247.0 nm against 221.4 nm at the default, an 11.8 % difference that the
+intermediate levels do not close (not yet understood), and so does the 1 m/s curve error.
+
+What the earlier study showed (thick-neck spatula; numbers from its `runs.csv`, run in 446 s wall
 with 2 jobs, on the loaded machine):
 
 - **P_max is the adhesive peak** (the largest reaction before jump-off). The whole-run maximum (what
@@ -1471,7 +1477,11 @@ pub fn render_seta(dir: &Path, rows: &[SetaRow], refs: &[Reference]) -> anyhow::
             panels(p, &charts, 2, (520, 400))
         })?;
     }
-    let mut t = String::from("\n## The seta: mesh and time step\n\n");
+    let mut t = String::from(
+        "\n## The seta: mesh and time step\n\n**Stale**: the seta study below ran with the spatula law \
+         fitted to the thick-neck Fig. 3; it has not been re-run with the law of the current Fig. 3 \
+         (`accuracy` without `--no-seta` does).\n\n",
+    );
     t.push_str("`seta_runs.csv`, `seta_references.json`, `work_precision_seta.svg`: the calibrated reference seta \
                 (`SetaGeometry::reference()` with the stalk diameter calibrated to omega_1 = 2.29e5 rad/s) with the \
                 spatula law fitted to the committed Fig. 3 curves on its tips; families `mesh` (stalk and branch \

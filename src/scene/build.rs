@@ -259,6 +259,7 @@ impl Scene {
         for (t, loads) in released {
             effects.push(Box::new(ReleasedLoad::new(loads, f64::from_bits(t))));
         }
+        let structure_constraints = prep.constraints.clone();
         let mut model = Model::new(prep.mesh.nodes.clone(), effects, prep.constraints)?;
         let mut damping = None;
         let mut damping_omega = None;
@@ -267,7 +268,18 @@ impl Scene {
                 Some(d) if d.ratio.is_some() => {
                     let mode = d.mode.unwrap_or(1);
                     let zero = vec![0.0; model.n_dofs()];
-                    let modes = modal_analysis(&model, &zero, mode)?;
+                    let modes = if d.without_adhesion == Some(true) {
+                        // The structure alone: the elastic rod under the same constraints.
+                        let mut structure = Model::new(
+                            prep.mesh.nodes.clone(),
+                            vec![Box::new(prep.mesh.elastic_rod())],
+                            structure_constraints,
+                        )?;
+                        structure.add_inertia();
+                        modal_analysis(&structure, &zero, mode)?
+                    } else {
+                        modal_analysis(&model, &zero, mode)?
+                    };
                     if modes.omega.len() < mode {
                         return Err(Error::invalid(
                             "effects.damping.mode",

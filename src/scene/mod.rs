@@ -290,6 +290,10 @@ pub struct DampingSpec {
     pub ratio: Option<f64>,
     /// The mode (1 = lowest) whose ratio is `ratio`; default 1; only with `ratio`.
     pub mode: Option<usize>,
+    /// Leave the adhesion out of that modal analysis (default false): the modes of the structure
+    /// alone, as the spatula's declared modal support (`cgcm::pulloff::ModalSupport::PadFree`);
+    /// only with `ratio`.
+    pub without_adhesion: Option<bool>,
 }
 
 /// The analysis, tagged by `kind`, which must be the table's first key (so that errors inside

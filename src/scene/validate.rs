@@ -569,6 +569,13 @@ fn check_damping(d: &DampingSpec) -> Result<()> {
             if let Some(m) = d.mode {
                 return Err(Error::invalid(format!("{f}.mode"), m, "only with `ratio`"));
             }
+            if let Some(w) = d.without_adhesion {
+                return Err(Error::invalid(
+                    format!("{f}.without_adhesion"),
+                    w,
+                    "only with `ratio`",
+                ));
+            }
             if d.c_s.is_none() && d.c_m.is_none() {
                 return Err(Error::invalid(
                     f,
