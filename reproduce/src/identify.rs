@@ -127,20 +127,31 @@ impl Features {
 /// The settings of the study's runs at velocity `v`: the figures' settings, ended once the pad has
 /// let go (P_max and u_jump do not depend on what follows).
 pub fn settings(v: f64) -> PullOffSettings {
+    settings_with(v, ModalSupport::PadFree)
+}
+
+/// [`settings`] with the modal support behind c_s chosen.
+pub fn settings_with(v: f64, modal_support: ModalSupport) -> PullOffSettings {
     PullOffSettings {
         velocity: v,
-        modal_support: ModalSupport::PadFree,
+        modal_support,
         stop_at_jump_off: true,
         ..PullOffSettings::default()
     }
 }
 
-/// Run the three velocities (in parallel) and the modal analysis of one geometry.
+/// Run the three velocities (in parallel) and the modal analysis of one geometry, c_s from the
+/// declared (pad-free) modal support.
 pub fn evaluate(g: &SpatulaGeometry) -> anyhow::Result<Features> {
-    let omega1 = first_frequency_with(g, &settings(0.1))?;
+    evaluate_with(g, ModalSupport::PadFree)
+}
+
+/// [`evaluate`] with c_s from the modal support `support`.
+pub fn evaluate_with(g: &SpatulaGeometry, support: ModalSupport) -> anyhow::Result<Features> {
+    let omega1 = first_frequency_with(g, &settings_with(0.1, support))?;
     let runs: Vec<_> = VELOCITIES
         .par_iter()
-        .map(|&v| run_pulloff(g, &settings(v), &mut |_| {}))
+        .map(|&v| run_pulloff(g, &settings_with(v, support), &mut |_| {}))
         .collect::<Result<_, _>>()?;
     let pick = |f: &dyn Fn(&cgcm::pulloff::PullOffAnalysis) -> f64| {
         [0, 1, 2].map(|i| f(&runs[i].analysis))

@@ -6,9 +6,8 @@
 //! simplex (default 3 %); `--render` redraws the folder from its `results.json`.
 use anyhow::Context;
 use cgcm::geometry::spatula::{SpatulaGeometry, TAPE_NECK};
-use cgcm::pulloff::{first_frequency_with, run_pulloff, ModalSupport};
+use cgcm::pulloff::ModalSupport;
 use clap::Parser;
-use rayon::prelude::*;
 use reproduce::identify::{self, Features};
 use reproduce::output::figures_dir;
 
@@ -102,22 +101,5 @@ fn compute(max_iters: u64, step: f64) -> anyhow::Result<identify::StudyResults> 
 
 /// omega_1 and P_max at the three velocities when c_s comes from the adhered modal analysis.
 fn adhered_comparison(g: &SpatulaGeometry) -> anyhow::Result<Features> {
-    let settings = |v| cgcm::pulloff::PullOffSettings {
-        modal_support: ModalSupport::Adhered,
-        ..identify::settings(v)
-    };
-    let omega1 = first_frequency_with(g, &settings(0.1))?;
-    let runs: Vec<_> = identify::VELOCITIES
-        .par_iter()
-        .map(|&v| run_pulloff(g, &settings(v), &mut |_| {}))
-        .collect::<Result<_, _>>()?;
-    let pick = |f: &dyn Fn(&cgcm::pulloff::PullOffAnalysis) -> f64| {
-        [0, 1, 2].map(|i| f(&runs[i].analysis))
-    };
-    Ok(Features {
-        omega1,
-        p_max: pick(&|a| a.p_max),
-        u_at_p_max: pick(&|a| a.u_at_p_max),
-        u_jump: pick(&|a| a.u_jump),
-    })
+    identify::evaluate_with(g, ModalSupport::Adhered)
 }
