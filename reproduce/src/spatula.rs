@@ -248,10 +248,44 @@ pub fn write_fig3(
     };
     write_svg_atomic(&dir.join("fig3.svg"), |p| write_svg(p, &[a, b], 560, 420))?;
     let mut caption = fig3_caption(&summary);
+    caption.push_str(&accuracy_note(dir, &summary));
     caption.push_str("\n## The spatula model (provenance of every value)\n\n");
     caption.push_str(&geometry.provenance_table());
     write_atomic(&dir.join("README.md"), caption.as_bytes())?;
     Ok(summary)
+}
+
+/// The figure's own P_max error against the work-precision study's references
+/// (`figures/accuracy/references.json`, written by `reproduce --bin accuracy`), if present.
+fn accuracy_note(dir: &Path, s: &Fig3Summary) -> String {
+    let path = dir.join("../accuracy/references.json");
+    let Ok(text) = std::fs::read_to_string(&path) else {
+        return String::new();
+    };
+    let Ok(refs) = serde_json::from_str::<serde_json::Value>(&text) else {
+        return String::new();
+    };
+    let mut parts = Vec::new();
+    for r in refs.as_array().into_iter().flatten() {
+        let (Some(v), Some(p)) = (r["velocity"].as_f64(), r["p_max"]["value"].as_f64()) else {
+            continue;
+        };
+        if let Some(run) = s.runs.iter().find(|x| (x.v_m_s - v).abs() < 1e-12) {
+            parts.push(format!(
+                "{:+.2} % at {v} m/s (reference {:.4} nN)",
+                100.0 * (run.p_max_n / p - 1.0),
+                p * 1e9
+            ));
+        }
+    }
+    if parts.is_empty() {
+        return String::new();
+    }
+    format!(
+        "\nThe figure's own P_max error against the Richardson references of the work-precision study \
+         (`figures/accuracy`; re-run `accuracy` after changing the model): {}.\n",
+        parts.join(", ")
+    )
 }
 
 fn fig3_caption(s: &Fig3Summary) -> String {
