@@ -22,8 +22,32 @@ fn main() -> anyhow::Result<()> {
         ..PullOffSettings::default()
     };
     // (label, geometry, moment, v)
-    let mut jobs: Vec<(&str, SpatulaGeometry, MomentTreatment, f64)> =
-        vec![("thick neck", thick, MomentTreatment::Neglected, 0.1)];
+    // The tape-neck spatula with a pad of constant width (its heel's, its tip's): what the
+    // widening does.
+    let narrow = SpatulaGeometry {
+        pad_width_tip: tape.pad_width_heel,
+        ..tape
+    };
+    let wide = SpatulaGeometry {
+        pad_width_heel: tape.pad_width_tip,
+        neck_width_top: tape.neck_width_top.max(tape.pad_width_tip),
+        ..tape
+    };
+    let mut jobs: Vec<(&str, SpatulaGeometry, MomentTreatment, f64)> = vec![
+        ("thick neck", thick, MomentTreatment::Neglected, 0.1),
+        (
+            "tape neck, constant heel width",
+            narrow,
+            MomentTreatment::Neglected,
+            0.1,
+        ),
+        (
+            "tape neck, constant tip width",
+            wide,
+            MomentTreatment::Neglected,
+            0.1,
+        ),
+    ];
     for &v in &VELOCITIES {
         jobs.push(("tape neck", tape, MomentTreatment::Neglected, v));
         jobs.push((
@@ -172,14 +196,20 @@ fn main() -> anyhow::Result<()> {
          (w dgamma = {:.2} nN). The tape-neck spatula (`SpatulaGeometry::tape_neck()`, the figures') bends in its thin neck\n\
          instead, so the pad peels from the start like a tape and P follows the 90 deg peel force of the local width, which\n\
          grows from {:.2} nN at the heel ({:.0} nm) to {:.2} nN at the tip ({:.0} nm): P rises to P_max = {:.2} nN at\n\
-         u = {:.1} nm, {:.0} % of the way to its jump-off at {:.1} nm, as in the paper's Fig. 3a. What makes the\n\
-         difference: the neck's bending stiffness (a thick neck moves the peak to the peel onset) and the pad's widening (a\n\
-         pad of constant width gives a plateau, not a rise). Bending and the damping add to Kendall's force.\n\n",
+         u = {:.1} nm, {:.0} % of the way to its jump-off at {:.1} nm, as in the paper's Fig. 3a. P lies above the local\n\
+         Kendall force: bending, the finite peel angle and the damping add to it. What makes the difference: the neck\n\
+         (a thick one moves the peak to the peel onset) and the pad's widening: the same tape-neck spatula with a pad of\n\
+         constant width peaks at {:.0} % of the way to its jump-off (P_max = {:.2} nN, heel width throughout) or at {:.0} %\n\
+         ({:.2} nN, tip width throughout).\n\n",
         tk.p_max * 1e9, tk.u_at_p_max * 1e9, 100.0 * tk.u_at_p_max / tk.u_jump, tk.u_jump * 1e9,
         kendall(thick.pad_width_tip) * 1e9,
         kendall(tape.pad_width_heel) * 1e9, tape.pad_width_heel * 1e9,
         kendall(tape.pad_width_tip) * 1e9, tape.pad_width_tip * 1e9,
         ta.p_max * 1e9, ta.u_at_p_max * 1e9, 100.0 * ta.u_at_p_max / ta.u_jump, ta.u_jump * 1e9,
+        100.0 * an("tape neck, constant heel width").u_at_p_max / an("tape neck, constant heel width").u_jump,
+        an("tape neck, constant heel width").p_max * 1e9,
+        100.0 * an("tape neck, constant tip width").u_at_p_max / an("tape neck, constant tip width").u_jump,
+        an("tape neck, constant tip width").p_max * 1e9,
     ));
     c.push_str("**Moment.** The paper's line load acts on the translations only (Sec. 4), which is not the gradient of an energy;\nthe consistent treatment adds the moment dPi/dtheta and is conservative. The figures use the paper's (neglected).\n\n| v [m/s] | P_max neglected [nN] | P_max consistent [nN] | change | u_jump neglected [nm] | u_jump consistent [nm] |\n|---|---|---|---|---|---|\n");
     for r in &pm {
