@@ -292,7 +292,11 @@ pub fn line_load_for(mesh: &SpatulaMesh, settings: &PullOffSettings) -> Result<A
 /// First angular frequency of the spatula with its shaft end clamped and no adhesion (the modal
 /// boundary conditions of [`crate::geometry::spatula`]).
 pub fn first_frequency(geometry: &SpatulaGeometry) -> Result<f64> {
-    let mesh = geometry.build()?;
+    pad_free_frequency(&geometry.build()?)
+}
+
+/// [`first_frequency`] of an already meshed spatula.
+fn pad_free_frequency(mesh: &SpatulaMesh) -> Result<f64> {
     let constraints = (0..3)
         .map(|c| Constraint {
             dof: dof(mesh.top, c),
@@ -522,7 +526,7 @@ pub fn run_pulloff(
     let motion = settings.motion();
     model.add_inertia();
     let omega1 = match settings.modal_support {
-        ModalSupport::PadFree => first_frequency(geometry)?,
+        ModalSupport::PadFree => pad_free_frequency(&mesh)?,
         ModalSupport::Adhered => modal_analysis(&model, &u0, 1)?.omega[0],
     };
     let c_s = 2.0 * settings.damping_ratio / omega1;

@@ -1,5 +1,5 @@
 //! Diagnosis: one spatula geometry (the tape-neck default with `key=value` overrides, lengths in
-//! nm, angle in deg) pulled off at the given velocities; prints omega_1 under both modal supports,
+//! nm, angle in deg; `thick=1` starts from the thick-neck variant instead) pulled off at the given velocities; prints omega_1 under both modal supports,
 //! P_max, where it is, and u_jump. `cargo run --release -p reproduce --example spatula_probe --
 //! pad_length=130 v=0.01,0.1,1`.
 use cgcm::geometry::spatula::SpatulaGeometry;
@@ -23,7 +23,6 @@ fn main() -> anyhow::Result<()> {
                     .map(|x| x.parse().unwrap())
                     .collect()
             }
-            "_unused" => vs = val.split(',').map(|x| x.parse().unwrap()).collect(),
             "support" => {
                 support = if val == "free" {
                     ModalSupport::PadFree
