@@ -70,7 +70,7 @@ fn invalid_geometry_names_field_value_and_rule() {
 
 // Goal: the library's identified tape-neck constants are what `reproduce --bin identify` found.
 // Setup: figures/identify/results.json, written by that command. Reference: its `identified`
-// entry. Tolerance: the constants are typed with 5 significant digits, so 1e-12 relative.
+// entry. Tolerance: 1e-12 relative (the constants are copied from it at full precision).
 #[test]
 fn tape_neck_constants_are_the_identified_ones() {
     let path =
@@ -82,12 +82,13 @@ fn tape_neck_constants_are_the_identified_ones() {
         ("thickness", TAPE_NECK.thickness),
         ("pad_length", TAPE_NECK.pad_length),
         ("width_scale", TAPE_NECK.width_scale),
+        ("pad_taper", TAPE_NECK.pad_taper),
     ] {
         let theirs = id[name]
             .as_f64()
             .unwrap_or_else(|| panic!("results.json: no identified.{name}"));
         assert!(
-            (ours / theirs - 1.0).abs() < 1e-4,
+            (ours / theirs - 1.0).abs() < 1e-12,
             "{name}: library {ours:e}, identify {theirs:e}"
         );
     }
@@ -115,4 +116,67 @@ fn tape_neck_pad_widens_and_neck_meets_the_heel() {
     let neck_last = &m.mesh.elements[m.mesh.segment_elements[1].end - 1];
     assert!((neck_last.thickness_at(1.0) - g.pad_thickness_heel).abs() < 1e-18);
     assert!((neck_last.width_at(1.0) - g.pad_width_heel).abs() < 1e-18);
+}
+
+/// Largest translational difference between two displacement vectors [m].
+fn max_translation_difference(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .enumerate()
+        .filter(|(i, _)| i % 3 != 2)
+        .fold(0.0f64, |m, (_, (x, y))| m.max((x - y).abs()))
+}
+
+// Goal: a hard start converges without a dynamic snap. Setup: the thick-neck spatula with a 2 nm
+// pad (heel and tip), the pull-off's initial equilibrium (`adhered_equilibrium`) at the default
+// 0.1 nm trust region: Newton stalls there (measured: a 2-cycle of the clipped step at residual
+// 1.64e-9 N, then a local minimum of |R| at 1.51e-9 N where the tangent is singular; the neck next
+// to the heel zips onto the substrate), so the equilibrium must come from the pseudo-transient
+// continuation. Reference: the same equilibrium reached by plain Newton with a 1 nm trust region
+// (an independent path: it jumps over the zipping in 20 iterations). Tolerance: 1e-15 m, against
+// the largest displacement of 1.34e-9 m (measured difference 5e-18 m); both are static equilibria
+// to Newton's relative tolerance 1e-9.
+#[test]
+fn thin_pad_start_converges_by_pseudo_transient_continuation() {
+    use cgcm::pulloff::{adhered_equilibrium, PullOffSettings};
+    let mut g = SpatulaGeometry::thick_neck();
+    g.pad_thickness_heel = 2e-9;
+    g.pad_thickness_tip = 2e-9;
+    let mesh = g.build().unwrap();
+    let default = adhered_equilibrium(&mesh, &PullOffSettings::default()).unwrap();
+    assert!(
+        default.pseudo_transient,
+        "Newton converged at the 0.1 nm trust region: this start is no longer a hard one"
+    );
+    let wide = PullOffSettings {
+        max_newton_increment: 1e-9,
+        ..PullOffSettings::default()
+    };
+    let newton = adhered_equilibrium(&mesh, &wide).unwrap();
+    assert!(!newton.pseudo_transient);
+    let d = max_translation_difference(&default.u0, &newton.u0);
+    assert!(d < 1e-15, "the two equilibria differ by {d:e} m");
+}
+
+// Goal: the other thin starts of the identified family converge directly. Setup: the tape-neck
+// spatula with its neck and pad 2 nm thick (pad taper kept), and with only its pad 2 nm thick,
+// default settings. Reference: a static equilibrium (Newton's tolerance), reached by Newton
+// itself (measured: 8 and 6 iterations). Tolerance: exact flags.
+#[test]
+fn thin_tape_starts_converge_by_newton() {
+    use cgcm::geometry::spatula::IdentifiedSpatula;
+    use cgcm::pulloff::{adhered_equilibrium, PullOffSettings};
+    let thin_tape = SpatulaGeometry::tape_neck().with_tape(IdentifiedSpatula {
+        thickness: 2e-9,
+        ..TAPE_NECK
+    });
+    let mut thin_pad = SpatulaGeometry::tape_neck();
+    thin_pad.pad_thickness_heel = 2e-9;
+    thin_pad.pad_thickness_tip = 2e-9;
+    for (name, g) in [("2 nm tape", thin_tape), ("2 nm pad", thin_pad)] {
+        let a = adhered_equilibrium(&g.build().unwrap(), &PullOffSettings::default())
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert!(!a.pseudo_transient, "{name}: Newton stalled");
+        assert!(a.u0.iter().all(|x| x.is_finite()), "{name}");
+    }
 }

@@ -9,6 +9,7 @@ fn main() -> anyhow::Result<()> {
         rise_intervals: a[0].parse()?,
         decay_intervals: a[1].parse()?,
         decay_grading: a[2].parse()?,
+        ..reproduce::seta::law_settings()
     };
     let curves = reproduce::seta::read_spatula_curves(&figures_dir().join("fig3"))?;
     match SpatulaLaw::fit_piecewise(&curves, &s) {

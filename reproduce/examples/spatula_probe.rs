@@ -50,6 +50,7 @@ fn main() -> anyhow::Result<()> {
                     thickness: t[0] * 1e-9,
                     pad_length: t[1] * 1e-9,
                     width_scale: t[2],
+                    pad_taper: t.get(3).copied().unwrap_or(1.0),
                 })
             }
             "neck_length" => g.neck_length = nm(),

@@ -11,25 +11,34 @@
 //!    0.621 ns follows;
 //! 2. u_jump(0.1 m/s) = 193 nm, the middle of the paper's 191-195 nm (Fig. 2);
 //! 3. P_max(0.01 m/s) = 8 nN, the lower end of the paper's "between 8 and 17 nN" (Sec. 5);
-//! 4. the shape: P_max reached at u >= 0.85 u_jump at 0.01, 0.1 and 1 m/s ("increases up to
-//!    maximum value Pmax and then drops sharply, due to the jump-off").
+//! 4. P_max(1 m/s) = 17 nN, the upper end of that range.
 //!
-//! **Identified parameters**: the tape thickness h of neck and pad, the pad length L and the pad
-//! width scale s (heel s x 50 nm, tip 4.6 times wider). Everything else is chosen (module docs of
-//! the geometry) and its influence measured by the sensitivity table. omega_1 is met exactly: for
-//! every (L, s) the thickness h is solved from it by a secant iteration (the pad-free first mode
-//! is the neck and pad flapping, omega_1 ~ h), and Nelder-Mead moves (L, s) only.
+//! **Identified parameters**: the tape thickness h of neck and pad heel, the pad length L, the pad
+//! width scale s (heel s x 50 nm, tip 4.6 times wider) and the pad taper t (tip thickness t h).
+//! Everything else is chosen (module docs of the geometry) and its influence measured by the
+//! sensitivity table. omega_1 is met exactly: for every (L, s, t) the thickness h is solved from it
+//! by a secant iteration (the pad-free first mode is the neck and pad flapping, omega_1 ~ h), and
+//! Nelder-Mead moves (L, s, t) only.
+//!
+//! **Why these four.** An earlier version of this study held the pad's thickness uniform and used
+//! the shape (below) as its fourth target instead of P_max(1 m/s); it met its targets and predicted
+//! P_max(1 m/s) = 12.5 nN, 26 % below the paper, with a rate ratio of 1.55 that the three other
+//! targets pinned (a uniform tape: `git log` of `figures/identify`). Trial runs with omega_1 held
+//! (`reproduce/examples/rate_probe.rs`) showed that the pad's taper moves the ratio (1.55, 2.01,
+//! 2.33 for tip/heel 1, 0.7, 0.5) while the shape, the angle and the neck barely do; so the taper
+//! is identified, on the rate effect, and the shape is left as a prediction that can fail.
 //!
 //! **Objective**: the sum of squared residuals, each divided by its tolerance (omega_1: 0.25 %,
-//! met by construction; u_jump: 0.5 nm; P_max: 0.1 nN; the shape: 0.01 of u_jump below 0.85),
-//! minimised by argmin's Nelder-Mead in (L / 100 nm, s), started from the library's
-//! `TAPE_NECK` with a simplex of `step` (relative) in each coordinate.
+//! met by construction; u_jump: 0.5 nm; P_max: 0.1 nN at each velocity), minimised by argmin's
+//! Nelder-Mead in (L / 100 nm, s, t), started from the library's `TAPE_NECK` with a simplex of
+//! `step` (relative) in each coordinate.
 //!
-//! **Held-out predictions**: P_max at 1 m/s (paper: 17 nN, the upper end of the range), the rate
-//! ratio P_max(1)/P_max(0.01) (paper about 2.1), u_jump at 0.01 and 1 m/s; the full seven-velocity
-//! curve, its quadratic fit and the Fig. 2 sequence are in `figures/fig3`, `figures/fig2`.
+//! **Held-out predictions**: the shape, P_max reached at u >= 0.85 u_jump at 0.01, 0.1 and 1 m/s
+//! ("increases up to maximum value Pmax and then drops sharply, due to the jump-off"), P_max at
+//! 0.1 m/s, u_jump at 0.01 and 1 m/s; the full seven-velocity curve, its quadratic fit and the
+//! Fig. 2 sequence are in `figures/fig3`, `figures/fig2`.
 //!
-//! **Spread**: the chosen parameters are moved one at a time and the three identified ones re-fitted
+//! **Spread**: the chosen parameters are moved one at a time and the four identified ones re-fitted
 //! (to first order, from the sensitivity matrix: dp = -J_tp^-1 J_tc dc), which gives how far each
 //! prediction moves across geometries that meet the targets equally well.
 
@@ -45,9 +54,9 @@ pub const U_JUMP_TARGET: f64 = 193e-9;
 /// Paper Sec. 5: P_max between 8 and 17 nN over 0.01 ... 1 m/s; the lower end is the target at
 /// 0.01 m/s [N].
 pub const P_MAX_SLOW_TARGET: f64 = 8e-9;
-/// Paper Sec. 5: the upper end of the range, at 1 m/s (held out) [N].
-pub const P_MAX_FAST_PAPER: f64 = 17e-9;
-/// The shape rule: P_max at u >= this fraction of u_jump.
+/// Paper Sec. 5: the upper end of the range, the target at 1 m/s [N].
+pub const P_MAX_FAST_TARGET: f64 = 17e-9;
+/// The shape rule (a prediction): P_max at u >= this fraction of u_jump.
 pub const SHAPE_FRACTION: f64 = 0.85;
 /// The velocities the study runs [m/s].
 pub const VELOCITIES: [f64; 3] = [0.01, 0.1, 1.0];
@@ -68,17 +77,6 @@ pub struct Features {
 impl Features {
     /// Residuals of the targets, each divided by its tolerance (module docs).
     pub fn residuals(&self) -> [f64; 4] {
-        let shape = (0..3)
-            .map(|i| {
-                let f = self.u_at_p_max[i] / self.u_jump[i];
-                if f.is_finite() {
-                    ((SHAPE_FRACTION - f).max(0.0) / 0.01).powi(2)
-                } else {
-                    1e4
-                }
-            })
-            .sum::<f64>()
-            .sqrt();
         let uj = if self.u_jump[1].is_finite() {
             (self.u_jump[1] - U_JUMP_TARGET) / 0.5e-9
         } else {
@@ -89,7 +87,7 @@ impl Features {
             (self.omega1 / OMEGA1_TARGET - 1.0) / 0.0025,
             uj,
             (self.p_max[0] - P_MAX_SLOW_TARGET) / 0.1e-9,
-            shape,
+            (self.p_max[2] - P_MAX_FAST_TARGET) / 0.1e-9,
         ]
     }
 
@@ -164,13 +162,14 @@ pub fn evaluate_with(g: &SpatulaGeometry, support: ModalSupport) -> anyhow::Resu
     })
 }
 
-/// Normalised coordinates of the parameters Nelder-Mead moves: (L / 100 nm, s). The thickness
-/// is not among them: it is solved from the omega_1 target for each (L, s) ([`thickness_for`]).
+/// Normalised coordinates of the parameters Nelder-Mead moves: (L / 100 nm, s, t). The
+/// thickness is not among them: it is solved from the omega_1 target for each (L, s, t)
+/// ([`thickness_for`]).
 pub fn to_x(p: &IdentifiedSpatula) -> Vec<f64> {
-    vec![p.pad_length / 100e-9, p.width_scale]
+    vec![p.pad_length / 100e-9, p.width_scale, p.pad_taper]
 }
 
-/// The tape thickness h that gives `base` with pad length and width scale of `p` the target
+/// The tape thickness h that gives `base` with pad length, width scale and taper of `p` the target
 /// omega_1 (pad free): a secant iteration from `p.thickness` (omega_1 ~ h for the neck and pad
 /// flapping mode), to a relative frequency error of 1e-7.
 pub fn thickness_for(base: &SpatulaGeometry, p: IdentifiedSpatula) -> anyhow::Result<f64> {
@@ -229,6 +228,7 @@ impl Problem {
             thickness: start,
             pad_length: x[0] * 100e-9,
             width_scale: x[1],
+            pad_taper: x[2],
         };
         p.thickness = thickness_for(&self.base, p)?;
         *self.last_thickness.lock().expect("lock") = p.thickness;
@@ -240,11 +240,12 @@ impl argmin::core::CostFunction for Problem {
     type Param = Vec<f64>;
     type Output = f64;
     fn cost(&self, x: &Vec<f64>) -> Result<f64, argmin::core::Error> {
-        let valid = x[0] > 0.2 && x[1] > 0.05;
+        let valid = x[0] > 0.2 && x[1] > 0.05 && x[2] > 0.1 && x[2] <= 2.0;
         let guess = IdentifiedSpatula {
             thickness: *self.last_thickness.lock().expect("lock"),
             pad_length: x[0] * 100e-9,
             width_scale: x[1],
+            pad_taper: x[2],
         };
         let params = if valid { self.params(x).ok() } else { None };
         let features = params.and_then(|p| evaluate(&self.base.with_tape(p)).ok());
@@ -338,7 +339,7 @@ pub struct Knob {
     pub set: fn(&mut SpatulaGeometry, f64),
 }
 
-/// The knobs: the three identified ones first, then the chosen ones.
+/// The knobs: the four identified ones first, then the chosen ones.
 pub fn knobs() -> Vec<Knob> {
     vec![
         Knob {
@@ -346,8 +347,9 @@ pub fn knobs() -> Vec<Knob> {
             identified: true,
             get: |g| g.pad_thickness_heel,
             set: |g, v| {
+                let taper = g.pad_thickness_tip / g.pad_thickness_heel;
                 g.pad_thickness_heel = v;
-                g.pad_thickness_tip = v;
+                g.pad_thickness_tip = taper * v;
                 g.neck_thickness_top = v;
             },
         },
@@ -368,16 +370,16 @@ pub fn knobs() -> Vec<Knob> {
             },
         },
         Knob {
+            name: "pad taper t (tip/heel thickness)",
+            identified: true,
+            get: |g| g.pad_thickness_tip / g.pad_thickness_heel,
+            set: |g, v| g.pad_thickness_tip = v * g.pad_thickness_heel,
+        },
+        Knob {
             name: "pad width ratio tip/heel",
             identified: false,
             get: |g| g.pad_width_tip / g.pad_width_heel,
             set: |g, v| g.pad_width_tip = v * g.pad_width_heel,
-        },
-        Knob {
-            name: "pad tip thickness",
-            identified: false,
-            get: |g| g.pad_thickness_tip,
-            set: |g, v| g.pad_thickness_tip = v,
         },
         Knob {
             name: "neck length",
@@ -476,22 +478,25 @@ pub struct StudyResults {
     pub wall_seconds: f64,
 }
 
-/// Column indices in [`Features::named`] of the three equality targets.
-const TARGET_COLUMNS: [usize; 3] = [0, 1, 2];
+/// Column indices in [`Features::named`] of the four targets (omega_1, u_jump(0.1), P_max(0.01),
+/// P_max(1)).
+const TARGET_COLUMNS: [usize; 4] = [0, 1, 2, 4];
+/// Number of identified parameters (the first rows of the sensitivity table).
+const N_ID: usize = 4;
 
 /// How far a chosen parameter is moved in the first-order spread (relative).
 pub const SPREAD: f64 = 0.05;
 
-/// First-order re-identification: moving chosen knob `c` by the relative amount `dc`, the three
+/// First-order re-identification: moving chosen knob `c` by the relative amount `dc`, the four
 /// identified knobs move by `dp` (relative) so that the targets stay, and every feature moves by
 /// the returned relative amounts.
 pub fn refit_shift(sens: &[Vec<f64>], c: usize, dc: f64) -> Option<Vec<f64>> {
-    let j = nalgebra::Matrix3::from_fn(|t, k| sens[k][TARGET_COLUMNS[t]]);
-    let rhs = nalgebra::Vector3::from_fn(|t, _| -sens[c][TARGET_COLUMNS[t]] * dc);
+    let j = nalgebra::Matrix4::from_fn(|t, k| sens[k][TARGET_COLUMNS[t]]);
+    let rhs = nalgebra::Vector4::from_fn(|t, _| -sens[c][TARGET_COLUMNS[t]] * dc);
     let dp = j.lu().solve(&rhs)?;
     Some(
         (0..sens[c].len())
-            .map(|f| sens[c][f] * dc + (0..3).map(|k| sens[k][f] * dp[k]).sum::<f64>())
+            .map(|f| sens[c][f] * dc + (0..N_ID).map(|k| sens[k][f] * dp[k]).sum::<f64>())
             .collect(),
     )
 }
@@ -524,6 +529,7 @@ pub fn write_study(dir: &std::path::Path, r: &StudyResults) -> anyhow::Result<()
                     e.params.thickness,
                     e.params.pad_length,
                     e.params.width_scale,
+                    e.params.pad_taper,
                     e.cost,
                     f.map_or(f64::NAN, |f| f.omega1),
                     f.map_or(f64::NAN, |f| f.u_jump[1]),
@@ -540,6 +546,7 @@ pub fn write_study(dir: &std::path::Path, r: &StudyResults) -> anyhow::Result<()
                     "thickness_m",
                     "pad_length_m",
                     "width_scale",
+                    "pad_taper",
                     "cost",
                     "omega1_rad_s",
                     "u_jump_v0.1_m",
@@ -552,8 +559,8 @@ pub fn write_study(dir: &std::path::Path, r: &StudyResults) -> anyhow::Result<()
         )?;
         let pts: Vec<(f64, f64)> = rows
             .iter()
-            .filter(|r| r[4] < 1e11)
-            .map(|r| (r[0], r[4].max(1e-6).log10()))
+            .filter(|r| r[5] < 1e11)
+            .map(|r| (r[0], r[5].max(1e-6).log10()))
             .collect();
         crate::svg::write_svg(
             &dir.join("history.svg"),
@@ -599,7 +606,7 @@ fn caption(r: &StudyResults) -> String {
     s.push_str(&format!(
         "Identified (argmin Nelder-Mead, {} iterations, {} evaluations, objective {:.3e}, {:.0} s wall): \
          tape thickness h = {:.3} nm, pad length L = {:.2} nm, pad width scale s = {:.4} \
-         (heel {:.1} nm, tip {:.1} nm wide).\n\n",
+         (heel {:.1} nm, tip {:.1} nm wide), pad taper t = {:.4} (tip {:.3} nm thick).\n\n",
         r.iterations,
         r.history.len(),
         r.cost,
@@ -612,6 +619,8 @@ fn caption(r: &StudyResults) -> String {
             * TAPE_PAD_WIDTH_HEEL
             * r.knobs.iter().find(|k| k.name == "pad width ratio tip/heel").map_or(f64::NAN, |k| k.value)
             * 1e9,
+        p.pad_taper,
+        p.pad_taper * p.thickness * 1e9,
     ));
     s.push_str("## Targets (fitted) and predictions (held out)\n\n| quantity | role | paper | cgcm | miss |\n|---|---|---|---|---|\n");
     let row = |s: &mut String, q: &str, role: &str, paper: f64, ours: f64| {
@@ -643,10 +652,13 @@ fn caption(r: &StudyResults) -> String {
         8.0,
         f.p_max[0] * 1e9,
     );
-    s.push_str(&format!(
-        "| min u(P_max)/u_jump | target: >= {SHAPE_FRACTION} | rises to P_max just before jump-off | {:.3} | - |\n",
-        named[8].1
-    ));
+    row(
+        &mut s,
+        "P_max(1 m/s) [nN]",
+        "target (upper end of 8-17)",
+        17.0,
+        f.p_max[2] * 1e9,
+    );
     row(
         &mut s,
         "c_s [ns]",
@@ -656,18 +668,16 @@ fn caption(r: &StudyResults) -> String {
     );
     row(
         &mut s,
-        "P_max(1 m/s) [nN]",
-        "prediction (upper end of 8-17)",
-        17.0,
-        f.p_max[2] * 1e9,
-    );
-    row(
-        &mut s,
         "P_max(1)/P_max(0.01)",
-        "prediction",
+        "follows from two targets",
         17.0 / 8.0,
         f.rate_ratio(),
     );
+    s.push_str(&format!(
+        "| min u(P_max)/u_jump | prediction: >= {SHAPE_FRACTION} | rises to P_max just before jump-off | {:.3} | {} |\n",
+        named[8].1,
+        if named[8].1 >= SHAPE_FRACTION { "holds" } else { "fails" }
+    ));
     s.push_str(&format!(
         "| P_max(0.1 m/s) [nN] | prediction | within 8-17 | {} | - |\n| u_jump(0.01), u_jump(1) [nm] | prediction | \"similar\" to 0.1 m/s | {}, {} | - |\n\n",
         fmt(f.p_max[1] * 1e9),
@@ -685,6 +695,7 @@ fn caption(r: &StudyResults) -> String {
         .filter(|e| {
             (e.params.pad_length / p.pad_length - 1.0).abs() < 0.01
                 && (e.params.width_scale / p.width_scale - 1.0).abs() < 0.01
+                && (e.params.pad_taper / p.pad_taper - 1.0).abs() < 0.01
         })
         .filter_map(|e| e.features.as_ref())
         .collect();
@@ -701,7 +712,7 @@ fn caption(r: &StudyResults) -> String {
         let (p2a, p2b) = range(&|x| x.p_max[2] * 1e9);
         let (ua, ub) = range(&|x| x.u_jump[1] * 1e9);
         s.push_str(&format!(
-            "**Noise of the features.** Among the {} evaluations whose L and s lie within 1 % of the \
+            "**Noise of the features.** Among the {} evaluations whose L, s and t lie within 1 % of the \
              best, P_max ranges {p0a:.2}-{p0b:.2} nN (0.01 m/s), {p1a:.2}-{p1b:.2} nN (0.1 m/s), \
              {p2a:.2}-{p2b:.2} nN (1 m/s) and u_jump(0.1) {ua:.2}-{ub:.2} nm. The peak just before \
              jump-off is set by the last elements of the widest part of the pad letting go, and at \
@@ -742,96 +753,110 @@ fn caption(r: &StudyResults) -> String {
         s.push('\n');
     }
     // Identifiability.
-    let j = nalgebra::Matrix3::from_fn(|t, k| r.sensitivity[k][TARGET_COLUMNS[t]]);
+    let j = nalgebra::Matrix4::from_fn(|t, k| r.sensitivity[k][TARGET_COLUMNS[t]]);
     let svd = j.svd(false, true);
     let sv = svd.singular_values;
     let (imin, imax) = (sv.imin(), sv.imax());
     let vt = svd.v_t.expect("v_t requested");
-    let null: Vec<f64> = (0..3).map(|k| vt[(imin, k)]).collect();
+    let null: Vec<f64> = (0..N_ID).map(|k| vt[(imin, k)]).collect();
+    let mut sorted: Vec<f64> = sv.iter().copied().collect();
+    sorted.sort_by(|a, b| b.total_cmp(a));
     s.push_str(&format!(
-        "\n**Identifiability.** The 3 x 3 block of the three equality targets (omega_1, u_jump(0.1), \
-         P_max(0.01)) against the three identified knobs has singular values {:.3}, {:.3}, {:.3} \
-         (condition number {:.0}). ",
-        sv[0],
-        sv[1],
-        sv[2],
+        "\n**Identifiability.** The 4 x 4 block of the four targets (omega_1, u_jump(0.1), \
+         P_max(0.01), P_max(1)) against the four identified knobs has singular values {:.3}, {:.3}, \
+         {:.3}, {:.3} (condition number {:.0}). ",
+        sorted[0],
+        sorted[1],
+        sorted[2],
+        sorted[3],
         sv[imax] / sv[imin]
     ));
     // How far along the weakest direction the parameters may move while the targets move by
     // less than their tolerances (relative: omega_1 0.25 %, u_jump 0.5 nm, P_max 0.1 nN).
-    let tol = [0.0025, 0.5 / 193.0, 0.1 / 8.0];
-    let dt: Vec<f64> = (0..3)
+    let tol = [0.0025, 0.5 / 193.0, 0.1 / 8.0, 0.1 / 17.0];
+    let dt: Vec<f64> = (0..TARGET_COLUMNS.len())
         .map(|t| {
-            (0..3)
+            (0..N_ID)
                 .map(|k| r.sensitivity[k][TARGET_COLUMNS[t]] * null[k])
                 .sum::<f64>()
         })
         .collect();
-    let step = (0..3)
+    let step = (0..TARGET_COLUMNS.len())
         .map(|t| tol[t] / dt[t].abs().max(1e-12))
         .fold(f64::INFINITY, f64::min);
-    let along = |f: usize| (0..3).map(|k| r.sensitivity[k][f] * null[k]).sum::<f64>();
+    let along = |f: usize| {
+        (0..N_ID)
+            .map(|k| r.sensitivity[k][f] * null[k])
+            .sum::<f64>()
+    };
     if sv[imin] < 0.1 * sv[imax] {
         s.push_str(&format!(
-            "The smallest is weak: the combination dh/h : dL/L : ds/s = {:+.2} : {:+.2} : {:+.2} \
-             moves the targets by only {:.3} per unit, so the targets fix two combinations of \
-             (h, L, s) well and this one poorly. Moving along it by +-{:.1} % keeps every target \
-             within its tolerance (to first order), and moves P_max(1 m/s) by +-{:.1} %, the rate \
-             ratio by +-{:.1} %, P_max(0.1 m/s) by +-{:.1} %: that is the spread of the predictions \
-             over the geometries of this family that meet the targets equally well.\n\n",
+            "The smallest is weak: the combination dh/h : dL/L : ds/s : dt/t = {:+.2} : {:+.2} : \
+             {:+.2} : {:+.2} moves the targets by only {:.3} per unit, so the targets fix three \
+             combinations of (h, L, s, t) well and this one poorly. Moving along it by +-{:.1} % \
+             keeps every target within its tolerance (to first order), and moves P_max(0.1 m/s) \
+             by +-{:.1} %, u_jump(1 m/s) by +-{:.1} %, the shape measure by +-{:.1} %: that is the \
+             spread of the predictions over the geometries of this family that meet the targets \
+             equally well.\n\n",
             null[0],
             null[1],
             null[2],
+            null[3],
             sv[imin],
             100.0 * step,
-            100.0 * (along(4) * step).abs(),
-            100.0 * (along(5) * step).abs(),
             100.0 * (along(3) * step).abs(),
+            100.0 * (along(7) * step).abs(),
+            100.0 * (along(8) * step).abs(),
         ));
     } else {
-        s.push_str("The targets fix the three parameters.\n\n");
+        s.push_str(&format!(
+            "The targets fix the four parameters: the weakest combination, dh/h : dL/L : ds/s : \
+             dt/t = {:+.2} : {:+.2} : {:+.2} : {:+.2}, still moves them by {:.3} per unit.\n\n",
+            null[0], null[1], null[2], null[3], sv[imin]
+        ));
     }
     s.push_str(
         "omega_1 (the pad-free first mode is the neck and pad flapping) is raised by the tape \
-         thickness and lowered by the pad length; u_jump grows with the pad length; P_max(0.01) \
-         with the width (see the table).\n\n",
+         thickness and lowered by the pad length; u_jump grows with the pad length; P_max with \
+         the width; the rate ratio P_max(1)/P_max(0.01) falls as the taper t grows (see the \
+         table).\n\n",
     );
     // Spread.
     s.push_str(&format!(
         "## Spread of the predictions over geometries that meet the targets equally well\n\n\
-         Each chosen knob moved by +-{:.0} % with the three identified ones re-fitted to first \
+         Each chosen knob moved by +-{:.0} % with the four identified ones re-fitted to first \
          order (dp = -J_tp^-1 J_tc dc from the sensitivity table), so the targets stay: the \
-         resulting predictions.\n\n| chosen knob moved | P_max(1) [nN] | rate ratio | P_max(0.1) [nN] | min u(P_max)/u_jump |\n|---|---|---|---|---|\n",
+         resulting predictions.\n\n| chosen knob moved | P_max(0.1) [nN] | u_jump(0.01) [nm] | u_jump(1) [nm] | min u(P_max)/u_jump |\n|---|---|---|---|---|\n",
         SPREAD * 100.0
     ));
     let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
     for (c, k) in r.knobs.iter().enumerate().filter(|(_, k)| !k.identified) {
         for dc in [-SPREAD, SPREAD] {
             if let Some(d) = refit_shift(&r.sensitivity, c, dc) {
-                let p1 = named[4].1 * (1.0 + d[4]);
-                let rr = named[5].1 * (1.0 + d[5]);
-                lo[0] = lo[0].min(p1);
-                hi[0] = hi[0].max(p1);
-                lo[1] = lo[1].min(rr);
-                hi[1] = hi[1].max(rr);
+                let p01 = named[3].1 * (1.0 + d[3]);
+                let shape = named[8].1 * (1.0 + d[8]);
+                lo[0] = lo[0].min(p01);
+                hi[0] = hi[0].max(p01);
+                lo[1] = lo[1].min(shape);
+                hi[1] = hi[1].max(shape);
                 s.push_str(&format!(
-                    "| {} {:+.0} % | {:.2} | {:.3} | {:.2} | {:.3} |\n",
+                    "| {} {:+.0} % | {:.2} | {:.1} | {:.1} | {:.3} |\n",
                     k.name,
                     dc * 100.0,
-                    p1,
-                    rr,
-                    named[3].1 * (1.0 + d[3]),
-                    named[8].1 * (1.0 + d[8])
+                    p01,
+                    named[6].1 * (1.0 + d[6]),
+                    named[7].1 * (1.0 + d[7]),
+                    shape
                 ));
             }
         }
     }
     s.push_str(&format!(
-        "\nSo P_max(1 m/s) = {:.2} nN with a first-order band {:.2}-{:.2} nN over these moves \
-         (paper 17 nN), the rate ratio {:.3} within {:.3}-{:.3} (paper about 2.1). First order \
-         only: a linearisation about the identified point with noisy sensitivities (above), not a \
-         re-run; where it divides by the weak singular value it overstates the spread.\n\n",
-        named[4].1, lo[0], hi[0], named[5].1, lo[1], hi[1]
+        "\nSo P_max(0.1 m/s) = {:.2} nN with a first-order band {:.2}-{:.2} nN over these moves, \
+         the shape measure {:.3} within {:.3}-{:.3} (the paper's shape needs >= {SHAPE_FRACTION}). \
+         First order only: a linearisation about the identified point with noisy sensitivities \
+         (above), not a re-run.\n\n",
+        named[3].1, lo[0], hi[0], named[8].1, lo[1], hi[1]
     ));
     // Modal choice.
     let a = &r.adhered;

@@ -74,10 +74,15 @@ pub fn law_settings() -> PiecewiseSettings {
     // The tape-neck spatula's P(u) rises over ~185 nm to a peak 1-4 nm before jump-off (figures/fig3):
     // the rise carries the shape, the short decay holds only a few recorded steps, so more rise
     // and fewer, uniform decay intervals than the library default (which suits a peak at peel onset).
+    // The peak knot goes where fig3's P_max is: before the last 2.5 r0 of the pull, whose final
+    // snap rings (cgcm::pulloff::RELEASE_WINDOW_R0). Measured overall RMS / P_max
+    // (reproduce/examples/law_fit_probe.rs): 8/1 1.03 %, 8/2 0.89 %, 8/3 0.88 %, 12/3 0.86 %, 8/4
+    // rank deficient (too few decay samples at some velocity); 8/2 is taken.
     PiecewiseSettings {
         rise_intervals: 8,
-        decay_intervals: 1,
+        decay_intervals: 2,
         decay_grading: 1.0,
+        release_window: cgcm::pulloff::RELEASE_WINDOW_R0 * cgcm::potential::HamakerLaw::PAPER.r0,
     }
 }
 

@@ -354,18 +354,20 @@ fn fig3_caption(s: &Fig3Summary) -> String {
          | omega_1 (shaft end clamped, pad free) | target | 1.61e8 rad/s | {w:.4e} rad/s | {mw:+.1} % |\n\
          | u_jump at 0.1 m/s | target | 191-195 nm (193) | {uj1:.1} nm | {mu:+.1} % of 193 |\n\
          | P_max at 0.01 m/s | target | 8 nN (lower end of the range) | {p0:.2} nN | {mp0:+.1} % |\n\
-         | shape: P_max just before jump-off | target (u(P_max) >= 0.85 u_jump) | yes | min u(P_max)/u_jump = {shape:.3} over all v | - |\n\
+         | P_max at 1 m/s | target | 17 nN (upper end of the range) | {p2:.2} nN | {mp2:+.1} % |\n\
          | c_s | follows from omega_1 | 0.621 ns | {cs:.4} ns | {mcs:+.1} % |\n\
-         | P_max at 1 m/s | prediction | 17 nN (upper end of the range) | {p2:.2} nN | {mp2:+.1} % |\n\
-         | P_max(1)/P_max(0.01) | prediction | about 2.1 | {rr:.3} | {mrr:+.1} % |\n\
+         | P_max(1)/P_max(0.01) | follows from two targets | about 2.1 | {rr:.3} | {mrr:+.1} % |\n\
+         | shape: P_max just before jump-off | prediction (u(P_max) >= 0.85 u_jump) | yes | min u(P_max)/u_jump = {shape:.3} over all v | - |\n\
          | P_max over 0.01-1 m/s | prediction | 8-17 nN | {lo:.2}-{hi:.2} nN | - |\n\
          | P_max grows with v | prediction | yes | {mono} | - |\n\
          | P_max(v) \"not quite linear, approximated very well by a quadratic\" | prediction | yes | quadratic RMS {qr:.3} nN, linear RMS {lr:.3} nN | - |\n\
          | P_max at 0.1 m/s | prediction | (Fig. 3b; not stated) | {p1:.2} nN | - |\n\
          | u_jump at 0.01, 1 m/s | prediction | \"similar\" to 0.1 m/s | {uj0:.1}, {uj2:.1} nm | - |\n\n\
-         The rate effect is the weakest prediction: the damping is the paper's own caveat (Sec. 5: \"the spatula\n\
-         pull-off forces depend significantly on the considered damping\"), and `figures/identify` shows how far the\n\
-         prediction moves with the chosen parameters and with the modal boundary conditions behind c_s.\n\
+         The rate effect is fitted, not predicted: P_max at 0.01 and 1 m/s are both targets, met through the pad's taper\n\
+         (its tip thinner than its heel). An earlier identification with a uniform pad and the shape as a target instead\n\
+         predicted P_max(1 m/s) = 12.5 nN (-26 %); the damping is the paper's own caveat (Sec. 5: \"the spatula pull-off\n\
+         forces depend significantly on the considered damping\"), and `figures/identify` shows how the predictions\n\
+         move with the chosen parameters and with the modal boundary conditions behind c_s.\n\
          Time integration: generalized-alpha with rho_inf = 0.9 (see `cgcm::pulloff`), not plain Newmark: the average\n\
          acceleration rule lets the stiff, overdamped shaft modes ring at the Nyquist frequency and pollutes P.\n\
          The earlier thick-neck spatula and the moment treatment are compared in `figures/spatula_variants`.\n",

@@ -19,10 +19,11 @@ use std::fmt::Write;
 // (paper Fig. 5b), P_max below 40 uN (paper Sec. 5, Autumn et al. 2000); the run must release every
 // tip before its end (the paper's jump-off; the run is continued past it).
 // Tolerances: 1 % on omega_1 and c_s (the calibration target); 5 % of the curve's P_max on
-// the law's RMS residual at each data velocity (measured 0.6-3.8 %, see the snapshot: 60-100 % of
+// the law's RMS residual at each data velocity (measured 0.4-1.5 %, see the snapshot; 93-100 % of
 // the squared residual lies within 1 nm of u_jump, the ringing of the pad's final snap that the
-// smooth law does not follow; without that last nm the residual is 0.2-0.4 %, 2.1 % at 1 m/s,
-// reproduce/examples/law_fit_probe.rs) and an overall RMS below half the polynomial's;
+// smooth law does not follow; without that last nm the residual is 0.1-0.5 %, 1.0 % at 1 m/s,
+// reproduce/examples/law_fit_probe.rs) and an overall RMS below half the polynomial's (measured
+// 0.89 % against 2.05 %);
 // u_jump interpolated through the data to round-off; 4 significant digits between the committed and
 // the regenerated P_max table.
 #[test]

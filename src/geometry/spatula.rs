@@ -27,16 +27,19 @@
 //! | parameter | value | provenance |
 //! |---|---|---|
 //! | E, nu, rho | 2 GPa, 0.2, 1000 kg/m^3 | paper Sec. 4 |
-//! | tape thickness h (neck and pad) | [`TAPE_NECK`] | identified: omega_1 = 1.61e8 rad/s with the shaft end clamped, pad free, no adhesion (paper Sec. 5) |
+//! | tape thickness h (neck, pad heel) | [`TAPE_NECK`] | identified: omega_1 = 1.61e8 rad/s with the shaft end clamped, pad free, no adhesion (paper Sec. 5) |
+//! | pad taper (tip / heel thickness) | [`TAPE_NECK`] | identified: P_max(1 m/s) = 17 nN (paper Sec. 5: the upper end of 8-17 nN) |
 //! | pad length | [`TAPE_NECK`] | identified: u_jump(0.1 m/s) = 193 nm (paper Fig. 2: 191-195 nm) |
 //! | pad width | heel `width_scale` x 50 nm, tip [`TAPE_PAD_WIDTH_RATIO`] times wider | scale identified: P_max(0.01 m/s) = 8 nN (paper Sec. 5: 8-17 nN); ratio chosen (literature: pad tip about 200 nm wide) |
 //! | neck | 100 nm long, 100 nm wide at the shaft narrowing to the heel, thickness h | chosen ("tape-like", like the pad) |
 //! | shaft | 800 nm long, 100 x 100 nm, at 33 deg | paper: spatulae about 1 um long, about 100 nm in cross-section; angle chosen |
 //!
-//! The identification also required that P_max is reached within the last 15 % of the pull before
-//! jump-off at 0.01, 0.1 and 1 m/s (the paper's shape); every other number of the pull-off (P_max at
-//! the other velocities, its rate dependence, the Fig. 2 sequence) is a prediction, and
-//! `figures/identify` gives the sensitivity of each to every parameter.
+//! Every other number of the pull-off is a prediction: the shape (P_max reached just before
+//! jump-off), P_max at the five other velocities and its quadratic character, u_jump at the other
+//! velocities, the Fig. 2 sequence; `figures/identify` gives the sensitivity of each to every
+//! parameter. (An earlier identification held the pad's thickness uniform and required the shape
+//! instead of P_max(1 m/s): it predicted P_max(1 m/s) = 12.5 nN, 26 % below the paper, because with
+//! a uniform tape the other targets pin the rate ratio near 1.55; the pad's taper is what moves it.)
 //!
 //! The modal analysis whose first mode sets the damping ([`crate::pulloff::ModalSupport`]): the
 //! shaft end clamped (the pulled end, whose rotation and horizontal displacement are fixed during
@@ -155,7 +158,7 @@ impl SpatulaGeometry {
         SpatulaGeometry {
             pad_length: TAPE_NECK.pad_length,
             pad_thickness_heel: TAPE_NECK.thickness,
-            pad_thickness_tip: TAPE_NECK.thickness,
+            pad_thickness_tip: TAPE_NECK.thickness * TAPE_NECK.pad_taper,
             pad_width_heel: TAPE_NECK.width_scale * TAPE_PAD_WIDTH_HEEL,
             pad_width_tip: TAPE_NECK.width_scale * TAPE_PAD_WIDTH_HEEL * TAPE_PAD_WIDTH_RATIO,
             neck_length: 100e-9,
@@ -174,12 +177,12 @@ impl SpatulaGeometry {
         }
     }
 
-    /// This geometry with the tape-neck parameters of `p` (tape thickness of neck and pad, pad
-    /// length, pad width scale; the width ratio tip/heel kept).
+    /// This geometry with the tape-neck parameters of `p` (tape thickness of neck and pad heel,
+    /// pad length, pad width scale, pad taper; the width ratio tip/heel kept).
     pub fn with_tape(mut self, p: IdentifiedSpatula) -> Self {
         let ratio = self.pad_width_tip / self.pad_width_heel;
         self.pad_thickness_heel = p.thickness;
-        self.pad_thickness_tip = p.thickness;
+        self.pad_thickness_tip = p.thickness * p.pad_taper;
         self.neck_thickness_top = p.thickness;
         self.pad_length = p.pad_length;
         self.pad_width_heel = p.width_scale * TAPE_PAD_WIDTH_HEEL;
@@ -188,16 +191,22 @@ impl SpatulaGeometry {
     }
 }
 
-/// The identified parameters of the tape-neck spatula: the three that `reproduce --bin identify`
-/// fits to the declared targets (`figures/identify`).
+/// The identified parameters of the tape-neck spatula: the four that `reproduce --bin identify`
+/// fits to the four declared targets (`figures/identify`). Each is named after the target that
+/// moves it most, but all four targets depend on all four parameters (the study's sensitivity
+/// table).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct IdentifiedSpatula {
-    /// Thickness of the tape-like neck and the pad [m] (identified on omega_1).
+    /// Thickness of the tape-like neck and of the pad at its heel [m] (identified on omega_1).
     pub thickness: f64,
     /// Pad length [m] (identified on u_jump at 0.1 m/s).
     pub pad_length: f64,
     /// Pad width scale: the heel is `width_scale` x 50 nm wide (identified on P_max at 0.01 m/s).
     pub width_scale: f64,
+    /// Pad thickness at the tip over that at the heel (linear in between; identified on P_max at
+    /// 1 m/s: a thinner tip peels with a shorter, faster-deforming peel zone, where the
+    /// stiffness-proportional damping raises the peel force more).
+    pub pad_taper: f64,
 }
 
 /// Pad width at the heel of the tape-neck spatula at `width_scale` = 1 [m] (chosen).
@@ -210,9 +219,10 @@ pub const TAPE_PAD_WIDTH_RATIO: f64 = 4.6;
 
 /// The tape-neck spatula's identified values (`figures/identify/identified.json`).
 pub const TAPE_NECK: IdentifiedSpatula = IdentifiedSpatula {
-    thickness: 1.2547222903057749e-08,
-    pad_length: 1.626401301861737e-07,
-    width_scale: 0.8887801706753926,
+    thickness: 7.064585359292772e-09,
+    pad_length: 1.0951591136307339e-07,
+    width_scale: 1.2937920033540724,
+    pad_taper: 0.7150415601035082,
 };
 
 /// The meshed spatula and the nodes a pull-off needs.
@@ -274,6 +284,7 @@ impl SpatulaGeometry {
             && self.pad_width_heel == t.pad_width_heel
             && self.pad_width_tip == t.pad_width_tip
             && self.pad_thickness_heel == t.pad_thickness_heel
+            && self.pad_thickness_tip == t.pad_thickness_tip
             && self.neck_thickness_top == t.neck_thickness_top
     }
 
@@ -321,7 +332,10 @@ impl SpatulaGeometry {
                     self.pad_thickness_tip * nm,
                     self.neck_thickness_top * nm
                 ),
-                fitted("omega_1 = 1.61e8 rad/s, shaft end clamped, pad free"),
+                fitted(
+                    "heel and neck: omega_1 = 1.61e8 rad/s, shaft end clamped, pad free; \
+                     tip/heel taper: P_max(1 m/s) = 17 nN",
+                ),
             ),
             (
                 "neck".into(),

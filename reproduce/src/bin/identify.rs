@@ -52,10 +52,11 @@ fn compute(max_iters: u64, step: f64) -> anyhow::Result<identify::StudyResults> 
         max_iters,
         Box::new(|e| {
             eprintln!(
-                "  h = {:.3} nm, L = {:.2} nm, s = {:.4}: cost {:.4e}{}",
+                "  h = {:.3} nm, L = {:.2} nm, s = {:.4}, t = {:.4}: cost {:.4e}{}",
                 e.params.thickness * 1e9,
                 e.params.pad_length * 1e9,
                 e.params.width_scale,
+                e.params.pad_taper,
                 e.cost,
                 e.features.map_or(String::new(), |f| format!(
                     " (omega1 {:.4e}, u_jump {:.2} nm, P_max {:.3}/{:.3}/{:.3} nN)",

@@ -37,7 +37,8 @@
 //!
 //! # The peak displacement
 //! `u_p,k` is where the data curve, smoothed by the three-point filter `(1/4, 1/2, 1/4)`, is
-//! largest. The filter removes an odd-even (two-step) oscillation that the fastest spatula runs
+//! largest (among the samples up to `u_J - release_window`, so that a ringing final snap is not
+//! taken for the peak). The filter removes an odd-even (two-step) oscillation that the fastest spatula runs
 //! carry in their reaction force (an unresolved stiff mode of the trapezoidal rule), which would
 //! otherwise put the peak on a single spike; it only locates the knot, the fit uses the raw data.
 
@@ -55,6 +56,11 @@ pub struct PiecewiseSettings {
     pub decay_intervals: usize,
     /// Grading exponent of the decay knots (1 = uniform; 2 = quadratic towards the peak).
     pub decay_grading: f64,
+    /// The peak `u_p` is looked for only up to `u_J - release_window` [m] (module docs; 0: up to
+    /// `u_J`). The spatula pull-off's own P_max leaves out the last 2.5 r0 before jump-off, where
+    /// the pad's final snap rings (`cgcm::pulloff::RELEASE_WINDOW_R0`); the fit should put its
+    /// peak knot where that P_max is.
+    pub release_window: f64,
 }
 
 impl Default for PiecewiseSettings {
@@ -63,6 +69,7 @@ impl Default for PiecewiseSettings {
             rise_intervals: 4,
             decay_intervals: 8,
             decay_grading: 2.0,
+            release_window: 0.0,
         }
     }
 }
@@ -161,16 +168,19 @@ fn knot_vector(s: &PiecewiseSettings) -> Vec<f64> {
     t
 }
 
-/// Where the three-point-smoothed curve is largest.
-fn peak_displacement(points: &[(f64, f64)]) -> f64 {
+/// Where the three-point-smoothed curve is largest among the samples at `u <= u_limit` (all of
+/// them if none is).
+fn peak_displacement(points: &[(f64, f64)], u_limit: f64) -> f64 {
     let n = points.len();
+    let m = points.iter().take_while(|p| p.0 <= u_limit).count();
+    let m = if m == 0 { n } else { m };
     let smooth = |k: usize| {
         let a = points[k.saturating_sub(1)].1;
         let c = points[(k + 1).min(n - 1)].1;
         0.25 * a + 0.5 * points[k].1 + 0.25 * c
     };
     let mut best = (f64::NEG_INFINITY, points[0].0);
-    for k in 0..n {
+    for k in 0..m {
         let p = smooth(k);
         if p > best.0 {
             best = (p, points[k].0);
@@ -304,6 +314,13 @@ impl SpatulaLaw {
                 "must be positive",
             ));
         }
+        if !(settings.release_window.is_finite() && settings.release_window >= 0.0) {
+            return Err(Error::invalid(
+                "fit.release_window",
+                settings.release_window,
+                "must be finite and >= 0 [m]",
+            ));
+        }
         // The polynomial form's checks of the curves (v >= 0 finite and distinct, points inside
         // [0, u_jump], u increasing), with v > 0 for the log axis and at least 2 curves.
         super::validate_curves(
@@ -328,7 +345,7 @@ impl SpatulaLaw {
         };
         for (ci, c) in sorted.iter().enumerate() {
             let pts = &c.points;
-            let up = peak_displacement(pts);
+            let up = peak_displacement(pts, c.u_jump - settings.release_window);
             if !(up > 0.0 && up < c.u_jump) {
                 return Err(Error::invalid(
                     format!("curves[{ci}].points"),
