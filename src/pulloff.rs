@@ -28,8 +28,9 @@ use crate::geometry::spatula::{SpatulaGeometry, SpatulaMesh};
 use crate::model::{dof, Constraint, Effect, Model, Motion};
 use crate::potential::HamakerLaw;
 use crate::solve::{
-    modal_analysis, solve_static, Control, DynamicSettings, Dynamics, Energies, Integrator,
-    NewtonSettings, Observer, RunStats, StaticSettings, StepRecord,
+    modal_analysis, pseudo_transient, solve_static, statics::impose_static, Control,
+    DynamicSettings, Dynamics, Energies, Integrator, NewtonSettings, Observer,
+    PseudoTransientSettings, RunStats, StaticSettings, StepInfo, StepRecord, Workspace,
 };
 use crate::{Error, Result};
 use nalgebra::Vector2;
@@ -451,8 +452,11 @@ pub struct AdheredSpatula {
     pub model: Model,
     /// The equilibrium displacements.
     pub u0: Vec<f64>,
-    /// Newton iterations of the equilibrium.
+    /// Newton iterations of the equilibrium (pseudo-transient iterations if `pseudo_transient`).
     pub initial_iterations: usize,
+    /// Whether Newton's method stalled and the equilibrium came from the pseudo-transient
+    /// continuation ([`adhered_equilibrium`]).
+    pub pseudo_transient: bool,
 }
 
 /// Build the pull-off model of `mesh` and solve its initial equilibrium: the pad adhering, the
@@ -486,13 +490,78 @@ pub fn adhered_equilibrium(
     };
     static_settings.newton.max_increment = Some(settings.max_newton_increment);
     static_settings.newton.max_iterations = 100;
-    let equilibrium = solve_static(&mut model, None, &static_settings)?;
-    let last = equilibrium.last();
-    Ok(AdheredSpatula {
-        u0: last.u.clone(),
-        initial_iterations: last.newton.iterations,
-        model,
-    })
+    match solve_static(&mut model, None, &static_settings) {
+        Ok(equilibrium) => {
+            let last = equilibrium.last();
+            Ok(AdheredSpatula {
+                u0: last.u.clone(),
+                initial_iterations: last.newton.iterations,
+                pseudo_transient: false,
+                model,
+            })
+        }
+        // Newton stalled at the start (a thin pad or a neck near the heel zipping onto the
+        // substrate: the trust-region iteration stops where the tangent is singular, at a local
+        // minimum of |R| > 0): the same static equations by pseudo-transient continuation.
+        Err(Error::StepTooSmall {
+            step,
+            time,
+            load_factor,
+            dt,
+            dt_min,
+            residual,
+            reason,
+        }) => {
+            let mut ws = Workspace::new(&model)?;
+            let mut u = vec![0.0; model.n_dofs()];
+            impose_static(&model, &mut u, 1.0);
+            let at = StepInfo {
+                step: 1,
+                time: 0.0,
+                load_factor: 1.0,
+            };
+            match pseudo_transient(
+                &model,
+                &mut ws,
+                &mut u,
+                &static_settings.newton,
+                &PseudoTransientSettings::default(),
+                at,
+            ) {
+                Ok(report) => {
+                    let z = vec![0.0; u.len()];
+                    model.commit(&crate::model::State {
+                        u: &u,
+                        v: &z,
+                        a: &z,
+                        time: 0.0,
+                        load_factor: 1.0,
+                        c_v: 0.0,
+                        c_a: 0.0,
+                    });
+                    Ok(AdheredSpatula {
+                        u0: u,
+                        initial_iterations: report.iterations,
+                        pseudo_transient: true,
+                        model,
+                    })
+                }
+                Err(e) => Err(Error::StepTooSmall {
+                    step,
+                    time,
+                    load_factor,
+                    dt,
+                    dt_min,
+                    residual,
+                    reason: format!(
+                        "{reason}; the pseudo-transient continuation from the same start failed \
+                         too: {e}"
+                    ),
+                }),
+            }
+        }
+        Err(e) => Err(e),
+    }
 }
 
 /// First angular frequency of the spatula under the modal boundary conditions of `settings`
@@ -521,6 +590,7 @@ pub fn run_pulloff(
         mut model,
         u0,
         initial_iterations,
+        ..
     } = adhered_equilibrium(&mesh, settings)?;
     let top_y = dof(mesh.top, 1);
     let motion = settings.motion();

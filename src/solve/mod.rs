@@ -7,7 +7,10 @@ pub mod statics;
 
 pub use linear::{LinearBackend, LinearSolver};
 pub use modal::{modal_analysis, Modes};
-pub use newton::{newton, Kinematics, NewtonReport, NewtonSettings, StepInfo, Workspace};
+pub use newton::{
+    newton, pseudo_transient, Kinematics, NewtonReport, NewtonSettings, PseudoTransientReport,
+    PseudoTransientSettings, StepInfo, Workspace,
+};
 pub use statics::{solve_static, StaticPath, StaticSettings, StaticStep};
 pub mod dynamics;
 pub use dynamics::{

@@ -247,3 +247,185 @@ pub fn newton(
     }
     unreachable!("the loop returns")
 }
+
+/// Settings of [`pseudo_transient`].
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PseudoTransientSettings {
+    /// Initial pseudo-time step `tau_0` (dimensionless: the shift is `D / tau`, `D` the diagonal
+    /// of the elastic reference tangent).
+    pub tau_initial: f64,
+    /// Largest pseudo-time step (beyond it the iteration is Newton's to round-off).
+    pub tau_max: f64,
+    /// Most iterations.
+    pub max_iterations: usize,
+}
+
+impl Default for PseudoTransientSettings {
+    fn default() -> Self {
+        PseudoTransientSettings {
+            tau_initial: 0.1,
+            tau_max: 1e12,
+            max_iterations: 2000,
+        }
+    }
+}
+
+/// What [`pseudo_transient`] did.
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]
+pub struct PseudoTransientReport {
+    /// Iterations (shifted tangent solves) done.
+    pub iterations: usize,
+    /// Shifted solves refused and repeated with a shorter pseudo-time step: the model refused
+    /// the state (a section inside the substrate), or the increment was longer than the trust
+    /// region `max_increment`.
+    pub refused: usize,
+    /// `||R_free||_inf` at the end [N].
+    pub residual: f64,
+    /// The pseudo-time step at the end.
+    pub tau: f64,
+}
+
+/// Static equilibrium `R(u) = 0` by pseudo-transient continuation (Kelley and Keyes, SIAM J.
+/// Numer. Anal. 35, 1998; "Psi-tc"), for starts where Newton's method stalls: each iteration
+/// solves `(K + D / tau) du = -R` with `D` the diagonal of the elastic reference tangent (so that
+/// translations and rotations are shifted in their own units), and the pseudo-time step grows by
+/// switched evolution relaxation, `tau_(k+1) = tau_k ||R_(k-1)|| / ||R_k||`, at least doubled
+/// while the residual falls (at most 10x per iteration, at least `tau_k / 4`), up to `tau_max`. For small `tau` the iteration follows the
+/// relaxation flow `D du/dtau = -R(u)` towards a stable equilibrium, through the region where the
+/// tangent is singular or indefinite (a thin pad or a neck zipping onto the substrate), instead
+/// of stopping at a local minimum of `||R||` as a trust-region Newton iteration may; as `tau`
+/// grows it becomes Newton's method and converges quadratically. No mass, damping or physical
+/// time is involved: the result is a static equilibrium to the Newton tolerance of `newton`
+/// (`rel_tol` of the force scale at the start). The trust region `max_increment` bounds every
+/// increment by shortening the pseudo-time step (never by clipping the increment), and a state
+/// the model refuses (a section inside the substrate) is retried from the last one with
+/// `tau / 4`.
+pub fn pseudo_transient(
+    model: &Model,
+    ws: &mut Workspace,
+    u: &mut [f64],
+    newton: &NewtonSettings,
+    settings: &PseudoTransientSettings,
+    at: StepInfo,
+) -> Result<PseudoTransientReport> {
+    let mask = model.constrained_mask().to_vec();
+    let pattern = model.pattern().clone();
+    let k_el = model.elastic_reference_tangent()?;
+    let diag: Vec<(usize, f64)> = (0..model.n_dofs())
+        .filter(|&i| !mask[i])
+        .map(|i| {
+            let p = pattern
+                .position(i, i)
+                .expect("every dof has a diagonal entry in the pattern");
+            (p, k_el[p].abs())
+        })
+        .collect();
+    let mut report = PseudoTransientReport::default();
+    let mut tau = settings.tau_initial;
+    let mut k_shift = vec![0.0; pattern.nnz()];
+    let mut u_old = u.to_vec();
+    let mut force_scale = 0.0f64;
+    let mut r_prev = f64::NAN;
+    let zero = vec![0.0; model.n_dofs()];
+    for it in 0..=settings.max_iterations {
+        let s = State {
+            u,
+            v: &zero,
+            a: &zero,
+            time: at.time,
+            load_factor: at.load_factor,
+            c_v: 0.0,
+            c_a: 0.0,
+        };
+        if let Err(e) = model.assemble(&s, &mut ws.r, Some(&mut ws.k)) {
+            // The last increment put the model where it refuses to be: back, and a shorter
+            // pseudo-time step (the first state is the caller's and must assemble).
+            if it == 0 || tau < 1e-12 * settings.tau_initial {
+                return Err(e);
+            }
+            u.copy_from_slice(&u_old);
+            tau *= 0.25;
+            report.refused += 1;
+            continue;
+        }
+        let r_free = norm_inf_masked(&ws.r, &mask, false);
+        if !r_free.is_finite() {
+            return Err(Error::NonFinite {
+                what: "residual".into(),
+                step: at.step,
+                time: at.time,
+                iteration: it,
+            });
+        }
+        force_scale = force_scale
+            .max(norm_inf_masked(&ws.r, &mask, true))
+            .max(if it == 0 { r_free } else { 0.0 })
+            .max(newton.force_floor);
+        report.residual = r_free;
+        report.tau = tau;
+        let tol = newton.rel_tol * force_scale;
+        if r_free <= tol {
+            return Ok(report);
+        }
+        if it == settings.max_iterations {
+            return Err(Error::NewtonDiverged {
+                step: at.step,
+                time: at.time,
+                load_factor: at.load_factor,
+                residual: r_free,
+                tolerance: tol,
+                iterations: it,
+            });
+        }
+        if r_prev.is_finite() {
+            let ratio = r_prev / r_free;
+            let growth = if ratio > 1.0 {
+                ratio.max(2.0)
+            } else {
+                ratio.max(0.25)
+            };
+            tau = (tau * growth.min(10.0)).min(settings.tau_max);
+        }
+        r_prev = r_free;
+        // The shifted solve; an increment longer than the trust region shortens the pseudo-time
+        // step instead of being clipped (a clipped increment is no longer the continuation's and
+        // can cycle, as the clipped Newton step does).
+        for attempt in 0.. {
+            k_shift.copy_from_slice(&ws.k);
+            for &(p, d) in &diag {
+                k_shift[p] += d / tau;
+            }
+            for (d, r) in ws.du.iter_mut().zip(&ws.r) {
+                *d = -r;
+            }
+            ws.linear
+                .solve(&k_shift, &mut ws.du)
+                .map_err(|detail| Error::SingularTangent {
+                    step: at.step,
+                    time: at.time,
+                    iteration: it,
+                    detail,
+                })?;
+            let du_max = ws
+                .du
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| i % crate::model::DOFS_PER_NODE != 2)
+                .fold(0.0f64, |m, (_, v)| m.max(v.abs()));
+            match newton.max_increment {
+                Some(max) if du_max > max && attempt < 60 => {
+                    tau *= (0.5 * max / du_max).max(1e-3);
+                    report.refused += 1;
+                }
+                _ => break,
+            }
+        }
+        u_old.copy_from_slice(u);
+        for (x, d) in u.iter_mut().zip(&ws.du) {
+            *x += d;
+        }
+        report.iterations = it + 1;
+    }
+    unreachable!("the loop returns")
+}

@@ -81,7 +81,8 @@ fn paper_spatula_through_jump_off() {
 // initial gaps 0.24 ... 0.30 nm; with 1 nm it converges in 10 iterations, lowest gap 0.2478 nm,
 // largest displacement 1.87 nm. Two src findings: the scaled-down Newton increments stall on the
 // soft pad, and `solve_static`'s cut-back cannot help because the line load does not scale with
-// the load factor). Traced to u = 200 nm (past P_max at ~150 nm; the thin pad then peels through
+// the load factor; the pull-off's `adhered_equilibrium` now falls back on pseudo-transient
+// continuation there, tests/spatula.rs). Traced to u = 200 nm (past P_max at ~150 nm; the thin pad then peels through
 // hundreds of element-scale snap-backs, so the path to detachment takes > 20000 arc steps).
 // Asserted: finite, no penetration, the static balance within 2e-3, and P_max within 2 % between
 // arc lengths 2 and 1 nm (measured over the whole peel: 27.853 and 27.854 nN). The quasi-static

@@ -7,8 +7,9 @@ use cgcm::geometry::spatula::SpatulaGeometry;
 use cgcm::pulloff::PullOffSettings;
 
 // Goal: the soft thin pad runs through its long peel and detaches. Setup: as the module, Newton
-// trust region (max_newton_increment) 1 nm instead of 0.1 nm (the initial equilibrium fails with
-// 0.1 and 0.5 nm: StepTooSmall at load factor 0, see quasistatic_cases::thin_pad_2nm), 0.5 nm pull
+// trust region (max_newton_increment) 1 nm instead of 0.1 nm (with 0.1 and 0.5 nm Newton stalls at
+// the start, see quasistatic_cases::thin_pad_2nm, and the start comes from the pseudo-transient
+// fallback, tests/spatula.rs; the pull itself is run here as measured with 1 nm), 0.5 nm pull
 // per step, end displacement 500 nm (it detaches near 315 nm). Asserted: finite, no penetration,
 // detached (lowest gap > 10 r0 at the end); the balance up to jump-off within 10 % of the work
 // (measured 7.0 %, first above 5 % at u = 262 nm with no pad point in the wall, lowest gap
