@@ -910,3 +910,67 @@ fn a_disconnected_unsupported_segment_is_refused_naming_it() {
         .validate()
         .unwrap_or_else(|e| panic!("{e}"));
 }
+
+/// Goal: pull-off scenes whose pad starts inclined to the substrate or curved away from it reach
+/// their initial equilibrium (the pad zipped flat) without a dynamic snap. Setup: the shipped
+/// spatula scene pulled by 2 nm only, its pad's tip raised by 5 nm, (a) inclined: the straight
+/// pad tilted (about 2.6 deg), (b) curved: the pad a polyline of 8 chords on y = y_flat(x) +
+/// 5 nm (x/L)^2; the tip probe moved with the tip. Newton's load steps stall at the start
+/// (measured for (a): StepTooSmall at load factor 0, residual 3.7e-9 N; the pad zips onto the
+/// substrate from its heel), so the equilibrium must come from the pseudo-transient fallback.
+/// Reference: the flat pad's position, reached when the pad has zipped down: the tip's downward
+/// displacement equals the raise (measured 5.0001 nm in both) and its rotation undoes the angle
+/// between the last chord and the flat pad's centreline. Tolerance: 0.05 nm (the tip section's
+/// lower surface sits at the equilibrium gap, 0.255 nm, give or take the slope of its 5 nm
+/// section) and 1 % of the angle; the runs complete.
+#[test]
+fn inclined_and_curved_pad_scenes_start_by_pseudo_transient_continuation() {
+    let text = std::fs::read_to_string(shipped_path("spatula.toml")).unwrap();
+    let (l, y_heel, y_tip) = (
+        1.0951591136307339e-07f64,
+        3.787001967435655e-09f64,
+        2.7804453561858212e-09f64,
+    );
+    // As the shipped file writes them.
+    let pad =
+        "points = [[0.0, 3.787001967435655e-09], [1.0951591136307339e-07, 2.7804453561858212e-09]]";
+    let tip = "point = [1.0951591136307339e-07, 2.7804453561858212e-09]";
+    assert!(
+        text.contains(pad) && text.contains(tip),
+        "the shipped scene's pad moved"
+    );
+    let raise = 5e-9;
+    let flat = |t: f64| y_heel + (y_tip - y_heel) * t;
+    for (name, chords, curve) in [
+        ("inclined", 1, (|t: f64| t) as fn(f64) -> f64),
+        ("curved", 8, |t: f64| t * t),
+    ] {
+        let points: Vec<String> = (0..=chords)
+            .map(|k| {
+                let t = k as f64 / chords as f64;
+                format!("[{:?}, {:?}]", l * t, flat(t) + raise * curve(t))
+            })
+            .collect();
+        let edited = text
+            .replace(pad, &format!("points = [{}]", points.join(", ")))
+            .replace(tip, &format!("point = [{l:?}, {:?}]", y_tip + raise))
+            .replace("value = 250e-9", "value = 2e-9");
+        let mut built = Scene::from_toml_str(&edited).unwrap().build().unwrap();
+        let history = run(&mut built).unwrap_or_else(|f| panic!("{name}: {f}"));
+        let iterations = history.equilibrium_pseudo_transient.unwrap_or_else(|| {
+            panic!("{name}: Newton's load steps converged: the start is no longer a hard one")
+        });
+        assert!(iterations > 0, "{name}");
+        let i = history.probe_names.iter().position(|p| p == "tip").unwrap();
+        let [_, uy, rot] = history.steps[0].probes[i];
+        assert!((uy + raise).abs() < 0.05e-9, "{name}: tip u_y = {uy:e}");
+        let t0 = 1.0 - 1.0 / chords as f64;
+        let chord =
+            ((flat(1.0) + raise - flat(t0) - raise * curve(t0)) / (l / chords as f64)).atan();
+        let angle = chord - ((y_tip - y_heel) / l).atan();
+        assert!(
+            (rot + angle).abs() < 0.01 * angle,
+            "{name}: tip rotation {rot} against the angle {angle}"
+        );
+    }
+}

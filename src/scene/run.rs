@@ -94,6 +94,9 @@ pub struct History {
     pub mode_shapes: Vec<Vec<f64>>,
     /// Load steps of the static equilibrium a modal or dynamic analysis started from (0 if none).
     pub equilibrium_steps: usize,
+    /// Iterations of the pseudo-transient continuation that gave that equilibrium, if the load
+    /// steps stalled ([`equilibrium_fallback`]); `None` if it was not needed.
+    pub equilibrium_pseudo_transient: Option<usize>,
     /// Planned end time [s] of a dynamic run.
     pub end_time: Option<f64>,
     /// Why a dynamic run ended; for a static or modal run stopped by the [`run_until`] callback,
@@ -210,6 +213,7 @@ pub fn run_until(
         omega: Vec::new(),
         mode_shapes: Vec::new(),
         equilibrium_steps: 0,
+        equilibrium_pseudo_transient: None,
         end_time: None,
         termination: None,
         max_balance_error: None,
@@ -224,7 +228,12 @@ pub fn run_until(
             (|| -> Result<()> {
                 let u0 = match &m.equilibrium {
                     Some(s) => {
-                        static_path(&mut built.model, s, &rec, &mut history, true, progress)?;
+                        let path =
+                            static_path(&mut built.model, s, &rec, &mut history, true, progress);
+                        if let Some(u) = equilibrium_fallback(&mut built.model, s, path)? {
+                            history.equilibrium_pseudo_transient = Some(u.1);
+                            history.u = u.0;
+                        }
                         history.equilibrium_steps = history.steps.len().saturating_sub(1);
                         if history.termination == Some(Termination::Observer) {
                             return Ok(());
@@ -286,6 +295,67 @@ fn stored_energies(model: &Model, s: &State) -> Energies {
         load_potential: get(EnergyKind::LoadPotential),
         dissipated: 0.0,
         external_work: 0.0,
+    }
+}
+
+/// The start of a modal or dynamic analysis when its load steps stalled (`path` failed with
+/// [`Error::StepTooSmall`]): the equilibrium at load factor 1 by pseudo-transient continuation
+/// from `u = 0` ([`crate::solve::pseudo_transient`], with the equilibrium's Newton settings), as
+/// `cgcm::pulloff::adhered_equilibrium` does. A thin pad, a pad inclined to the substrate or a
+/// neck next to it zips onto the substrate in the first iterations, where Newton's clipped step
+/// stalls (a 2-cycle, then a singular tangent) while the continuation passes. Returns the
+/// displacements and the iterations, `None` if the load steps succeeded; any other failure, and
+/// a failure of the continuation too (named beside the first), is the error.
+fn equilibrium_fallback(
+    model: &mut Model,
+    settings: &StaticSettings,
+    path: Result<()>,
+) -> Result<Option<(Vec<f64>, usize)>> {
+    let Err(Error::StepTooSmall {
+        step,
+        time,
+        load_factor,
+        dt,
+        dt_min,
+        residual,
+        reason,
+    }) = path
+    else {
+        return path.map(|()| None);
+    };
+    let n = model.n_dofs();
+    let mut ws = Workspace::new(model)?;
+    let mut u = vec![0.0; n];
+    impose_static(model, &mut u, 1.0);
+    let at = StepInfo {
+        step: 1,
+        time: 0.0,
+        load_factor: 1.0,
+    };
+    match crate::solve::pseudo_transient(
+        model,
+        &mut ws,
+        &mut u,
+        &settings.newton,
+        &crate::solve::PseudoTransientSettings::default(),
+        at,
+    ) {
+        Ok(report) => {
+            let zero = vec![0.0; n];
+            model.commit(&state(&u, &zero, 0.0));
+            Ok(Some((u, report.iterations)))
+        }
+        Err(e) => Err(Error::StepTooSmall {
+            step,
+            time,
+            load_factor,
+            dt,
+            dt_min,
+            residual,
+            reason: format!(
+                "{reason}; the pseudo-transient continuation from the same start failed too: {e}"
+            ),
+        }),
     }
 }
 
@@ -483,11 +553,17 @@ fn dynamic(
                 steps: Vec::new(),
                 ..history.clone()
             };
-            static_path(&mut built.model, s, &rec, &mut eq, false, &mut |_| {
+            let path = static_path(&mut built.model, s, &rec, &mut eq, false, &mut |_| {
                 Control::Continue
-            })?;
+            });
             history.equilibrium_steps = eq.steps.len();
-            eq.u
+            match equilibrium_fallback(&mut built.model, s, path)? {
+                Some((u, iterations)) => {
+                    history.equilibrium_pseudo_transient = Some(iterations);
+                    u
+                }
+                None => eq.u,
+            }
         }
         None => vec![0.0; built.model.n_dofs()],
     };

@@ -338,6 +338,10 @@ pub struct Summary {
     effects: Vec<String>,
     steps: usize,
     equilibrium_steps: usize,
+    /// Iterations of the pseudo-transient continuation behind the equilibrium, if Newton's load
+    /// steps stalled.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    equilibrium_pseudo_transient: Option<usize>,
     newton_iterations: usize,
     rejected: usize,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -399,6 +403,7 @@ impl Summary {
             effects: built.effect_names.clone(),
             steps: history.steps.len().saturating_sub(1),
             equilibrium_steps: history.equilibrium_steps,
+            equilibrium_pseudo_transient: history.equilibrium_pseudo_transient,
             newton_iterations: history.newton_iterations(),
             rejected: history.rejected(),
             end_time: history.end_time,
