@@ -11,7 +11,7 @@
 //! | `shaft` | shaft and neck elements only | (4, 3) ... (32, 20) |
 //! | `order1`, `order3` | Lagrange order 1 or 3 with the mesh scaled | x 1 ... 4, x 1/4 ... 1 |
 //! | `gauss` | plain Gauss-Legendre points per element | 4 ... 16 |
-//! | `adaptive_points` | points per sub-interval of the adaptive rule (gap ratio 1) | 2 ... 12 |
+//! | `adaptive_points` | points per sub-interval of the adaptive rule (gap ratio 1) | 3 ... 12 |
 //! | `gap_ratio` | gap ratio of the adaptive rule (8 points) | 4 ... 1/4 |
 //! | `newmark_dt`, `ga0.9_dt`, `ga0.5_dt` | largest pull displacement per step, per integrator | 2 ... 1/8 nm |
 //! | `tol` | Zienkiewicz-Xie displacement tolerance (step 0.5 nm) | see [`TOLERANCES`] |
@@ -218,7 +218,10 @@ pub fn cases(v: f64, quick: bool) -> Vec<Case> {
         };
         add("gauss", p, g0, s);
     }
-    for p in pick(&[2.0, 3.0, 4.0, 6.0, 8.0, 12.0], &[3.0, 8.0]) {
+    // 2 points per sub-interval is left out: on the tape-neck spatula its run at 0.1 m/s had not
+    // finished after 35 min (the step control grinding at the thin pad; the earlier spatula's took
+    // 37 s), where every other case takes seconds.
+    for p in pick(&[3.0, 4.0, 6.0, 8.0, 12.0], &[3.0, 8.0]) {
         let s = PullOffSettings {
             quadrature: adaptive(p as usize, 1.0),
             ..base.clone()
@@ -347,8 +350,10 @@ pub fn run_cases(cases: &[Case], jobs: usize) -> anyhow::Result<Vec<Outcome>> {
         .build()?;
     let done = std::sync::atomic::AtomicUsize::new(0);
     pool.install(|| {
+        // One case per task, so that a slow case does not hold back the ones queued behind it.
         cases
             .par_iter()
+            .with_max_len(1)
             .map(|c| {
                 let o = run_case(c)?;
                 let k = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
@@ -1034,11 +1039,25 @@ pub fn recommendation(study: &Study) -> String {
 
 /// The judgment on top of the numbers (kept with the code that measured them).
 const RECOMMENDATION_NOTE: &str = "
-**Stale below.** The tables above are this run's (the identified tape-neck spatula). The notes that
-follow were written for the earlier thick-neck spatula and are kept until they are rewritten; on the
-tape-neck spatula P_max converges (order 6.1 at 0.1 m/s, 4.0 at 1 m/s), but u_jump at 1 m/s does not:
-the finest level detaches at 247.0 nm against 221.4 nm at the default, an 11.8 % difference that the
-intermediate levels do not close (not yet understood), and so does the 1 m/s curve error.
+**What this run shows** (the identified tape-neck spatula with its tapered pad; numbers from `runs.csv`):
+
+- **Two ways for the pad's thin tip to end the pull.** After the peel front reaches the tip, either
+  the tip lets go (jump-off at 192 nm at 0.1 m/s, 230 nm at 1 m/s) or its trailing edge is pressed
+  into the substrate's repulsion (lowest gap 0.21 nm, below the equilibrium gap 0.255 nm) and holds
+  while P rises again. At 0.1 m/s every fixed-step run releases (the `together` ladder converges to
+  P_max = 9.3202 nN, order 4.9), but all four Zienkiewicz-Xie runs hold to the end of the pull
+  (P = 16.51 nN at 250 nm, no jump-off; `reproduce/examples/branch_probe.rs 0.1 1e-11` prints the
+  curve). At 1 m/s the branch flips with the time resolution: steps of 0.5 and 0.25 nm
+  (generalized-alpha 0.9) release at 230 nm with P_max = 16.99-17.04 nN, while 0.125 nm steps,
+  rho_inf = 0.5 at 0.25 nm and every Zienkiewicz-Xie run hold until 244 nm with P_max = 18.13-18.21
+  nN; so the 1 m/s reference (the finest level, on the holding branch) is no error estimate for the
+  figures' runs (on the releasing one), and the rows marked not resolved above say so. Which branch the
+  continuum (and the paper's spatula) takes is not settled here; the figures use the fixed-step
+  default, and the difference, +7 % in P_max(1 m/s), is the size of this open question.
+- **The pad mesh** (40 -> 80 pad elements) moves P_max(0.1 m/s) by 2.0 %, non-monotonically
+  (9.350, 9.540, 9.321 nN at 40, 80, 160); the rest of the mesh, the quadrature and the step below
+  0.5 nm move it by less than 0.02 %.
+- The 2-point adaptive rule is no longer studied: its run at 0.1 m/s had not finished after 35 min.
 
 What the earlier study showed (thick-neck spatula; numbers from its `runs.csv`, run in 446 s wall
 with 2 jobs, on the loaded machine):

@@ -271,10 +271,21 @@ fn accuracy_note(dir: &Path, s: &Fig3Summary) -> String {
             continue;
         };
         if let Some(run) = s.runs.iter().find(|x| (x.v_m_s - v).abs() < 1e-12) {
+            let extrapolated = r["p_max"]["extrapolated"].as_bool() == Some(true);
+            let est = r["p_max"]["error"].as_f64().unwrap_or(f64::NAN);
             parts.push(format!(
-                "{:+.2} % at {v} m/s (reference {:.4} nN)",
+                "{:+.2} % at {v} m/s (reference {:.4} nN, {})",
                 100.0 * (run.p_max_n / p - 1.0),
-                p * 1e9
+                p * 1e9,
+                if extrapolated {
+                    format!("Richardson, estimated error {:.1e} %", 100.0 * est / p)
+                } else {
+                    format!(
+                        "the finest run, not asymptotic: its own estimated error is {:.1} %, so \
+                         this is no error estimate",
+                        100.0 * est / p
+                    )
+                }
             ));
         }
     }
@@ -282,9 +293,9 @@ fn accuracy_note(dir: &Path, s: &Fig3Summary) -> String {
         return String::new();
     }
     format!(
-        "\nThe figure's own P_max error against the Richardson references of the work-precision study \
+        "\nThe figure's own P_max difference to the references of the work-precision study \
          (`figures/accuracy`; re-run `accuracy` after changing the model): {}.\n",
-        parts.join(", ")
+        parts.join("; ")
     )
 }
 
