@@ -1,7 +1,10 @@
 //! Velocity-controlled pull-off of a spatula (paper Sec. 5, Fig. 2-3).
 //!
 //! The protocol: the spatula starts in static equilibrium with its pad adhering to the rigid flat
-//! substrate; its shaft end is then moved vertically with the velocity ramp of paper Sec. 5
+//! substrate ([`adhered_equilibrium`]: Newton from the reference state, and where Newton stalls,
+//! as it does for thin pads and for pads that start inclined or curved and must zip down,
+//! pseudo-transient continuation to the same static equations,
+//! [`crate::solve::statics::equilibrium_after_stall`]); its shaft end is then moved vertically with the velocity ramp of paper Sec. 5
 //! (`T_ramp = 10 nm / v`, see [`crate::model::Motion::VelocityRamp`]) while its rotation and
 //! horizontal displacement stay fixed. The pull-off force `P` is the vertical reaction at the shaft
 //! end. Damping is stiffness-proportional Rayleigh damping, `c_m = 0` and `c_s = 2 zeta / omega_1`
@@ -28,9 +31,8 @@ use crate::geometry::spatula::{SpatulaGeometry, SpatulaMesh};
 use crate::model::{dof, Constraint, Effect, Model, Motion};
 use crate::potential::HamakerLaw;
 use crate::solve::{
-    modal_analysis, pseudo_transient, solve_static, statics::impose_static, Control,
-    DynamicSettings, Dynamics, Energies, Integrator, NewtonSettings, Observer,
-    PseudoTransientSettings, RunStats, StaticSettings, StepInfo, StepRecord, Workspace,
+    modal_analysis, solve_static, statics::equilibrium_after_stall, Control, DynamicSettings,
+    Dynamics, Energies, Integrator, NewtonSettings, Observer, RunStats, StaticSettings, StepRecord,
 };
 use crate::{Error, Result};
 use nalgebra::Vector2;
@@ -501,66 +503,16 @@ pub fn adhered_equilibrium(
             })
         }
         // Newton stalled at the start (a thin pad or a neck near the heel zipping onto the
-        // substrate: the trust-region iteration stops where the tangent is singular, at a local
-        // minimum of |R| > 0): the same static equations by pseudo-transient continuation.
-        Err(Error::StepTooSmall {
-            step,
-            time,
-            load_factor,
-            dt,
-            dt_min,
-            residual,
-            reason,
-        }) => {
-            let mut ws = Workspace::new(&model)?;
-            let mut u = vec![0.0; model.n_dofs()];
-            impose_static(&model, &mut u, 1.0);
-            let at = StepInfo {
-                step: 1,
-                time: 0.0,
-                load_factor: 1.0,
-            };
-            match pseudo_transient(
-                &model,
-                &mut ws,
-                &mut u,
-                &static_settings.newton,
-                &PseudoTransientSettings::default(),
-                at,
-            ) {
-                Ok(report) => {
-                    let z = vec![0.0; u.len()];
-                    model.commit(&crate::model::State {
-                        u: &u,
-                        v: &z,
-                        a: &z,
-                        time: 0.0,
-                        load_factor: 1.0,
-                        c_v: 0.0,
-                        c_a: 0.0,
-                    });
-                    Ok(AdheredSpatula {
-                        u0: u,
-                        initial_iterations: report.iterations,
-                        pseudo_transient: true,
-                        model,
-                    })
-                }
-                Err(e) => Err(Error::StepTooSmall {
-                    step,
-                    time,
-                    load_factor,
-                    dt,
-                    dt_min,
-                    residual,
-                    reason: format!(
-                        "{reason}; the pseudo-transient continuation from the same start failed \
-                         too: {e}"
-                    ),
-                }),
-            }
+        // substrate): the same static equations by pseudo-transient continuation.
+        Err(e) => {
+            let (u0, iterations) = equilibrium_after_stall(&mut model, &static_settings.newton, e)?;
+            Ok(AdheredSpatula {
+                u0,
+                initial_iterations: iterations,
+                pseudo_transient: true,
+                model,
+            })
         }
-        Err(e) => Err(e),
     }
 }
 

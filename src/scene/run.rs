@@ -298,64 +298,20 @@ fn stored_energies(model: &Model, s: &State) -> Energies {
     }
 }
 
-/// The start of a modal or dynamic analysis when its load steps stalled (`path` failed with
-/// [`Error::StepTooSmall`]): the equilibrium at load factor 1 by pseudo-transient continuation
-/// from `u = 0` ([`crate::solve::pseudo_transient`], with the equilibrium's Newton settings), as
-/// `cgcm::pulloff::adhered_equilibrium` does. A thin pad, a pad inclined to the substrate or a
-/// neck next to it zips onto the substrate in the first iterations, where Newton's clipped step
-/// stalls (a 2-cycle, then a singular tangent) while the continuation passes. Returns the
-/// displacements and the iterations, `None` if the load steps succeeded; any other failure, and
-/// a failure of the continuation too (named beside the first), is the error.
+/// The start of a modal or dynamic analysis: `None` if its load steps (`path`) succeeded, else
+/// the equilibrium by pseudo-transient continuation if they stalled
+/// ([`crate::solve::statics::equilibrium_after_stall`], as `cgcm::pulloff` does), with its
+/// iterations; any other failure is the error.
 fn equilibrium_fallback(
     model: &mut Model,
     settings: &StaticSettings,
     path: Result<()>,
 ) -> Result<Option<(Vec<f64>, usize)>> {
-    let Err(Error::StepTooSmall {
-        step,
-        time,
-        load_factor,
-        dt,
-        dt_min,
-        residual,
-        reason,
-    }) = path
-    else {
-        return path.map(|()| None);
-    };
-    let n = model.n_dofs();
-    let mut ws = Workspace::new(model)?;
-    let mut u = vec![0.0; n];
-    impose_static(model, &mut u, 1.0);
-    let at = StepInfo {
-        step: 1,
-        time: 0.0,
-        load_factor: 1.0,
-    };
-    match crate::solve::pseudo_transient(
-        model,
-        &mut ws,
-        &mut u,
-        &settings.newton,
-        &crate::solve::PseudoTransientSettings::default(),
-        at,
-    ) {
-        Ok(report) => {
-            let zero = vec![0.0; n];
-            model.commit(&state(&u, &zero, 0.0));
-            Ok(Some((u, report.iterations)))
+    match path {
+        Ok(()) => Ok(None),
+        Err(e) => {
+            crate::solve::statics::equilibrium_after_stall(model, &settings.newton, e).map(Some)
         }
-        Err(e) => Err(Error::StepTooSmall {
-            step,
-            time,
-            load_factor,
-            dt,
-            dt_min,
-            residual,
-            reason: format!(
-                "{reason}; the pseudo-transient continuation from the same start failed too: {e}"
-            ),
-        }),
     }
 }
 

@@ -141,6 +141,29 @@ fn norm_inf_masked(x: &[f64], mask: &[bool], want: bool) -> f64 {
         .fold(0.0f64, |m, (v, _)| m.max(v.abs()))
 }
 
+/// The Newton increment `ws.du = -K^-1 ws.r` with the tangent `k` (`None`: `ws.k`); returns its
+/// largest translation (rotation increments are in radians, not metres).
+fn increment(ws: &mut Workspace, k: Option<&[f64]>, at: StepInfo, iteration: usize) -> Result<f64> {
+    for (d, r) in ws.du.iter_mut().zip(&ws.r) {
+        *d = -r;
+    }
+    let k: &[f64] = k.unwrap_or(&ws.k);
+    ws.linear
+        .solve(k, &mut ws.du)
+        .map_err(|detail| Error::SingularTangent {
+            step: at.step,
+            time: at.time,
+            iteration,
+            detail,
+        })?;
+    Ok(ws
+        .du
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| i % crate::model::DOFS_PER_NODE != 2)
+        .fold(0.0f64, |m, (_, v)| m.max(v.abs())))
+}
+
 /// Solve `R(u) = 0` for the free dofs of `u` (constrained dofs already hold their values). On
 /// success `ws.r` holds the converged residual (reactions on constrained dofs) and `ws.v`, `ws.a`
 /// the rates.
@@ -199,24 +222,7 @@ pub fn newton(
                 iterations: it,
             });
         }
-        for (d, r) in ws.du.iter_mut().zip(&ws.r) {
-            *d = -r;
-        }
-        ws.linear
-            .solve(&ws.k, &mut ws.du)
-            .map_err(|detail| Error::SingularTangent {
-                step: at.step,
-                time: at.time,
-                iteration: it,
-                detail,
-            })?;
-        // Translations only: rotation increments are in radians, not metres.
-        let mut du_max = ws
-            .du
-            .iter()
-            .enumerate()
-            .filter(|(i, _)| i % crate::model::DOFS_PER_NODE != 2)
-            .fold(0.0f64, |m, (_, v)| m.max(v.abs()));
+        let mut du_max = increment(ws, None, at, it)?;
         if let Some(max) = settings.max_increment {
             if du_max > max {
                 let f = max / du_max;
@@ -396,23 +402,7 @@ pub fn pseudo_transient(
             for &(p, d) in &diag {
                 k_shift[p] += d / tau;
             }
-            for (d, r) in ws.du.iter_mut().zip(&ws.r) {
-                *d = -r;
-            }
-            ws.linear
-                .solve(&k_shift, &mut ws.du)
-                .map_err(|detail| Error::SingularTangent {
-                    step: at.step,
-                    time: at.time,
-                    iteration: it,
-                    detail,
-                })?;
-            let du_max = ws
-                .du
-                .iter()
-                .enumerate()
-                .filter(|(i, _)| i % crate::model::DOFS_PER_NODE != 2)
-                .fold(0.0f64, |m, (_, v)| m.max(v.abs()));
+            let du_max = increment(ws, Some(&k_shift), at, it)?;
             match newton.max_increment {
                 Some(max) if du_max > max && attempt < 60 => {
                     tau *= (0.5 * max / du_max).max(1e-3);

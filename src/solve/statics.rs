@@ -183,6 +183,76 @@ pub fn solve_static(
     Ok(path)
 }
 
+/// The equilibrium at load factor 1 when load stepping stalled: if `failure` is
+/// [`Error::StepTooSmall`], pseudo-transient continuation from `u = 0` (prescribed values at load
+/// factor 1) with the Newton settings `newton` ([`super::newton::pseudo_transient`]), the state
+/// committed; its displacements and iterations. A thin pad, a pad inclined to the substrate or
+/// curved away from it, or a neck next to it zips onto the substrate in the first iterations,
+/// where the clipped Newton step stalls (a 2-cycle, then a singular tangent at a local minimum
+/// of `|R| > 0`) and the continuation passes; the start of a pull-off (`crate::pulloff`) and of a
+/// scene's modal or dynamic run use it. Any other `failure` is returned as it is; a failure of
+/// the continuation too is named beside the first in its `reason`.
+pub fn equilibrium_after_stall(
+    model: &mut Model,
+    newton: &NewtonSettings,
+    failure: Error,
+) -> Result<(Vec<f64>, usize)> {
+    let (step, time, load_factor, dt, dt_min, residual, reason) = match failure {
+        Error::StepTooSmall {
+            step,
+            time,
+            load_factor,
+            dt,
+            dt_min,
+            residual,
+            reason,
+        } => (step, time, load_factor, dt, dt_min, residual, reason),
+        other => return Err(other),
+    };
+    let n = model.n_dofs();
+    let mut ws = Workspace::new(model)?;
+    let mut u = vec![0.0; n];
+    impose_static(model, &mut u, 1.0);
+    let at = StepInfo {
+        step: 1,
+        time: 0.0,
+        load_factor: 1.0,
+    };
+    match super::newton::pseudo_transient(
+        model,
+        &mut ws,
+        &mut u,
+        newton,
+        &super::newton::PseudoTransientSettings::default(),
+        at,
+    ) {
+        Ok(report) => {
+            let z = vec![0.0; n];
+            model.commit(&State {
+                u: &u,
+                v: &z,
+                a: &z,
+                time: 0.0,
+                load_factor: 1.0,
+                c_v: 0.0,
+                c_a: 0.0,
+            });
+            Ok((u, report.iterations))
+        }
+        Err(e) => Err(Error::StepTooSmall {
+            step,
+            time,
+            load_factor,
+            dt,
+            dt_min,
+            residual,
+            reason: format!(
+                "{reason}; the pseudo-transient continuation from the same start failed too: {e}"
+            ),
+        }),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::grown_increment;
