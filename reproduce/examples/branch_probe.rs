@@ -1,6 +1,6 @@
 //! Diagnosis: the figures' spatula at velocity V with the Zienkiewicz-Xie displacement tolerance
 //! TOL (0: the fixed-step default), printing P and the lowest gap every 5 nm of pull.
-//! `branch_probe V TOL [STEP_NM]`.
+//! `branch_probe V TOL [STEP_NM [MOMENT]]`, MOMENT 1: the consistent line-load moment.
 use cgcm::geometry::spatula::SpatulaGeometry;
 use cgcm::pulloff::{run_pulloff, PullOffSettings};
 
@@ -18,6 +18,9 @@ fn main() -> anyhow::Result<()> {
     }
     if let Some(step) = a.get(2) {
         s.max_displacement_step = step * 1e-9;
+    }
+    if a.get(3) == Some(&1.0) {
+        s.moment = cgcm::adhesion::MomentTreatment::Consistent;
     }
     let r = run_pulloff(&SpatulaGeometry::default(), &s, &mut |_| {})?;
     let mut next = 0.0;
