@@ -1,6 +1,7 @@
 //! Diagnosis: the figures' spatula at velocity V with the Zienkiewicz-Xie displacement tolerance
 //! TOL (0: the fixed-step default), printing P and the lowest gap every 5 nm of pull.
-//! `branch_probe V TOL [STEP_NM [MOMENT]]`, MOMENT 1: the consistent line-load moment.
+//! `branch_probe V TOL [STEP_NM [MOMENT [TIP_NM]]]`, MOMENT 1: the consistent line-load moment;
+//! TIP_NM: the pad's tip thickness instead of the identified one.
 use cgcm::geometry::spatula::SpatulaGeometry;
 use cgcm::pulloff::{run_pulloff, PullOffSettings};
 
@@ -22,7 +23,11 @@ fn main() -> anyhow::Result<()> {
     if a.get(3) == Some(&1.0) {
         s.moment = cgcm::adhesion::MomentTreatment::Consistent;
     }
-    let r = run_pulloff(&SpatulaGeometry::default(), &s, &mut |_| {})?;
+    let mut g = SpatulaGeometry::default();
+    if let Some(tip) = a.get(4) {
+        g.pad_thickness_tip = tip * 1e-9;
+    }
+    let r = run_pulloff(&g, &s, &mut |_| {})?;
     let mut next = 0.0;
     for x in &r.curve.samples {
         if x.u >= next {

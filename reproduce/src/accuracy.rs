@@ -1042,18 +1042,18 @@ const RECOMMENDATION_NOTE: &str = "
 **What this run shows** (the identified tape-neck spatula with its tapered pad; numbers from `runs.csv`):
 
 - **Two ways for the pad's thin tip to end the pull.** After the peel front reaches the tip, either
-  the tip lets go (jump-off at 192 nm at 0.1 m/s, 230 nm at 1 m/s) or its trailing edge is pressed
-  into the substrate's repulsion (lowest gap 0.21 nm, below the equilibrium gap 0.255 nm) and holds
-  while P rises again. At 0.1 m/s every fixed-step run releases (the `together` ladder converges to
-  P_max = 9.3202 nN, order 4.9), but all four Zienkiewicz-Xie runs hold to the end of the pull
-  (P = 16.51 nN at 250 nm, no jump-off; `reproduce/examples/branch_probe.rs 0.1 1e-11` prints the
-  curve). At 1 m/s the branch flips with the time resolution: steps of 0.5 and 0.25 nm
-  (generalized-alpha 0.9) release at 230 nm with P_max = 16.99-17.04 nN, while 0.125 nm steps,
-  rho_inf = 0.5 at 0.25 nm and every Zienkiewicz-Xie run hold until 244 nm with P_max = 18.13-18.21
-  nN; so the 1 m/s reference (the finest level, on the holding branch) is no error estimate for the
-  figures' runs (on the releasing one), and the rows marked not resolved above say so. Which branch the
-  continuum (and the paper's spatula) takes is not settled here; the figures use the fixed-step
-  default, and the difference, +7 % in P_max(1 m/s), is the size of this open question.
+  the tip lets go or its trailing edge is pressed into the substrate's repulsion (lowest gap
+  0.21 nm, below the equilibrium gap 0.255 nm) and holds while P rises again. **At 1 m/s the
+  converged solution holds**: fixed steps of 0.125 and 0.0625 nm give P_max = 18.1669 and 18.1705
+  nN with jump-off at 243.9 nm (and so do rho_inf = 0.5 at 0.25 nm, every Zienkiewicz-Xie run, the
+  consistent line-load moment, a uniform 7 nm pad and tips of 6 and 4 nm), while the figures' 0.5 nm
+  (and 0.25 nm, rho_inf = 0.9) steps let go early, at 230 nm with P_max = 16.99 nN: **the
+  figures' P_max(1 m/s) is 6.5 % low, a time-step error that changes the branch**, not resolved by
+  this study's ladder (its reference is on the holding branch, its default on the releasing one).
+  **At 0.1 m/s fixed steps converge on the release**: 0.5 ... 0.03125 nm all let go at 192.4-193.0
+  nm with P_max = 9.350 nN, but the Zienkiewicz-Xie runs hold to the end of the pull (P = 16.51 nN
+  at 250 nm): their step sequence, not their accuracy, picks the branch there.
+  `reproduce/examples/branch_probe.rs V TOL STEP MOMENT TIP` reproduces each of these runs.
 - **The pad mesh** (40 -> 80 pad elements) moves P_max(0.1 m/s) by 2.0 %, non-monotonically
   (9.350, 9.540, 9.321 nN at 40, 80, 160); the rest of the mesh, the quadrature and the step below
   0.5 nm move it by less than 0.02 %.

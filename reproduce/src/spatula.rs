@@ -281,8 +281,8 @@ fn accuracy_note(dir: &Path, s: &Fig3Summary) -> String {
                     format!("Richardson, estimated error {:.1e} %", 100.0 * est / p)
                 } else {
                     format!(
-                        "the finest run, not asymptotic: its own estimated error is {:.1} %, so \
-                         this is no error estimate",
+                        "the finest run, not Richardson: the ladder is not asymptotic, its last \
+                         levels differ by {:.1} %; see figures/accuracy for why",
                         100.0 * est / p
                     )
                 }
@@ -379,6 +379,9 @@ fn fig3_caption(s: &Fig3Summary) -> String {
          predicted P_max(1 m/s) = 12.5 nN (-26 %); the damping is the paper's own caveat (Sec. 5: \"the spatula pull-off\n\
          forces depend significantly on the considered damping\"), and `figures/identify` shows how the predictions\n\
          move with the chosen parameters and with the modal boundary conditions behind c_s.\n\
+         Not converged at 1 m/s: the figures' 0.5 nm step lets the pad's thin tip go early; refined steps (0.125,\n\
+         0.0625 nm) keep its trailing edge pressed into the repulsion until 243.9 nm and give P_max = 18.17 nN,\n\
+         +6.9 % over the target (measured in `figures/accuracy`, \"What this run shows\"; issue 12 is open on it).\n\
          Time integration: generalized-alpha with rho_inf = 0.9 (see `cgcm::pulloff`), not plain Newmark: the average\n\
          acceleration rule lets the stiff, overdamped shaft modes ring at the Nyquist frequency and pollutes P.\n\
          The earlier thick-neck spatula and the moment treatment are compared in `figures/spatula_variants`.\n",

@@ -13,9 +13,10 @@
 //! ## Two named variants
 //!
 //! - [`SpatulaGeometry::tape_neck`] (the default, the figures'): a thin, tape-like neck of the pad's
-//!   thickness joins a 100 nm shaft to a pad that widens 4.6 times from heel to tip. Its P(u) rises
-//!   until just before jump-off, as in the paper's Fig. 3a, because the pad peels like a tape whose
-//!   peel force follows its local width.
+//!   heel thickness joins a 100 nm shaft to a pad that widens 4.6 times and thins (by the identified
+//!   taper) from heel to tip. Its P(u) rises until just before jump-off, as in the paper's Fig. 3a,
+//!   because the pad peels like a tape whose peel force follows its local width; the thinner tip
+//!   makes the rate effect of the stiffness-proportional damping larger.
 //! - [`SpatulaGeometry::thick_neck`] (the earlier figures'): a neck tapering from the 88 nm shaft to
 //!   the 10 nm heel, 200 nm wide throughout. Its P(u) peaks when the heel starts to peel and falls to
 //!   a peeling plateau (`figures/spatula_variants` compares the two).
@@ -151,8 +152,8 @@ impl SpatulaGeometry {
         }
     }
 
-    /// The tape-neck spatula: a thin neck of the pad's thickness joins the shaft to a pad that
-    /// widens towards its tip. The values are those identified by `reproduce --bin identify`
+    /// The tape-neck spatula: a thin neck of the pad's heel thickness joins the shaft to a pad
+    /// that widens and thins towards its tip. The values are those identified by `reproduce --bin identify`
     /// (see the module docs for which were identified and which chosen).
     pub fn tape_neck() -> Self {
         SpatulaGeometry {
