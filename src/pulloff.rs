@@ -62,7 +62,10 @@ pub struct PullOffSettings {
     pub moment: MomentTreatment,
     /// Quadrature of the line load.
     pub quadrature: LineLoadQuadrature,
-    /// Largest pull displacement per time step [m] (sets dt_max = this / v).
+    /// Largest pull displacement per time step [m] (sets dt_max = this / v). Default 0.125 nm:
+    /// at 1 m/s coarser steps (0.5, 0.25 nm) let the tape-neck pad's thin tip go early, at 230
+    /// instead of 243.9 nm, with P_max 6.5 % low; 0.125 and 0.0625 nm agree to 0.02 %
+    /// (`figures/accuracy`).
     pub max_displacement_step: f64,
     /// Largest Newton increment of a translation [m] (trust region near the LJ wall).
     pub max_newton_increment: f64,
@@ -103,7 +106,7 @@ impl Default for PullOffSettings {
             law: HamakerLaw::PAPER,
             moment: MomentTreatment::Neglected,
             quadrature: LineLoadQuadrature::default(),
-            max_displacement_step: 0.5e-9,
+            max_displacement_step: 0.125e-9,
             max_newton_increment: 0.1e-9,
             dynamics: DynamicSettings {
                 // Generalized-alpha with rho_inf = 0.9 rather than Newmark's average acceleration:

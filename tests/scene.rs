@@ -926,19 +926,25 @@ fn a_disconnected_unsupported_segment_is_refused_naming_it() {
 #[test]
 fn inclined_and_curved_pad_scenes_start_by_pseudo_transient_continuation() {
     let text = std::fs::read_to_string(shipped_path("spatula.toml")).unwrap();
-    let (l, y_heel, y_tip) = (
-        1.0951591136307339e-07f64,
-        3.787001967435655e-09f64,
-        2.7804453561858212e-09f64,
-    );
-    // As the shipped file writes them.
-    let pad =
-        "points = [[0.0, 3.787001967435655e-09], [1.0951591136307339e-07, 2.7804453561858212e-09]]";
-    let tip = "point = [1.0951591136307339e-07, 2.7804453561858212e-09]";
-    assert!(
-        text.contains(pad) && text.contains(tip),
-        "the shipped scene's pad moved"
-    );
+    // The pad segment's points line (the only one starting at the heel, x = 0) and the tip probe.
+    let pad = text
+        .lines()
+        .find(|l| l.starts_with("points = [[0.0,"))
+        .expect("the shipped scene's pad segment");
+    let numbers: Vec<f64> = pad
+        .trim_start_matches("points = ")
+        .split(|c: char| c == '[' || c == ']' || c == ',')
+        .filter_map(|x| x.trim().parse().ok())
+        .collect();
+    let [_, y_heel, l, y_tip] = numbers[..] else {
+        panic!("the pad is not one straight chord: {pad}")
+    };
+    let tip = text
+        .lines()
+        .skip_while(|line| *line != "name = \"tip\"")
+        .nth(1)
+        .expect("the shipped scene's tip probe");
+    assert!(tip.starts_with("point = ["), "{tip}");
     let raise = 5e-9;
     let flat = |t: f64| y_heel + (y_tip - y_heel) * t;
     for (name, chords, curve) in [

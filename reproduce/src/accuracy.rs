@@ -1039,25 +1039,27 @@ pub fn recommendation(study: &Study) -> String {
 
 /// The judgment on top of the numbers (kept with the code that measured them).
 const RECOMMENDATION_NOTE: &str = "
-**What this run shows** (the identified tape-neck spatula with its tapered pad; numbers from `runs.csv`):
+**What this run shows** (the identified tape-neck spatula with its tapered pad, at the library's
+0.125 nm largest step; numbers from `runs.csv`):
 
-- **Two ways for the pad's thin tip to end the pull.** After the peel front reaches the tip, either
-  the tip lets go or its trailing edge is pressed into the substrate's repulsion (lowest gap
-  0.21 nm, below the equilibrium gap 0.255 nm) and holds while P rises again. **At 1 m/s the
-  converged solution holds**: fixed steps of 0.125 and 0.0625 nm give P_max = 18.1669 and 18.1705
-  nN with jump-off at 243.9 nm (and so do rho_inf = 0.5 at 0.25 nm, every Zienkiewicz-Xie run, the
-  consistent line-load moment, a uniform 7 nm pad and tips of 6 and 4 nm), while the figures' 0.5 nm
-  (and 0.25 nm, rho_inf = 0.9) steps let go early, at 230 nm with P_max = 16.99 nN: **the
-  figures' P_max(1 m/s) is 6.5 % low, a time-step error that changes the branch**, not resolved by
-  this study's ladder (its reference is on the holding branch, its default on the releasing one).
-  **At 0.1 m/s fixed steps converge on the release**: 0.5 ... 0.03125 nm all let go at 192.4-193.0
-  nm with P_max = 9.350 nN, but the Zienkiewicz-Xie runs hold to the end of the pull (P = 16.51 nN
-  at 250 nm): their step sequence, not their accuracy, picks the branch there.
-  `reproduce/examples/branch_probe.rs V TOL STEP MOMENT TIP` reproduces each of these runs.
-- **The pad mesh** (40 -> 80 pad elements) moves P_max(0.1 m/s) by 2.0 %, non-monotonically
-  (9.350, 9.540, 9.321 nN at 40, 80, 160); the rest of the mesh, the quadrature and the step below
-  0.5 nm move it by less than 0.02 %.
-- The 2-point adaptive rule is no longer studied: its run at 0.1 m/s had not finished after 35 min.
+- **Two ways for the pad's thin tip to end the pull, and the step decides at 1 m/s.** After the
+  peel front reaches the tip, either the tip lets go or its trailing edge is pressed into the
+  substrate's repulsion (lowest gap 0.21 nm, below the equilibrium gap 0.255 nm) and holds for
+  another ~15 nm of pull while P rises again. At 1 m/s steps of 0.125 nm and finer hold (the
+  `together` ladder 17.000, 17.020, 17.033 nN with jump-off at 244.5-244.7 nm; every
+  Zienkiewicz-Xie run 16.995-17.000 nN), while 0.25 nm and coarser steps with rho_inf = 0.9 let go
+  at 228-231 nm with P_max = 15.99-16.10 nN (6 % low; rho_inf = 0.5 at 0.25 nm still holds). This
+  is why the library's default step is 0.125 nm. At 0.1 m/s fixed steps from 0.125 to 0.5 nm
+  release at 193 nm (9.113-9.115 nN), but the four Zienkiewicz-Xie runs hold to the end of the pull
+  (P = 14.85 nN at 250 nm, no jump-off): there their step sequence, not their accuracy, picks the
+  other branch, so they are no error measure at 0.1 m/s.
+  `reproduce/examples/branch_probe.rs V TOL STEP MOMENT TIP` reproduces such runs.
+- **The pad mesh** sets the rest of the figures' error: 40 -> 80 pad elements moves P_max by
+  0.18 % (0.1 m/s) and 0.14 % (1 m/s); the shaft and the quadrature move it by less than 1e-4 %
+  (the per-knob table; the step family stops at the default, the `together` ladder refines it
+  further with the mesh).
+- The 2-point adaptive rule is no longer studied: its run at 0.1 m/s had not finished after 35 min
+  (at the earlier 0.5 nm default).
 
 What the earlier study showed (thick-neck spatula; numbers from its `runs.csv`, run in 446 s wall
 with 2 jobs, on the loaded machine):

@@ -76,8 +76,9 @@ pub fn law_settings() -> PiecewiseSettings {
     // and fewer, uniform decay intervals than the library default (which suits a peak at peel onset).
     // The peak knot goes where fig3's P_max is: before the last 2.5 r0 of the pull, whose final
     // snap rings (cgcm::pulloff::RELEASE_WINDOW_R0). Measured overall RMS / P_max
-    // (reproduce/examples/law_fit_probe.rs): 8/1 1.03 %, 8/2 0.89 %, 8/3 0.88 %, 12/3 0.86 %, 8/4
-    // rank deficient (too few decay samples at some velocity); 8/2 is taken.
+    // (reproduce/examples/law_fit_probe.rs): 6/2 1.12 %, 8/2 1.06 %, 8/3 1.03 %, 12/3 1.01 %, 16/2
+    // 1.03 %; with 1 decay interval the fit is rank deficient at some knot counts (too few decay
+    // samples at some velocity). 8/2 is taken (the finer ones gain less than 0.05 %).
     PiecewiseSettings {
         rise_intervals: 8,
         decay_intervals: 2,

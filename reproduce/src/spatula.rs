@@ -379,9 +379,9 @@ fn fig3_caption(s: &Fig3Summary) -> String {
          predicted P_max(1 m/s) = 12.5 nN (-26 %); the damping is the paper's own caveat (Sec. 5: \"the spatula pull-off\n\
          forces depend significantly on the considered damping\"), and `figures/identify` shows how the predictions\n\
          move with the chosen parameters and with the modal boundary conditions behind c_s.\n\
-         Not converged at 1 m/s: the figures' 0.5 nm step lets the pad's thin tip go early; refined steps (0.125,\n\
-         0.0625 nm) keep its trailing edge pressed into the repulsion until 243.9 nm and give P_max = 18.17 nN,\n\
-         +6.9 % over the target (measured in `figures/accuracy`, \"What this run shows\"; issue 12 is open on it).\n\
+         The largest step is 0.125 nm of pull: at 1 m/s steps of 0.5 and 0.25 nm let the pad's thin tip go early\n\
+         (its trailing edge otherwise stays pressed into the repulsion for another ~14 nm of pull), with P_max 6.5 %\n\
+         low on the earlier identification's geometry; 0.125 and 0.0625 nm agree (`figures/accuracy`).\n\
          Time integration: generalized-alpha with rho_inf = 0.9 (see `cgcm::pulloff`), not plain Newmark: the average\n\
          acceleration rule lets the stiff, overdamped shaft modes ring at the Nyquist frequency and pollutes P.\n\
          The earlier thick-neck spatula and the moment treatment are compared in `figures/spatula_variants`.\n",

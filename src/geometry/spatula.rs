@@ -220,10 +220,10 @@ pub const TAPE_PAD_WIDTH_RATIO: f64 = 4.6;
 
 /// The tape-neck spatula's identified values (`figures/identify/identified.json`).
 pub const TAPE_NECK: IdentifiedSpatula = IdentifiedSpatula {
-    thickness: 7.064585359292772e-09,
-    pad_length: 1.0951591136307339e-07,
-    width_scale: 1.2937920033540724,
-    pad_taper: 0.7150415601035082,
+    thickness: 7.920448457998842e-09,
+    pad_length: 1.1852465252430588e-07,
+    width_scale: 1.216258952501037,
+    pad_taper: 0.785662479595569,
 };
 
 /// The meshed spatula and the nodes a pull-off needs.
