@@ -933,7 +933,7 @@ fn inclined_and_curved_pad_scenes_start_by_pseudo_transient_continuation() {
         .expect("the shipped scene's pad segment");
     let numbers: Vec<f64> = pad
         .trim_start_matches("points = ")
-        .split(|c: char| c == '[' || c == ']' || c == ',')
+        .split(['[', ']', ','])
         .filter_map(|x| x.trim().parse().ok())
         .collect();
     let [_, y_heel, l, y_tip] = numbers[..] else {
