@@ -1,7 +1,7 @@
 //! Regenerate every figure: runs each figure command of this crate in turn, as
 //! `cargo run --release -p reproduce --bin NAME` (so each is built and up to date). The
-//! work-precision study (`accuracy`, ~5 min for its spatula part) and the geometry identification
-//! (`identify`, ~3 min, whose result the library's `TAPE_NECK` holds) are not part of it: run them
+//! work-precision study (`accuracy`, ~8 min for its spatula part) and the geometry identification
+//! (`identify`, ~8 min, whose result the library's `TAPE_NECK` holds) are not part of it: run them
 //! on their own.
 use std::process::Command;
 
