@@ -4,9 +4,10 @@
 //! substrate ([`adhered_equilibrium`]: Newton from the reference state, and where Newton stalls,
 //! as it does for thin pads and for pads that start inclined or curved and must zip down,
 //! pseudo-transient continuation to the same static equations,
-//! [`crate::solve::statics::equilibrium_after_stall`]); its shaft end is then moved vertically with the velocity ramp of paper Sec. 5
-//! (`T_ramp = 10 nm / v`, see [`crate::model::Motion::VelocityRamp`]) while its rotation and
-//! horizontal displacement stay fixed. The pull-off force `P` is the vertical reaction at the shaft
+//! [`crate::solve::statics::equilibrium_after_stall`]); its shaft end is then moved vertically
+//! with the velocity ramp of paper Sec. 5 (`T_ramp = 10 nm / v`, see
+//! [`crate::model::Motion::VelocityRamp`]) while its rotation and horizontal displacement stay
+//! fixed. The pull-off force `P` is the vertical reaction at the shaft
 //! end. Damping is stiffness-proportional Rayleigh damping, `c_m = 0` and `c_s = 2 zeta / omega_1`
 //! with `zeta = 5 %` of the first mode from a modal analysis (paper Sec. 5). The run continues past
 //! jump-off to the end displacement (Fig. 3a shows the curve to 250 nm).
@@ -495,28 +496,26 @@ pub fn adhered_equilibrium(
     };
     static_settings.newton.max_increment = Some(settings.max_newton_increment);
     static_settings.newton.max_iterations = 100;
-    match solve_static(&mut model, None, &static_settings) {
-        Ok(equilibrium) => {
-            let last = equilibrium.last();
-            Ok(AdheredSpatula {
-                u0: last.u.clone(),
-                initial_iterations: last.newton.iterations,
-                pseudo_transient: false,
-                model,
-            })
-        }
-        // Newton stalled at the start (a thin pad or a neck near the heel zipping onto the
-        // substrate): the same static equations by pseudo-transient continuation.
-        Err(e) => {
-            let (u0, iterations) = equilibrium_after_stall(&mut model, &static_settings.newton, e)?;
-            Ok(AdheredSpatula {
-                u0,
-                initial_iterations: iterations,
-                pseudo_transient: true,
-                model,
-            })
-        }
-    }
+    let (u0, initial_iterations, pseudo_transient) =
+        match solve_static(&mut model, None, &static_settings) {
+            Ok(equilibrium) => {
+                let last = equilibrium.last();
+                (last.u.clone(), last.newton.iterations, false)
+            }
+            // Newton stalled at the start (a thin pad or a neck near the heel zipping onto the
+            // substrate): the same static equations by pseudo-transient continuation.
+            Err(e) => {
+                let (u, iterations) =
+                    equilibrium_after_stall(&mut model, &static_settings.newton, e)?;
+                (u, iterations, true)
+            }
+        };
+    Ok(AdheredSpatula {
+        model,
+        u0,
+        initial_iterations,
+        pseudo_transient,
+    })
 }
 
 /// First angular frequency of the spatula under the modal boundary conditions of `settings`

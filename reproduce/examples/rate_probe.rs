@@ -2,11 +2,10 @@
 //! P_max(1 m/s) / P_max(0.01 m/s), with omega_1 held at its target by the tape thickness.
 //!
 //! `cargo run --release -p reproduce --example rate_probe -- KNOB VALUE [KNOB VALUE ...]`
-//! where KNOB is one of taper (pad tip / heel thickness), angle [deg], neck [nm], L [nm], s,
-//! shaft_t [nm], shaft_l [nm]; prints h, omega_1, u_jump, P_max at 0.01, 0.1, 1 m/s and the ratio.
-use cgcm::geometry::spatula::{SpatulaGeometry, TAPE_NECK, TAPE_PAD_WIDTH_HEEL};
-use cgcm::pulloff::first_frequency_with;
-use reproduce::identify::{evaluate, settings, OMEGA1_TARGET};
+//! where KNOB is one of taper (pad tip / heel thickness, default 1: a uniform pad), angle [deg],
+//! neck [nm], L [nm], s, shaft_t [nm], shaft_l [nm]; prints h, omega_1, u_jump, P_max at 0.01, 0.1, 1 m/s and the ratio.
+use cgcm::geometry::spatula::{SpatulaGeometry, TAPE_NECK};
+use reproduce::identify::{evaluate, thickness_for};
 
 fn main() -> anyhow::Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -26,28 +25,11 @@ fn main() -> anyhow::Result<()> {
             k => anyhow::bail!("unknown knob {k}"),
         }
     }
-    let _ = TAPE_PAD_WIDTH_HEEL;
-    let build = |h: f64| {
-        let mut g = g0.with_tape(cgcm::geometry::spatula::IdentifiedSpatula { thickness: h, ..p });
-        g.pad_thickness_tip = taper * h;
-        g
-    };
-    let s = settings(0.1);
-    let f = |h: f64| -> anyhow::Result<f64> {
-        Ok(first_frequency_with(&build(h), &s)? / OMEGA1_TARGET - 1.0)
-    };
-    let (mut h0, mut h1) = (p.thickness, 1.05 * p.thickness);
-    let (mut f0, mut f1) = (f(h0)?, f(h1)?);
-    for _ in 0..30 {
-        if f1.abs() < 1e-6 {
-            break;
-        }
-        let h2 = (h1 - f1 * (h1 - h0) / (f1 - f0)).clamp(0.5 * h1, 2.0 * h1);
-        (h0, f0) = (h1, f1);
-        h1 = h2;
-        f1 = f(h1)?;
-    }
-    let feat = evaluate(&build(h1))?;
+    p.pad_taper = taper;
+    // omega_1 held at its target by the tape thickness, as the identification does.
+    p.thickness = thickness_for(&g0, p)?;
+    let h1 = p.thickness;
+    let feat = evaluate(&g0.with_tape(p))?;
     println!(
         "{:?} h {:.3} nm omega1 {:.4e} u_jump {:.1}/{:.1}/{:.1} nm P_max {:.3}/{:.3}/{:.3} nN ratio {:.3} shape {:.3}",
         args,

@@ -56,6 +56,13 @@ pub const U_JUMP_TARGET: f64 = 193e-9;
 pub const P_MAX_SLOW_TARGET: f64 = 8e-9;
 /// Paper Sec. 5: the upper end of the range, the target at 1 m/s [N].
 pub const P_MAX_FAST_TARGET: f64 = 17e-9;
+/// Tolerances of the targets in the objective (module docs): omega_1 relative, u_jump [m],
+/// P_max [N].
+pub const TOL_OMEGA1: f64 = 0.0025;
+/// See [`TOL_OMEGA1`].
+pub const TOL_U_JUMP: f64 = 0.5e-9;
+/// See [`TOL_OMEGA1`].
+pub const TOL_P_MAX: f64 = 0.1e-9;
 /// The shape rule (a prediction): P_max at u >= this fraction of u_jump.
 pub const SHAPE_FRACTION: f64 = 0.85;
 /// The velocities the study runs [m/s].
@@ -78,16 +85,16 @@ impl Features {
     /// Residuals of the targets, each divided by its tolerance (module docs).
     pub fn residuals(&self) -> [f64; 4] {
         let uj = if self.u_jump[1].is_finite() {
-            (self.u_jump[1] - U_JUMP_TARGET) / 0.5e-9
+            (self.u_jump[1] - U_JUMP_TARGET) / TOL_U_JUMP
         } else {
             // never detached: as far off as 300 nm
             200.0
         };
         [
-            (self.omega1 / OMEGA1_TARGET - 1.0) / 0.0025,
+            (self.omega1 / OMEGA1_TARGET - 1.0) / TOL_OMEGA1,
             uj,
-            (self.p_max[0] - P_MAX_SLOW_TARGET) / 0.1e-9,
-            (self.p_max[2] - P_MAX_FAST_TARGET) / 0.1e-9,
+            (self.p_max[0] - P_MAX_SLOW_TARGET) / TOL_P_MAX,
+            (self.p_max[2] - P_MAX_FAST_TARGET) / TOL_P_MAX,
         ]
     }
 
@@ -169,6 +176,17 @@ pub fn to_x(p: &IdentifiedSpatula) -> Vec<f64> {
     vec![p.pad_length / 100e-9, p.width_scale, p.pad_taper]
 }
 
+/// The parameters at normalised coordinates `x` ([`to_x`]'s inverse) with the tape thickness
+/// `thickness`.
+pub fn from_x(x: &[f64], thickness: f64) -> IdentifiedSpatula {
+    IdentifiedSpatula {
+        thickness,
+        pad_length: x[0] * 100e-9,
+        width_scale: x[1],
+        pad_taper: x[2],
+    }
+}
+
 /// The tape thickness h that gives `base` with pad length, width scale and taper of `p` the target
 /// omega_1 (pad free): a secant iteration from `p.thickness` (omega_1 ~ h for the neck and pad
 /// flapping mode), to a relative frequency error of 1e-7.
@@ -223,13 +241,7 @@ pub struct Problem {
 impl Problem {
     /// The parameters at normalised coordinates `x`, the thickness solved from omega_1.
     pub fn params(&self, x: &[f64]) -> anyhow::Result<IdentifiedSpatula> {
-        let start = *self.last_thickness.lock().expect("lock");
-        let mut p = IdentifiedSpatula {
-            thickness: start,
-            pad_length: x[0] * 100e-9,
-            width_scale: x[1],
-            pad_taper: x[2],
-        };
+        let mut p = from_x(x, *self.last_thickness.lock().expect("lock"));
         p.thickness = thickness_for(&self.base, p)?;
         *self.last_thickness.lock().expect("lock") = p.thickness;
         Ok(p)
@@ -241,12 +253,7 @@ impl argmin::core::CostFunction for Problem {
     type Output = f64;
     fn cost(&self, x: &Vec<f64>) -> Result<f64, argmin::core::Error> {
         let valid = x[0] > 0.2 && x[1] > 0.05 && x[2] > 0.1 && x[2] <= 2.0;
-        let guess = IdentifiedSpatula {
-            thickness: *self.last_thickness.lock().expect("lock"),
-            pad_length: x[0] * 100e-9,
-            width_scale: x[1],
-            pad_taper: x[2],
-        };
+        let guess = from_x(x, *self.last_thickness.lock().expect("lock"));
         let params = if valid { self.params(x).ok() } else { None };
         let features = params.and_then(|p| evaluate(&self.base.with_tape(p)).ok());
         let params = params.unwrap_or(guess);
@@ -773,7 +780,12 @@ fn caption(r: &StudyResults) -> String {
     ));
     // How far along the weakest direction the parameters may move while the targets move by
     // less than their tolerances (relative: omega_1 0.25 %, u_jump 0.5 nm, P_max 0.1 nN).
-    let tol = [0.0025, 0.5 / 193.0, 0.1 / 8.0, 0.1 / 17.0];
+    let tol = [
+        TOL_OMEGA1,
+        TOL_U_JUMP / U_JUMP_TARGET,
+        TOL_P_MAX / P_MAX_SLOW_TARGET,
+        TOL_P_MAX / P_MAX_FAST_TARGET,
+    ];
     let dt: Vec<f64> = (0..TARGET_COLUMNS.len())
         .map(|t| {
             (0..N_ID)

@@ -229,13 +229,5 @@ pub fn relax(
 
 /// The state at displacements `u` (statics), for evaluating effects after a path.
 pub fn static_state<'a>(u: &'a [f64], zeros: &'a [f64]) -> State<'a> {
-    State {
-        u,
-        v: zeros,
-        a: zeros,
-        time: 0.0,
-        load_factor: 1.0,
-        c_v: 0.0,
-        c_a: 0.0,
-    }
+    State::at_rest(u, zeros, 1.0)
 }

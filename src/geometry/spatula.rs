@@ -153,8 +153,8 @@ impl SpatulaGeometry {
     }
 
     /// The tape-neck spatula: a thin neck of the pad's heel thickness joins the shaft to a pad
-    /// that widens and thins towards its tip. The values are those identified by `reproduce --bin identify`
-    /// (see the module docs for which were identified and which chosen).
+    /// that widens and thins towards its tip. The values are those identified by
+    /// `reproduce --bin identify` (see the module docs for which were identified and which chosen).
     pub fn tape_neck() -> Self {
         SpatulaGeometry {
             pad_length: TAPE_NECK.pad_length,
@@ -218,7 +218,8 @@ pub const TAPE_PAD_WIDTH_HEEL: f64 = 50e-9;
 /// `figures/identify`).
 pub const TAPE_PAD_WIDTH_RATIO: f64 = 4.6;
 
-/// The tape-neck spatula's identified values (`figures/identify/identified.json`).
+/// The tape-neck spatula's identified values (`figures/identify/results.json`, its `identified`
+/// entry; a test holds the two equal).
 pub const TAPE_NECK: IdentifiedSpatula = IdentifiedSpatula {
     thickness: 7.920448457998842e-09,
     pad_length: 1.1852465252430588e-07,

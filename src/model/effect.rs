@@ -48,6 +48,22 @@ pub struct State<'a> {
     pub c_a: f64,
 }
 
+impl<'a> State<'a> {
+    /// A static state: displacements `u` at load factor `load_factor`, at rest (`zeros`, as long
+    /// as `u`, for the velocities and accelerations), time 0.
+    pub fn at_rest(u: &'a [f64], zeros: &'a [f64], load_factor: f64) -> Self {
+        State {
+            u,
+            v: zeros,
+            a: zeros,
+            time: 0.0,
+            load_factor,
+            c_v: 0.0,
+            c_a: 0.0,
+        }
+    }
+}
+
 /// One physical contribution to the discrete equations (elastic rod, inertia, damping, adhesion,
 /// tip law, dead load, ...). Assembly and solvers only ever see this trait.
 pub trait Effect: Send + Sync + std::fmt::Debug {

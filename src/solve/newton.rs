@@ -134,6 +134,20 @@ pub struct StepInfo {
     pub load_factor: f64,
 }
 
+impl StepInfo {
+    /// The error of a solve at this step that did not reach `tolerance` in `iterations`.
+    fn diverged(&self, residual: f64, tolerance: f64, iterations: usize) -> Error {
+        Error::NewtonDiverged {
+            step: self.step,
+            time: self.time,
+            load_factor: self.load_factor,
+            residual,
+            tolerance,
+            iterations,
+        }
+    }
+}
+
 fn norm_inf_masked(x: &[f64], mask: &[bool], want: bool) -> f64 {
     x.iter()
         .zip(mask)
@@ -213,14 +227,7 @@ pub fn newton(
             return Ok(report);
         }
         if it == settings.max_iterations {
-            return Err(Error::NewtonDiverged {
-                step: at.step,
-                time: at.time,
-                load_factor: at.load_factor,
-                residual: r_free,
-                tolerance: tol,
-                iterations: it,
-            });
+            return Err(at.diverged(r_free, tol, it));
         }
         let mut du_max = increment(ws, None, at, it)?;
         if let Some(max) = settings.max_increment {
@@ -297,16 +304,16 @@ pub struct PseudoTransientReport {
 /// solves `(K + D / tau) du = -R` with `D` the diagonal of the elastic reference tangent (so that
 /// translations and rotations are shifted in their own units), and the pseudo-time step grows by
 /// switched evolution relaxation, `tau_(k+1) = tau_k ||R_(k-1)|| / ||R_k||`, at least doubled
-/// while the residual falls (at most 10x per iteration, at least `tau_k / 4`), up to `tau_max`. For small `tau` the iteration follows the
-/// relaxation flow `D du/dtau = -R(u)` towards a stable equilibrium, through the region where the
-/// tangent is singular or indefinite (a thin pad or a neck zipping onto the substrate), instead
-/// of stopping at a local minimum of `||R||` as a trust-region Newton iteration may; as `tau`
-/// grows it becomes Newton's method and converges quadratically. No mass, damping or physical
-/// time is involved: the result is a static equilibrium to the Newton tolerance of `newton`
-/// (`rel_tol` of the force scale at the start). The trust region `max_increment` bounds every
-/// increment by shortening the pseudo-time step (never by clipping the increment), and a state
-/// the model refuses (a section inside the substrate) is retried from the last one with
-/// `tau / 4`.
+/// while the residual falls (at most 10x per iteration, at least `tau_k / 4`), up to `tau_max`.
+/// For small `tau` the iteration follows the relaxation flow `D du/dtau = -R(u)` towards a stable
+/// equilibrium, through the region where the tangent is singular or indefinite (a thin pad or a
+/// neck zipping onto the substrate), instead of stopping at a local minimum of `||R||` as a
+/// trust-region Newton iteration may; as `tau` grows it becomes Newton's method and converges
+/// quadratically. No mass, damping or physical time is involved: the result is a static equilibrium
+/// to the Newton tolerance of `newton` (`rel_tol` of the force scale at the start). The trust
+/// region `max_increment` bounds every increment by shortening the pseudo-time step (never by
+/// clipping the increment), and a state the model refuses (a section inside the substrate) is
+/// retried from the last one with `tau / 4`.
 pub fn pseudo_transient(
     model: &Model,
     ws: &mut Workspace,
@@ -315,8 +322,8 @@ pub fn pseudo_transient(
     settings: &PseudoTransientSettings,
     at: StepInfo,
 ) -> Result<PseudoTransientReport> {
-    let mask = model.constrained_mask().to_vec();
-    let pattern = model.pattern().clone();
+    let mask = model.constrained_mask();
+    let pattern = model.pattern();
     let k_el = model.elastic_reference_tangent()?;
     let diag: Vec<(usize, f64)> = (0..model.n_dofs())
         .filter(|&i| !mask[i])
@@ -335,15 +342,7 @@ pub fn pseudo_transient(
     let mut r_prev = f64::NAN;
     let zero = vec![0.0; model.n_dofs()];
     for it in 0..=settings.max_iterations {
-        let s = State {
-            u,
-            v: &zero,
-            a: &zero,
-            time: at.time,
-            load_factor: at.load_factor,
-            c_v: 0.0,
-            c_a: 0.0,
-        };
+        let s = State::at_rest(u, &zero, at.load_factor);
         if let Err(e) = model.assemble(&s, &mut ws.r, Some(&mut ws.k)) {
             // The last increment put the model where it refuses to be: back, and a shorter
             // pseudo-time step (the first state is the caller's and must assemble).
@@ -355,7 +354,7 @@ pub fn pseudo_transient(
             report.refused += 1;
             continue;
         }
-        let r_free = norm_inf_masked(&ws.r, &mask, false);
+        let r_free = norm_inf_masked(&ws.r, mask, false);
         if !r_free.is_finite() {
             return Err(Error::NonFinite {
                 what: "residual".into(),
@@ -365,7 +364,7 @@ pub fn pseudo_transient(
             });
         }
         force_scale = force_scale
-            .max(norm_inf_masked(&ws.r, &mask, true))
+            .max(norm_inf_masked(&ws.r, mask, true))
             .max(if it == 0 { r_free } else { 0.0 })
             .max(newton.force_floor);
         report.residual = r_free;
@@ -375,14 +374,7 @@ pub fn pseudo_transient(
             return Ok(report);
         }
         if it == settings.max_iterations {
-            return Err(Error::NewtonDiverged {
-                step: at.step,
-                time: at.time,
-                load_factor: at.load_factor,
-                residual: r_free,
-                tolerance: tol,
-                iterations: it,
-            });
+            return Err(at.diverged(r_free, tol, it));
         }
         if r_prev.is_finite() {
             let ratio = r_prev / r_free;

@@ -133,16 +133,7 @@ pub fn solve_static(
                 lambda = target;
                 u = trial;
                 let z = vec![0.0; n];
-                let s = State {
-                    u: &u,
-                    v: &z,
-                    a: &z,
-                    time: 0.0,
-                    load_factor: lambda,
-                    c_v: 0.0,
-                    c_a: 0.0,
-                };
-                model.commit(&s);
+                model.commit(&State::at_rest(&u, &z, lambda));
                 let iterations = report.iterations;
                 path.steps.push(StaticStep {
                     load_factor: lambda,
@@ -195,20 +186,11 @@ pub fn solve_static(
 pub fn equilibrium_after_stall(
     model: &mut Model,
     newton: &NewtonSettings,
-    failure: Error,
+    mut failure: Error,
 ) -> Result<(Vec<f64>, usize)> {
-    let (step, time, load_factor, dt, dt_min, residual, reason) = match failure {
-        Error::StepTooSmall {
-            step,
-            time,
-            load_factor,
-            dt,
-            dt_min,
-            residual,
-            reason,
-        } => (step, time, load_factor, dt, dt_min, residual, reason),
-        other => return Err(other),
-    };
+    if !matches!(failure, Error::StepTooSmall { .. }) {
+        return Err(failure);
+    }
     let n = model.n_dofs();
     let mut ws = Workspace::new(model)?;
     let mut u = vec![0.0; n];
@@ -218,38 +200,21 @@ pub fn equilibrium_after_stall(
         time: 0.0,
         load_factor: 1.0,
     };
-    match super::newton::pseudo_transient(
-        model,
-        &mut ws,
-        &mut u,
-        newton,
-        &super::newton::PseudoTransientSettings::default(),
-        at,
-    ) {
+    let settings = super::newton::PseudoTransientSettings::default();
+    match super::newton::pseudo_transient(model, &mut ws, &mut u, newton, &settings, at) {
         Ok(report) => {
             let z = vec![0.0; n];
-            model.commit(&State {
-                u: &u,
-                v: &z,
-                a: &z,
-                time: 0.0,
-                load_factor: 1.0,
-                c_v: 0.0,
-                c_a: 0.0,
-            });
+            model.commit(&State::at_rest(&u, &z, 1.0));
             Ok((u, report.iterations))
         }
-        Err(e) => Err(Error::StepTooSmall {
-            step,
-            time,
-            load_factor,
-            dt,
-            dt_min,
-            residual,
-            reason: format!(
-                "{reason}; the pseudo-transient continuation from the same start failed too: {e}"
-            ),
-        }),
+        Err(e) => {
+            if let Error::StepTooSmall { reason, .. } = &mut failure {
+                reason.push_str(&format!(
+                    "; the pseudo-transient continuation from the same start failed too: {e}"
+                ));
+            }
+            Err(failure)
+        }
     }
 }
 

@@ -38,9 +38,9 @@
 //! # The peak displacement
 //! `u_p,k` is where the data curve, smoothed by the three-point filter `(1/4, 1/2, 1/4)`, is
 //! largest (among the samples up to `u_J - release_window`, so that a ringing final snap is not
-//! taken for the peak). The filter removes an odd-even (two-step) oscillation that the fastest spatula runs
-//! carry in their reaction force (an unresolved stiff mode of the trapezoidal rule), which would
-//! otherwise put the peak on a single spike; it only locates the knot, the fit uses the raw data.
+//! taken for the peak). The filter removes an odd-even (two-step) oscillation that the fastest
+//! spatula runs carry in their reaction force (an unresolved stiff mode of the trapezoidal rule),
+//! which would otherwise put the peak on a single spike; it only locates the knot, the fit uses the raw data.
 
 use super::{solve_least_squares, FitReport, PullOffCurve, SpatulaLaw};
 use crate::{Error, Result};
