@@ -284,17 +284,19 @@ fn modal_prints_frequencies() {
 }
 
 // Goal: the user-facing spatula pull-off (paper Fig. 2-3) through the CLI: a progress-reporting
-// dynamic run writing the probe history, VTK frames with a .pvd series and a summary, that is the
-// library's spatula (cgcm::pulloff) with the same damping, step for step.
+// dynamic run writing the probe history, VTK frames with a .pvd series and a summary, that is
+// figures/fig3's 0.1 m/s run, step for step.
 // Setup: reproduce/scenes/spatula.toml (SpatulaGeometry::default() written out as segments,
-// v = 0.1 m/s to 250 nm, damping 5 % of the first mode of the structure without adhesion).
-// Reference: cgcm::pulloff::run_pulloff on SpatulaGeometry::default() with the default settings
-// (figures/fig3's model), its steps landed on the scene's 50 output times (the scene lands on its
-// frames, the figure on the Fig. 2 displacements; nothing else differs). Tolerance: 1e-9 of P_max
-// on the reaction at every common time (the same arithmetic; the binary and this test may be built
-// at different optimisation levels), and the same c_s to 1e-12.
+// v = 0.1 m/s to 250 nm, damping 5 % of the first mode of the structure without adhesion, frames at
+// the Fig. 2 displacements where fig3 lands its steps too).
+// Reference: the committed figure, figures/fig3/curves.csv (rows v = 0.1: time, P) and
+// figures/fig3/summary.json (c_s), written by `reproduce --bin fig3` with cgcm::pulloff; the
+// fig3 snapshot tests hold that those files are what the library computes. Tolerance: the same
+// step times (to 1e-12 of the end time: printed shortest round-trip, so in fact exact) and 1e-9 of
+// P_max on the reaction at every step (the same arithmetic; the binary and the figure may be built
+// at different optimisation levels), and c_s to 1e-12.
 #[test]
-fn spatula_scene_runs_and_matches_the_library_pulloff() {
+fn spatula_scene_runs_and_reproduces_fig3() {
     let dir = tempfile::tempdir().unwrap();
     let out = cgcm_out(
         "run",
@@ -306,59 +308,63 @@ fn spatula_scene_runs_and_matches_the_library_pulloff() {
     for f in ["probes.csv", "summary.json", "frames.pvd", "nodes.csv"] {
         assert!(dir.path().join(f).exists(), "{f} missing");
     }
-    let probes = std::fs::read_to_string(dir.path().join("probes.csv")).unwrap();
-    let mut lines = probes.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let col = header.iter().position(|h| *h == "pull.R_y").unwrap();
-    let tcol = header.iter().position(|h| *h == "time").unwrap();
-    let rows: Vec<(f64, f64)> = lines
-        .map(|l| {
-            let v: Vec<&str> = l.split(',').collect();
-            (
-                v[tcol].parse::<f64>().unwrap(),
-                v[col].parse::<f64>().unwrap(),
-            )
-        })
-        .collect();
+    let columns = |path: &std::path::Path, keep: &dyn Fn(&[&str]) -> bool, names: [&str; 2]| {
+        let body = std::fs::read_to_string(path).unwrap();
+        let mut lines = body.lines();
+        let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+        let at = names.map(|n| header.iter().position(|h| *h == n).unwrap());
+        lines
+            .map(|l| l.split(',').collect::<Vec<&str>>())
+            .filter(|v| keep(v))
+            .map(|v| {
+                (
+                    v[at[0]].parse::<f64>().unwrap(),
+                    v[at[1]].parse::<f64>().unwrap(),
+                )
+            })
+            .collect::<Vec<(f64, f64)>>()
+    };
+    let rows = columns(
+        &dir.path().join("probes.csv"),
+        &|_| true,
+        ["time", "pull.R_y"],
+    );
+    let fig3 = format!("{}/figures/fig3", env!("CARGO_MANIFEST_DIR"));
+    let figure = columns(
+        &std::path::Path::new(&fig3).join("curves.csv"),
+        &|v| v[0].parse::<f64>().unwrap() == 0.1,
+        ["t_s", "p_n"],
+    );
     let p_max = rows.iter().map(|r| r.1).fold(f64::NEG_INFINITY, f64::max);
-    let base = cgcm::pulloff::PullOffSettings::default();
-    let motion = base.motion();
-    let t_end = motion.time_of_displacement(base.end_displacement).unwrap();
-    let snapshots: Vec<f64> = (1..=50)
-        .map(|k| motion.at_time(t_end * k as f64 / 50.0).0)
-        .collect();
-    let lib = cgcm::pulloff::run_pulloff(
-        &cgcm::geometry::spatula::SpatulaGeometry::default(),
-        &cgcm::pulloff::PullOffSettings { snapshots, ..base },
-        &mut |_| {},
-    )
-    .unwrap();
+    let fig_summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(format!("{fig3}/summary.json")).unwrap()).unwrap();
     let summary: serde_json::Value =
         serde_json::from_slice(&std::fs::read(dir.path().join("summary.json")).unwrap()).unwrap();
     let c_s = summary["damping"]["c_s_s"].as_f64().unwrap_or(f64::NAN);
+    let c_s_fig = fig_summary["c_s_s"].as_f64().unwrap();
     assert!(
-        (c_s / lib.c_s - 1.0).abs() < 1e-12,
-        "scene c_s {c_s:e} vs library {:e}",
-        lib.c_s
+        (c_s / c_s_fig - 1.0).abs() < 1e-12,
+        "scene c_s {c_s:e} vs fig3 {c_s_fig:e}"
     );
+    assert_eq!(rows.len(), figure.len(), "steps: scene vs fig3 at 0.1 m/s");
+    let t_end = figure.last().unwrap().0;
     let mut worst: f64 = 0.0;
-    let mut common = 0;
-    for s in &lib.curve.samples {
-        if let Some(r) = rows.iter().find(|r| (r.0 - s.time).abs() <= 1e-12 * t_end) {
-            worst = worst.max((r.1 - s.p).abs());
-            common += 1;
-        }
+    for (r, f) in rows.iter().zip(&figure) {
+        assert!(
+            (r.0 - f.0).abs() <= 1e-12 * t_end,
+            "step times {:e} vs {:e}",
+            r.0,
+            f.0
+        );
+        worst = worst.max((r.1 - f.1).abs());
     }
-    assert!(common > 100, "only {common} common times");
     assert!(
-        worst < 1e-9 * lib.analysis.p_max,
-        "scene vs library reaction: worst difference {worst:e} N over {common} common times (P_max {:e})",
-        lib.analysis.p_max
+        worst < 1e-9 * p_max,
+        "scene vs fig3 reaction: worst difference {worst:e} N over {} steps (P_max {p_max:e})",
+        rows.len()
     );
     // The summary and the terminal report the peak of the pull's reaction, P_max, where it is
     // and why the run ended; the peak is well before the end (the pad jumped off).
-    let summary: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(dir.path().join("summary.json")).unwrap()).unwrap();
     let peak = &summary["peak_reactions"]["pull.R_y"];
     let value = peak["value"].as_f64().unwrap();
     assert!(
@@ -375,20 +381,25 @@ fn spatula_scene_runs_and_matches_the_library_pulloff() {
     assert!(!text(&out.stderr).contains("still rising"));
 }
 
+/// The shipped spatula scene's frames: the paper's Fig. 2 displacements.
+const FIG2_FRAMES: &str = "output_displacements = [75e-9, 152e-9, 191e-9, 195e-9, 250e-9]";
+
 /// Goal: a pull-off that ends before its force peaks says so: the summary's peak is marked
 /// `at_last_step` and the terminal warns that the true peak may lie beyond the end.
-/// Setup: the spatula scene ended at 50 nm of pull (its force peaks near 126 nm).
+/// Setup: the spatula scene ended at 50 nm of pull (its force peaks near 190 nm), 5 frames.
 /// Reference: the monotonic rise of P(u) before the peak (figures/fig3). Tolerance: exact.
 #[test]
 fn pulloff_cut_off_before_its_peak_warns() {
     let text_in = std::fs::read_to_string(shipped_path("spatula.toml")).unwrap();
     let old = "end_displacement = { probe = \"top\", value = 250e-9 }";
-    assert!(text_in.contains(old));
+    assert!(text_in.contains(old) && text_in.contains(FIG2_FRAMES));
     let scenes = tempfile::tempdir().unwrap();
     let scene = scenes.path().join("short.toml");
     std::fs::write(
         &scene,
-        text_in.replace(old, "end_displacement = { probe = \"top\", value = 50e-9 }"),
+        text_in
+            .replace(old, "end_displacement = { probe = \"top\", value = 50e-9 }")
+            .replace(FIG2_FRAMES, "output_count = 5"),
     )
     .unwrap();
     let dir = tempfile::tempdir().unwrap();

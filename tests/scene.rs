@@ -302,6 +302,12 @@ const CASES: &[Case] = &[
     Case("two output settings", DYNAMIC, &[("analysis.output_count", Some("3")), ("analysis.output_interval", Some("0.1"))], "analysis.output_interval", "0.1", "either `output_count` or `output_interval`"),
     Case("zero outputs", DYNAMIC, &[("analysis.output_count", Some("0"))], "analysis.output_count", "0", "at least 1"),
     Case("zero output interval", DYNAMIC, &[("analysis.output_interval", Some("0.0"))], "analysis.output_interval", "0", "[s]"),
+    Case("output displacements and count", DYNAMIC, &[("analysis.output_count", Some("3")), ("analysis.output_displacements", Some("[0.005]"))], "analysis.output_displacements", "[0.005]", "either `output_count` or `output_displacements`"),
+    Case("output displacements without an end displacement", DYNAMIC, &[("analysis.end_displacement", None), ("analysis.end_time", Some("1.0")), ("analysis.output_displacements", Some("[0.005]"))], "analysis.output_displacements", "[0.005]", "needs `end_displacement`"),
+    Case("no output displacements", DYNAMIC, &[("analysis.output_displacements", Some("[]"))], "analysis.output_displacements", "[]", "at least one"),
+    Case("output displacement beyond the end", DYNAMIC, &[("analysis.output_displacements", Some("[0.005, 0.02]"))], "analysis.output_displacements[1]", "0.02", "not beyond the end"),
+    Case("output displacements not growing", DYNAMIC, &[("analysis.output_displacements", Some("[0.005, 0.004]"))], "analysis.output_displacements[1]", "0.004", "larger in size"),
+    Case("output displacement against the velocity", DYNAMIC, &[("analysis.output_displacements", Some("[-0.005]"))], "analysis.output_displacements[0]", "-0.005", "sign of the end value"),
     Case("equilibrium min_increment", DYNAMIC, &[("analysis.equilibrium", Some("{ min_increment = 0.0 }"))], "analysis.equilibrium.min_increment", "0", "(0, 1]"),
     Case("dynamic Newton tolerance", DYNAMIC, &[("analysis.newton", Some("{ rel_tol = -1.0 }"))], "analysis.newton.rel_tol", "-1", "finite positive"),
 ];
@@ -960,7 +966,11 @@ fn inclined_and_curved_pad_scenes_start_by_pseudo_transient_continuation() {
         let edited = text
             .replace(pad, &format!("points = [{}]", points.join(", ")))
             .replace(tip, &format!("point = [{l:?}, {:?}]", y_tip + raise))
-            .replace("value = 250e-9", "value = 2e-9");
+            .replace("value = 250e-9", "value = 2e-9")
+            .replace(
+                "output_displacements = [75e-9, 152e-9, 191e-9, 195e-9, 250e-9]",
+                "output_count = 2",
+            );
         let mut built = Scene::from_toml_str(&edited).unwrap().build().unwrap();
         let history = run(&mut built).unwrap_or_else(|f| panic!("{name}: {f}"));
         let iterations = history.equilibrium_pseudo_transient.unwrap_or_else(|| {

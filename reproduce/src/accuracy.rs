@@ -45,8 +45,7 @@
 
 use crate::output::{write_atomic, write_svg_atomic};
 use crate::plot::{panels, Chart, Series, Style};
-use cgcm::adhesion::tip_law::PiecewiseSettings;
-use cgcm::adhesion::{LineLoadQuadrature, PullOffCurve as TipCurve, SpatulaLaw};
+use cgcm::adhesion::{LineLoadQuadrature, SpatulaLaw};
 use cgcm::geometry::seta::SetaGeometry;
 use cgcm::geometry::spatula::SpatulaGeometry;
 use cgcm::pulloff::{run_pulloff, PullOffResult, PullOffSettings};
@@ -1115,41 +1114,11 @@ with 2 jobs, on the loaded machine):
 /// Velocities of the seta study [m/s].
 pub const SETA_VELOCITIES: [f64; 2] = [0.1, 1.0];
 
-/// The spatula law on the seta's tips, fitted (piecewise form, its default settings) to the
-/// committed Fig. 3 spatula curves in `fig3_dir` (`pmax.csv`, `curves.csv`), each up to its
-/// u_jump. The same chain as the seta figures, kept here so that the study depends on the library
-/// and the committed data only.
+/// The spatula law on the seta's tips: the seta figures' own fit (`crate::seta::fit_law`, its
+/// settings `crate::seta::law_settings`) of the committed Fig. 3 spatula curves in `fig3_dir`
+/// (`pmax.csv`, `curves.csv`), so the study measures the law the figures use.
 pub fn seta_law(fig3_dir: &Path) -> anyhow::Result<SpatulaLaw> {
-    let read = |name: &str| -> anyhow::Result<Vec<Vec<f64>>> {
-        let text = std::fs::read_to_string(fig3_dir.join(name))?;
-        text.lines()
-            .skip(1)
-            .filter(|l| !l.trim().is_empty())
-            .map(|l| {
-                Ok(l.split(',')
-                    .map(|x| x.trim().parse())
-                    .collect::<Result<_, _>>()?)
-            })
-            .collect()
-    };
-    let (pmax, rows) = (read("pmax.csv")?, read("curves.csv")?);
-    let mut curves = Vec::new();
-    for r in &pmax {
-        let (v, p_max, u_jump) = (r[0], r[1], r[3]);
-        let mut points: Vec<(f64, f64)> = Vec::new();
-        for s in rows.iter().filter(|s| s[0] == v) {
-            if s[2] <= u_jump && points.last().is_none_or(|l| s[2] > l.0) {
-                points.push((s[2], s[3]));
-            }
-        }
-        curves.push(TipCurve {
-            velocity: v,
-            points,
-            p_max,
-            u_jump,
-        });
-    }
-    Ok(SpatulaLaw::fit_piecewise(&curves, &PiecewiseSettings::default())?.0)
+    Ok(crate::seta::fit_law(&crate::seta::read_spatula_curves(fig3_dir)?)?.0)
 }
 
 /// One seta run of the study.

@@ -462,6 +462,11 @@ pub struct DynamicSpec {
     pub output_count: Option<usize>,
     /// Time between output frames [s] > 0; not with `output_count`.
     pub output_interval: Option<f64>,
+    /// Output frames where the `end_displacement` probe's prescribed displacement reaches these
+    /// values [m] (each finite, non-zero, of the velocity's sign, growing in size, none beyond the
+    /// end value); not with `output_count` or `output_interval`. The end is always a frame. The
+    /// shipped spatula scene lands on the paper's Fig. 2 displacements, as `figures/fig3` does.
+    pub output_displacements: Option<Vec<f64>>,
     /// If given, the run starts from the static equilibrium under the loads and prescribed values
     /// at t = 0, reached with these load-stepping settings; otherwise from the reference state.
     pub equilibrium: Option<StaticSettings>,
@@ -533,7 +538,7 @@ impl Scene {
                 d.easy_iterations.get_or_insert(4);
                 d.min_wall_clearance
                     .get_or_insert(crate::solve::dynamics::DEFAULT_MIN_WALL_CLEARANCE);
-                if d.output_interval.is_none() {
+                if d.output_interval.is_none() && d.output_displacements.is_none() {
                     d.output_count.get_or_insert(DEFAULT_OUTPUT_COUNT);
                 }
             }

@@ -441,34 +441,18 @@ fn state<'a>(u: &'a [f64], zero: &'a [f64], load_factor: f64) -> State<'a> {
 
 /// The planned end time and the output times of a dynamic analysis.
 fn schedule(built: &BuiltScene, d: &DynamicSpec) -> Result<(f64, Vec<f64>)> {
+    let motion = match &d.end_displacement {
+        Some(e) => Some(driven_motion(built, &e.probe)?),
+        None => None,
+    };
+    let time_of = |field: &str, u: f64| {
+        motion
+            .and_then(|m| m.time_of_displacement(u))
+            .ok_or_else(|| Error::invalid(field, u, "is never reached by the prescribed motion"))
+    };
     let t_end = match (&d.end_time, &d.end_displacement) {
         (Some(t), _) => *t,
-        (None, Some(e)) => {
-            let node = built.probes[&e.probe];
-            let motion = built
-                .model
-                .constraints()
-                .iter()
-                .find(|c| {
-                    c.dof / 3 == node
-                        && matches!(c.motion, crate::model::Motion::VelocityRamp { .. })
-                })
-                .map(|c| c.motion)
-                .ok_or_else(|| {
-                    Error::invalid(
-                        "analysis.end_displacement.probe",
-                        &e.probe,
-                        "has no velocity motion",
-                    )
-                })?;
-            motion.time_of_displacement(e.value).ok_or_else(|| {
-                Error::invalid(
-                    "analysis.end_displacement.value",
-                    e.value,
-                    "is never reached by the prescribed motion",
-                )
-            })?
-        }
+        (None, Some(e)) => time_of("analysis.end_displacement.value", e.value)?,
         (None, None) => {
             return Err(Error::invalid(
                 "analysis.end_time",
@@ -477,21 +461,45 @@ fn schedule(built: &BuiltScene, d: &DynamicSpec) -> Result<(f64, Vec<f64>)> {
             ))
         }
     };
-    let outputs = match d.output_interval {
-        Some(dt) => {
+    let mut outputs = match (&d.output_displacements, d.output_interval) {
+        (Some(us), _) => us
+            .iter()
+            .enumerate()
+            .map(|(k, &u)| time_of(&format!("analysis.output_displacements[{k}]"), u))
+            .collect::<Result<Vec<f64>>>()?,
+        (None, Some(dt)) => {
             let n = (t_end / dt * (1.0 + 1e-12)).floor() as usize;
-            let mut t: Vec<f64> = (1..=n).map(|k| k as f64 * dt).collect();
-            if t.last().is_none_or(|&l| l < t_end * (1.0 - 1e-12)) {
-                t.push(t_end);
-            }
-            t
+            (1..=n).map(|k| k as f64 * dt).collect()
         }
-        None => {
+        (None, None) => {
             let n = d.output_count.unwrap_or(super::DEFAULT_OUTPUT_COUNT);
             (1..=n).map(|k| t_end * k as f64 / n as f64).collect()
         }
     };
+    if outputs.last().is_none_or(|&l| l < t_end * (1.0 - 1e-12)) {
+        outputs.push(t_end);
+    }
     Ok((t_end, outputs))
+}
+
+/// The velocity motion prescribed at `probe` (validation guarantees there is exactly one).
+fn driven_motion(built: &BuiltScene, probe: &str) -> Result<crate::model::Motion> {
+    let node = built.probes[probe];
+    built
+        .model
+        .constraints()
+        .iter()
+        .find(|c| {
+            c.dof / 3 == node && matches!(c.motion, crate::model::Motion::VelocityRamp { .. })
+        })
+        .map(|c| c.motion)
+        .ok_or_else(|| {
+            Error::invalid(
+                "analysis.end_displacement.probe",
+                probe,
+                "has no velocity motion",
+            )
+        })
 }
 
 fn dynamic(

@@ -530,11 +530,63 @@ impl Scene {
             (None, Some(dt)) => require_positive(&format!("{f}.output_interval"), dt, "s")?,
             _ => {}
         }
+        if let Some(us) = &d.output_displacements {
+            check_output_displacements(f, d, us)?;
+        }
         if let Some(s) = &d.equilibrium {
             check_static(&format!("{f}.equilibrium"), s)?;
         }
         check_newton(&format!("{f}.newton"), &d.newton)
     }
+}
+
+/// `output_displacements`: frames at displacements of the `end_displacement` probe, so it needs
+/// that end and excludes the other two output settings.
+fn check_output_displacements(f: &str, d: &DynamicSpec, us: &[f64]) -> Result<()> {
+    let g = format!("{f}.output_displacements");
+    let shown = || format!("{us:?}");
+    if d.output_count.is_some() {
+        return Err(not_both(f, "output_count", "output_displacements", shown()));
+    }
+    if d.output_interval.is_some() {
+        return Err(not_both(
+            f,
+            "output_interval",
+            "output_displacements",
+            shown(),
+        ));
+    }
+    let Some(end) = &d.end_displacement else {
+        return Err(Error::invalid(
+            g,
+            shown(),
+            "needs `end_displacement` (the frames are displacements of its probe)",
+        ));
+    };
+    if us.is_empty() {
+        return Err(Error::invalid(
+            g,
+            shown(),
+            "must list at least one displacement",
+        ));
+    }
+    let mut last = 0.0;
+    for (k, &u) in us.iter().enumerate() {
+        let size = u.abs();
+        if !(u.is_finite() && u * end.value > 0.0 && size > last && size <= end.value.abs()) {
+            return Err(Error::invalid(
+                format!("{g}[{k}]"),
+                u,
+                format!(
+                    "must be finite, of the sign of the end value {:e} [m], larger in size than the \
+                     displacement before it and not beyond the end",
+                    end.value
+                ),
+            ));
+        }
+        last = size;
+    }
+    Ok(())
 }
 
 fn check_damping(d: &DampingSpec) -> Result<()> {
