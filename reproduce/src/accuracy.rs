@@ -1225,27 +1225,23 @@ pub fn seta_adhesive_peak(result: &SetaPullOffResult) -> (f64, f64) {
 
 /// What the seta study shows (kept with the code that measured it).
 const SETA_NOTE: &str = "
-- **Data**: run after f0b5a54 (fig3 regenerated after the wall check, fig5's law refitted to it),
-  i.e. with the law the figures use now.
-- **At 1 m/s mesh and step converge**: at a fixed 20 nm step, stalk 4 / 8 (default) / 16 / 32
-  elements give P_max 1.7379, 1.7333, 1.7313, 1.7313 uN (the default is 0.11 % from the finest
-  mesh); at the default mesh the steps 80, 40, 20, 10, 5 nm give 1.7493, 1.7421, 1.7333, 1.7321,
-  1.7322 uN (first order, then below 1e-4); the figures' setting is within 0.08 % of the reference.
-- **At 0.1 m/s P_max scatters with mesh and step without converging**: at 20 nm, stalk 4 / 8 / 16 /
-  32 give 1.0443, 1.0563, 1.0356, 1.0709 uN; at the default mesh the steps 80 ... 5 nm give 1.0394,
-  1.0440, 1.0563, 1.0291, 1.0441 uN, with the peak at the same place (u = 6.09 ... 6.11 um for
-  steps of 40 nm and below). The ladder is not asymptotic, so the reference is the finest run with
-  the last difference (2.1 %) as its error: the figures' seta P_max at 0.1 m/s is good to about
-  2-3 %, and this study cannot tell more. What the peak is (`reproduce/examples/seta_probe.rs`):
-  at it 10 of the 16 tips are attached, 6 having let go since u = 4.28 ... 4.32 um, and the tip
-  count does not change in the steps around it, while P falls by up to 25 % in the next step: the
-  peak is a crest of the stalk's ringing after the earlier tip releases. The sum of the tip forces
-  (P less inertia and damping) scatters as much, so the tips' own state depends on the step
-  sequence (the release times move by up to 1 %), not only the sampling of the reaction. A
-  converged seta P_max at 0.1 m/s needs the release sequence and the ringing resolved (much
-  smaller steps, or a step control on the tip events); not done here.
+- **Data**: run with the law the seta figures use (`seta::fit_law`: the piecewise fit of the
+  tape-neck Fig. 3 with 8 rise / 2 decay intervals and the 1 nm release window), after the
+  spatula's identification at the 0.125 nm step.
+- **The mesh has converged**: at a fixed 20 nm step, stalk 4 / 8 (default) / 16 / 32 elements
+  give P_max 0.53177, 0.53166, 0.53166, 0.53166 uN at 0.1 m/s and 1.12276, 1.11251, 1.11240,
+  1.11240 uN at 1 m/s: beyond the default mesh P_max moves by less than 1e-4.
+- **The step sets the error, without a clean order**: at the default mesh the steps 80, 40, 20,
+  10, 5 nm give 0.52031, 0.53402, 0.53166, 0.53284, 0.53458 uN at 0.1 m/s and 1.12545, 1.09701,
+  1.11251, 1.11318, 1.11542 uN at 1 m/s. The ladder is not asymptotic (order NaN), so each
+  reference is the finest run with its last difference as the error (0.33 % and 0.16 %); the
+  figures' 20 nm step is within 0.54 % and 0.22 % of it. The scatter is the tips' release
+  sequence moving with the step sequence (`reproduce/examples/seta_probe.rs` shows it for the
+  earlier law, where it reached 2-3 % at 0.1 m/s); with the current law and its release window it
+  is below 0.6 %. A step control on tip events would be needed to converge it further.
+- **u_jump** (the last tip's release) is converged to 0.04 % (0.1 m/s, 10.63 um) and 0.03 %
+  (1 m/s, 7.08 um): this planar seta lets go well before the paper's 27-30 um (the 3-D issue).
 ";
-
 /// One row of `seta_runs.csv`.
 #[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct SetaRow {
@@ -1468,9 +1464,7 @@ pub fn render_seta(dir: &Path, rows: &[SetaRow], refs: &[Reference]) -> anyhow::
         })?;
     }
     let mut t = String::from(
-        "\n## The seta: mesh and time step\n\n**Stale**: the seta study below ran with the spatula law \
-         fitted to the thick-neck Fig. 3; it has not been re-run with the law of the current Fig. 3 \
-         (`accuracy` without `--no-seta` does).\n\n",
+        "\n## The seta: mesh and time step\n\n",
     );
     t.push_str("`seta_runs.csv`, `seta_references.json`, `work_precision_seta.svg`: the calibrated reference seta \
                 (`SetaGeometry::reference()` with the stalk diameter calibrated to omega_1 = 2.29e5 rad/s) with the \
