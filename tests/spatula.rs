@@ -180,3 +180,71 @@ fn thin_tape_starts_converge_by_newton() {
         assert!(a.u0.iter().all(|x| x.is_finite()), "{name}");
     }
 }
+
+/// Goal: pin down what the figures' step does at the pad's final snap (figures/snap). At
+/// 0.1 m/s the figures' 0.125 nm step (1.25 ns) lets the pad go whole after the peel peak, while
+/// error-controlled steps, which resolve the sub-nanosecond snap, leave the pad's last section
+/// turned about 90 deg and standing on its end face on the substrate, attached at the end of the
+/// pull. Setup: `SpatulaGeometry::default()`, the library's settings at 0.1 m/s, once as they are
+/// and once with the Zienkiewicz-Xie tolerance 1e-12 m (figures/snap's error-control run).
+/// Reference: figures/snap (measured: peel peak 9.114 nN in both; fixed step u_jump 193.0 nm; error
+/// control P = 14.85 nN at 250 nm, tip angle -87.2 deg, tip gap 0.210 nm). Tolerance: the peel
+/// peaks equal to 1e-3 (the same peeling, differently stepped); the resolved tip within 10 deg of
+/// normal to its reference direction and below the zero-traction gap; the fixed step detached.
+/// If a change makes the resolved pad let go, this test fails on purpose: update figures/snap and
+/// the captions that state the caveat.
+#[test]
+fn resolved_snap_leaves_the_pad_standing_on_its_end_face() {
+    use cgcm::pulloff::{run_pulloff, PullOffSettings};
+    let g = SpatulaGeometry::default();
+    let fixed = PullOffSettings {
+        velocity: 0.1,
+        snapshots: vec![250e-9],
+        ..PullOffSettings::default()
+    };
+    let mut resolved = fixed.clone();
+    resolved.dynamics.displacement_tol = Some(1e-12);
+    let a = run_pulloff(&g, &fixed, &mut |_| {}).unwrap();
+    let b = run_pulloff(&g, &resolved, &mut |_| {}).unwrap();
+    let peel = |r: &cgcm::pulloff::PullOffResult| {
+        r.curve
+            .samples
+            .iter()
+            .filter(|s| s.u < 191e-9)
+            .map(|s| s.p)
+            .fold(f64::NEG_INFINITY, f64::max)
+    };
+    assert!(
+        (peel(&a) / peel(&b) - 1.0).abs() < 1e-3,
+        "peel peaks {:e} vs {:e}",
+        peel(&a),
+        peel(&b)
+    );
+    assert!(
+        (190e-9..196e-9).contains(&a.analysis.u_jump),
+        "fixed step u_jump {:e}",
+        a.analysis.u_jump
+    );
+    assert!(
+        b.analysis.u_jump.is_nan(),
+        "resolved u_jump {:e}",
+        b.analysis.u_jump
+    );
+    let end = b.snapshots.last().unwrap();
+    let pad = end.segments.len() - 1;
+    let (x, th, h) = (
+        end.segments[pad].last().unwrap(),
+        *end.rotations[pad].last().unwrap(),
+        *end.thicknesses[pad].last().unwrap(),
+    );
+    let gap = x[1] - 0.5 * h * th.cos().abs();
+    let g0 = fixed.law.zero_traction_gap();
+    assert!(
+        (th.abs() - std::f64::consts::FRAC_PI_2).abs() < 10f64.to_radians(),
+        "tip angle {} deg",
+        th.to_degrees()
+    );
+    assert!(gap > 0.0 && gap < g0, "tip gap {gap:e} vs g0 {g0:e}");
+    let p_end = b.curve.samples.last().unwrap().p;
+    assert!(p_end > peel(&b), "P at the end {p_end:e}");
+}

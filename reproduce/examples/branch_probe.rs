@@ -1,7 +1,8 @@
 //! Diagnosis: the figures' spatula at velocity V with the Zienkiewicz-Xie displacement tolerance
 //! TOL (0: the fixed-step default), printing P and the lowest gap every 5 nm of pull.
-//! `branch_probe V TOL [STEP_NM [MOMENT [TIP_NM]]]`, MOMENT 1: the consistent line-load moment;
-//! TIP_NM: the pad's tip thickness instead of the identified one.
+//! `branch_probe V TOL [STEP_NM [MOMENT [TIP_NM [PAD [END_NM]]]]]`, MOMENT 1: the consistent line-load
+//! moment; TIP_NM: the pad's tip thickness instead of the identified one (0: the identified one);
+//! PAD: pad elements instead of the default (0: the default); END_NM: the end of the pull.
 use cgcm::geometry::spatula::SpatulaGeometry;
 use cgcm::pulloff::{run_pulloff, PullOffSettings};
 
@@ -24,8 +25,14 @@ fn main() -> anyhow::Result<()> {
         s.moment = cgcm::adhesion::MomentTreatment::Consistent;
     }
     let mut g = SpatulaGeometry::default();
-    if let Some(tip) = a.get(4) {
+    if let Some(&tip) = a.get(4).filter(|&&t| t > 0.0) {
         g.pad_thickness_tip = tip * 1e-9;
+    }
+    if let Some(&pad) = a.get(5).filter(|&&p| p > 0.0) {
+        g.pad_elements = pad as usize;
+    }
+    if let Some(&end) = a.get(6) {
+        s.end_displacement = end * 1e-9;
     }
     let r = run_pulloff(&g, &s, &mut |_| {})?;
     let mut next = 0.0;

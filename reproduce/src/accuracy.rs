@@ -1050,9 +1050,12 @@ const RECOMMENDATION_NOTE: &str = "
   at 228-231 nm with P_max = 15.99-16.10 nN (6 % low; rho_inf = 0.5 at 0.25 nm still holds). This
   is why the library's default step is 0.125 nm. At 0.1 m/s fixed steps from 0.125 to 0.5 nm
   release at 193 nm (9.113-9.115 nN), but the four Zienkiewicz-Xie runs hold to the end of the pull
-  (P = 14.85 nN at 250 nm, no jump-off): there their step sequence, not their accuracy, picks the
-  other branch, so they are no error measure at 0.1 m/s.
-  `reproduce/examples/branch_probe.rs V TOL STEP MOMENT TIP` reproduces such runs.
+  (P = 14.85 nN at 250 nm, no jump-off). They are the accurate ones: they cut the steps at the pad's
+  final snap, which the fixed steps of this study do not resolve at 0.1 m/s (`figures/snap`: fixed
+  steps of 0.025 nm and finer hold too, the pad's last section standing on its end face). The
+  peel peak is the same in both (9.114 nN); the study's errors at 0.1 m/s measure the peel peak
+  and the release of the unresolved branch, not the resolved jump-off.
+  `reproduce/examples/branch_probe.rs V TOL STEP MOMENT TIP PAD END` reproduces such runs.
 - **The pad mesh** sets the rest of the figures' error: 40 -> 80 pad elements moves P_max by
   0.18 % (0.1 m/s) and 0.14 % (1 m/s); the shaft and the quadrature move it by less than 1e-4 %
   (the per-knob table; the step family stops at the default, the `together` ladder refines it
@@ -1463,9 +1466,7 @@ pub fn render_seta(dir: &Path, rows: &[SetaRow], refs: &[Reference]) -> anyhow::
             panels(p, &charts, 2, (520, 400))
         })?;
     }
-    let mut t = String::from(
-        "\n## The seta: mesh and time step\n\n",
-    );
+    let mut t = String::from("\n## The seta: mesh and time step\n\n");
     t.push_str("`seta_runs.csv`, `seta_references.json`, `work_precision_seta.svg`: the calibrated reference seta \
                 (`SetaGeometry::reference()` with the stalk diameter calibrated to omega_1 = 2.29e5 rad/s) with the \
                 spatula law fitted to the committed Fig. 3 curves on its tips; families `mesh` (stalk and branch \

@@ -77,8 +77,15 @@ pub struct Features {
     pub p_max: [f64; 3],
     /// u at P_max [m].
     pub u_at_p_max: [f64; 3],
-    /// u_jump [m] (NaN: never detached by the end of the run).
+    /// u_jump [m] (NaN: never detached by the end of the run; JSON writes it as null).
+    #[serde(deserialize_with = "three_with_nan")]
     pub u_jump: [f64; 3],
+}
+
+/// Read three numbers in which serde_json wrote NaN as null.
+fn three_with_nan<'de, D: serde::Deserializer<'de>>(d: D) -> Result<[f64; 3], D::Error> {
+    let v: [Option<f64>; 3] = serde::Deserialize::deserialize(d)?;
+    Ok(v.map(|x| x.unwrap_or(f64::NAN)))
 }
 
 impl Features {
@@ -477,12 +484,23 @@ pub struct StudyResults {
     pub knobs: Vec<KnobValue>,
     /// Column names of `sensitivity`.
     pub feature_names: Vec<String>,
-    /// Normalised sensitivities, one row per knob.
+    /// Normalised sensitivities, one row per knob (NaN where a feature is undefined, e.g. a
+    /// jump-off that does not happen in one of the perturbed runs; JSON writes it as null).
+    #[serde(deserialize_with = "rows_with_nan")]
     pub sensitivity: Vec<Vec<f64>>,
     /// The identified geometry with c_s from the adhered modal analysis instead.
     pub adhered: Features,
     /// Wall time of the study [s].
     pub wall_seconds: f64,
+}
+
+/// Read rows of numbers in which serde_json wrote NaN as null.
+fn rows_with_nan<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Vec<Vec<f64>>, D::Error> {
+    let rows: Vec<Vec<Option<f64>>> = serde::Deserialize::deserialize(d)?;
+    Ok(rows
+        .into_iter()
+        .map(|r| r.into_iter().map(|x| x.unwrap_or(f64::NAN)).collect())
+        .collect())
 }
 
 /// Column indices in [`Features::named`] of the four targets (omega_1, u_jump(0.1), P_max(0.01),
@@ -629,6 +647,14 @@ fn caption(r: &StudyResults) -> String {
         p.pad_taper,
         p.pad_taper * p.thickness * 1e9,
     ));
+    s.push_str(
+        "**Caveat** (`figures/snap`): every evaluation here runs at the library's 0.125 nm step, which \
+         does not resolve the pad's final snap at 0.01-0.2 m/s. Resolved (0.25 ns steps or error \
+         control) the peel peaks, and so the P_max targets and predictions, are unchanged, and P \
+         drops at the same u_jump(0.1), but the drop leaves the pad's last section standing on its \
+         end face and the spatula attached: the complete jump-off is a property of the step. An \
+         identification under a resolved step needs a pad end that cannot stand on its face.\n\n",
+    );
     s.push_str("## Targets (fitted) and predictions (held out)\n\n| quantity | role | paper | cgcm | miss |\n|---|---|---|---|---|\n");
     let row = |s: &mut String, q: &str, role: &str, paper: f64, ours: f64| {
         s.push_str(&format!(

@@ -382,6 +382,18 @@ fn fig3_caption(s: &Fig3Summary) -> String {
          The largest step is 0.125 nm of pull: at 1 m/s steps of 0.5 and 0.25 nm let the pad's thin tip go early\n\
          (its trailing edge otherwise stays pressed into the repulsion for another ~14 nm of pull), with P_max 6.5 %\n\
          low on the earlier identification's geometry; 0.125 and 0.0625 nm agree (`figures/accuracy`).\n\
+         \n\
+         **Caveat: at 0.01-0.2 m/s this step does not resolve the pad's final snap** (`figures/snap`). It is 12.5 ns\n\
+         at 0.01 m/s and 1.25 ns at 0.1 m/s, while the snap at the end of peeling takes well under a nanosecond. With\n\
+         steps of 0.25 ns or less, and with error-controlled steps, the peel peak is the same (9.114 nN at 0.1 m/s) and\n\
+         P drops at the same u, but the snap leaves the pad's last section standing on its end face on the substrate\n\
+         (a flat punch of the tip section, slid there without friction): P rises again and at 0.1 m/s the pad holds\n\
+         to about 490 nm and 200 nN. So the complete jump-off near 193 nm at v <= 0.2 m/s, and the paper's Fig. 2 at\n\
+         195 nm, hold only at this step; P_max at 0.01-0.2 m/s is the peel peak, which does not depend on it. At 0.5\n\
+         and 1 m/s this step resolves the snap (0.25 and 0.125 ns); at 1 m/s P_max comes after the peel peak (15.99 nN\n\
+         at 225 nm), in a short end-face phase before the pad lets go. Open in issue 12 (a pad end that cannot stand\n\
+         on its face: a lip, friction or a 3-D pad).\n\
+         \n\
          Time integration: generalized-alpha with rho_inf = 0.9 (see `cgcm::pulloff`), not plain Newmark: the average\n\
          acceleration rule lets the stiff, overdamped shaft modes ring at the Nyquist frequency and pollutes P.\n\
          The earlier thick-neck spatula and the moment treatment are compared in `figures/spatula_variants`.\n",
@@ -523,7 +535,11 @@ pub fn write_fig2(
          a target of the geometry's identification, `figures/identify`; the frames themselves are predictions). The pad\n\
          peels from its heel towards its tip and, the substrate being frictionless (the paper's model has no friction\n\
          either, Sec. 4), slides towards the shaft as it peels: its heel moves {slide:.1} nm in -x before jump-off. Then the\n\
-         spatula snaps free and rings, damped, as in the paper's last two frames.\n",
+         spatula snaps free and rings, damped, as in the paper's last two frames.\n\n\
+         Caveat (`figures/snap`): the figures' step (0.125 nm of pull, 1.25 ns here) does not resolve that snap. With\n\
+         steps of 0.25 ns or less the same drop at the same u leaves the pad's last section standing on its end face\n\
+         on the substrate, and the spatula stays attached (to about 490 nm at 0.1 m/s): the detached frames at 195\n\
+         and 250 nm hold only at the figures' step.\n",
         a.p_max * 1e9,
         a.u_at_p_max * 1e9,
         a.u_jump * 1e9,

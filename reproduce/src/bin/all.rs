@@ -1,8 +1,8 @@
 //! Regenerate every figure: runs each figure command of this crate in turn, as
 //! `cargo run --release -p reproduce --bin NAME` (so each is built and up to date). The
 //! work-precision study (`accuracy`, ~8 min for its spatula part) and the geometry identification
-//! (`identify`, ~8 min, whose result the library's `TAPE_NECK` holds) are not part of it: run them
-//! on their own.
+//! (`identify`, ~8 min, whose result the library's `TAPE_NECK` holds) and the snap-resolution
+//! study (`snap`, ~5 min) are not part of it: run them on their own.
 use std::process::Command;
 
 /// The figure commands, in order.

@@ -1,0 +1,362 @@
+//! Does the figures' time step resolve the spatula's final snap? The identified spatula pulled with
+//! the figures' step and with steps that resolve the snap in time, at 0.1 m/s and at every
+//! velocity, and at 0.1 m/s on to 700 nm. Writes `figures/snap/` (runs.csv, curves.csv, snap.svg,
+//! README.md). About 5 min on 2 cores (the slowest run, 0.01 m/s at 0.2 ns, takes 127,500 steps).
+use cgcm::geometry::spatula::SpatulaGeometry;
+use cgcm::pulloff::{run_pulloff, PullOffResult, PullOffSettings};
+use rayon::prelude::*;
+use reproduce::output::{csv_text, figures_dir, write_atomic, write_svg_atomic};
+use reproduce::spatula::VELOCITIES;
+use reproduce::svg::{write_svg, Chart, Series};
+use std::fmt::Write as _;
+
+/// The largest time step that resolves the snap [s]: at 0.1 m/s the outcome stops changing below
+/// 0.25 ns (steps of 0.025 nm of pull), see the step ladder this binary writes.
+const RESOLVED_DT: f64 = 0.2e-9;
+
+#[derive(Clone)]
+struct Case {
+    family: &'static str,
+    velocity: f64,
+    step_nm: f64,
+    tol: Option<f64>,
+    end_nm: f64,
+}
+
+impl Case {
+    fn settings(&self) -> PullOffSettings {
+        let mut s = PullOffSettings {
+            velocity: self.velocity,
+            max_displacement_step: self.step_nm * 1e-9,
+            end_displacement: self.end_nm * 1e-9,
+            snapshots: vec![self.end_nm * 1e-9],
+            ..PullOffSettings::default()
+        };
+        s.dynamics.displacement_tol = self.tol;
+        s
+    }
+    fn label(&self) -> String {
+        match self.tol {
+            Some(t) => format!("v {} m/s, ZX tol {t:e} m", self.velocity),
+            None => format!(
+                "v {} m/s, step {} nm (dt {:.3} ns)",
+                self.velocity,
+                self.step_nm,
+                self.step_nm / self.velocity
+            ),
+        }
+    }
+}
+
+fn cases() -> Vec<Case> {
+    let default_nm = PullOffSettings::default().max_displacement_step * 1e9;
+    let mut out = Vec::new();
+    for step_nm in [0.25, 0.125, 0.0625, 0.05, 0.04, 0.03, 0.025, 0.02, 0.0125] {
+        out.push(Case {
+            family: "step ladder",
+            velocity: 0.1,
+            step_nm,
+            tol: None,
+            end_nm: 250.0,
+        });
+    }
+    out.push(Case {
+        family: "error control",
+        velocity: 0.1,
+        step_nm: default_nm,
+        tol: Some(1e-12),
+        end_nm: 250.0,
+    });
+    for v in VELOCITIES {
+        out.push(Case {
+            family: "resolved",
+            velocity: v,
+            step_nm: default_nm.min(v * RESOLVED_DT * 1e9),
+            tol: None,
+            end_nm: 250.0,
+        });
+    }
+    for step_nm in [default_nm, 0.1 * RESOLVED_DT * 1e9] {
+        out.push(Case {
+            family: "long pull",
+            velocity: 0.1,
+            step_nm,
+            tol: None,
+            end_nm: 700.0,
+        });
+    }
+    out
+}
+
+fn main() -> anyhow::Result<()> {
+    let t0 = std::time::Instant::now();
+    let geometry = SpatulaGeometry::default();
+    let mut cases = cases();
+    // The slow, finely stepped runs first so that the two cores stay busy to the end.
+    cases.sort_by(|a, b| {
+        let w = |c: &Case| c.end_nm / c.step_nm;
+        w(b).total_cmp(&w(a))
+    });
+    eprintln!("snap: {} pull-off runs ...", cases.len());
+    let results: Vec<(Case, PullOffResult, f64)> = cases
+        .par_iter()
+        .map(|c| {
+            let t = std::time::Instant::now();
+            let r = run_pulloff(&geometry, &c.settings(), &mut |_| {})
+                .map_err(|e| anyhow::anyhow!("{}: {e}", c.label()))?;
+            let secs = t.elapsed().as_secs_f64();
+            eprintln!(
+                "  {}: P_max {:.3} nN, u_jump {:.1} nm, {} steps, {secs:.1} s",
+                c.label(),
+                r.analysis.p_max * 1e9,
+                r.analysis.u_jump * 1e9,
+                r.stats.steps
+            );
+            Ok((c.clone(), r, secs))
+        })
+        .collect::<anyhow::Result<_>>()?;
+    let mut results = results;
+    let order = |c: &Case| {
+        let f = ["step ladder", "error control", "resolved", "long pull"]
+            .iter()
+            .position(|f| *f == c.family)
+            .unwrap_or(9);
+        (f, c.velocity, -c.step_nm)
+    };
+    results.sort_by(|a, b| {
+        let (x, y) = (order(&a.0), order(&b.0));
+        x.0.cmp(&y.0)
+            .then(x.1.total_cmp(&y.1))
+            .then(x.2.total_cmp(&y.2))
+    });
+    write(&figures_dir().join("snap"), &results)?;
+    eprintln!("snap: written in {:.1} s", t0.elapsed().as_secs_f64());
+    Ok(())
+}
+
+/// The peel peak: the largest P [N] (and its u [m]) before P first falls below 90 % of its
+/// running maximum (the snap at the end of peeling, whether the pad then lets go or not), after
+/// twice the velocity ramp (P rings while the pull starts).
+fn peel_peak(r: &PullOffResult) -> (f64, f64) {
+    let start = 2.0 * PullOffSettings::default().ramp_distance;
+    let mut best = (f64::NEG_INFINITY, f64::NAN);
+    for s in r.curve.samples.iter().filter(|s| s.u >= start) {
+        if s.p > best.0 {
+            best = (s.p, s.u);
+        } else if s.p < 0.9 * best.0 {
+            break;
+        }
+    }
+    best
+}
+
+/// The pad's last node: its lowest point's gap [m] and the section angle [deg] in a snapshot.
+fn tip_state(r: &PullOffResult) -> (f64, f64) {
+    let s = r.snapshots.last().expect("the end snapshot");
+    let pad = s.segments.len() - 1;
+    let (x, th, h) = (
+        s.segments[pad].last().unwrap(),
+        *s.rotations[pad].last().unwrap(),
+        *s.thicknesses[pad].last().unwrap(),
+    );
+    (x[1] - 0.5 * h * th.cos().abs(), th.to_degrees())
+}
+
+fn write(dir: &std::path::Path, results: &[(Case, PullOffResult, f64)]) -> anyhow::Result<()> {
+    let mut rows = Vec::new();
+    let mut curves = Vec::new();
+    for (k, (c, r, secs)) in results.iter().enumerate() {
+        let last = r.curve.samples.last().unwrap();
+        let (tip_gap, tip_angle) = tip_state(r);
+        let (p1, u1) = peel_peak(r);
+        rows.push(vec![
+            k as f64,
+            c.velocity,
+            c.step_nm,
+            c.tol.unwrap_or(f64::NAN),
+            c.end_nm,
+            p1,
+            u1,
+            r.analysis.p_max,
+            r.analysis.u_at_p_max,
+            r.analysis.u_jump,
+            last.p,
+            tip_gap,
+            tip_angle,
+            r.stats.steps as f64,
+            *secs,
+        ]);
+        for s in &r.curve.samples {
+            curves.push(vec![k as f64, s.u, s.p, s.min_gap]);
+        }
+    }
+    write_atomic(
+        &dir.join("runs.csv"),
+        csv_text(
+            &[
+                "case",
+                "v_m_s",
+                "step_nm",
+                "zx_tol_m",
+                "end_nm",
+                "p_peel_n",
+                "u_peel_m",
+                "p_max_n",
+                "u_at_p_max_m",
+                "u_jump_m",
+                "p_end_n",
+                "tip_gap_end_m",
+                "tip_angle_end_deg",
+                "steps",
+                "wall_s",
+            ],
+            &rows,
+        )
+        .as_bytes(),
+    )?;
+    write_atomic(
+        &dir.join("curves.csv"),
+        csv_text(&["case", "u_m", "p_n", "min_gap_m"], &curves).as_bytes(),
+    )?;
+    let pick = |fam: &'static str, v: f64| {
+        results
+            .iter()
+            .filter(move |(c, _, _)| c.family == fam && c.velocity == v)
+    };
+    let curve = |r: &PullOffResult| -> Vec<(f64, f64)> {
+        r.curve
+            .samples
+            .iter()
+            .map(|s| (s.u * 1e9, s.p * 1e9))
+            .collect()
+    };
+    let mut a = Chart {
+        title: "a. 0.1 m/s to 700 nm: the figures' step vs a resolved step".into(),
+        x_label: "pull displacement u [nm]".into(),
+        y_label: "P [nN]".into(),
+        ..Chart::default()
+    };
+    for (c, r, _) in pick("long pull", 0.1) {
+        a.series.push(Series::line(c.label(), curve(r)));
+    }
+    let mut b = Chart {
+        title: "b. every velocity at a resolved step (dt <= 0.2 ns)".into(),
+        x_label: "pull displacement u [nm]".into(),
+        y_label: "P [nN]".into(),
+        ..Chart::default()
+    };
+    for v in VELOCITIES {
+        for (c, r, _) in pick("resolved", v) {
+            b.series
+                .push(Series::line(format!("{} m/s", c.velocity), curve(r)));
+        }
+    }
+    write_svg_atomic(&dir.join("snap.svg"), |p| write_svg(p, &[a, b], 560, 420))?;
+    write_atomic(&dir.join("README.md"), readme(results).as_bytes())?;
+    Ok(())
+}
+
+fn readme(results: &[(Case, PullOffResult, f64)]) -> String {
+    let mut t = String::from(
+        "# Does the time step resolve the spatula's final snap?\n\n\
+         `cargo run --release -p reproduce --bin snap` (about 5 min on 2 cores). The identified \
+         spatula (`SpatulaGeometry::default()`, the figures' mesh and settings) pulled with the \
+         figures' step and with finer ones. The peel peak is the largest P before P first falls \
+         below 90 % of its running maximum after 20 nm of pull (the snap at the end of peeling, \
+         whether the pad then lets go or not); P_max is the library's (the peak before jump-off, \
+         leaving out the last 2.5 r0); u_jump is NaN when the pad is still attached at the end; \
+         the tip columns are the pad's last section at the end of the pull (its lowest point's \
+         gap and its angle to the substrate). Data: `runs.csv`, `curves.csv`; plot: `snap.svg`.\n\n\
+         | family | run | peel peak [nN] | at u [nm] | P_max [nN] | at u [nm] | u_jump [nm] | P at end [nN] | tip gap at end [nm] | tip angle at end [deg] | steps | wall [s] |\n\
+         |---|---|---|---|---|---|---|---|---|---|---|---|\n",
+    );
+    for (c, r, secs) in results {
+        let last = r.curve.samples.last().unwrap();
+        let (gap, angle) = tip_state(r);
+        let (p1, u1) = peel_peak(r);
+        let _ = writeln!(
+            t,
+            "| {} | {} to {} nm | {:.3} | {:.1} | {:.3} | {:.1} | {:.1} | {:.3} | {:.3} | {:.1} | {} | {:.1} |",
+            c.family,
+            c.label(),
+            c.end_nm,
+            p1 * 1e9,
+            u1 * 1e9,
+            r.analysis.p_max * 1e9,
+            r.analysis.u_at_p_max * 1e9,
+            r.analysis.u_jump * 1e9,
+            last.p * 1e9,
+            gap * 1e9,
+            angle,
+            r.stats.steps,
+            secs
+        );
+    }
+    // The end face as a flat punch: the law's peak adhesive traction over the tip section.
+    let (law, g) = (PullOffSettings::default().law, SpatulaGeometry::default());
+    let area = g.pad_thickness_tip * g.pad_width_tip;
+    let punch = law.max_adhesive_traction().abs() * area;
+    if let Some((_, r, _)) = results
+        .iter()
+        .filter(|(c, _, _)| c.family == "long pull")
+        .min_by(|a, b| a.0.step_nm.total_cmp(&b.0.step_nm))
+    {
+        let _ = writeln!(
+            t,
+            "\nThe pad's end face as a flat punch: peak adhesive traction {:.3e} Pa (the law's \
+             `max_adhesive_traction`) times the tip section {:.2} nm x {:.1} nm = {:.1} nN; the \
+             resolved long pull lets go at P_max = {:.1} nN ({:.0} % of it).",
+            law.max_adhesive_traction().abs(),
+            g.pad_thickness_tip * 1e9,
+            g.pad_width_tip * 1e9,
+            punch * 1e9,
+            r.analysis.p_max * 1e9,
+            100.0 * r.analysis.p_max / punch
+        );
+    }
+    t.push_str(NOTE);
+    t
+}
+
+/// What the numbers above show (kept with the code that measures them; written when the table
+/// was first produced, the table is regenerated).
+const NOTE: &str = "
+## What this shows
+
+- **The figures' complete jump-off at slow pulls is a time-step effect.** When the peel front
+  reaches the pad's tip (u = 193 nm at 0.1 m/s) the rest of the pad snaps off the substrate in
+  well under a nanosecond. The figures' step, 0.125 nm of pull, is 1.25 ns at 0.1 m/s and 12.5 ns
+  at 0.01 m/s: it does not resolve that snap, and the pad leaves the substrate whole (the step
+  ladder down to 0.03 nm = 0.3 ns, as in `figures/fig3`). With steps of 0.025 nm (0.25 ns) and
+  finer, and with the Zienkiewicz-Xie error control (which cuts the steps at the snap, at the cost
+  of the fixed 0.125 nm steps), the snap ends with the pad's last section turned about 90 deg,
+  standing on its end face on the substrate (lowest point at 0.21-0.24 nm, below the
+  zero-traction gap 0.255 nm): the pad hangs as a tether from a 6 nm x 280 nm flat contact, and P
+  rises again. Near the threshold the outcome also depends on the step sequence (0.03125 nm held
+  in one run and released in another that landed on other output times).
+- **The peel peaks do not depend on it**: resolved, the peel peak at 0.01, 0.02, 0.05, 0.1,
+  0.2 m/s is 8.007, 8.138, 8.524, 9.114, 10.176 nN, the figures' P_max. At 0.5 and 1 m/s the
+  figures' step already resolves the snap (0.25 and 0.125 ns) and the pad lets go: at 0.5 m/s
+  from its peel peak, at 1 m/s after a short end-face phase (peel peak 15.99 nN at 225 nm, then P
+  rises to P_max = 17.00 nN at 243.5 nm and the end face lets go at 244.5 nm). So the
+  identification's 1 m/s target is met in that phase, and its held-out shape (P_max just before
+  jump-off) at 1 m/s comes from it.
+- **Resolved, no velocity up to 0.2 m/s lets go by 250 nm**; at 0.1 m/s the end face lets go at
+  about 490 nm, at about 200 nN (the long pull), some 20 times the paper's P_max and close to the
+  flat-punch estimate above.
+- **Is the end-face contact physics or model?** Within the paper's rod line load (eq. 10-13) it is
+  physics: at a section parallel to the substrate the through-thickness integral is the body
+  force of the section itself, so a rod end standing on the flat is a flat punch of the section's
+  thickness and width, and the punch estimate above matches the force at which it lets go. It
+  needs the frictionless slide (the tip's end follows the pull sideways until the pad hangs
+  vertically). The same holds with the consistent moment and for uniform (7.9 nm), 5, 4 and 2 nm
+  tips (`reproduce/examples/branch_probe.rs`: 14.74-14.87 nN at 250 nm, still attached). A real
+  spatula's pad ends in a thin, compliant lip, not a square end face, and slides with friction;
+  neither is in this planar model.
+- **Consequence for the reproduction**: Fig. 3b (P_max(v)) and the targets P_max(0.01) and
+  P_max(1) keep their values at a resolved step; the drop at u_jump(0.1) = 193 nm does too, but at 0.01-0.2 m/s
+  it is not a complete jump-off, so Fig. 2's detached spatula at 195 and 250 nm and the curves
+  after the drop hold only at the figures' step. Making the complete jump-off hold under a
+  resolved step needs a pad end that cannot stand on its face (a modelled lip, friction, or a 3-D
+  pad): open in issue 12.
+";
