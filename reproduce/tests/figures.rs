@@ -76,19 +76,18 @@ fn fig2_fig3_spatula_pulloff() {
         }
     }
 
-    let mut table =
-        String::from("v_m_s,p_max_n,u_at_p_max_m,u_jump_m,steps,rejected,newton_iterations\n");
+    let mut table = String::from("v_m_s,p_max_n,u_at_p_max_m,u_jump_m\n");
+    // Physics only: the step, rejection and Newton counts are work, not results (they are in
+    // figures/fig3/summary.json and the benchmark report), so a faster solver that moves nothing
+    // physical does not rewrite this snapshot.
     for r in &s.runs {
         writeln!(
             table,
-            "{},{:e},{:e},{:e},{},{},{}",
+            "{},{:e},{:e},{:e}",
             r.v_m_s,
             sig(r.p_max_n, 4),
             sig(r.u_at_p_max_m, 4),
             sig(r.u_jump_m, 4),
-            r.steps,
-            r.rejected,
-            r.newton_iterations
         )
         .unwrap();
     }
@@ -110,7 +109,9 @@ fn fig2_fig3_spatula_pulloff() {
     .unwrap();
     insta::assert_snapshot!("fig3_pmax", table);
 
-    // Fig. 3a: every curve resampled every 5 nm (3 significant digits).
+    // Fig. 3a: every curve resampled every 5 nm (3 significant digits; values below 1e-14 N, a
+    // millionth of P_max, as 0: the released pad's decayed ringing is round-off there, and the
+    // sparse and banded LU differ in it at 1e-18 N).
     let at: Vec<f64> = (0..=50).map(|i| i as f64 * 5e-9).collect();
     let mut curves = String::from("u_nm");
     for r in &s.runs {
@@ -121,7 +122,12 @@ fn fig2_fig3_spatula_pulloff() {
     for (i, u) in at.iter().enumerate() {
         write!(curves, "{}", (u * 1e9).round()).unwrap();
         for c in &sampled {
-            write!(curves, ",{:e}", sig(c[i], 3)).unwrap();
+            let p = if c[i].abs() < 1e-14 {
+                0.0
+            } else {
+                sig(c[i], 3)
+            };
+            write!(curves, ",{p:e}").unwrap();
         }
         curves.push('\n');
     }

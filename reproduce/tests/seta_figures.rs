@@ -2,8 +2,9 @@
 //! them: they recompute the figure data through the same code path as
 //! `cargo run -p reproduce --bin fig5` (and `fig4`), assert the headline numbers, check that the
 //! committed `figures/fig5/pmax.csv` is the regenerated one, and hold the data in insta snapshots
-//! rounded to significant digits (so round-off does not flap them) with the work done (steps,
-//! rejected steps, Newton iterations), so an algorithmic change shows in review.
+//! rounded to significant digits (so round-off does not flap them). The work done (steps, rejected
+//! steps, Newton iterations) is not held: it is in the figures' summary.json and the benchmark
+//! report, so a faster solver that moves nothing physical leaves the snapshots alone.
 
 use reproduce::output::{figures_dir, read_numeric_csv as read_csv, sig};
 use reproduce::seta;
@@ -109,22 +110,19 @@ fn fig5_seta_pulloff() {
         }
     }
 
-    let mut table = String::from(
-        "v_m_s,p_max_n,u_at_p_max_m,u_first_detach_m,u_jump_m,ramp_excess_n,steps,rejected,newton_iterations\n",
-    );
+    let mut table =
+        String::from("v_m_s,p_max_n,u_at_p_max_m,u_first_detach_m,u_jump_m,ramp_excess_n\n");
+    // Physics only: the work counts are in figures/fig5/summary.json, not in the snapshot.
     for r in &s.runs {
         writeln!(
             table,
-            "{},{:e},{:e},{:e},{:e},{:e},{},{},{}",
+            "{},{:e},{:e},{:e},{:e},{:e}",
             r.v_m_s,
             sig(r.p_max_n, 4),
             sig(r.u_at_p_max_m, 4),
             sig(r.u_first_detach_m, 4),
             sig(r.u_jump_m, 4),
             sig(r.ramp_excess_n, 2),
-            r.steps,
-            r.rejected,
-            r.newton_iterations
         )
         .unwrap();
     }

@@ -31,18 +31,13 @@ use faer::sparse::linalg::lu::{factorize_symbolic_lu, NumericLu, SymbolicLu};
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
 use faer::{Conj, MatMut, Par};
 
-/// The backend of [`LinearSolver::new`] (every Newton solve of the library).
-///
-/// `Sparse`, not `Auto`, for now: the banded LU solves the same systems to round-off (test
-/// `banded_matches_sparse_on_chain_and_tree`) and halves the linear-solve part of a spatula
-/// pull-off, but its different rounding moves a borderline Newton convergence test by one
-/// iteration in 3 of the 7 fig3 runs (102902 -> 102903 iterations at 0.01 m/s), which the fig3
-/// snapshot records exactly. Measured (issue 6, `figures/accuracy/README.md`, section Benchmarks):
-/// one Newton iteration of the default spatula 284 -> 187 us, a whole pull-off at the figures'
-/// fidelity 1.3-1.37x faster in CPU time (0.96 -> 0.70 s at 0.1 m/s, 3.65 -> 2.69 s at
-/// 0.01 m/s, 0.39 -> 0.30 s at 1 m/s), with identical P_max, u_jump and step counts in those runs.
-/// Switching to `Auto` is a one-line change to make together with a regenerated snapshot.
-pub const DEFAULT_BACKEND: LinearBackend = LinearBackend::Sparse;
+/// The backend of [`LinearSolver::new`] (every Newton solve of the library): `Auto`, so rod
+/// chains (the spatula, the scenes' rods) get the banded LU and branched trees (the seta) faer's
+/// sparse LU. The banded LU solves the same systems to round-off (test
+/// `banded_matches_sparse_on_chain_and_tree`); its different rounding moves step and Newton counts
+/// by a few (a borderline convergence test), which is why the figure snapshots hold physics, not
+/// work counts. The measured speed-up is in `figures/accuracy/benchmarks.md`.
+pub const DEFAULT_BACKEND: LinearBackend = LinearBackend::Auto;
 
 /// The parallelism the library gives faer's kernels: a fixed degree of two, so that results do
 /// not depend on the thread count (module docs). faer splits its blocked kernels by the degree, not
