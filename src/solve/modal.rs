@@ -9,6 +9,29 @@
 //! is O(n^3) and meant for the few hundred to few thousand free dofs of a spatula or seta model; a
 //! larger model would call for a shift-invert Lanczos iteration on the sparse factorisation.
 //! A non-symmetric tangent (the paper's moment-free adhesion load) is symmetrised as (K + K^T)/2.
+//!
+//! # Accuracy across the spectrum
+//! A dense symmetric eigensolver resolves each eigenvalue to about `eps` times the largest one.
+//! Reduced with `K`, mode n (`mu_n = 1/omega_n^2`) is therefore known to a relative
+//! `eps (omega_n/omega_1)^2`; reduced with `M` (`omega_n^2`), to `eps (omega_max/omega_n)^2`. For
+//! a slender rod the spread is huge: the tip-loaded elastica scene (L/h = 1000, 40 quadratic
+//! elements, 240 free dofs) has omega_1 = 0.1015 rad/s and omega_max = 1.97e5 rad/s, so its top
+//! modes come out of the K route only to ~4e-4, coarser than the spacing of its top band, the
+//! thickness-shear (rotary inertia against shear) branch that starts at the cutoff
+//! `sqrt(kappa G A / (rho I))` = 1.9612e5 rad/s and spans 0.4 %: the eigensolver deflated the
+//! 38 modes 202-239 into one value, 1.967631492e5 rad/s (issue 15, item 8). Modes above
+//! `sqrt(omega_1 omega_max)`, where the M route is the more accurate one, are therefore taken
+//! from it: a second dense solve, done only when the requested modes reach that high (they do
+//! not for the few lowest modes of a damping ratio or a modal scene, which stay bit for bit those
+//! of the K route). At the switch both estimates are ~eps omega_max/omega_1 (4e-10 for the
+//! elastica, switching at mode 24); measured there, the K and M routes give the first axial mode
+//! (mode 24) +1.3e-9 and -8.3e-9 from pi c / 2L, and modes 1-23 and 25-240 agree to the 10 printed
+//! digits with the K route except where it had collapsed. The top band now comes out distinct and
+//! ascending from the cutoff (`tests/rod/modal.rs`).
+//!
+//! The lowest eigenvalue is limited by the stiffness matrix itself, not by the solver: see
+//! [`crate::rod`] ("Slenderness limit") for the round-off of a very slender rod's fundamental
+//! frequency.
 
 use crate::model::{Model, State};
 use crate::{Error, Result};
@@ -77,15 +100,23 @@ pub fn modal_analysis(model: &Model, u: &[f64], count: usize) -> Result<Modes> {
     // relative accuracy ~eps. Reducing with M instead (below) makes them the smallest eigenvalues of
     // a matrix whose largest one is the stiffest (shear / rotary-inertia) mode, so their relative
     // error is ~eps (omega_max/omega_1)^2, 1e-4 and worse for a slender rod (L/h = 1000).
+    // The K route has the mirror-image weakness at the top of the spectrum (module docs): mode n
+    // is resolved to ~eps (omega_n/omega_1)^2, so modes above sqrt(omega_1 omega_max) are taken
+    // from the M route.
+    let count = count.min(nf);
     if let Ok(lk) = cholesky_lower(&kd) {
         let b = reduce(&lk, &md);
         let (s_diag, uvec) = eigen_sequential(&b)?;
         let s_vals = s_diag.as_ref();
-        let count = count.min(nf);
         let mut modes = Modes {
             omega: Vec::with_capacity(count),
             shapes: Vec::with_capacity(count),
         };
+        // The K route's own estimate of omega_max, capped at what it can resolve at all
+        // (mu >= eps mu_max); an underestimate only makes the M route run more often.
+        let mu_max = s_vals[nf - 1];
+        let omega_top_k = 1.0 / s_vals[0].max(f64::EPSILON * mu_max).sqrt();
+        let mut top = None;
         for m in 0..count {
             let j = nf - 1 - m;
             let mu = s_vals[j];
@@ -95,7 +126,27 @@ pub fn modal_analysis(model: &Model, u: &[f64], count: usize) -> Result<Modes> {
                      positive definite"
                 )));
             }
-            modes.omega.push(1.0 / mu.sqrt());
+            let omega = 1.0 / mu.sqrt();
+            if m > 0 {
+                let omega_1 = modes.omega[0];
+                if omega * omega > omega_1 * omega_top_k {
+                    // from here on the M route may be the more accurate one: decide with its
+                    // omega_max
+                    if top.is_none() {
+                        top = Some(mass_route(&kd, &md)?);
+                    }
+                    let t = top.as_ref().expect("set above");
+                    let omega_max = t.0[nf - 1].max(0.0).sqrt();
+                    if omega * omega > omega_1 * omega_max {
+                        for m in m..count {
+                            modes.omega.push(t.0[m].max(0.0).sqrt());
+                            modes.shapes.push(t.shape(m, &free, n));
+                        }
+                        return Ok(modes);
+                    }
+                }
+            }
+            modes.omega.push(omega);
             // phi = L_K^-T z / sqrt(mu) has phi^T M phi = 1
             let mut col = Mat::<f64>::zeros(nf, 1);
             for a in 0..nf {
@@ -115,44 +166,38 @@ pub fn modal_analysis(model: &Model, u: &[f64], count: usize) -> Result<Modes> {
         return Ok(modes);
     }
     // Fallback (indefinite or singular tangent): reduce with the mass.
-    let l = cholesky_lower(&md)
-        .map_err(|e| Error::Modal(format!("mass matrix is not positive definite: {e:?}")))?;
-    // A = L^-1 K L^-T
-    let mut x = kd.clone();
-    faer::linalg::triangular_solve::solve_lower_triangular_in_place(
-        l.as_ref(),
-        x.as_mut(),
-        faer::Par::Seq,
-    );
-    let mut y = x.transpose().to_owned();
-    faer::linalg::triangular_solve::solve_lower_triangular_in_place(
-        l.as_ref(),
-        y.as_mut(),
-        faer::Par::Seq,
-    );
-    let a = (&y + y.transpose()) * 0.5;
-    let (s_diag, uvec) = eigen_sequential(&a)?;
-    let s_vals = s_diag.as_ref();
-    let count = count.min(nf);
+    let t = mass_route(&kd, &md)?;
     let mut modes = Modes {
         omega: Vec::with_capacity(count),
         shapes: Vec::with_capacity(count),
     };
     for m in 0..count {
-        let lam = s_vals[m];
-        if lam < -1e-8 * s_vals[nf - 1].abs() {
+        let lam = t.0[m];
+        if lam < -1e-8 * t.0[nf - 1].abs() {
             return Err(Error::Modal(format!(
                 "negative eigenvalue {lam:.3e} in mode {m}: the state is not a stable equilibrium"
             )));
         }
         modes.omega.push(lam.max(0.0).sqrt());
-        // phi = L^-T y
+        modes.shapes.push(t.shape(m, &free, n));
+    }
+    Ok(modes)
+}
+
+/// The eigenpairs of the problem reduced with the mass, `M = L L^T`, `L^-1 K L^-T y = omega^2 y`:
+/// the eigenvalues omega^2 (ascending), the eigenvectors `y` and `L`.
+struct MassRoute(Vec<f64>, Mat<f64>, Mat<f64>);
+
+impl MassRoute {
+    /// The mass-normalised global shape `phi = L^-T y` of mode `m` (zero on constrained dofs).
+    fn shape(&self, m: usize, free: &[usize], n: usize) -> Vec<f64> {
+        let nf = free.len();
         let mut col = Mat::<f64>::zeros(nf, 1);
         for a in 0..nf {
-            col[(a, 0)] = uvec[(a, m)];
+            col[(a, 0)] = self.1[(a, m)];
         }
         faer::linalg::triangular_solve::solve_upper_triangular_in_place(
-            l.transpose(),
+            self.2.transpose(),
             col.as_mut(),
             faer::Par::Seq,
         );
@@ -160,9 +205,17 @@ pub fn modal_analysis(model: &Model, u: &[f64], count: usize) -> Result<Modes> {
         for (a, &i) in free.iter().enumerate() {
             shape[i] = col[(a, 0)];
         }
-        modes.shapes.push(shape);
+        shape
     }
-    Ok(modes)
+}
+
+fn mass_route(kd: &Mat<f64>, md: &Mat<f64>) -> Result<MassRoute> {
+    let l = cholesky_lower(md)
+        .map_err(|e| Error::Modal(format!("mass matrix is not positive definite: {e:?}")))?;
+    let a = reduce(&l, kd);
+    let (s_diag, uvec) = eigen_sequential(&a)?;
+    let values = (0..a.nrows()).map(|i| s_diag.as_ref()[i]).collect();
+    Ok(MassRoute(values, uvec, l))
 }
 
 /// `L^-1 A L^-T` for a lower-triangular `L` and symmetric `A`, symmetrised.

@@ -55,3 +55,62 @@ fn cantilever_frequency_constants() {
         }
     }
 }
+
+/// Goal: every mode of a slender rod, up to the number of free dofs, is resolved: the top of the
+/// spectrum is not deflated into one repeated value (issue 15, item 8: the elastica scene's modes
+/// 202-239 all came out as 1.967631492e5 rad/s).
+/// Setup: the elastica scene's cantilever (L = 10 m, 12 x 10 mm, E = 1 GPa, nu = 0.3,
+/// rho = 1000 kg/m^3, L/h = 1000), 40 order-2 elements, clamped: 240 free dofs, all requested.
+/// Reference: the top band is the thickness-shear branch (rotary inertia against shear), which
+/// starts at the cutoff omega_c = sqrt(kappa G A / (rho I)) = sqrt(12 kappa G / (rho h^2)) and
+/// whose 40 modes rise from it by (E/rho) k^2 / (2 omega_c^2) <= 0.4 % (Timoshenko's second
+/// spectrum); the lowest modes are those of a 5-mode call.
+/// Tolerance: mode 201 (the band's first, k ~ 0) within 1e-5 of omega_c (measured 1.7e-6, the
+/// discretisation of the band); neighbours in the band apart by more than 1e-7 relative (the
+/// smallest measured spacing is 5e-6, at the band's foot; the collapse gave exact repeats);
+/// modes 1-5 bit for bit those of the 5-mode call (only the top is computed differently).
+#[test]
+fn top_modes_of_a_slender_rod_are_distinct() {
+    let mat = Material {
+        youngs_modulus: 1e9,
+        poisson_ratio: 0.3,
+        density: 1000.0,
+    };
+    let (w, h) = (0.012, 0.01);
+    let c = cantilever(
+        10.0,
+        40,
+        2,
+        SectionProfile::uniform(rectangle(w, h)),
+        mat,
+        [0.0; 3],
+    );
+    let n = c.model.n_dofs();
+    let all = modal_analysis(&c.model, &vec![0.0; n], n).expect("modes");
+    assert_eq!(all.omega.len(), 240);
+    let omega_c = (12.0 * 5.0 / 6.0 * mat.shear_modulus() / (mat.density * h * h)).sqrt();
+    let band = &all.omega[200..];
+    eprintln!(
+        "omega_c {omega_c:.9e}; band {:.9e} .. {:.9e}",
+        band[0],
+        band[band.len() - 1]
+    );
+    assert!(
+        (band[0] / omega_c - 1.0).abs() < 1e-5,
+        "{} vs {omega_c}",
+        band[0]
+    );
+    for (k, p) in all.omega.windows(2).enumerate().skip(199) {
+        assert!(
+            p[1] / p[0] - 1.0 > 1e-7,
+            "modes {} and {}: {:e}, {:e}",
+            k + 1,
+            k + 2,
+            p[0],
+            p[1]
+        );
+    }
+    assert!(band[band.len() - 1] < 1.005 * omega_c);
+    let five = modal_analysis(&c.model, &vec![0.0; n], 5).expect("modes");
+    assert_eq!(&all.omega[..5], &five.omega[..]);
+}
