@@ -114,3 +114,44 @@ fn top_modes_of_a_slender_rod_are_distinct() {
     let five = modal_analysis(&c.model, &vec![0.0; n], 5).expect("modes");
     assert_eq!(&all.omega[..5], &five.omega[..]);
 }
+
+/// Goal: pin the slenderness limit of the fundamental frequency (issue 15, item 10; `cgcm::rod`,
+/// "Slenderness limit"): at L/h0 = 8000 the tapered cantilever's omega_1 scatters with the mesh
+/// by round-off bounded by the stiffness ratio, not by shear locking.
+/// Setup: the verification tapered cantilever (L = 1 um, width 100 nm, thickness linear from h0 to
+/// h0/2, E = 2 GPa, nu = 0.2, rho = 1000 kg/m^3) with h0 = 0.125 nm (L/h0 = 8000), 20, 80 and 320
+/// order-3 elements, clamped, modes about the reference state.
+/// Reference: scikit-fem's extrapolated Euler-Bernoulli omega_1 of the h0 = 20 nm taper,
+/// 3.1221072539529655e7 rad/s (`verification/data/skfem/frequencies.csv`), times h0 / 20 nm (the
+/// Euler-Bernoulli frequency is proportional to the thickness at a fixed taper ratio); the
+/// Timoshenko correction at L/h = 8000 is ~1e-8 and the discretisation error below 1e-9.
+/// Tolerance: 2 eps kappa with kappa = 12 N (L/h1)^2, the ratio of one element's axial stiffness
+/// E A / (L/N) to the cantilever's bending stiffness E I / L^3 at the thin tip h1 = h0/2: the
+/// bending energy of the assembled K is a difference of shear-scale terms, so a rounding of K's
+/// entries by eps moves omega_1 by up to ~eps kappa (measured: componentwise 1-ulp perturbations of
+/// K move omega_1 by 1e-4 at N = 320). The bounds are 2.7e-5, 1.1e-4, 4.4e-4; measured +2.1e-7,
+/// +4.9e-6, -7.5e-5. A locking element would be stiffest on the coarsest mesh, by far more.
+#[test]
+fn slender_tapered_fundamental_frequency_within_the_round_off_bound() {
+    let (l, w, h0) = (1e-6, 100e-9, 0.125e-9);
+    let h1 = 0.5 * h0;
+    let reference = 3.1221072539529655e7 * h0 / 20e-9;
+    for n in [20, 80, 320] {
+        let c = cantilever(
+            l,
+            n,
+            3,
+            SectionProfile {
+                start: rectangle(w, h0),
+                end: rectangle(w, h1),
+            },
+            Material::PAPER,
+            [0.0; 3],
+        );
+        let modes = modal_analysis(&c.model, &vec![0.0; c.model.n_dofs()], 1).expect("modes");
+        let rel = modes.omega[0] / reference - 1.0;
+        let bound = 2.0 * f64::EPSILON * 12.0 * n as f64 * (l / h1).powi(2);
+        eprintln!("L/h0 = 8000, {n} order-3 elements: omega_1 {rel:+.2e} (bound {bound:.1e})");
+        assert!(rel.abs() <= bound, "{n} elements: {rel:e} vs {bound:e}");
+    }
+}
