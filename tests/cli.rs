@@ -741,3 +741,109 @@ fn modal_into_a_closed_pipe_writes_modes_and_ends_quietly_and_too_many_modes_are
         "{err}"
     );
 }
+
+/// Goal: a dynamic scene without `max_steps` whose end lies absurdly far (issue 15, item 6: an
+/// `end_displacement` of 1 m ran for ever) stops at the default step budget, says so before and
+/// after solving, and records `"status": "step_budget"` with the budget; every shipped dynamic
+/// scene fits its default budget many times over, so they still run to completion.
+/// Setup: one order-1 element of steel (L = 1 m), clamped, its tip pulled at 1 mm/s with
+/// `dt = 1e-3 s` to `end_displacement = 1 m` (1000 s: 1000050 steps at dt_max), no `max_steps`.
+/// Reference: `cgcm::scene::DEFAULT_MAX_STEPS` (100000) and its rule (module docs of
+/// `cgcm::scene`: a fixed budget ~50 times the spatula's 2079 steps). Tolerance: exact.
+#[test]
+fn dynamic_run_without_max_steps_stops_at_the_default_step_budget() {
+    let scene = r#"
+title = "one element pulled to 1 m"
+
+[[segments]]
+name = "beam"
+points = [[0.0, 0.0], [1.0, 0.0]]
+elements = 1
+order = 1
+material = { youngs_modulus = 200e9, poisson_ratio = 0.3, density = 7850.0 }
+section.start = { shape = "rectangle", width = 0.01, thickness = 0.01 }
+
+[[probes]]
+name = "root"
+point = [0.0, 0.0]
+
+[[probes]]
+name = "tip"
+point = [1.0, 0.0]
+
+[[supports]]
+at = "root"
+kind = "clamped"
+
+[[prescribed]]
+name = "pull"
+at = "tip"
+component = "y"
+velocity = 1e-3
+ramp_distance = 1e-4
+
+[effects]
+inertia = true
+
+[analysis]
+kind = "dynamic"
+dt = 1e-3
+end_displacement = { probe = "tip", value = 1.0 }
+"#;
+    let budget = cgcm::scene::DEFAULT_MAX_STEPS;
+    let scenes = tempfile::tempdir().unwrap();
+    let path = scenes.path().join("far.toml");
+    std::fs::write(&path, scene).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let start = std::time::Instant::now();
+    let out = cgcm_out("run", path.to_str().unwrap(), dir.path(), &["--quiet"]);
+    let err = text(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    eprintln!("stopped after {:.1} s", start.elapsed().as_secs_f64());
+    assert!(
+        err.contains(
+            "needs at least 1.00005e6 steps of dt_max, more than the step budget of 100000"
+        ),
+        "{err}"
+    );
+    assert!(
+        err.contains("stopped at its step budget of 100000 accepted steps (the default budget"),
+        "{err}"
+    );
+    assert!(text(&out.stdout).contains("ended at its step budget"));
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["status"], "step_budget");
+    assert_eq!(summary["termination"], "step_budget");
+    assert_eq!(summary["steps"], budget);
+    assert_eq!(summary["step_budget"]["max_steps"], budget);
+    assert_eq!(summary["step_budget"]["default"], true);
+    assert_eq!(summary["step_budget"]["min_steps"], 1000050.0);
+    let resolved = std::fs::read_to_string(dir.path().join("scene.resolved.toml")).unwrap();
+    assert!(resolved.contains("max_steps = 100000"), "{resolved}");
+
+    let mut dynamic = 0;
+    for entry in
+        std::fs::read_dir(Path::new(&shipped_path("spatula.toml")).parent().unwrap()).unwrap()
+    {
+        let p = entry.unwrap().path();
+        if p.extension().is_none_or(|e| e != "toml") {
+            continue;
+        }
+        let doc = cgcm::scene::SceneDocument::from_toml_str(&std::fs::read_to_string(&p).unwrap())
+            .unwrap();
+        let cgcm::scene::SceneDocument::Rod(s) = doc else {
+            continue;
+        };
+        let built = s.build().unwrap();
+        if let Some(b) = cgcm::scene::step_budget(&built).unwrap() {
+            dynamic += 1;
+            assert!(
+                b.min_steps * 10.0 <= b.max_steps as f64,
+                "{}: {b:?}",
+                p.display()
+            );
+        }
+    }
+    assert!(dynamic >= 2, "{dynamic} shipped dynamic scenes");
+}

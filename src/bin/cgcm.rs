@@ -32,7 +32,8 @@ mod output;
 
 use anyhow::{Context, Result};
 use cgcm::scene::{
-    run_until, run_with, AnalysisKind, BuiltScene, History, Progress, Scene, SceneDocument,
+    run_until, run_with, step_budget, AnalysisKind, BuiltScene, History, Progress, Scene,
+    SceneDocument, StepBudget,
 };
 use cgcm::solve::{Control, Termination};
 use clap::{Parser, Subcommand};
@@ -277,6 +278,18 @@ fn cmd_run(path: &Path, out: &Path, quiet: bool) -> Result<()> {
     write_atomic(&stage.join("scene.resolved.toml"), resolved.as_bytes())?;
 
     let kind = built.scene.analysis_kind();
+    if let Some(b) = step_budget(&built)? {
+        if !b.suffices() {
+            eprintln!(
+                "warning: the end time needs at least {:e} steps of dt_max, more than the step \
+                 budget of {} steps ({}): the run will stop with status step_budget before its \
+                 end; set analysis.max_steps to go further",
+                b.min_steps,
+                b.max_steps,
+                budget_source(&b)
+            );
+        }
+    }
     let bar = (kind == AnalysisKind::Dynamic && !quiet).then(|| {
         let bar = ProgressBar::new(1000);
         bar.set_style(
@@ -396,12 +409,28 @@ fn write_results(out: &Path, built: &BuiltScene, history: &History, end: RunEnd)
     Ok(())
 }
 
+/// Where a step budget comes from, for messages.
+fn budget_source(b: &StepBudget) -> String {
+    if b.default {
+        format!(
+            "the default budget cgcm::scene::DEFAULT_MAX_STEPS = {}: analysis.max_steps not given",
+            cgcm::scene::DEFAULT_MAX_STEPS
+        )
+    } else {
+        format!("analysis.max_steps = {}", b.max_steps)
+    }
+}
+
 fn report(built: &BuiltScene, history: &History) {
     if history.termination == Some(Termination::StepBudget) {
         let last = history.last();
+        let (max_steps, source) = history
+            .step_budget
+            .map_or((0, String::new()), |b| (b.max_steps, budget_source(&b)));
         eprintln!(
-            "warning: the run stopped at its step budget (analysis.max_steps) at t = {:e} s, \
-             before its end time {:e} s; summary.json says \"status\": \"step_budget\"",
+            "warning: the run stopped at its step budget of {max_steps} accepted steps ({source}) \
+             at t = {:e} s, before its end time {:e} s; summary.json says \"status\": \
+             \"step_budget\"; set analysis.max_steps to go further",
             last.map_or(0.0, |s| s.time),
             history.end_time.unwrap_or(f64::NAN)
         );
@@ -448,7 +477,7 @@ fn report(built: &BuiltScene, history: &History) {
     if let Some(t) = history.termination {
         let why = match t {
             Termination::EndTime => "its end time",
-            Termination::StepBudget => "its step budget (analysis.max_steps)",
+            Termination::StepBudget => "its step budget (analysis.max_steps, before its end time)",
             Termination::Observer => "a stop request",
         };
         out!("  ended at {why}");

@@ -34,7 +34,8 @@ mod validate;
 pub use build::{BuiltScene, Locator, ReactionColumn, ReleasedLoad};
 pub use continuum::{ContinuumScene, SceneDocument};
 pub use run::{
-    run, run_until, run_with, AnalysisKind, Frame, History, HistoryStep, Progress, RunFailure,
+    run, run_until, run_with, step_budget, AnalysisKind, Frame, History, HistoryStep, Progress,
+    RunFailure, StepBudget,
 };
 
 use crate::adhesion::{LineLoadQuadrature, MomentTreatment};
@@ -50,6 +51,15 @@ pub const DEFAULT_SNAP_TOLERANCE: f64 = 1e-6;
 
 /// Default number of equally spaced output frames of a dynamic analysis.
 pub const DEFAULT_OUTPUT_COUNT: usize = 50;
+
+/// Default budget of accepted time steps of a dynamic analysis (`analysis.max_steps`), so that a
+/// scene whose valid settings would take hours or for ever (an `end_displacement` of 1 m, a tiny
+/// `dt_max`, a step that stays cut back near `dt_min`) stops with status `step_budget` instead.
+/// The rule: a fixed 100000 steps, about 50 times what the most demanding shipped scene needs
+/// (`spatula.toml`: 2079 steps, ~1 ms each, so the budget is ~2 min of spatula steps); a scene
+/// that needs more sets `max_steps` (the CLI warns before solving when the end time needs more
+/// than the budget at `dt_max`, [`StepBudget`]).
+pub const DEFAULT_MAX_STEPS: usize = 100_000;
 
 /// A whole scene (the TOML document's top level).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -451,7 +461,7 @@ pub struct DynamicSpec {
     /// [`crate::solve::dynamics`]).
     pub max_energy_gain: Option<f64>,
     /// Budget of accepted time steps >= 1: the run stops after this many with termination
-    /// `step_budget` in the summary (default none).
+    /// `step_budget` in the summary (default [`DEFAULT_MAX_STEPS`]).
     pub max_steps: Option<usize>,
     /// End time [s] > 0. Give exactly one of `end_time` and `end_displacement`.
     pub end_time: Option<f64>,
@@ -531,6 +541,7 @@ impl Scene {
                 d.dt_min.get_or_insert(1e-6 * d.dt);
                 d.growth.get_or_insert(1.5);
                 d.easy_iterations.get_or_insert(4);
+                d.max_steps.get_or_insert(DEFAULT_MAX_STEPS);
                 d.min_wall_clearance
                     .get_or_insert(crate::solve::dynamics::DEFAULT_MIN_WALL_CLEARANCE);
                 if d.output_interval.is_none() {

@@ -104,6 +104,49 @@ pub struct History {
     pub termination: Option<Termination>,
     /// Dynamics: the largest |energy balance - initial balance| seen [J].
     pub max_balance_error: Option<f64>,
+    /// Dynamics: the budget of accepted steps in effect ([`step_budget`]).
+    pub step_budget: Option<StepBudget>,
+}
+
+/// The budget of accepted steps of a dynamic run.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct StepBudget {
+    /// The budget: `analysis.max_steps`, else [`super::DEFAULT_MAX_STEPS`].
+    pub max_steps: usize,
+    /// Is it the default budget [`super::DEFAULT_MAX_STEPS`] (`analysis.max_steps` not given, or
+    /// given as that value; the built scene is the resolved one, which fills the default in)?
+    pub default: bool,
+    /// The fewest steps the run needs: its end time over `dt_max` (not counting the steps that
+    /// land on output times or are cut back), rounded up. Above `max_steps`, the run cannot reach
+    /// its end.
+    pub min_steps: f64,
+}
+
+impl StepBudget {
+    /// Can the run reach its end time within the budget at all?
+    pub fn suffices(&self) -> bool {
+        self.min_steps <= self.max_steps as f64
+    }
+}
+
+/// The step budget of a dynamic scene (`None` for a static or modal one); an error if its end
+/// cannot be scheduled (as the run would fail on it).
+pub fn step_budget(built: &BuiltScene) -> Result<Option<StepBudget>> {
+    match &built.scene.analysis {
+        Analysis::Dynamic(d) => {
+            let (t_end, _) = schedule(built, d)?;
+            Ok(Some(budget_of(d, t_end)))
+        }
+        _ => Ok(None),
+    }
+}
+
+fn budget_of(d: &DynamicSpec, t_end: f64) -> StepBudget {
+    StepBudget {
+        max_steps: d.max_steps.unwrap_or(super::DEFAULT_MAX_STEPS),
+        default: d.max_steps.is_none_or(|m| m == super::DEFAULT_MAX_STEPS),
+        min_steps: (t_end / d.dt_max.unwrap_or(d.dt) * (1.0 - 1e-12)).ceil(),
+    }
 }
 
 impl History {
@@ -217,6 +260,7 @@ pub fn run_until(
         end_time: None,
         termination: None,
         max_balance_error: None,
+        step_budget: None,
     };
     let result = match built.scene.analysis.clone() {
         Analysis::Static(s) => {
@@ -502,6 +546,8 @@ fn dynamic(
 ) -> Result<()> {
     let (t_end, outputs) = schedule(built, d)?;
     history.end_time = Some(t_end);
+    let budget = budget_of(d, t_end);
+    history.step_budget = Some(budget);
     let rec = Recorder::new(built);
     let u0 = match &d.equilibrium {
         Some(s) => {
@@ -536,7 +582,7 @@ fn dynamic(
                 .unwrap_or(crate::solve::dynamics::DEFAULT_MIN_WALL_CLEARANCE),
         ),
         max_energy_gain: d.max_energy_gain,
-        max_steps: d.max_steps,
+        max_steps: Some(budget.max_steps),
         newton: d.newton,
     };
     let mut dynamics = Dynamics::new(&mut built.model, u0, settings)?;

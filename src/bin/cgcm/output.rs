@@ -352,6 +352,10 @@ pub struct Summary {
     termination: Option<cgcm::solve::Termination>,
     #[serde(skip_serializing_if = "Option::is_none")]
     max_balance_error_j: Option<f64>,
+    /// Dynamics: the budget of accepted steps (`max_steps`, whether it is the default, and the
+    /// fewest steps the end time needs at `dt_max`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    step_budget: Option<cgcm::scene::StepBudget>,
     #[serde(skip_serializing_if = "Option::is_none")]
     damping: Option<BTreeMap<&'static str, f64>>,
     final_probes: BTreeMap<String, ProbeValues>,
@@ -412,6 +416,7 @@ impl Summary {
                 .flatten(),
             termination: history.termination,
             max_balance_error_j: history.max_balance_error,
+            step_budget: history.step_budget,
             damping,
             final_probes,
             final_reactions,
