@@ -317,6 +317,30 @@ fn pad_free_frequency(mesh: &SpatulaMesh) -> Result<f64> {
     Ok(modes.omega[0])
 }
 
+/// Lowest gap [m] between `elements` and the flat substrate `y = substrate` in the state `u`: the
+/// least `y - (h/2) |cos theta| - substrate` over the elements' nodal sections (their lowest
+/// material points). The [`PullOffSample::min_gap`] of a pull-off (over the pad's elements) and of
+/// a scene's pull-off (over its adhesive segments), from which [`PullOffCurve::analyse`] finds
+/// the jump-off.
+pub fn lowest_gap(
+    model: &Model,
+    elements: &[crate::rod::RodElement],
+    u: &[f64],
+    substrate: f64,
+) -> f64 {
+    let mut g = f64::INFINITY;
+    for e in elements {
+        for (k, &n) in e.nodes().iter().enumerate() {
+            let y = model.nodes()[n].y + u[dof(n, 1)];
+            let theta = e.reference_angles()[k] + u[dof(n, 2)];
+            let xi = crate::rod::shape::node_coordinates(e.order())[k];
+            let h = e.thickness_at(xi);
+            g = g.min(y - 0.5 * h * theta.cos().abs() - substrate);
+        }
+    }
+    g
+}
+
 /// Observer recording the pull-off curve.
 struct Recorder<'a> {
     mesh: &'a SpatulaMesh,
@@ -335,17 +359,12 @@ struct Recorder<'a> {
 
 impl Recorder<'_> {
     fn min_gap(&self, model: &Model, u: &[f64]) -> f64 {
-        let mut g = f64::INFINITY;
-        for e in &self.mesh.mesh.elements[self.mesh.pad_elements.clone()] {
-            for (k, &n) in e.nodes().iter().enumerate() {
-                let y = model.nodes()[n].y + u[dof(n, 1)];
-                let theta = e.reference_angles()[k] + u[dof(n, 2)];
-                let xi = crate::rod::shape::node_coordinates(e.order())[k];
-                let h = e.thickness_at(xi);
-                g = g.min(y - 0.5 * h * theta.cos().abs() - self.substrate);
-            }
-        }
-        g
+        lowest_gap(
+            model,
+            &self.mesh.mesh.elements[self.mesh.pad_elements.clone()],
+            u,
+            self.substrate,
+        )
     }
 
     fn snapshot(&self, model: &Model, u: &[f64], u_pull: f64) -> Snapshot {

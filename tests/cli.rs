@@ -292,7 +292,8 @@ fn modal_prints_frequencies() {
 // (figures/fig3's model), its steps landed on the scene's 50 output times (the scene lands on its
 // frames, the figure on the Fig. 2 displacements; nothing else differs). Tolerance: 1e-9 of P_max
 // on the reaction at every common time (the same arithmetic; the binary and this test may be built
-// at different optimisation levels), and the same c_s to 1e-12.
+// at different optimisation levels), the same c_s to 1e-12, and the summary's u_jump the library's
+// `PullOffAnalysis::u_jump` to 1e-9.
 #[test]
 fn spatula_scene_runs_and_matches_the_library_pulloff() {
     let dir = tempfile::tempdir().unwrap();
@@ -369,7 +370,21 @@ fn spatula_scene_runs_and_matches_the_library_pulloff() {
     let u = peak["displacement"].as_f64().unwrap();
     assert!((150e-9..200e-9).contains(&u), "u at P_max {u:e}");
     assert_eq!(peak["at_last_step"], false);
+    // u_jump, by the library's own analysis of the scene's history, is the library run's (the
+    // same steps, the same lowest-gap measure: the scene's adhesive segments include the neck,
+    // whose lowest point never undercuts the pad's here).
+    let u_jump = peak["u_jump"].as_f64().unwrap();
+    assert!(
+        (u_jump - lib.analysis.u_jump).abs() <= 1e-9 * lib.analysis.u_jump,
+        "u_jump: scene {u_jump:e} vs library {:e}",
+        lib.analysis.u_jump
+    );
+    assert!(u_jump > u, "u_jump {u_jump:e} before the peak {u:e}");
     let stdout = text(&out.stdout);
+    assert!(
+        stdout.contains(&format!("jump-off of pull.R_y: u_jump = {u_jump:.6e}")),
+        "{stdout}"
+    );
     assert!(stdout.contains("peak pull.R_y = "), "{stdout}");
     assert!(stdout.contains("ended at its end time"), "{stdout}");
     assert!(!text(&out.stderr).contains("still rising"));
@@ -402,6 +417,15 @@ fn pulloff_cut_off_before_its_peak_warns() {
     let summary: serde_json::Value =
         serde_json::from_slice(&std::fs::read(dir.path().join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["peak_reactions"]["pull.R_y"]["at_last_step"], true);
+    // still attached: no jump-off, said so
+    assert!(summary["peak_reactions"]["pull.R_y"]["u_jump"].is_null());
+    let stdout = text(&out.stdout);
+    assert!(
+        stdout.contains(
+            "no jump-off of pull.R_y: the adhesive segments never got farther than 2.5 r0"
+        ),
+        "{stdout}"
+    );
 }
 
 /// Goal: `cgcm run` on the shipped continuum scene writes the load-vs-approach CSV and a summary

@@ -467,6 +467,15 @@ fn report(built: &BuiltScene, history: &History) {
             peak.time,
             peak.step
         );
+        match peak.u_jump {
+            Some(u) => out!("  jump-off of {column}: u_jump = {u:.6e}"),
+            None if built.scene.effects.adhesion.is_some() => out!(
+                "  no jump-off of {column}: the adhesive segments never got farther than {} r0 \
+                 from the substrate (still attached at the end)",
+                cgcm::pulloff::DETACHED_GAP_R0
+            ),
+            None => {}
+        }
         if peak.at_last_step {
             eprintln!(
                 "warning: the peak of {column} is its last recorded value: the run ended while it \

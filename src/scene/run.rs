@@ -62,6 +62,9 @@ pub struct HistoryStep {
     pub reactions: Vec<f64>,
     /// Energies [J]; `dissipated` and `external_work` are accumulated in dynamics only.
     pub energies: Energies,
+    /// With adhesion: the lowest gap [m] between the adhesive segments and the substrate
+    /// ([`crate::pulloff::lowest_gap`]), from which a pull-off's jump-off is found.
+    pub lowest_gap: Option<f64>,
 }
 
 /// The displacement field at one output time (dynamics) or the final state.
@@ -303,18 +306,42 @@ pub fn run_until(
     }
 }
 
-/// Reads probes, reactions and energies off a state.
+/// Reads probes, reactions, energies and the lowest adhesive gap off a state.
 struct Recorder {
     probe_nodes: Vec<usize>,
     reaction_dofs: Vec<usize>,
+    /// The adhesive segments' elements and the substrate height, if there is adhesion.
+    adhesive: Option<(Vec<crate::rod::RodElement>, f64)>,
 }
 
 impl Recorder {
     fn new(built: &BuiltScene) -> Self {
+        let adhesive = built.scene.effects.adhesion.as_ref().map(|a| {
+            let elements = built
+                .scene
+                .segments
+                .iter()
+                .enumerate()
+                .filter(|(_, seg)| a.segments.as_ref().is_none_or(|l| l.contains(&seg.name)))
+                .flat_map(|(si, _)| {
+                    built.mesh.elements[built.mesh.segment_elements[si].clone()]
+                        .iter()
+                        .cloned()
+                })
+                .collect();
+            (elements, a.substrate_height)
+        });
         Recorder {
             probe_nodes: built.probe_names.iter().map(|n| built.probes[n]).collect(),
             reaction_dofs: built.reactions.iter().map(|r| r.dof).collect(),
+            adhesive,
         }
+    }
+
+    fn lowest_gap(&self, model: &Model, u: &[f64]) -> Option<f64> {
+        self.adhesive
+            .as_ref()
+            .map(|(elements, substrate)| crate::pulloff::lowest_gap(model, elements, u, *substrate))
     }
 
     fn probes(&self, u: &[f64]) -> Vec<[f64; 3]> {
@@ -388,6 +415,7 @@ fn static_path(
             probes: rec.probes(&u),
             reactions: rec.reactions(&r),
             energies: stored_energies(model, &s),
+            lowest_gap: rec.lowest_gap(model, &u),
         });
     }
     let mut ws = Workspace::new(model)?;
@@ -424,6 +452,7 @@ fn static_path(
                     probes: rec.probes(&u),
                     reactions: rec.reactions(&ws.r),
                     energies: stored_energies(model, &s),
+                    lowest_gap: rec.lowest_gap(model, &u),
                 });
                 history.u.clone_from(&u);
                 rejected = 0;
@@ -630,6 +659,7 @@ impl Observer for DynamicObserver<'_> {
             probes: self.rec.probes(u),
             reactions: self.rec.reactions(reactions),
             energies: stored_energies(model, &s),
+            lowest_gap: self.rec.lowest_gap(model, u),
         });
         self.history.frames.push(Frame {
             time: 0.0,
@@ -641,7 +671,7 @@ impl Observer for DynamicObserver<'_> {
     fn step(
         &mut self,
         record: &StepRecord,
-        _model: &Model,
+        model: &Model,
         u: &[f64],
         _v: &[f64],
         reactions: &[f64],
@@ -655,6 +685,7 @@ impl Observer for DynamicObserver<'_> {
             probes: self.rec.probes(u),
             reactions: self.rec.reactions(reactions),
             energies: record.energies,
+            lowest_gap: self.rec.lowest_gap(model, u),
         });
         self.history.u.clear();
         self.history.u.extend_from_slice(u);

@@ -453,6 +453,12 @@ pub struct Peak {
     /// The peak is the last recorded step: the run ended while the reaction was still rising, so
     /// the true peak (and a jump-off) may lie beyond the end.
     pub at_last_step: bool,
+    /// With adhesion: the jump-off displacement u_jump of the motion [m or rad], as the library's
+    /// pull-off analysis defines it ([`cgcm::pulloff::PullOffCurve::analyse`]: the first recorded
+    /// displacement at which the lowest point of the adhesive segments is farther than
+    /// [`cgcm::pulloff::DETACHED_GAP_R0`] r0 from the substrate); `null` if it never got that far
+    /// (still attached at the end) or there is no adhesion.
+    pub u_jump: Option<f64>,
 }
 
 /// The peak reaction of every velocity-driven motion of a dynamic run, by reaction column.
@@ -495,10 +501,50 @@ pub fn peaks(built: &BuiltScene, history: &History) -> BTreeMap<String, Peak> {
                 time: step.time,
                 step: step.step,
                 at_last_step: k + 1 == history.steps.len(),
+                u_jump: u_jump(built, history, j, motion),
             },
         );
     }
     out
+}
+
+/// The jump-off displacement of the motion of reaction column `j` (see [`Peak::u_jump`]): the
+/// history as a [`cgcm::pulloff::PullOffCurve`] (displacement, reaction in the direction of the
+/// motion, lowest adhesive gap per step), analysed by the library with the scene's r0.
+fn u_jump(
+    built: &BuiltScene,
+    history: &History,
+    j: usize,
+    motion: cgcm::model::Motion,
+) -> Option<f64> {
+    let adhesion = built.scene.effects.adhesion.as_ref()?;
+    let law = cgcm::potential::HamakerLaw {
+        hamaker: adhesion
+            .hamaker
+            .unwrap_or(cgcm::potential::HamakerLaw::PAPER.hamaker),
+        r0: adhesion.r0.unwrap_or(cgcm::potential::HamakerLaw::PAPER.r0),
+    };
+    let sign = match motion {
+        cgcm::model::Motion::VelocityRamp { velocity, .. } => velocity.signum(),
+        _ => 1.0,
+    };
+    let samples = history
+        .steps
+        .iter()
+        .map(|s| {
+            Some(cgcm::pulloff::PullOffSample {
+                time: s.time,
+                u: motion.at_time(s.time).0,
+                p: sign * s.reactions[j],
+                min_gap: s.lowest_gap?,
+                energies: s.energies,
+                iterations: s.iterations,
+                dt: 0.0,
+            })
+        })
+        .collect::<Option<Vec<_>>>()?;
+    let u = cgcm::pulloff::PullOffCurve { samples }.analyse(&law).u_jump;
+    u.is_finite().then_some(u)
 }
 
 /// The summary's `status`: `complete`, `step_budget` (a dynamic run whose budget of steps ran out
