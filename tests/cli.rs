@@ -871,3 +871,92 @@ end_displacement = { probe = "tip", value = 1.0 }
     }
     assert!(dynamic >= 2, "{dynamic} shipped dynamic scenes");
 }
+
+/// Goal: a continuum run writes through a staging directory like a rod run (issue 15, item 3):
+/// the earlier results in its output directory stay whole while it runs and survive it being
+/// killed; stray staging directories of dead runs are removed; a completed run leaves no
+/// temporaries. Setup: the shipped sphere-on-flat scene run into the directory, a stray staging
+/// directory of a process id above Linux's largest, then the same scene with a 50 times finer
+/// pull step (tens of seconds), killed with SIGTERM (a continuum run has no stop hook) once its
+/// staging directory holds the resolved scene; then the shipped scene again.
+/// Reference: the bytes of the first run's files. Tolerance: exact.
+#[test]
+#[cfg(unix)]
+fn continuum_run_writes_via_staging_and_a_killed_one_keeps_the_earlier_results() {
+    use std::os::unix::process::ExitStatusExt;
+    let scene = shipped_path("sphere_on_flat.toml");
+    let text_in = std::fs::read_to_string(&scene).unwrap();
+    assert!(text_in.contains("\nstep = 0.1e-9\n"));
+    let scenes = tempfile::tempdir().unwrap();
+    let long = scenes.path().join("long.toml");
+    std::fs::write(
+        &long,
+        text_in.replace("\nstep = 0.1e-9\n", "\nstep = 0.002e-9\n"),
+    )
+    .unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let first = cgcm_out("run", &scene, dir.path(), &[]);
+    assert!(first.status.success(), "{}", text(&first.stderr));
+    let before = files(dir.path());
+    assert!(before.contains_key(Path::new("summary.json")));
+    assert!(before.contains_key(Path::new("curve.csv")));
+    let dead = 4_194_305; // above pid_max's largest value 2^22
+    let stray = dir.path().join(format!(".cgcm-run.tmp-{dead}"));
+    std::fs::create_dir(&stray).unwrap();
+
+    let mut child = Command::new(env!("CARGO_BIN_EXE_cgcm"))
+        .args(["run", long.to_str().unwrap(), "--out"])
+        .arg(dir.path())
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let stage = dir.path().join(format!(".cgcm-run.tmp-{}", child.id()));
+    let mut polls = 0;
+    while !stage.join("scene.resolved.toml").exists() {
+        assert!(child.try_wait().unwrap().is_none(), "cgcm ended early");
+        assert!(polls < 6000, "no staging directory after 10 min");
+        polls += 1;
+        std::thread::sleep(std::time::Duration::from_millis(100));
+    }
+    assert!(!stray.exists(), "the stray staging directory is left");
+    let during = files(dir.path());
+    for (k, v) in &before {
+        assert_eq!(
+            during.get(k),
+            Some(v),
+            "{} changed during the run",
+            k.display()
+        );
+    }
+    let kill = Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let status = child.wait().unwrap();
+    assert_eq!(status.signal(), Some(15), "{status:?}");
+    let after = files(dir.path());
+    for (k, v) in &before {
+        assert_eq!(
+            after.get(k),
+            Some(v),
+            "{} changed by the killed run",
+            k.display()
+        );
+    }
+    assert!(stage.exists(), "the killed run's staging directory");
+
+    let again = cgcm_out("run", &scene, dir.path(), &[]);
+    assert!(again.status.success(), "{}", text(&again.stderr));
+    let last = files(dir.path());
+    assert_eq!(
+        last, before,
+        "the same scene gives the same bytes, and nothing else is left"
+    );
+    assert!(std::fs::read_dir(dir.path()).unwrap().all(|e| !e
+        .unwrap()
+        .file_name()
+        .to_string_lossy()
+        .contains(".tmp-")));
+}

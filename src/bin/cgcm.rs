@@ -12,7 +12,7 @@
 //!
 //! A continuum scene (a `[continuum]` table, [`cgcm::scene::continuum`]) is run and validated the
 //! same way; its run writes `curve.csv` (load vs approach), `summary.json` and
-//! `scene.resolved.toml` ([`continuum`]); `modal` refuses it.
+//! `scene.resolved.toml` through the same staging directory ([`continuum`]); `modal` refuses it.
 //!
 //! Every error exits with status 1 and a message naming what failed (for bad input: the field,
 //! its value and the rule).

@@ -1,8 +1,15 @@
 //! `cgcm run` and `cgcm validate` of a continuum scene ([`cgcm::scene::continuum`]): the
 //! load-vs-approach CSV `curve.csv`, `summary.json` (pull-off and the comparison with contact
 //! theory) and `scene.resolved.toml`, each written atomically; the summary last.
+//!
+//! As a rod run, a continuum run writes into a staging directory ([`Staging`]) that replaces the
+//! earlier outputs only when the run ends, so a run that is killed (a continuum run has no stop
+//! hook: SIGINT and SIGTERM end it at once) leaves the earlier results whole, and its staging
+//! directory is removed by the next run ([`remove_stray`]). A failed run (the library path returns
+//! no partial history) ends with `scene.resolved.toml` and a `summary.partial.json` with
+//! `"status": "failed"` and the error.
 
-use super::output::{num, write_atomic};
+use super::output::{num, remove_stray, write_atomic, Staging};
 use anyhow::{Context, Result};
 use cgcm::scene::continuum::{ContinuumRun, ContinuumScene, TheoryComparison};
 use serde::Serialize;
@@ -45,6 +52,15 @@ struct ContinuumSummary<'a> {
     theory: &'a TheoryComparison,
 }
 
+/// `summary.partial.json` of a failed continuum run.
+#[derive(Serialize)]
+struct FailedSummary<'a> {
+    title: &'a str,
+    analysis: &'static str,
+    status: &'static str,
+    error: String,
+}
+
 fn name<T: Serialize>(x: &T) -> String {
     serde_json::to_value(x)
         .ok()
@@ -75,15 +91,36 @@ pub fn run(path: &Path, scene: &ContinuumScene, out: &Path) -> Result<()> {
         .validate()
         .with_context(|| format!("scene {}", path.display()))?;
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
-    super::output::remove_stale(out)?;
+    remove_stray(out)?;
+    let staging = Staging::new(out)?;
+    let stage = staging.dir.clone();
     write_atomic(
-        &out.join("scene.resolved.toml"),
+        &stage.join("scene.resolved.toml"),
         scene.resolved_toml()?.as_bytes(),
     )?;
-    let result = scene
-        .run()
-        .with_context(|| format!("run of {} failed (no path results written)", path.display()))?;
-    write_atomic(&out.join("curve.csv"), &curve_csv(&result)?)?;
+    let result = match scene.run() {
+        Ok(r) => r,
+        Err(e) => {
+            let failure = FailedSummary {
+                title: &scene.title,
+                analysis: "continuum",
+                status: "failed",
+                error: e.to_string(),
+            };
+            let mut json = serde_json::to_string_pretty(&failure)?;
+            json.push('\n');
+            write_atomic(&stage.join("summary.partial.json"), json.as_bytes())?;
+            staging.commit(out)?;
+            return Err(anyhow::Error::new(e)).with_context(|| {
+                format!(
+                    "run of {} failed (no path results; the error is in {})",
+                    path.display(),
+                    out.join("summary.partial.json").display()
+                )
+            });
+        }
+    };
+    write_atomic(&stage.join("curve.csv"), &curve_csv(&result)?)?;
     let c = &scene.resolved().continuum;
     let summary = ContinuumSummary {
         title: &scene.title,
@@ -111,7 +148,8 @@ pub fn run(path: &Path, scene: &ContinuumScene, out: &Path) -> Result<()> {
     let mut json = serde_json::to_string_pretty(&summary)?;
     json.push('\n');
     // The summary goes last: its presence says every other file of the run is in place.
-    write_atomic(&out.join("summary.json"), json.as_bytes())?;
+    write_atomic(&stage.join("summary.json"), json.as_bytes())?;
+    staging.commit(out)?;
     let t = &result.theory;
     out!(
         "{}: continuum, {} point(s), {} Newton iteration(s), {} rejected, {}",
