@@ -278,7 +278,8 @@ fn cmd_run(path: &Path, out: &Path, quiet: bool) -> Result<()> {
     write_atomic(&stage.join("scene.resolved.toml"), resolved.as_bytes())?;
 
     let kind = built.scene.analysis_kind();
-    if let Some(b) = step_budget(&built)? {
+    // (a scene whose end cannot be scheduled fails in the run itself, with its partial results)
+    if let Ok(Some(b)) = step_budget(&built) {
         if !b.suffices() {
             eprintln!(
                 "warning: the end time needs at least {:e} steps of dt_max, more than the step \
