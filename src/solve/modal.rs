@@ -18,8 +18,8 @@
 //! elements, 240 free dofs) has omega_1 = 0.1015 rad/s and omega_max = 1.97e5 rad/s, so its top
 //! modes come out of the K route only to ~4e-4, coarser than the spacing of its top band, the
 //! thickness-shear (rotary inertia against shear) branch that starts at the cutoff
-//! `sqrt(kappa G A / (rho I))` = 1.9612e5 rad/s and spans 0.4 %: the eigensolver deflated the
-//! 38 modes 202-239 into one value, 1.967631492e5 rad/s (issue 15, item 8). Modes above
+//! `sqrt(kappa G A / (rho I))` = 1.9612e5 rad/s and spans 0.4 %: below the solver's resolution the
+//! 38 modes 202-239 came out as one repeated value, 1.967631492e5 rad/s (issue 15, item 8). Modes above
 //! `sqrt(omega_1 omega_max)`, where the M route is the more accurate one, are therefore taken
 //! from it: a second dense solve, done only when the requested modes reach that high (they do
 //! not for the few lowest modes of a damping ratio or a modal scene, which stay bit for bit those
