@@ -294,7 +294,8 @@ fn modal_prints_frequencies() {
 // fig3 snapshot tests hold that those files are what the library computes. Tolerance: the same
 // step times (to 1e-12 of the end time: printed shortest round-trip, so in fact exact) and 1e-9 of
 // P_max on the reaction at every step (the same arithmetic; the binary and the figure may be built
-// at different optimisation levels), and c_s to 1e-12.
+// at different optimisation levels), c_s to 1e-12, and the summary's u_jump fig3's u_jump(0.1)
+// to 1e-9.
 #[test]
 fn spatula_scene_runs_and_reproduces_fig3() {
     let dir = tempfile::tempdir().unwrap();
@@ -375,7 +376,27 @@ fn spatula_scene_runs_and_reproduces_fig3() {
     let u = peak["displacement"].as_f64().unwrap();
     assert!((150e-9..200e-9).contains(&u), "u at P_max {u:e}");
     assert_eq!(peak["at_last_step"], false);
+    // u_jump, by the library's own analysis of the scene's history, is fig3's (the
+    // same steps, the same lowest-gap measure: the scene's adhesive segments include the neck,
+    // whose lowest point never undercuts the pad's here).
+    let u_jump = peak["u_jump"].as_f64().unwrap();
+    let u_jump_fig = fig_summary["runs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["v_m_s"].as_f64() == Some(0.1))
+        .and_then(|r| r["u_jump_m"].as_f64())
+        .unwrap();
+    assert!(
+        (u_jump - u_jump_fig).abs() <= 1e-9 * u_jump_fig,
+        "u_jump: scene {u_jump:e} vs fig3 {u_jump_fig:e}"
+    );
+    assert!(u_jump > u, "u_jump {u_jump:e} before the peak {u:e}");
     let stdout = text(&out.stdout);
+    assert!(
+        stdout.contains(&format!("jump-off of pull.R_y: u_jump = {u_jump:.6e}")),
+        "{stdout}"
+    );
     assert!(stdout.contains("peak pull.R_y = "), "{stdout}");
     assert!(stdout.contains("ended at its end time"), "{stdout}");
     assert!(!text(&out.stderr).contains("still rising"));
@@ -413,6 +434,15 @@ fn pulloff_cut_off_before_its_peak_warns() {
     let summary: serde_json::Value =
         serde_json::from_slice(&std::fs::read(dir.path().join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["peak_reactions"]["pull.R_y"]["at_last_step"], true);
+    // still attached: no jump-off, said so
+    assert!(summary["peak_reactions"]["pull.R_y"]["u_jump"].is_null());
+    let stdout = text(&out.stdout);
+    assert!(
+        stdout.contains(
+            "no jump-off of pull.R_y: the adhesive segments never got farther than 2.5 r0"
+        ),
+        "{stdout}"
+    );
 }
 
 /// Goal: `cgcm run` on the shipped continuum scene writes the load-vs-approach CSV and a summary
@@ -751,4 +781,199 @@ fn modal_into_a_closed_pipe_writes_modes_and_ends_quietly_and_too_many_modes_are
         err.contains("--modes 100000") && err.contains("240 free dofs"),
         "{err}"
     );
+}
+
+/// Goal: a dynamic scene without `max_steps` whose end lies absurdly far (issue 15, item 6: an
+/// `end_displacement` of 1 m ran for ever) stops at the default step budget, says so before and
+/// after solving, and records `"status": "step_budget"` with the budget; every shipped dynamic
+/// scene fits its default budget many times over, so they still run to completion.
+/// Setup: one order-1 element of steel (L = 1 m), clamped, its tip pulled at 1 mm/s with
+/// `dt = 1e-3 s` to `end_displacement = 1 m` (1000 s: 1000050 steps at dt_max), no `max_steps`.
+/// Reference: `cgcm::scene::DEFAULT_MAX_STEPS` (100000) and its rule (module docs of
+/// `cgcm::scene`: a fixed budget ~50 times the spatula's 2079 steps). Tolerance: exact.
+#[test]
+fn dynamic_run_without_max_steps_stops_at_the_default_step_budget() {
+    let scene = r#"
+title = "one element pulled to 1 m"
+
+[[segments]]
+name = "beam"
+points = [[0.0, 0.0], [1.0, 0.0]]
+elements = 1
+order = 1
+material = { youngs_modulus = 200e9, poisson_ratio = 0.3, density = 7850.0 }
+section.start = { shape = "rectangle", width = 0.01, thickness = 0.01 }
+
+[[probes]]
+name = "root"
+point = [0.0, 0.0]
+
+[[probes]]
+name = "tip"
+point = [1.0, 0.0]
+
+[[supports]]
+at = "root"
+kind = "clamped"
+
+[[prescribed]]
+name = "pull"
+at = "tip"
+component = "y"
+velocity = 1e-3
+ramp_distance = 1e-4
+
+[effects]
+inertia = true
+
+[analysis]
+kind = "dynamic"
+dt = 1e-3
+end_displacement = { probe = "tip", value = 1.0 }
+"#;
+    let budget = cgcm::scene::DEFAULT_MAX_STEPS;
+    let scenes = tempfile::tempdir().unwrap();
+    let path = scenes.path().join("far.toml");
+    std::fs::write(&path, scene).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let start = std::time::Instant::now();
+    let out = cgcm_out("run", path.to_str().unwrap(), dir.path(), &["--quiet"]);
+    let err = text(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    eprintln!("stopped after {:.1} s", start.elapsed().as_secs_f64());
+    assert!(
+        err.contains(
+            "needs at least 1.00005e6 steps of dt_max, more than the step budget of 100000"
+        ),
+        "{err}"
+    );
+    assert!(
+        err.contains("stopped at its step budget of 100000 accepted steps (the default budget"),
+        "{err}"
+    );
+    assert!(text(&out.stdout).contains("ended at its step budget"));
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["status"], "step_budget");
+    assert_eq!(summary["termination"], "step_budget");
+    assert_eq!(summary["steps"], budget);
+    assert_eq!(summary["step_budget"]["max_steps"], budget);
+    assert_eq!(summary["step_budget"]["default"], true);
+    assert_eq!(summary["step_budget"]["min_steps"], 1000050.0);
+    let resolved = std::fs::read_to_string(dir.path().join("scene.resolved.toml")).unwrap();
+    assert!(resolved.contains("max_steps = 100000"), "{resolved}");
+
+    let mut dynamic = 0;
+    for entry in
+        std::fs::read_dir(Path::new(&shipped_path("spatula.toml")).parent().unwrap()).unwrap()
+    {
+        let p = entry.unwrap().path();
+        if p.extension().is_none_or(|e| e != "toml") {
+            continue;
+        }
+        let doc = cgcm::scene::SceneDocument::from_toml_str(&std::fs::read_to_string(&p).unwrap())
+            .unwrap();
+        let cgcm::scene::SceneDocument::Rod(s) = doc else {
+            continue;
+        };
+        let built = s.build().unwrap();
+        if let Some(b) = cgcm::scene::step_budget(&built).unwrap() {
+            dynamic += 1;
+            assert!(
+                b.min_steps * 10.0 <= b.max_steps as f64,
+                "{}: {b:?}",
+                p.display()
+            );
+        }
+    }
+    assert!(dynamic >= 2, "{dynamic} shipped dynamic scenes");
+}
+
+/// Goal: a continuum run writes through a staging directory like a rod run (issue 15, item 3):
+/// the earlier results in its output directory stay whole while it runs and survive it being
+/// killed; stray staging directories of dead runs are removed; a completed run leaves no
+/// temporaries. Setup: the shipped sphere-on-flat scene run into the directory, a stray staging
+/// directory of a process id above Linux's largest, then the same scene with a 50 times finer
+/// pull step (tens of seconds), killed with SIGTERM (a continuum run has no stop hook) once its
+/// staging directory holds the resolved scene; then the shipped scene again.
+/// Reference: the bytes of the first run's files. Tolerance: exact.
+#[test]
+#[cfg(unix)]
+fn continuum_run_writes_via_staging_and_a_killed_one_keeps_the_earlier_results() {
+    use std::os::unix::process::ExitStatusExt;
+    let scene = shipped_path("sphere_on_flat.toml");
+    let text_in = std::fs::read_to_string(&scene).unwrap();
+    assert!(text_in.contains("\nstep = 0.1e-9\n"));
+    let scenes = tempfile::tempdir().unwrap();
+    let long = scenes.path().join("long.toml");
+    std::fs::write(
+        &long,
+        text_in.replace("\nstep = 0.1e-9\n", "\nstep = 0.002e-9\n"),
+    )
+    .unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let first = cgcm_out("run", &scene, dir.path(), &[]);
+    assert!(first.status.success(), "{}", text(&first.stderr));
+    let before = files(dir.path());
+    assert!(before.contains_key(Path::new("summary.json")));
+    assert!(before.contains_key(Path::new("curve.csv")));
+    let dead = 4_194_305; // above pid_max's largest value 2^22
+    let stray = dir.path().join(format!(".cgcm-run.tmp-{dead}"));
+    std::fs::create_dir(&stray).unwrap();
+
+    let mut child = Command::new(env!("CARGO_BIN_EXE_cgcm"))
+        .args(["run", long.to_str().unwrap(), "--out"])
+        .arg(dir.path())
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let stage = dir.path().join(format!(".cgcm-run.tmp-{}", child.id()));
+    let mut polls = 0;
+    while !stage.join("scene.resolved.toml").exists() {
+        assert!(child.try_wait().unwrap().is_none(), "cgcm ended early");
+        assert!(polls < 6000, "no staging directory after 10 min");
+        polls += 1;
+        std::thread::sleep(std::time::Duration::from_millis(100));
+    }
+    assert!(!stray.exists(), "the stray staging directory is left");
+    let during = files(dir.path());
+    for (k, v) in &before {
+        assert_eq!(
+            during.get(k),
+            Some(v),
+            "{} changed during the run",
+            k.display()
+        );
+    }
+    let kill = Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let status = child.wait().unwrap();
+    assert_eq!(status.signal(), Some(15), "{status:?}");
+    let after = files(dir.path());
+    for (k, v) in &before {
+        assert_eq!(
+            after.get(k),
+            Some(v),
+            "{} changed by the killed run",
+            k.display()
+        );
+    }
+    assert!(stage.exists(), "the killed run's staging directory");
+
+    let again = cgcm_out("run", &scene, dir.path(), &[]);
+    assert!(again.status.success(), "{}", text(&again.stderr));
+    let last = files(dir.path());
+    assert_eq!(
+        last, before,
+        "the same scene gives the same bytes, and nothing else is left"
+    );
+    assert!(std::fs::read_dir(dir.path()).unwrap().all(|e| !e
+        .unwrap()
+        .file_name()
+        .to_string_lossy()
+        .contains(".tmp-")));
 }

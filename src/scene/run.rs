@@ -62,6 +62,9 @@ pub struct HistoryStep {
     pub reactions: Vec<f64>,
     /// Energies [J]; `dissipated` and `external_work` are accumulated in dynamics only.
     pub energies: Energies,
+    /// With adhesion: the lowest gap [m] between the adhesive segments and the substrate
+    /// ([`crate::pulloff::lowest_gap`]), from which a pull-off's jump-off is found.
+    pub lowest_gap: Option<f64>,
 }
 
 /// The displacement field at one output time (dynamics) or the final state.
@@ -104,6 +107,49 @@ pub struct History {
     pub termination: Option<Termination>,
     /// Dynamics: the largest |energy balance - initial balance| seen [J].
     pub max_balance_error: Option<f64>,
+    /// Dynamics: the budget of accepted steps in effect ([`step_budget`]).
+    pub step_budget: Option<StepBudget>,
+}
+
+/// The budget of accepted steps of a dynamic run.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct StepBudget {
+    /// The budget: `analysis.max_steps`, else [`super::DEFAULT_MAX_STEPS`].
+    pub max_steps: usize,
+    /// Is it the default budget [`super::DEFAULT_MAX_STEPS`] (`analysis.max_steps` not given, or
+    /// given as that value; the built scene is the resolved one, which fills the default in)?
+    pub default: bool,
+    /// The fewest steps the run needs: its end time over `dt_max` (not counting the steps that
+    /// land on output times or are cut back), rounded up. Above `max_steps`, the run cannot reach
+    /// its end.
+    pub min_steps: f64,
+}
+
+impl StepBudget {
+    /// Can the run reach its end time within the budget at all?
+    pub fn suffices(&self) -> bool {
+        self.min_steps <= self.max_steps as f64
+    }
+}
+
+/// The step budget of a dynamic scene (`None` for a static or modal one); an error if its end
+/// cannot be scheduled (as the run would fail on it).
+pub fn step_budget(built: &BuiltScene) -> Result<Option<StepBudget>> {
+    match &built.scene.analysis {
+        Analysis::Dynamic(d) => {
+            let (t_end, _) = schedule(built, d)?;
+            Ok(Some(budget_of(d, t_end)))
+        }
+        _ => Ok(None),
+    }
+}
+
+fn budget_of(d: &DynamicSpec, t_end: f64) -> StepBudget {
+    StepBudget {
+        max_steps: d.max_steps.unwrap_or(super::DEFAULT_MAX_STEPS),
+        default: d.max_steps.is_none_or(|m| m == super::DEFAULT_MAX_STEPS),
+        min_steps: (t_end / d.dt_max.unwrap_or(d.dt) * (1.0 - 1e-12)).ceil(),
+    }
 }
 
 impl History {
@@ -217,6 +263,7 @@ pub fn run_until(
         end_time: None,
         termination: None,
         max_balance_error: None,
+        step_budget: None,
     };
     let result = match built.scene.analysis.clone() {
         Analysis::Static(s) => {
@@ -259,18 +306,42 @@ pub fn run_until(
     }
 }
 
-/// Reads probes, reactions and energies off a state.
+/// Reads probes, reactions, energies and the lowest adhesive gap off a state.
 struct Recorder {
     probe_nodes: Vec<usize>,
     reaction_dofs: Vec<usize>,
+    /// The adhesive segments' elements and the substrate height, if there is adhesion.
+    adhesive: Option<(Vec<crate::rod::RodElement>, f64)>,
 }
 
 impl Recorder {
     fn new(built: &BuiltScene) -> Self {
+        let adhesive = built.scene.effects.adhesion.as_ref().map(|a| {
+            let elements = built
+                .scene
+                .segments
+                .iter()
+                .enumerate()
+                .filter(|(_, seg)| a.segments.as_ref().is_none_or(|l| l.contains(&seg.name)))
+                .flat_map(|(si, _)| {
+                    built.mesh.elements[built.mesh.segment_elements[si].clone()]
+                        .iter()
+                        .cloned()
+                })
+                .collect();
+            (elements, a.substrate_height)
+        });
         Recorder {
             probe_nodes: built.probe_names.iter().map(|n| built.probes[n]).collect(),
             reaction_dofs: built.reactions.iter().map(|r| r.dof).collect(),
+            adhesive,
         }
+    }
+
+    fn lowest_gap(&self, model: &Model, u: &[f64]) -> Option<f64> {
+        self.adhesive
+            .as_ref()
+            .map(|(elements, substrate)| crate::pulloff::lowest_gap(model, elements, u, *substrate))
     }
 
     fn probes(&self, u: &[f64]) -> Vec<[f64; 3]> {
@@ -344,6 +415,7 @@ fn static_path(
             probes: rec.probes(&u),
             reactions: rec.reactions(&r),
             energies: stored_energies(model, &s),
+            lowest_gap: rec.lowest_gap(model, &u),
         });
     }
     let mut ws = Workspace::new(model)?;
@@ -380,6 +452,7 @@ fn static_path(
                     probes: rec.probes(&u),
                     reactions: rec.reactions(&ws.r),
                     energies: stored_energies(model, &s),
+                    lowest_gap: rec.lowest_gap(model, &u),
                 });
                 history.u.clone_from(&u);
                 rejected = 0;
@@ -510,6 +583,8 @@ fn dynamic(
 ) -> Result<()> {
     let (t_end, outputs) = schedule(built, d)?;
     history.end_time = Some(t_end);
+    let budget = budget_of(d, t_end);
+    history.step_budget = Some(budget);
     let rec = Recorder::new(built);
     let u0 = match &d.equilibrium {
         Some(s) => {
@@ -544,7 +619,7 @@ fn dynamic(
                 .unwrap_or(crate::solve::dynamics::DEFAULT_MIN_WALL_CLEARANCE),
         ),
         max_energy_gain: d.max_energy_gain,
-        max_steps: d.max_steps,
+        max_steps: Some(budget.max_steps),
         newton: d.newton,
     };
     let mut dynamics = Dynamics::new(&mut built.model, u0, settings)?;
@@ -592,6 +667,7 @@ impl Observer for DynamicObserver<'_> {
             probes: self.rec.probes(u),
             reactions: self.rec.reactions(reactions),
             energies: stored_energies(model, &s),
+            lowest_gap: self.rec.lowest_gap(model, u),
         });
         self.history.frames.push(Frame {
             time: 0.0,
@@ -603,7 +679,7 @@ impl Observer for DynamicObserver<'_> {
     fn step(
         &mut self,
         record: &StepRecord,
-        _model: &Model,
+        model: &Model,
         u: &[f64],
         _v: &[f64],
         reactions: &[f64],
@@ -617,6 +693,7 @@ impl Observer for DynamicObserver<'_> {
             probes: self.rec.probes(u),
             reactions: self.rec.reactions(reactions),
             energies: record.energies,
+            lowest_gap: self.rec.lowest_gap(model, u),
         });
         self.history.u.clear();
         self.history.u.extend_from_slice(u);
