@@ -787,35 +787,18 @@ fn modal_into_a_closed_pipe_writes_modes_and_ends_quietly_and_too_many_modes_are
 /// `end_displacement` of 1 m ran for ever) stops at the default step budget, says so before and
 /// after solving, and records `"status": "step_budget"` with the budget; every shipped dynamic
 /// scene fits its default budget many times over, so they still run to completion.
-/// Setup: one order-1 element of steel (L = 1 m), clamped, its tip pulled at 1 mm/s with
+/// Setup: the test beam as one order-1 element (L = 1 m), clamped, its tip pulled at 1 mm/s with
 /// `dt = 1e-3 s` to `end_displacement = 1 m` (1000 s: 1000050 steps at dt_max), no `max_steps`.
 /// Reference: `cgcm::scene::DEFAULT_MAX_STEPS` (100000) and its rule (module docs of
 /// `cgcm::scene`: a fixed budget ~50 times the spatula's 2079 steps). Tolerance: exact.
 #[test]
 fn dynamic_run_without_max_steps_stops_at_the_default_step_budget() {
-    let scene = r#"
-title = "one element pulled to 1 m"
-
-[[segments]]
-name = "beam"
-points = [[0.0, 0.0], [1.0, 0.0]]
-elements = 1
-order = 1
-material = { youngs_modulus = 200e9, poisson_ratio = 0.3, density = 7850.0 }
-section.start = { shape = "rectangle", width = 0.01, thickness = 0.01 }
-
-[[probes]]
-name = "root"
-point = [0.0, 0.0]
-
-[[probes]]
-name = "tip"
-point = [1.0, 0.0]
-
-[[supports]]
-at = "root"
-kind = "clamped"
-
+    let scene = concat!(
+        "title = \"one element pulled to 1 m\"\n",
+        support::beam!("elements = 1\norder = 1\n"),
+        support::root_and_tip!(),
+        support::clamped_root!(),
+        r#"
 [[prescribed]]
 name = "pull"
 at = "tip"
@@ -830,7 +813,8 @@ inertia = true
 kind = "dynamic"
 dt = 1e-3
 end_displacement = { probe = "tip", value = 1.0 }
-"#;
+"#
+    );
     let budget = cgcm::scene::DEFAULT_MAX_STEPS;
     let scenes = tempfile::tempdir().unwrap();
     let path = scenes.path().join("far.toml");
