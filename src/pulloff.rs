@@ -7,7 +7,10 @@
 //! [`crate::solve::statics::equilibrium_after_stall`]); its shaft end is then moved vertically
 //! with the velocity ramp of paper Sec. 5 (`T_ramp = 10 nm / v`, see
 //! [`crate::model::Motion::VelocityRamp`]) while its rotation and horizontal displacement stay
-//! fixed. The pull-off force `P` is the vertical reaction at the shaft
+//! fixed. The time steps are error-controlled ([`RESOLVED_DISPLACEMENT_TOL`], capped at
+//! `max_displacement_step` of pull), so that the pad's final snap, well under a nanosecond, is
+//! resolved: with fixed steps at slow pulls its outcome depended on the step (`figures/snap`,
+//! [`crate::geometry::spatula`] on the pad's rounded end). The pull-off force `P` is the vertical reaction at the shaft
 //! end. Damping is stiffness-proportional Rayleigh damping, `c_m = 0` and `c_s = 2 zeta / omega_1`
 //! with `zeta = 5 %` of the first mode from a modal analysis (paper Sec. 5). The run continues past
 //! jump-off to the end displacement (Fig. 3a shows the curve to 250 nm).
@@ -63,10 +66,10 @@ pub struct PullOffSettings {
     pub moment: MomentTreatment,
     /// Quadrature of the line load.
     pub quadrature: LineLoadQuadrature,
-    /// Largest pull displacement per time step [m] (sets dt_max = this / v). Default 0.125 nm:
-    /// at 1 m/s coarser steps (0.5, 0.25 nm) let the tape-neck pad's thin tip go early, at 230
-    /// instead of 243.9 nm, with P_max 6.5 % low; 0.125 and 0.0625 nm agree to 0.02 %
-    /// (`figures/accuracy`).
+    /// Largest pull displacement per time step [m] (sets dt_max = this / v; the error control
+    /// takes smaller steps where it must). Default 0.125 nm: with fixed steps at 1 m/s, coarser
+    /// ones (0.5, 0.25 nm) let the square-ended pad's thin tip go early, at 230 instead of
+    /// 243.9 nm, with P_max 6.5 % low; 0.125 and 0.0625 nm agreed to 0.02 % (`figures/accuracy`).
     pub max_displacement_step: f64,
     /// Largest Newton increment of a translation [m] (trust region near the LJ wall).
     pub max_newton_increment: f64,
@@ -96,6 +99,12 @@ pub enum ModalSupport {
     /// adhesion's stiffness holds the pad: the modes of the spatula as it is when the pull starts.
     Adhered,
 }
+
+/// The default local error tolerance of a pull-off's time steps [m] (Zienkiewicz-Xie estimate on
+/// the displacements): 1e-12 m, at which the accuracy study's error-controlled runs agree with
+/// those at 1e-11 and 3e-13 m in P_max to 1e-4 (`figures/accuracy`) and which resolves the pad's
+/// final snap (`figures/snap`).
+pub const RESOLVED_DISPLACEMENT_TOL: f64 = 1e-12;
 
 impl Default for PullOffSettings {
     fn default() -> Self {
@@ -127,6 +136,12 @@ impl Default for PullOffSettings {
                     rel_tol: 1e-8,
                     ..NewtonSettings::default()
                 },
+                // The Zienkiewicz-Xie error control: it cuts the steps where the pad's final snap
+                // happens (well under a nanosecond), which a fixed step of 0.125 nm of pull does
+                // not resolve at slow pulls (12.5 ns at 0.01 m/s): unresolved, the snap's outcome
+                // depended on the step (figures/snap). Elsewhere it costs little (2142 against
+                // 2069 steps at 0.1 m/s).
+                displacement_tol: Some(RESOLVED_DISPLACEMENT_TOL),
                 ..DynamicSettings::default()
             },
             snapshots: vec![],

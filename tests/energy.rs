@@ -31,6 +31,9 @@ fn run(damping_ratio: f64, max_step: f64, end: f64) -> PullOffResult {
     // figures' default, generalized-alpha, dissipates the unresolved modes by design).
     let mut settings = settings;
     settings.dynamics.integrator = Integrator::default();
+    // Fixed steps of `max_step`, whose refinement these tests measure (the library's default error
+    // control would choose the steps itself).
+    settings.dynamics.displacement_tol = None;
     run_pulloff(&geometry, &settings, &mut |_| {}).unwrap()
 }
 

@@ -931,7 +931,14 @@ fn a_disconnected_unsupported_segment_is_refused_naming_it() {
 /// section) and 1 % of the angle; the runs complete.
 #[test]
 fn inclined_and_curved_pad_scenes_start_by_pseudo_transient_continuation() {
-    let text = std::fs::read_to_string(shipped_path("spatula.toml")).unwrap();
+    let shipped = std::fs::read_to_string(shipped_path("spatula.toml")).unwrap();
+    // Without the pad's rounded end (its segment starts where the pad ends, which this test moves):
+    // the tip probe then sits on the pad's last node.
+    let end = shipped
+        .find("[[segments]]\nname = \"end\"")
+        .expect("the shipped scene's rounded pad end");
+    let after = end + shipped[end..].find("\n\n").unwrap() + 2;
+    let text = format!("{}{}", &shipped[..end], &shipped[after..]);
     // The pad segment's points line (the only one starting at the heel, x = 0) and the tip probe.
     let pad = text
         .lines()

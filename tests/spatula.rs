@@ -31,7 +31,28 @@ fn shaft_thickness_calibration_reproduces_the_paper_frequency() {
 // Goal: bad geometry input names the field, its value and the rule.
 #[test]
 fn invalid_geometry_names_field_value_and_rule() {
-    let cases: [(SpatulaGeometry, &str); 4] = [
+    let cases: [(SpatulaGeometry, &str); 7] = [
+        (
+            SpatulaGeometry {
+                pad_end_length: -1e-9,
+                ..Default::default()
+            },
+            "spatula.pad_end_length",
+        ),
+        (
+            SpatulaGeometry {
+                pad_end_width: 0.0,
+                ..Default::default()
+            },
+            "spatula.pad_end_width",
+        ),
+        (
+            SpatulaGeometry {
+                pad_end_elements: 0,
+                ..Default::default()
+            },
+            "spatula.pad_end_elements",
+        ),
         (
             SpatulaGeometry {
                 pad_length: -1e-9,
@@ -104,15 +125,24 @@ fn default_spatula_has_the_paper_first_frequency() {
     assert!((omega / 1.61e8 - 1.0).abs() < 0.01, "omega_1 = {omega:e}");
 }
 
-// Goal: the tape-neck pad widens towards its tip and the neck ends in the pad's heel section.
+// Goal: the tape-neck pad widens towards its tip, then its rounded end narrows to the end width,
+// the pad's elements and nodes run on through the end, and the neck ends in the pad's heel section.
 // Setup: the default mesh. Reference: the geometry's definition. Tolerance: exact up to round-off.
 #[test]
 fn tape_neck_pad_widens_and_neck_meets_the_heel() {
     let g = SpatulaGeometry::default();
     let m = g.build().unwrap();
     let pad = &m.mesh.elements[m.pad_elements.clone()];
-    let (first, last) = (&pad[0], &pad[pad.len() - 1]);
-    assert!(last.width_at(1.0) > 4.0 * first.width_at(-1.0));
+    assert_eq!(pad.len(), g.pad_elements + g.pad_end_elements);
+    let (first, tip, last) = (&pad[0], &pad[g.pad_elements - 1], &pad[pad.len() - 1]);
+    assert!(tip.width_at(1.0) > 4.0 * first.width_at(-1.0));
+    assert!((tip.width_at(1.0) - g.pad_width_tip).abs() < 1e-18);
+    assert!((last.width_at(1.0) - g.pad_end_width).abs() < 1e-18);
+    assert!((last.thickness_at(1.0) - g.pad_thickness_tip).abs() < 1e-18);
+    assert_eq!(
+        m.pad_nodes.len(),
+        m.mesh.segment_nodes[2].len() + m.mesh.segment_nodes[3].len() - 1
+    );
     let neck_last = &m.mesh.elements[m.mesh.segment_elements[1].end - 1];
     assert!((neck_last.thickness_at(1.0) - g.pad_thickness_heel).abs() < 1e-18);
     assert!((neck_last.width_at(1.0) - g.pad_width_heel).abs() < 1e-18);
@@ -181,31 +211,45 @@ fn thin_tape_starts_converge_by_newton() {
     }
 }
 
-/// Goal: pin down what the figures' step does at the pad's final snap (figures/snap). At
-/// 0.1 m/s the figures' 0.125 nm step (1.25 ns) lets the pad go whole after the peel peak, while
-/// error-controlled steps, which resolve the sub-nanosecond snap, leave the pad's last section
-/// turned about 90 deg and standing on its end face on the substrate, attached at the end of the
-/// pull. Setup: `SpatulaGeometry::default()`, the library's settings at 0.1 m/s, once as they are
-/// and once with the Zienkiewicz-Xie tolerance 1e-12 m (figures/snap's error-control run).
-/// Reference: figures/snap (measured: peel peak 9.114 nN in both; fixed step u_jump 193.0 nm; error
-/// control P = 14.85 nN at 250 nm, tip angle -87.2 deg, tip gap 0.210 nm). Tolerance: the peel
-/// peaks equal to 1e-3 (the same peeling, differently stepped); the resolved tip within 10 deg of
-/// normal to its reference direction and below the zero-traction gap; the fixed step detached.
-/// If a change makes the resolved pad let go, this test fails on purpose: update figures/snap and
-/// the captions that state the caveat.
+/// Goal: pin down why the figures' spatula has a rounded pad end and error-controlled steps
+/// (figures/snap). With a square pad end, at 0.1 m/s a fixed 0.125 nm step (1.25 ns) lets the pad
+/// go whole after the peel peak, while the error-controlled steps, which resolve the
+/// sub-nanosecond snap, leave the pad's last section turned about 90 deg and standing on its end
+/// face on the substrate, attached at the end of the pull; with the rounded end the error-controlled
+/// run lets go. Setup: `SpatulaGeometry::default()` with `pad_end_length = 0` (square end), the
+/// library's settings at 0.1 m/s (error control, tolerance 1e-12 m) and the same with fixed steps
+/// (`displacement_tol = None`); then the default geometry with the library's settings.
+/// Reference: figures/snap (measured on the earlier identification: peel peaks equal, fixed-step
+/// u_jump 193.0 nm, error control P = 14.85 nN at 250 nm, tip angle -87.2 deg, tip gap 0.210 nm).
+/// Tolerance: the peel peaks equal to 1e-3 (the same peeling, differently stepped); the resolved
+/// tip within 10 deg of normal to the substrate and below the zero-traction gap; the fixed step and
+/// the rounded end detached. If a change makes the square-ended pad let go under the error control,
+/// this test fails on purpose: update figures/snap and the captions that state the reason.
 #[test]
 fn resolved_snap_leaves_the_pad_standing_on_its_end_face() {
     use cgcm::pulloff::{run_pulloff, PullOffSettings};
-    let g = SpatulaGeometry::default();
-    let fixed = PullOffSettings {
+    let rounded = SpatulaGeometry::default();
+    assert!(rounded.pad_end_length > 0.0);
+    let g = SpatulaGeometry {
+        pad_end_length: 0.0,
+        ..rounded
+    };
+    let resolved = PullOffSettings {
         velocity: 0.1,
         snapshots: vec![250e-9],
         ..PullOffSettings::default()
     };
-    let mut resolved = fixed.clone();
-    resolved.dynamics.displacement_tol = Some(1e-12);
+    assert!(resolved.dynamics.displacement_tol.is_some());
+    let mut fixed = resolved.clone();
+    fixed.dynamics.displacement_tol = None;
     let a = run_pulloff(&g, &fixed, &mut |_| {}).unwrap();
     let b = run_pulloff(&g, &resolved, &mut |_| {}).unwrap();
+    let c = run_pulloff(&rounded, &resolved, &mut |_| {}).unwrap();
+    assert!(
+        (180e-9..210e-9).contains(&c.analysis.u_jump),
+        "rounded end u_jump {:e}",
+        c.analysis.u_jump
+    );
     let peel = |r: &cgcm::pulloff::PullOffResult| {
         r.curve
             .samples
@@ -221,7 +265,7 @@ fn resolved_snap_leaves_the_pad_standing_on_its_end_face() {
         peel(&b)
     );
     assert!(
-        (190e-9..196e-9).contains(&a.analysis.u_jump),
+        (180e-9..210e-9).contains(&a.analysis.u_jump),
         "fixed step u_jump {:e}",
         a.analysis.u_jump
     );

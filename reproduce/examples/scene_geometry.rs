@@ -1,7 +1,8 @@
-//! Prints the figures' spatula (`SpatulaGeometry::default()`) as the TOML lines of
-//! `reproduce/scenes/spatula.toml` that carry its geometry: per segment (shaft, neck, pad) the
-//! points and the start section (and the end section where it differs), then the two probe points (shaft end, pad tip); every
-//! number at full precision (the scene test holds the scene to the library's run to 1e-9).
+//! Prints the figures' spatula (`SpatulaGeometry::default()`) as the `[[segments]]` and
+//! `[[probes]]` tables of `reproduce/scenes/spatula.toml`: per part (shaft, neck, pad and the pad's
+//! rounded end if it has one) its points, elements, order, material and sections, then the probes
+//! `top` (shaft end) and `tip` (the pad's last point); every number at full precision (the scene
+//! test holds the scene to fig3's run to 1e-9).
 use cgcm::geometry::spatula::SpatulaGeometry;
 use cgcm::rod::SectionShape;
 
@@ -13,21 +14,36 @@ fn main() {
         }
         other => panic!("the spatula's sections are rectangles, not {other:?}"),
     };
-    for s in g.segments() {
+    let segs = g.segments();
+    let names = ["shaft", "neck", "pad", "end"];
+    for (s, name) in segs.iter().zip(names) {
         let pts: Vec<String> = s
             .points
             .iter()
             .map(|p| format!("[{:?}, {:?}]", p.x, p.y))
             .collect();
+        let m = &s.material;
+        println!("[[segments]]\nname = \"{name}\"");
         println!("points = [{}]", pts.join(", "));
+        println!("elements = {}\norder = {}", s.elements, s.order);
+        println!(
+            "material = {{ youngs_modulus = {:e}, poisson_ratio = {:?}, density = {:?} }}",
+            m.youngs_modulus, m.poisson_ratio, m.density
+        );
         println!("section.start = {}", section(&s.profile.start));
         if s.profile.end != s.profile.start {
             println!("section.end = {}", section(&s.profile.end));
         }
+        println!();
     }
-    let segs = g.segments();
     let top = segs[0].points[0];
-    let tip = *segs[2].points.last().expect("a pad point");
-    println!("point = [{:?}, {:?}]", top.x, top.y);
-    println!("point = [{:?}, {:?}]", tip.x, tip.y);
+    let tip = *segs.last().unwrap().points.last().expect("a pad point");
+    println!(
+        "[[probes]]\nname = \"top\"\npoint = [{:?}, {:?}]\n",
+        top.x, top.y
+    );
+    println!(
+        "[[probes]]\nname = \"tip\"\npoint = [{:?}, {:?}]",
+        tip.x, tip.y
+    );
 }

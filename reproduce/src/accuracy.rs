@@ -791,6 +791,7 @@ fn by_config(study: &Study) -> BTreeMap<String, Vec<&Row>> {
 pub fn readme(study: &Study) -> String {
     let mut t = String::new();
     t.push_str("# Work-precision study of the spatula pull-off\n\n");
+    t.push_str(STALE_NOTE);
     t.push_str(
         "Regenerate: `cargo run --release -p reproduce --bin accuracy` (add `--quick` for a smaller \
          ladder, `--render` to redraw from the committed data). Files: `runs.csv` (one row per run: \
@@ -1035,6 +1036,13 @@ pub fn recommendation(study: &Study) -> String {
     t.push_str(RECOMMENDATION_NOTE);
     t
 }
+
+/// Said at the top of the README while the committed data predate the library's current spatula
+/// and settings (empty once the study is re-run on them).
+const STALE_NOTE: &str = "**Stale**: the data below were computed on the previous identification (a square-ended \
+pad) with fixed steps, before the pad got its rounded end and the library its error-controlled steps \
+(`figures/snap` says why): the errors and costs here are not those of the current default. Re-run \
+`cargo run --release -p reproduce --bin accuracy` (and empty this note).\n\n";
 
 /// The judgment on top of the numbers (kept with the code that measured them).
 const RECOMMENDATION_NOTE: &str = "

@@ -648,12 +648,9 @@ fn caption(r: &StudyResults) -> String {
         p.pad_taper * p.thickness * 1e9,
     ));
     s.push_str(
-        "**Caveat** (`figures/snap`): every evaluation here runs at the library's 0.125 nm step, which \
-         does not resolve the pad's final snap at 0.01-0.2 m/s. Resolved (0.25 ns steps or error \
-         control) the peel peaks, and so the P_max targets and predictions, are unchanged, and P \
-         drops at the same u_jump(0.1), but the drop leaves the pad's last section standing on its \
-         end face and the spatula attached: the complete jump-off is a property of the step. An \
-         identification under a resolved step needs a pad end that cannot stand on its face.\n\n",
+        "Every evaluation runs with the library's error-controlled steps, which resolve the pad's final \
+         snap, on the spatula with its rounded pad end (chosen; with a square end the resolved snap \
+         leaves the pad standing on its end face and attached, `figures/snap`).\n\n",
     );
     s.push_str("## Targets (fitted) and predictions (held out)\n\n| quantity | role | paper | cgcm | miss |\n|---|---|---|---|---|\n");
     let row = |s: &mut String, q: &str, role: &str, paper: f64, ours: f64| {

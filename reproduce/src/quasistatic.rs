@@ -414,6 +414,11 @@ fn caption(s: &QuasistaticSummary) -> String {
     ));
     t.push_str("go. A displacement-controlled quasi-static run (the paper's v = 0) stops at the first turning point;\n");
     t.push_str("the dynamic runs jump across each unstable branch instead. As v -> 0 the dynamic P_max approaches the\n");
-    t.push_str("static P_max from above (inertia and damping only add to the force).\n");
+    t.push_str("static P_max from above (inertia and damping only add to the force).\n\n");
+    t.push_str("The dynamic runs use the library's error-controlled steps, which resolve the pad's final snap. This\n");
+    t.push_str("spatula's pad ends in a square end face, and resolved, the slow pulls do not jump off by 250 nm\n");
+    t.push_str("(u_jump NaN above): the pad's last section comes to stand on its end face on the substrate\n");
+    t.push_str("(`figures/snap`). The static path shows the same state: followed past the jump-off it re-adheres a\n");
+    t.push_str("remnant of the pad and P grows again without bound.\n");
     t
 }

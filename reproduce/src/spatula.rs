@@ -379,20 +379,18 @@ fn fig3_caption(s: &Fig3Summary) -> String {
          predicted P_max(1 m/s) = 12.5 nN (-26 %); the damping is the paper's own caveat (Sec. 5: \"the spatula pull-off\n\
          forces depend significantly on the considered damping\"), and `figures/identify` shows how the predictions\n\
          move with the chosen parameters and with the modal boundary conditions behind c_s.\n\
-         The largest step is 0.125 nm of pull: at 1 m/s steps of 0.5 and 0.25 nm let the pad's thin tip go early\n\
-         (its trailing edge otherwise stays pressed into the repulsion for another ~14 nm of pull), with P_max 6.5 %\n\
-         low on the earlier identification's geometry; 0.125 and 0.0625 nm agree (`figures/accuracy`).\n\
+         The largest step is 0.125 nm of pull (the error control takes smaller ones where it must): with fixed steps\n\
+         at 1 m/s, 0.5 and 0.25 nm let an earlier identification's square-ended pad go early, with P_max 6.5 % low;\n\
+         0.125 and 0.0625 nm agreed (`figures/accuracy`).\n\
          \n\
-         **Caveat: at 0.01-0.2 m/s this step does not resolve the pad's final snap** (`figures/snap`). It is 12.5 ns\n\
-         at 0.01 m/s and 1.25 ns at 0.1 m/s, while the snap at the end of peeling takes well under a nanosecond. With\n\
-         steps of 0.25 ns or less, and with error-controlled steps, the peel peak is the same (9.114 nN at 0.1 m/s) and\n\
-         P drops at the same u, but the snap leaves the pad's last section standing on its end face on the substrate\n\
-         (a flat punch of the tip section, slid there without friction): P rises again and at 0.1 m/s the pad holds\n\
-         to about 490 nm and 200 nN. So the complete jump-off near 193 nm at v <= 0.2 m/s, and the paper's Fig. 2 at\n\
-         195 nm, hold only at this step; P_max at 0.01-0.2 m/s is the peel peak, which does not depend on it. At 0.5\n\
-         and 1 m/s this step resolves the snap (0.25 and 0.125 ns); at 1 m/s P_max comes after the peel peak (15.99 nN\n\
-         at 225 nm), in a short end-face phase before the pad lets go. Open in issue 12 (a pad end that cannot stand\n\
-         on its face: a lip, friction or a 3-D pad).\n\
+         **The pad's end and the time step** (`figures/snap`). The steps are error-controlled (Zienkiewicz-Xie,\n\
+         1e-12 m), which resolves the pad's final snap at the end of peeling (well under a nanosecond; a fixed\n\
+         0.125 nm step is 12.5 ns at 0.01 m/s). With a square pad end the resolved snap leaves the pad's last\n\
+         section standing on its end face on the substrate (a flat punch of the tip section, reached by the\n\
+         frictionless slide), and the spatula stays attached far beyond 250 nm; only fixed steps too coarse to\n\
+         resolve the snap let it go. So the pad ends in a rounded end (narrowing to nearly a point, chosen), with\n\
+         which the resolved pull-off jumps off completely, and the geometry was identified with it under the error\n\
+         control.\n\
          \n\
          Time integration: generalized-alpha with rho_inf = 0.9 (see `cgcm::pulloff`), not plain Newmark: the average\n\
          acceleration rule lets the stiff, overdamped shaft modes ring at the Nyquist frequency and pollutes P.\n\
@@ -535,11 +533,8 @@ pub fn write_fig2(
          a target of the geometry's identification, `figures/identify`; the frames themselves are predictions). The pad\n\
          peels from its heel towards its tip and, the substrate being frictionless (the paper's model has no friction\n\
          either, Sec. 4), slides towards the shaft as it peels: its heel moves {slide:.1} nm in -x before jump-off. Then the\n\
-         spatula snaps free and rings, damped, as in the paper's last two frames.\n\n\
-         Caveat (`figures/snap`): the figures' step (0.125 nm of pull, 1.25 ns here) does not resolve that snap. With\n\
-         steps of 0.25 ns or less the same drop at the same u leaves the pad's last section standing on its end face\n\
-         on the substrate, and the spatula stays attached (to about 490 nm at 0.1 m/s): the detached frames at 195\n\
-         and 250 nm hold only at the figures' step.\n",
+         spatula snaps free and rings, damped, as in the paper's last two frames. The pad ends in a short rounded end\n\
+         (`figures/snap`: with a square end face, steps that resolve the snap leave the pad standing on that face).\n",
         a.p_max * 1e9,
         a.u_at_p_max * 1e9,
         a.u_jump * 1e9,

@@ -33,6 +33,7 @@
 //! | pad length | [`TAPE_NECK`] | identified: u_jump(0.1 m/s) = 193 nm (paper Fig. 2: 191-195 nm) |
 //! | pad width | heel `width_scale` x 50 nm, tip [`TAPE_PAD_WIDTH_RATIO`] times wider | scale identified: P_max(0.01 m/s) = 8 nN (paper Sec. 5: 8-17 nN); ratio chosen (literature: pad tip about 200 nm wide) |
 //! | neck | 100 nm long, 100 nm wide at the shaft narrowing to the heel, thickness h | chosen ("tape-like", like the pad) |
+//! | pad end | [`TAPE_PAD_END_LENGTH`] beyond the tip, narrowing to [`TAPE_PAD_END_WIDTH`], the tip's thickness | chosen (a pad rounding off in plan view; why below) |
 //! | shaft | 800 nm long, 100 x 100 nm, at 33 deg | paper: spatulae about 1 um long, about 100 nm in cross-section; angle chosen |
 //!
 //! Every other number of the pull-off is a prediction: the shape (P_max reached just before
@@ -41,6 +42,19 @@
 //! parameter. (An earlier identification held the pad's thickness uniform and required the shape
 //! instead of P_max(1 m/s): it predicted P_max(1 m/s) = 12.5 nN, 26 % below the paper, because with
 //! a uniform tape the other targets pin the rate ratio near 1.55; the pad's taper is what moves it.)
+//!
+//! ## Why the pad has a rounded end
+//!
+//! After the peel front reaches the pad's tip, the rest of the pad snaps off in well under a
+//! nanosecond. Resolved in time (error-controlled steps, [`crate::pulloff::RESOLVED_DISPLACEMENT_TOL`]),
+//! a pad with a square end slides under the pull (the substrate is frictionless), hangs vertically
+//! and stands on its end face: in the rod line load (eq. 10-13) a section parallel to the substrate
+//! is a flat punch of the section, whose strength (the law's peak adhesive traction times the tip
+//! section, about 215 nN) holds the spatula far beyond the paper's jump-off (measured: to 490 nm
+//! and 203 nN at 0.1 m/s; `figures/snap`). Only time steps too coarse to resolve the snap let such
+//! a pad go. A pad end that narrows to nearly a point (`pad_end_length`, `pad_end_width`) cannot
+//! stand on a face, and the resolved pull-off jumps off completely; the tape-neck spatula has one,
+//! and its other values were identified with it.
 //!
 //! The modal analysis whose first mode sets the damping ([`crate::pulloff::ModalSupport`]): the
 //! shaft end clamped (the pulled end, whose rotation and horizontal displacement are fixed during
@@ -90,6 +104,18 @@ pub struct SpatulaGeometry {
     pub shaft_angle: f64,
     /// Initial gap of the pad's lower surface [m] (the equilibrium gap is solved from here).
     pub initial_gap: f64,
+    /// Length of the pad's rounded end [m]: a part beyond the pad's tip, of the tip's thickness
+    /// (its lower surface flat), whose width narrows linearly from the tip's to
+    /// [`pad_end_width`](Self::pad_end_width), as a spatula's pad rounds off in plan view; 0 (the
+    /// default): none, the pad ends in a square end face. Module docs: why it matters.
+    #[serde(default)]
+    pub pad_end_length: f64,
+    /// Width of the rounded end at its last section [m] (only with `pad_end_length > 0`).
+    #[serde(default)]
+    pub pad_end_width: f64,
+    /// Elements along the rounded end (only with `pad_end_length > 0`).
+    #[serde(default)]
+    pub pad_end_elements: usize,
     /// Material.
     pub material: Material,
     /// Elements along the pad.
@@ -144,6 +170,9 @@ impl SpatulaGeometry {
             shaft_width: 200e-9,
             shaft_angle: CALIBRATED_SHAFT_ANGLE_DEG.to_radians(),
             initial_gap: equilibrium_gap(),
+            pad_end_length: 0.0,
+            pad_end_width: 0.0,
+            pad_end_elements: 0,
             material: Material::PAPER,
             pad_elements: 40,
             neck_elements: 10,
@@ -170,6 +199,9 @@ impl SpatulaGeometry {
             shaft_width: 100e-9,
             shaft_angle: 33f64.to_radians(),
             initial_gap: equilibrium_gap(),
+            pad_end_length: TAPE_PAD_END_LENGTH,
+            pad_end_width: TAPE_PAD_END_WIDTH,
+            pad_end_elements: 5,
             material: Material::PAPER,
             pad_elements: 40,
             neck_elements: 10,
@@ -210,6 +242,15 @@ pub struct IdentifiedSpatula {
     pub pad_taper: f64,
 }
 
+/// Length of the tape-neck spatula's rounded pad end [m] (chosen: about a sixth of the pad, the
+/// part over which a spatula's pad rounds off in plan view; 5 and 20 nm both release the pad,
+/// `figures/snap`).
+pub const TAPE_PAD_END_LENGTH: f64 = 20e-9;
+
+/// Width of the tape-neck spatula's pad at the last section of its rounded end [m] (chosen: nearly
+/// a point; 5 and 20 nm both release the pad, `figures/snap`).
+pub const TAPE_PAD_END_WIDTH: f64 = 5e-9;
+
 /// Pad width at the heel of the tape-neck spatula at `width_scale` = 1 [m] (chosen).
 pub const TAPE_PAD_WIDTH_HEEL: f64 = 50e-9;
 
@@ -221,10 +262,10 @@ pub const TAPE_PAD_WIDTH_RATIO: f64 = 4.6;
 /// The tape-neck spatula's identified values (`figures/identify/results.json`, its `identified`
 /// entry; a test holds the two equal).
 pub const TAPE_NECK: IdentifiedSpatula = IdentifiedSpatula {
-    thickness: 7.920448457998842e-09,
-    pad_length: 1.1852465252430588e-07,
-    width_scale: 1.216258952501037,
-    pad_taper: 0.785662479595569,
+    thickness: 7.584258420855983e-09,
+    pad_length: 1.0492482869028338e-07,
+    width_scale: 1.2649811111392344,
+    pad_taper: 0.7012037871305083,
 };
 
 /// The meshed spatula and the nodes a pull-off needs.
@@ -267,6 +308,23 @@ impl SpatulaGeometry {
                 "must lie in (0, pi/2] [rad]",
             ));
         }
+        if !(self.pad_end_length.is_finite() && self.pad_end_length >= 0.0) {
+            return Err(Error::invalid(
+                "spatula.pad_end_length",
+                self.pad_end_length,
+                "must be finite and >= 0 [m] (0: no rounded end)",
+            ));
+        }
+        if self.pad_end_length > 0.0 {
+            pos("spatula.pad_end_width", self.pad_end_width, "m")?;
+            if self.pad_end_elements == 0 {
+                return Err(Error::invalid(
+                    "spatula.pad_end_elements",
+                    0,
+                    "must be at least 1 with a rounded end (pad_end_length > 0)",
+                ));
+            }
+        }
         for (name, n) in [
             ("spatula.pad_elements", self.pad_elements),
             ("spatula.neck_elements", self.neck_elements),
@@ -288,6 +346,8 @@ impl SpatulaGeometry {
             && self.pad_thickness_heel == t.pad_thickness_heel
             && self.pad_thickness_tip == t.pad_thickness_tip
             && self.neck_thickness_top == t.neck_thickness_top
+            && self.pad_end_length == t.pad_end_length
+            && self.pad_end_width == t.pad_end_width
     }
 
     /// The provenance table of this geometry's values (markdown), for figure captions.
@@ -378,6 +438,22 @@ impl SpatulaGeometry {
                 },
             ),
             (
+                "pad end".into(),
+                if self.pad_end_length > 0.0 {
+                    format!(
+                        "{:.1} nm long, {:.1} -> {:.1} nm wide, {:.2} nm thick ({} elements)",
+                        self.pad_end_length * nm,
+                        self.pad_width_tip * nm,
+                        self.pad_end_width * nm,
+                        self.pad_thickness_tip * nm,
+                        self.pad_end_elements
+                    )
+                } else {
+                    "none (a square end face)".into()
+                },
+                "chosen".into(),
+            ),
+            (
                 "initial gap".into(),
                 format!("{:.4} nm", self.initial_gap * nm),
                 "equilibrium gap 15^(-1/6) r0 (derived)".into(),
@@ -409,8 +485,9 @@ impl SpatulaGeometry {
         self.heel_point() + (self.neck_length + self.shaft_length) * Vector2::new(-c, s)
     }
 
-    /// The three parts as rod segments: shaft (top to neck), neck, pad (heel to tip).
-    pub fn segments(&self) -> [Segment; 3] {
+    /// The parts as rod segments: shaft (top to neck), neck, pad (heel to tip), and the pad's
+    /// rounded end if it has one.
+    pub fn segments(&self) -> Vec<Segment> {
         let (c, s) = (self.shaft_angle.cos(), self.shaft_angle.sin());
         let dir = Vector2::new(-c, s); // from the heel up the shaft
         let heel = self.heel_point();
@@ -422,7 +499,7 @@ impl SpatulaGeometry {
             self.pad_length,
             self.initial_gap + 0.5 * self.pad_thickness_tip,
         );
-        [
+        let mut parts = vec![
             Segment::polyline(
                 vec![top, neck_top],
                 self.shaft_elements,
@@ -450,7 +527,20 @@ impl SpatulaGeometry {
                 },
                 self.material,
             ),
-        ]
+        ];
+        if self.pad_end_length > 0.0 {
+            parts.push(Segment::polyline(
+                vec![tip, tip + Vector2::new(self.pad_end_length, 0.0)],
+                self.pad_end_elements,
+                self.order,
+                SectionProfile {
+                    start: rect(self.pad_width_tip, self.pad_thickness_tip),
+                    end: rect(self.pad_end_width, self.pad_thickness_tip),
+                },
+                self.material,
+            ));
+        }
+        parts
     }
 
     /// Mesh the spatula: shaft (top to neck), neck, pad (heel to tip).
@@ -458,8 +548,16 @@ impl SpatulaGeometry {
         self.validate()?;
         let mesh = mesh_segments(&self.segments())?;
         let top = mesh.segment_nodes[0][0];
-        let pad_nodes = mesh.segment_nodes[2].clone();
-        let pad_elements = mesh.segment_elements[2].clone();
+        // The pad and its rounded end, if any, are one pad from heel to end (the end's first node
+        // is the pad's tip node; its elements follow the pad's).
+        let mut pad_nodes = mesh.segment_nodes[2].clone();
+        let mut pad_elements = mesh.segment_elements[2].clone();
+        if let (Some(nodes), Some(elements)) =
+            (mesh.segment_nodes.get(3), mesh.segment_elements.get(3))
+        {
+            pad_nodes.extend_from_slice(&nodes[1..]);
+            pad_elements = pad_elements.start..elements.end;
+        }
         Ok(SpatulaMesh {
             mesh,
             top,

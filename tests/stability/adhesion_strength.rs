@@ -18,7 +18,7 @@ fn run(name: &str, factor: f64, end: f64) -> (f64, f64) {
         law,
         end_displacement: end,
         moment: MomentTreatment::Consistent,
-        ..PullOffSettings::default()
+        ..fixed_steps()
     };
     s.dynamics.max_energy_gain = Some(1e-3);
     let r = pulloff(name, &coarse(), &s);

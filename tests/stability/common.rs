@@ -10,6 +10,17 @@ use cgcm::solve::{
     StaticSettings,
 };
 
+/// The library's pull-off settings with fixed steps (no error control). The suite's cases test the
+/// fixed-step integrator under hard conditions, and the numbers in their headers were measured so.
+/// The library's default adds the Zienkiewicz-Xie control, which resolves the pad's final snap;
+/// with it this suite's square-ended thick-neck pad comes to stand on its end face at slow pulls
+/// and does not jump off (`figures/snap`, `tests/spatula.rs`), which is not what these cases test.
+pub fn fixed_steps() -> PullOffSettings {
+    let mut s = PullOffSettings::default();
+    s.dynamics.displacement_tol = None;
+    s
+}
+
 /// The cheap spatula mesh (20 pad, 5 neck, 8 shaft quadratic elements; as tests/energy.rs).
 pub fn coarse() -> SpatulaGeometry {
     SpatulaGeometry {
@@ -36,7 +47,7 @@ pub fn static_spatula(
     let settings = PullOffSettings {
         law,
         moment,
-        ..PullOffSettings::default()
+        ..fixed_steps()
     };
     static_spatula_with(g, &settings)
 }

@@ -11,7 +11,7 @@ fn settings(integrator: Integrator, step: f64, dt_max: f64) -> PullOffSettings {
         velocity: 0.01,
         max_displacement_step: step,
         moment: MomentTreatment::Consistent,
-        ..PullOffSettings::default()
+        ..fixed_steps()
     };
     s.dynamics.integrator = integrator;
     s.dynamics.dt_max = dt_max;

@@ -99,7 +99,7 @@ fn thin_pad_2nm() {
     let s = PullOffSettings {
         moment: MomentTreatment::Consistent,
         max_newton_increment: 1e-9,
-        ..PullOffSettings::default()
+        ..fixed_steps()
     };
     let m = static_spatula_with(&g, &s).expect("initial equilibrium, 1 nm trust region");
     let mut p = Vec::new();

@@ -32,7 +32,7 @@ fn thin_pad_2nm_dynamic_pull_off() {
         end_displacement: 500e-9,
         moment: MomentTreatment::Consistent,
         max_newton_increment: 1e-9,
-        ..PullOffSettings::default()
+        ..fixed_steps()
     };
     let r = pulloff("thin 2 nm", &g, &s);
     assert_finite_run("thin 2 nm", &r);

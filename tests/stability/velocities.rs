@@ -46,7 +46,7 @@ fn paper_settings(v: f64) -> PullOffSettings {
         velocity: v,
         end_displacement: 300e-9,
         moment: MomentTreatment::Consistent,
-        ..PullOffSettings::default()
+        ..fixed_steps()
     }
 }
 
@@ -83,7 +83,7 @@ fn very_fast_pull_5_m_per_s() {
         velocity: 5.0,
         end_displacement: 600e-9,
         moment: MomentTreatment::Consistent,
-        ..PullOffSettings::default()
+        ..fixed_steps()
     };
     let p5 = detaching_run("v = 5 m/s", &fast).analysis.p_max;
     let p1 = detaching_run("v = 1 m/s", &paper_settings(1.0))

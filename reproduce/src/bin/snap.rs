@@ -1,7 +1,9 @@
-//! Does the figures' time step resolve the spatula's final snap? The identified spatula pulled with
-//! the figures' step and with steps that resolve the snap in time, at 0.1 m/s and at every
-//! velocity, and at 0.1 m/s on to 700 nm. Writes `figures/snap/` (runs.csv, curves.csv, snap.svg,
-//! README.md). About 5 min on 2 cores (the slowest run, 0.01 m/s at 0.2 ns, takes 127,500 steps).
+//! Does the time step decide how the spatula's pull-off ends? The identified spatula with a square
+//! pad end (its rounded end removed) pulled with fixed steps of 0.25 ... 0.0125 nm of pull, with
+//! the error control, at every velocity with steps that resolve its final snap in time, and at
+//! 0.1 m/s on to 700 nm; then the figures' spatula (rounded end, error control) at every velocity
+//! and with fixed steps. Writes `figures/snap/` (runs.csv, curves.csv, snap.svg, README.md). About
+//! 3 min on 2 cores (the slowest run, 0.01 m/s at 0.2 ns, takes 127,500 steps).
 use cgcm::geometry::spatula::SpatulaGeometry;
 use cgcm::pulloff::{run_pulloff, PullOffResult, PullOffSettings};
 use rayon::prelude::*;
@@ -17,6 +19,8 @@ const RESOLVED_DT: f64 = 0.2e-9;
 #[derive(Clone)]
 struct Case {
     family: &'static str,
+    /// The pad ends in a square end face (the rounded end removed).
+    square: bool,
     velocity: f64,
     step_nm: f64,
     tol: Option<f64>,
@@ -35,11 +39,30 @@ impl Case {
         s.dynamics.displacement_tol = self.tol;
         s
     }
+    fn geometry(&self) -> SpatulaGeometry {
+        let g = SpatulaGeometry::default();
+        if self.square {
+            SpatulaGeometry {
+                pad_end_length: 0.0,
+                ..g
+            }
+        } else {
+            g
+        }
+    }
+    fn end(&self) -> &'static str {
+        if self.square {
+            "square end"
+        } else {
+            "rounded end"
+        }
+    }
     fn label(&self) -> String {
         match self.tol {
-            Some(t) => format!("v {} m/s, ZX tol {t:e} m", self.velocity),
+            Some(t) => format!("{}, v {} m/s, ZX tol {t:e} m", self.end(), self.velocity),
             None => format!(
-                "v {} m/s, step {} nm (dt {:.3} ns)",
+                "{}, v {} m/s, step {} nm (dt {:.3} ns)",
+                self.end(),
                 self.velocity,
                 self.step_nm,
                 self.step_nm / self.velocity
@@ -50,47 +73,46 @@ impl Case {
 
 fn cases() -> Vec<Case> {
     let default_nm = PullOffSettings::default().max_displacement_step * 1e9;
+    let tol = PullOffSettings::default().dynamics.displacement_tol;
+    let case = |family, square, velocity, step_nm, tol, end_nm| Case {
+        family,
+        square,
+        velocity,
+        step_nm,
+        tol,
+        end_nm,
+    };
     let mut out = Vec::new();
     for step_nm in [0.25, 0.125, 0.0625, 0.05, 0.04, 0.03, 0.025, 0.02, 0.0125] {
-        out.push(Case {
-            family: "step ladder",
-            velocity: 0.1,
-            step_nm,
-            tol: None,
-            end_nm: 250.0,
-        });
+        out.push(case("step ladder", true, 0.1, step_nm, None, 250.0));
     }
-    out.push(Case {
-        family: "error control",
-        velocity: 0.1,
-        step_nm: default_nm,
-        tol: Some(1e-12),
-        end_nm: 250.0,
-    });
+    out.push(case("error control", true, 0.1, default_nm, tol, 250.0));
     for v in VELOCITIES {
-        out.push(Case {
-            family: "resolved",
-            velocity: v,
-            step_nm: default_nm.min(v * RESOLVED_DT * 1e9),
-            tol: None,
-            end_nm: 250.0,
-        });
+        let step = default_nm.min(v * RESOLVED_DT * 1e9);
+        out.push(case("resolved", true, v, step, None, 250.0));
     }
     for step_nm in [default_nm, 0.1 * RESOLVED_DT * 1e9] {
-        out.push(Case {
-            family: "long pull",
-            velocity: 0.1,
-            step_nm,
-            tol: None,
-            end_nm: 700.0,
-        });
+        out.push(case("long pull", true, 0.1, step_nm, None, 700.0));
     }
+    for v in VELOCITIES {
+        out.push(case("figures", false, v, default_nm, tol, 250.0));
+    }
+    for step_nm in [0.25, 0.125, 0.025] {
+        out.push(case("rounded ladder", false, 0.1, step_nm, None, 250.0));
+    }
+    out.push(case(
+        "rounded resolved",
+        false,
+        0.01,
+        0.01 * RESOLVED_DT * 1e9,
+        None,
+        250.0,
+    ));
     out
 }
 
 fn main() -> anyhow::Result<()> {
     let t0 = std::time::Instant::now();
-    let geometry = SpatulaGeometry::default();
     let mut cases = cases();
     // The slow, finely stepped runs first so that the two cores stay busy to the end.
     cases.sort_by(|a, b| {
@@ -102,7 +124,7 @@ fn main() -> anyhow::Result<()> {
         .par_iter()
         .map(|c| {
             let t = std::time::Instant::now();
-            let r = run_pulloff(&geometry, &c.settings(), &mut |_| {})
+            let r = run_pulloff(&c.geometry(), &c.settings(), &mut |_| {})
                 .map_err(|e| anyhow::anyhow!("{}: {e}", c.label()))?;
             let secs = t.elapsed().as_secs_f64();
             eprintln!(
@@ -117,10 +139,18 @@ fn main() -> anyhow::Result<()> {
         .collect::<anyhow::Result<_>>()?;
     let mut results = results;
     let order = |c: &Case| {
-        let f = ["step ladder", "error control", "resolved", "long pull"]
-            .iter()
-            .position(|f| *f == c.family)
-            .unwrap_or(9);
+        let f = [
+            "step ladder",
+            "error control",
+            "resolved",
+            "long pull",
+            "figures",
+            "rounded ladder",
+            "rounded resolved",
+        ]
+        .iter()
+        .position(|f| *f == c.family)
+        .unwrap_or(9);
         (f, c.velocity, -c.step_nm)
     };
     results.sort_by(|a, b| {
@@ -231,7 +261,7 @@ fn write(dir: &std::path::Path, results: &[(Case, PullOffResult, f64)]) -> anyho
             .collect()
     };
     let mut a = Chart {
-        title: "a. 0.1 m/s to 700 nm: the figures' step vs a resolved step".into(),
+        title: "a. square end, 0.1 m/s to 700 nm: a fixed 0.125 nm step vs a resolved step".into(),
         x_label: "pull displacement u [nm]".into(),
         y_label: "P [nN]".into(),
         ..Chart::default()
@@ -240,7 +270,7 @@ fn write(dir: &std::path::Path, results: &[(Case, PullOffResult, f64)]) -> anyho
         a.series.push(Series::line(c.label(), curve(r)));
     }
     let mut b = Chart {
-        title: "b. every velocity at a resolved step (dt <= 0.2 ns)".into(),
+        title: "b. square end, every velocity at a resolved step (dt <= 0.2 ns)".into(),
         x_label: "pull displacement u [nm]".into(),
         y_label: "P [nN]".into(),
         ..Chart::default()
@@ -251,17 +281,33 @@ fn write(dir: &std::path::Path, results: &[(Case, PullOffResult, f64)]) -> anyho
                 .push(Series::line(format!("{} m/s", c.velocity), curve(r)));
         }
     }
-    write_svg_atomic(&dir.join("snap.svg"), |p| write_svg(p, &[a, b], 560, 420))?;
+    let mut c = Chart {
+        title: "c. the figures' spatula (rounded end, error control), every velocity".into(),
+        x_label: "pull displacement u [nm]".into(),
+        y_label: "P [nN]".into(),
+        ..Chart::default()
+    };
+    for v in VELOCITIES {
+        for (k, r, _) in pick("figures", v) {
+            c.series
+                .push(Series::line(format!("{} m/s", k.velocity), curve(r)));
+        }
+    }
+    write_svg_atomic(&dir.join("snap.svg"), |p| {
+        write_svg(p, &[a, b, c], 560, 420)
+    })?;
     write_atomic(&dir.join("README.md"), readme(results).as_bytes())?;
     Ok(())
 }
 
 fn readme(results: &[(Case, PullOffResult, f64)]) -> String {
     let mut t = String::from(
-        "# Does the time step resolve the spatula's final snap?\n\n\
-         `cargo run --release -p reproduce --bin snap` (about 5 min on 2 cores). The identified \
-         spatula (`SpatulaGeometry::default()`, the figures' mesh and settings) pulled with the \
-         figures' step and with finer ones. The peel peak is the largest P before P first falls \
+        "# Does the time step decide how the spatula's pull-off ends?\n\n\
+         `cargo run --release -p reproduce --bin snap` (about 3 min on 2 cores). The figures' \
+         spatula (`SpatulaGeometry::default()`, its mesh and the library's settings: error-controlled \
+         steps) with its rounded pad end, and the same spatula with a square pad end \
+         (`pad_end_length = 0`), pulled with fixed steps of several sizes and with the error \
+         control. The peel peak is the largest P before P first falls \
          below 90 % of its running maximum after 20 nm of pull (the snap at the end of peeling, \
          whether the pad then lets go or not); P_max is the library's (the peak before jump-off, \
          leaving out the last 2.5 r0); u_jump is NaN when the pad is still attached at the end; \
@@ -314,6 +360,31 @@ fn readme(results: &[(Case, PullOffResult, f64)]) -> String {
             100.0 * r.analysis.p_max / punch
         );
     }
+    let fam = |f: &'static str| results.iter().filter(move |(c, _, _)| c.family == f);
+    let held: Vec<f64> = fam("step ladder")
+        .filter(|(_, r, _)| r.analysis.u_jump.is_nan())
+        .map(|(c, _, _)| c.step_nm)
+        .collect();
+    let released: Vec<f64> = fam("step ladder")
+        .filter(|(_, r, _)| r.analysis.u_jump.is_finite())
+        .map(|(c, _, _)| c.step_nm)
+        .collect();
+    let _ = writeln!(
+        t,
+        "\nSquare end at 0.1 m/s: fixed steps of {:?} nm let the pad go, steps of {:?} nm keep it \
+         attached to 250 nm. Resolved (dt <= 0.2 ns), attached at 250 nm: {:?} m/s. Rounded end with \
+         fixed steps of {:?} nm at 0.1 m/s: u_jump {:?} nm.",
+        released,
+        held,
+        fam("resolved")
+            .filter(|(_, r, _)| r.analysis.u_jump.is_nan())
+            .map(|(c, _, _)| c.velocity)
+            .collect::<Vec<_>>(),
+        fam("rounded ladder").map(|(c, _, _)| c.step_nm).collect::<Vec<_>>(),
+        fam("rounded ladder")
+            .map(|(_, r, _)| (r.analysis.u_jump * 1e10).round() / 10.0)
+            .collect::<Vec<_>>(),
+    );
     t.push_str(NOTE);
     t
 }
@@ -323,40 +394,26 @@ fn readme(results: &[(Case, PullOffResult, f64)]) -> String {
 const NOTE: &str = "
 ## What this shows
 
-- **The figures' complete jump-off at slow pulls is a time-step effect.** When the peel front
-  reaches the pad's tip (u = 193 nm at 0.1 m/s) the rest of the pad snaps off the substrate in
-  well under a nanosecond. The figures' step, 0.125 nm of pull, is 1.25 ns at 0.1 m/s and 12.5 ns
-  at 0.01 m/s: it does not resolve that snap, and the pad leaves the substrate whole (the step
-  ladder down to 0.03 nm = 0.3 ns, as in `figures/fig3`). With steps of 0.025 nm (0.25 ns) and
-  finer, and with the Zienkiewicz-Xie error control (which cuts the steps at the snap, at the cost
-  of the fixed 0.125 nm steps), the snap ends with the pad's last section turned about 90 deg,
-  standing on its end face on the substrate (lowest point at 0.21-0.24 nm, below the
-  zero-traction gap 0.255 nm): the pad hangs as a tether from a 6 nm x 280 nm flat contact, and P
-  rises again. Near the threshold the outcome also depends on the step sequence (0.03125 nm held
-  in one run and released in another that landed on other output times).
-- **The peel peaks do not depend on it**: resolved, the peel peak at 0.01, 0.02, 0.05, 0.1,
-  0.2 m/s is 8.007, 8.138, 8.524, 9.114, 10.176 nN, the figures' P_max. At 0.5 and 1 m/s the
-  figures' step already resolves the snap (0.25 and 0.125 ns) and the pad lets go: at 0.5 m/s
-  from its peel peak, at 1 m/s after a short end-face phase (peel peak 15.99 nN at 225 nm, then P
-  rises to P_max = 17.00 nN at 243.5 nm and the end face lets go at 244.5 nm). So the
-  identification's 1 m/s target is met in that phase, and its held-out shape (P_max just before
-  jump-off) at 1 m/s comes from it.
-- **Resolved, no velocity up to 0.2 m/s lets go by 250 nm**; at 0.1 m/s the end face lets go at
-  about 490 nm, at about 200 nN (the long pull), some 20 times the paper's P_max and close to the
-  flat-punch estimate above.
-- **Is the end-face contact physics or model?** Within the paper's rod line load (eq. 10-13) it is
-  physics: at a section parallel to the substrate the through-thickness integral is the body
-  force of the section itself, so a rod end standing on the flat is a flat punch of the section's
-  thickness and width, and the punch estimate above matches the force at which it lets go. It
-  needs the frictionless slide (the tip's end follows the pull sideways until the pad hangs
-  vertically). The same holds with the consistent moment and for uniform (7.9 nm), 5, 4 and 2 nm
-  tips (`reproduce/examples/branch_probe.rs`: 14.74-14.87 nN at 250 nm, still attached). A real
-  spatula's pad ends in a thin, compliant lip, not a square end face, and slides with friction;
-  neither is in this planar model.
-- **Consequence for the reproduction**: Fig. 3b (P_max(v)) and the targets P_max(0.01) and
-  P_max(1) keep their values at a resolved step; the drop at u_jump(0.1) = 193 nm does too, but at 0.01-0.2 m/s
-  it is not a complete jump-off, so Fig. 2's detached spatula at 195 and 250 nm and the curves
-  after the drop hold only at the figures' step. Making the complete jump-off hold under a
-  resolved step needs a pad end that cannot stand on its face (a modelled lip, friction, or a 3-D
-  pad): open in issue 12.
+- **With a square pad end the time step decides how the pull-off ends.** When the peel front
+  reaches the pad's tip the rest of the pad snaps off the substrate in well under a nanosecond. A
+  fixed step of 0.125 nm of pull is 1.25 ns at 0.1 m/s and 12.5 ns at 0.01 m/s: it does not resolve
+  that snap, and the pad leaves the substrate whole (the step ladder's coarse end; the earlier
+  figures). Steps that resolve it, and the Zienkiewicz-Xie error control (which cuts the steps at
+  the snap at about the cost of the fixed steps), end the snap with the pad's last section turned
+  about 90 deg, standing on its end face on the substrate (lowest point below the zero-traction gap
+  0.255 nm): the pad hangs as a tether from a flat contact of the tip section, and P rises again.
+  Near the threshold the outcome also depends on the step sequence.
+- **The end face is a flat punch**: in the rod line load (eq. 10-13) a section parallel to the
+  substrate integrates the body force of the section itself, so the square end standing on the flat
+  holds like a punch of the tip's thickness and width, and the estimate above matches the force at
+  which the resolved long pull lets go. It needs the frictionless slide (the tip follows the pull
+  sideways until the pad hangs vertically). The same holds with the consistent moment and for
+  thinner tips (`reproduce/examples/branch_probe.rs`).
+- **A rounded pad end removes it**: the figures' spatula ends in a short part narrowing to nearly a
+  point (chosen), which cannot stand on a face. With it the resolved pull-off jumps off completely
+  at every velocity (the `figures` rows), and its outcome no longer depends on the step (the
+  `rounded` rows). The geometry's other values were identified again with this end under the error
+  control (`figures/identify`).
+- A real spatula's pad rounds off in plan view and slides with friction; friction (not in this
+  model) would also stop the slide that lets a square end stand.
 ";
