@@ -67,9 +67,9 @@ use crate::rod::{Material, SectionProfile, SectionShape};
 use crate::{Error, Result};
 use nalgebra::Vector2;
 
-/// Parameters of the planar spatula model (SI units): three straight parts (shaft, neck, pad), each
-/// with a rectangular section whose out-of-plane width and in-plane thickness vary linearly along
-/// the part, so that width and thickness are piecewise linear in arc length along the whole
+/// Parameters of the planar spatula model (SI units): three straight parts (shaft, neck, pad) and
+/// optionally the pad's rounded end beyond its tip, each with a rectangular section whose
+/// out-of-plane width and in-plane thickness vary linearly along the part, so that width and thickness are piecewise linear in arc length along the whole
 /// spatula (with a jump allowed where two parts meet). See the module docs for the two named
 /// variants and the provenance of every value.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -271,7 +271,7 @@ pub const TAPE_NECK: IdentifiedSpatula = IdentifiedSpatula {
 /// The meshed spatula and the nodes a pull-off needs.
 #[derive(Debug, Clone)]
 pub struct SpatulaMesh {
-    /// The rod mesh (segments: shaft, neck, pad).
+    /// The rod mesh (segments: shaft, neck, pad, and the pad's rounded end if it has one).
     pub mesh: RodMesh,
     /// The pulled node: the shaft end.
     pub top: usize,
