@@ -248,51 +248,37 @@ fn write(dir: &std::path::Path, results: &[(Case, PullOffResult, f64)]) -> anyho
         &dir.join("curves.csv"),
         csv_text(&["case", "u_m", "p_n", "min_gap_m"], &curves).as_bytes(),
     )?;
-    let pick = |fam: &'static str, v: f64| {
-        results
+    // One panel per family: its runs in the table's order (by velocity, then coarse to fine step).
+    let chart = |title: &str, family: &str, label: &dyn Fn(&Case) -> String| Chart {
+        title: title.into(),
+        x_label: "pull displacement u [nm]".into(),
+        y_label: "P [nN]".into(),
+        series: results
             .iter()
-            .filter(move |(c, _, _)| c.family == fam && c.velocity == v)
-    };
-    let curve = |r: &PullOffResult| -> Vec<(f64, f64)> {
-        r.curve
-            .samples
-            .iter()
-            .map(|s| (s.u * 1e9, s.p * 1e9))
-            .collect()
-    };
-    let mut a = Chart {
-        title: "a. square end, 0.1 m/s to 700 nm: a fixed 0.125 nm step vs a resolved step".into(),
-        x_label: "pull displacement u [nm]".into(),
-        y_label: "P [nN]".into(),
+            .filter(|(c, _, _)| c.family == family)
+            .map(|(c, r, _)| {
+                let points = r.curve.samples.iter().map(|s| (s.u * 1e9, s.p * 1e9));
+                Series::line(label(c), points.collect())
+            })
+            .collect(),
         ..Chart::default()
     };
-    for (c, r, _) in pick("long pull", 0.1) {
-        a.series.push(Series::line(c.label(), curve(r)));
-    }
-    let mut b = Chart {
-        title: "b. square end, every velocity at a resolved step (dt <= 0.2 ns)".into(),
-        x_label: "pull displacement u [nm]".into(),
-        y_label: "P [nN]".into(),
-        ..Chart::default()
-    };
-    for v in VELOCITIES {
-        for (c, r, _) in pick("resolved", v) {
-            b.series
-                .push(Series::line(format!("{} m/s", c.velocity), curve(r)));
-        }
-    }
-    let mut c = Chart {
-        title: "c. the figures' spatula (rounded end, error control), every velocity".into(),
-        x_label: "pull displacement u [nm]".into(),
-        y_label: "P [nN]".into(),
-        ..Chart::default()
-    };
-    for v in VELOCITIES {
-        for (k, r, _) in pick("figures", v) {
-            c.series
-                .push(Series::line(format!("{} m/s", k.velocity), curve(r)));
-        }
-    }
+    let by_velocity = |c: &Case| format!("{} m/s", c.velocity);
+    let a = chart(
+        "a. square end, 0.1 m/s to 700 nm: a fixed 0.125 nm step vs a resolved step",
+        "long pull",
+        &|c| c.label(),
+    );
+    let b = chart(
+        "b. square end, every velocity at a resolved step (dt <= 0.2 ns)",
+        "resolved",
+        &by_velocity,
+    );
+    let c = chart(
+        "c. the figures' spatula (rounded end, error control), every velocity",
+        "figures",
+        &by_velocity,
+    );
     write_svg_atomic(&dir.join("snap.svg"), |p| {
         write_svg(p, &[a, b, c], 560, 420)
     })?;
