@@ -17,3 +17,5 @@ mod derivatives;
 mod energy;
 #[path = "friction/history.rs"]
 mod history;
+#[path = "friction/kendall.rs"]
+mod kendall;
