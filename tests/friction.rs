@@ -3,7 +3,8 @@
 //! One binary; the modules below hold one topic each. References are closed forms (Amontons'
 //! law with the adhesive shift, the penalty spring), the half-space law of paper eq. (12) written
 //! out independently in `common`, adaptive numerical integration (the `quadrature` crate) and
-//! finite differences (`cgcm::model::check_effect_derivatives`).
+//! finite differences (`cgcm::model::check_effect_derivatives`), and Kendall's peel equations
+//! (derived in `kendall`).
 
 #[path = "friction/assembly.rs"]
 mod assembly;

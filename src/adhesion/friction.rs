@@ -148,6 +148,11 @@
 //! - Trial assemblies leave the committed history bitwise unchanged; after a commit the strip
 //!   unloads elastically and then slips back at the threshold (closed forms); bad input is an
 //!   `InvalidInput` naming the field; no shipped scene builds the effect.
+//! - Peeling a thin strip (h = 0.5 nm, μ = 0.3) at 30°, 45°, 90°: Kendall's complete equation
+//!   holds with the measured dissipation rate on its right (to 1.2e-2 of w Δγ); the friction
+//!   dissipates at least the shear-lag energy (F cos θ)²/(2 E w h) at lift-off, so the held strip
+//!   peels at the frictionless strip's force plus a face-slip share that shrinks with h, not at
+//!   the force of Kendall's stuck equation (tests/friction/kendall.rs).
 
 use super::line_load::{FlatSubstrate, LineLoadElement};
 use crate::model::{dof, Effect, EnergyKind, MatrixSink, State};
