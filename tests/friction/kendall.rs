@@ -51,18 +51,21 @@
 //! larger force.
 //!
 //! **Held by friction** (shifted Amontons, μ = 0.3, penalty 1e18 Pa/m, no anchor; the attached
-//! part far from the front does not move, ε_a = 0). The steady energy balance per peeled
-//! reference length is exact:
+//! part far from the front does not move, ε_a = 0). Per peeled reference length the load point
+//! moves (1 + ε) − cos θ along F, the arm gains EA ε²/2 and the adhesion loses w Δγ, so the
+//! steady energy balance is exact:
 //!
 //! ```text
 //! F (1 − cos θ) + F² / (2 E w h) = w Δγ + D',
 //! ```
 //!
 //! D' the friction's dissipation per peeled length (the effect's `FrictionMeter`, trapezoidal
-//! dissipation; the spring energy travels with the front). Kendall's stuck equation assumes
+//! dissipation, measured as its increase over the second half of the peel divided by p/2, the
+//! front taken to advance with the load factor; the spring energy travels with the front). Kendall's stuck equation assumes
 //! D' = 0: that the tangential bond gives its energy to the fracture. In this model it cannot,
 //! and D' has a part that no friction law removes: ahead of the front the tension drops from
-//! N0 = F cos θ to 0 by the tangential traction t = EA u'' (u the strip's displacement
+//! N0 = F cos θ to 0 by the tangential traction t = EA u'' (the flat attached part is a bar;
+//! u the strip's displacement
 //! relative to the substrate, ξ the distance ahead of the front), and a material point that
 //! passes through this zone takes up the work ∫ t du = ∫ EA u'' u' dξ = N0²/(2EA) from the
 //! traction, whatever the traction law, which the friction dissipates when the point lifts off
