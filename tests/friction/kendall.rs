@@ -85,7 +85,7 @@
 //!   Kendall's stuck equation at the same force misses by +0.403 and +0.064 at 30° and 45°
 //!   (the predicted F² cos²phi/(2 E w h) / (w Δγ)), so the test tells the two apart; at 90°
 //!   they coincide. Strains 0.167, 0.082, 0.025. About 16 s, 11 s of it the 90° peel.
-//! - `sliding_force_converges_under_refinement` (ignored, ~45 s): 120 / 240 / 480 elements:
+//! - `sliding_force_converges_under_refinement` (ignored, ~70 s): 120 / 240 / 480 elements:
 //!   30°: +2.0e-4, −2.8e-5, −2.4e-5; 45°: −5.7e-4, −4.3e-5, −2.4e-5; 90°: +8.5e-3, +7.3e-5,
 //!   −2.4e-5. The error falls by 7-100x per halving (the peel zone is under-resolved by 0.5 nm
 //!   elements, not in the asymptotic range) to a floor of −2.4e-5, the same at the three
@@ -428,7 +428,7 @@ fn strip_held_by_friction_dissipates_the_shear_lag_energy() {
 /// Mesh refinement of the frictionless strip (120, 240, 480 elements): the sliding residual
 /// falls to a floor common to the three angles (module docs).
 #[test]
-#[ignore = "about 40 s: the 480-element runs"]
+#[ignore = "about 70 s (measured 67 s): nine peels, the 480-element ones up to 27 s"]
 fn sliding_force_converges_under_refinement() {
     for theta in [30.0, 45.0, 90.0] {
         let e: Vec<f64> = [120, 240, 480]
@@ -444,7 +444,7 @@ fn sliding_force_converges_under_refinement() {
 /// The strip held by friction at h = 1, 0.5, 0.25 nm (240 elements): the force's excess over the
 /// sliding equation (the face-slip dissipation) shrinks with the thickness.
 #[test]
-#[ignore = "about 30 s: six more peels"]
+#[ignore = "about 70 s (measured 70 s): six peels, h = 1 nm at 90 degrees 45 s"]
 fn friction_excess_shrinks_with_the_thickness() {
     for theta in [30.0, 90.0] {
         let e: Vec<f64> = [1.0, 0.5, 0.25]
