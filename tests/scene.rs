@@ -693,6 +693,7 @@ fn every_continuum_rule_names_field_value_and_rule() {
         match SceneDocument::from_toml_str(text)? {
             SceneDocument::Continuum(c) => c.validate().and_then(|_| c.build().map(|_| ())),
             SceneDocument::Rod(s) => s.validate().and_then(|_| s.build().map(|_| ())),
+            SceneDocument::Rod3d(r) => r.validate(),
         }
     };
     for base in [CONTINUUM, CONTINUUM_PAIR] {
@@ -797,7 +798,7 @@ fn equal_body_scene_builds_the_pair_and_runs() {
     ];
     let parse = |text: &str| match SceneDocument::from_toml_str(text).unwrap() {
         SceneDocument::Continuum(c) => c,
-        SceneDocument::Rod(_) => panic!("a continuum scene"),
+        SceneDocument::Rod(_) | SceneDocument::Rod3d(_) => panic!("a continuum scene"),
     };
     let pair = parse(&edited(CONTINUUM_PAIR, &coarse));
     let flat = parse(&edited(CONTINUUM, &coarse));

@@ -277,7 +277,7 @@ impl Segment {
 /// deficit `ideal - count` (ties: the earlier piece), or taken one at a time from the piece of
 /// smallest deficit that has more than one (ties: the earlier piece). Heaps keyed on (deficit,
 /// reversed index) make each pick `O(log n)`.
-fn allocate(lens: &[f64], total: usize) -> Vec<usize> {
+pub(crate) fn allocate(lens: &[f64], total: usize) -> Vec<usize> {
     /// Deficit with a total order (deficits are finite: lengths are validated positive).
     #[derive(PartialEq)]
     struct Deficit(f64);

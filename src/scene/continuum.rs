@@ -90,16 +90,30 @@ pub enum SceneDocument {
     Rod(super::Scene),
     /// A continuum body (`[continuum]`).
     Continuum(ContinuumScene),
+    /// 3-D rods (`dimension = 3`, [`super::rod3d`]).
+    Rod3d(super::rod3d::Rod3Scene),
 }
 
 impl SceneDocument {
-    /// Parse either kind: a document with a top-level `continuum` key is a continuum scene (and
-    /// may not have any of [`ROD_SECTIONS`]); any other is a rod scene ([`super::Scene`]).
+    /// Parse any kind: a document with a top-level `dimension` key is a 3-D rod scene
+    /// ([`super::rod3d::Rod3Scene`], which checks `dimension = 3`); one with a top-level
+    /// `continuum` key is a continuum scene (and may not have any of [`ROD_SECTIONS`]); any other
+    /// is a planar rod scene ([`super::Scene`]).
     pub fn from_toml_str(text: &str) -> Result<SceneDocument> {
         // A document that is not TOML at all: the rod parser reports it with its line.
         let Ok(table) = toml::from_str::<toml::Table>(text) else {
             return super::Scene::from_toml_str(text).map(SceneDocument::Rod);
         };
+        if table.contains_key("dimension") {
+            if table.contains_key("continuum") {
+                return Err(Error::invalid(
+                    "continuum",
+                    "(given)",
+                    "a 3-D rod scene (with `dimension`) has no [continuum] table",
+                ));
+            }
+            return super::rod3d::Rod3Scene::from_toml_str(text).map(SceneDocument::Rod3d);
+        }
         if !table.contains_key("continuum") {
             return super::Scene::from_toml_str(text).map(SceneDocument::Rod);
         }
@@ -119,6 +133,7 @@ impl SceneDocument {
         match self {
             SceneDocument::Rod(s) => &s.title,
             SceneDocument::Continuum(c) => &c.title,
+            SceneDocument::Rod3d(r) => &r.title,
         }
     }
 }

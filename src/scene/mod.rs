@@ -13,7 +13,9 @@
 //!
 //! A document with a top-level `[continuum]` table is instead a continuum scene (an elastic sphere
 //! or cylinder against a rigid flat or an equal body, [`continuum`]); [`SceneDocument`] reads
-//! either kind, and refuses rod sections beside `[continuum]`.
+//! either kind, and refuses rod sections beside `[continuum]`. A document with a top-level
+//! `dimension = 3` is a 3-D rod scene ([`rod3d`]: points `[x, y, z]`, oriented sections, six dofs
+//! per node).
 //!
 //! Units are SI throughout: m, rad, N, N m, Pa, kg/m^3, s. The format, field by field, is
 //! documented on the types below and in `reproduce/scenes/README.md`.
@@ -28,6 +30,7 @@
 mod build;
 pub mod continuum;
 mod rigid;
+pub mod rod3d;
 mod run;
 mod validate;
 
