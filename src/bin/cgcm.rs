@@ -14,6 +14,11 @@
 //! same way; its run writes `curve.csv` (load vs approach), `summary.json` and
 //! `scene.resolved.toml` through the same staging directory ([`continuum`]); `modal` refuses it.
 //!
+//! A 3-D rod scene (`dimension = 3`, [`cgcm::scene::rod3d`]) is run and validated the same way;
+//! its run writes `probes.csv`, `nodes.csv`, `summary.json`, `scene.resolved.toml`, `modes.csv`
+//! (modal) and the ParaView frames of the rod drawn by its cross-sections ([`rod3d`]); `modal`
+//! refuses it (a 3-D modal analysis is its `analysis.kind = "modal"`).
+//!
 //! Every error exits with status 1 and a message naming what failed (for bad input: the field,
 //! its value and the rule).
 
@@ -29,6 +34,8 @@ macro_rules! out {
 mod continuum;
 #[path = "cgcm/output.rs"]
 mod output;
+#[path = "cgcm/rod3d.rs"]
+mod rod3d;
 
 use anyhow::{Context, Result};
 use cgcm::scene::{
@@ -180,6 +187,11 @@ fn load(path: &Path) -> Result<Scene> {
             "scene {}: a continuum scene has no modal analysis (use `cgcm run`)",
             path.display()
         ),
+        SceneDocument::Rod3d(_) => anyhow::bail!(
+            "scene {}: `cgcm modal` takes planar scenes; run a 3-D scene with \
+             `analysis.kind = \"modal\"` through `cgcm run`",
+            path.display()
+        ),
     }
 }
 
@@ -195,6 +207,9 @@ fn cmd_validate(path: &Path) -> Result<()> {
         SceneDocument::Rod(s) => s,
         SceneDocument::Continuum(c) => {
             return continuum::validate(&c).with_context(|| format!("scene {}", path.display()))
+        }
+        SceneDocument::Rod3d(r) => {
+            return rod3d::validate(&r).with_context(|| format!("scene {}", path.display()))
         }
     };
     scene
@@ -265,6 +280,7 @@ fn cmd_run(path: &Path, out: &Path, quiet: bool) -> Result<()> {
     let scene = match load_document(path)? {
         SceneDocument::Rod(s) => s,
         SceneDocument::Continuum(c) => return continuum::run(path, &c, out),
+        SceneDocument::Rod3d(r) => return rod3d::run(path, &r, out),
     };
     let mut built = scene
         .build()
