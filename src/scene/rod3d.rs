@@ -1,7 +1,7 @@
 //! 3-D rod scenes: rods with points `[x, y, z]`, an oriented cross-section, supports and loads on
 //! the six dofs of a node, solved with the 3-D geometrically exact rod of [`crate::rod3d`].
 //!
-//! A 3-D rod scene is a document with the top-level key `dimension = 3` ([`SceneDocument`] reads
+//! A 3-D rod scene is a document with the top-level key `dimension = 3` ([`super::SceneDocument`] reads
 //! it; a planar scene leaves `dimension` out, any other value is an error naming `dimension`).
 //! Beside `title` and `description` it has the sections of a planar scene, with 3-D fields:
 //! `[[segments]]`, `[[probes]]`, `[[supports]]`, `[[loads]]` and `[analysis]` (documented field
