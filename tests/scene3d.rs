@@ -428,6 +428,12 @@ fn bad_3d_input_names_the_field() {
         e.contains("analysis.steps") && e.contains("only a static"),
         "{e}"
     );
+    let modal = modal.replace("steps = 5\nrel_tol = 1e-12\n", "");
+    let e = rod3(&modal).build().unwrap_err().to_string();
+    assert!(
+        e.contains("`loads` = 1 load(s)") && e.contains("reference state"),
+        "{e}"
+    );
     // an arc whose axis is not perpendicular to the radius
     let arc = shipped("bend45.toml").replace("axis = [0.0, 0.0, -1.0]", "axis = [1.0, 0.0, -1.0]");
     let e = rod3(&arc).build().unwrap_err().to_string();
@@ -760,4 +766,56 @@ fn cli_writes_modes_of_a_modal_3d_scene() {
             .unwrap();
     assert_eq!(summary["analysis"], "modal");
     assert_eq!(summary["omega"].as_array().unwrap().len(), 4);
+}
+
+/// Goal: `cgcm validate` accepts the shipped 3-D scenes and `cgcm run` refuses a bad one with the
+/// field, value and rule, exit status 1, writing nothing.
+/// Setup: `bend45.toml`, `rollup3d.toml`; `bend45.toml` with its arc angle set to 0.
+/// Reference: the rule text of `Rod3Scene::build` (`segments[0].arc.angle`).
+/// Tolerance: substrings, exact exit status.
+#[test]
+fn cli_validates_3d_scenes_and_names_bad_fields() {
+    for name in ["bend45.toml", "rollup3d.toml"] {
+        let out = Command::new(env!("CARGO_BIN_EXE_cgcm"))
+            .args(["validate", &shipped_path(name)])
+            .output()
+            .unwrap();
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert!(
+            out.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(
+            stdout.starts_with("ok: ") && stdout.contains("3-D rod"),
+            "{stdout}"
+        );
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.toml");
+    std::fs::write(
+        &bad,
+        shipped("bend45.toml").replace("angle = 0.7853981633974483", "angle = 0.0"),
+    )
+    .unwrap();
+    let out_dir = dir.path().join("out");
+    let out = Command::new(env!("CARGO_BIN_EXE_cgcm"))
+        .args([
+            "run",
+            bad.to_str().unwrap(),
+            "--out",
+            out_dir.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("`segments[0].arc.angle` = 0") && stderr.contains("non-zero"),
+        "{stderr}"
+    );
+    assert!(
+        !out_dir.exists(),
+        "nothing written for a scene that does not build"
+    );
 }

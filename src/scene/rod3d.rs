@@ -329,7 +329,8 @@ pub struct Analysis3Spec {
     pub increment_tol: Option<f64>,
     /// Static: halvings of a failing step before giving up (default 8).
     pub max_cutbacks: Option<usize>,
-    /// Modal: number of lowest modes >= 1, at most the free dofs (default 5).
+    /// Modal: number of lowest modes >= 1, at most the free dofs (default 5); a modal scene has no
+    /// loads.
     pub modes: Option<usize>,
 }
 
@@ -888,6 +889,14 @@ impl Rod3Scene {
                 }
                 if a.modes == Some(0) {
                     return Err(Error::invalid("analysis.modes", 0, "must be at least 1"));
+                }
+                if !self.loads.is_empty() {
+                    return Err(Error::invalid(
+                        "loads",
+                        format!("{} load(s)", self.loads.len()),
+                        "a modal analysis of a 3-D scene is about the reference state and takes no \
+                         loads (modes about a loaded equilibrium are not supported yet)",
+                    ));
                 }
             }
         }
