@@ -42,6 +42,9 @@ pub struct Ramp<'a> {
     /// Largest Newton increment of a translation in the time steps [m] (`None`: that of
     /// `dynamics`).
     pub max_newton_increment: Option<f64>,
+    /// Event location as a pull displacement [m]: sets `dynamics.event_time_tol` to this / v
+    /// (`None`: that of `dynamics`).
+    pub event_displacement_tol: Option<f64>,
     /// Time stepping.
     pub dynamics: &'a DynamicSettings,
     /// Pull displacements at which the deformed shape is recorded [m].
@@ -64,6 +67,9 @@ impl Ramp<'_> {
         if let Some(max) = self.max_newton_increment {
             pos(&field("max_newton_increment"), max, "m")?;
         }
+        if let Some(tol) = self.event_displacement_tol {
+            pos(&field("event_displacement_tol"), tol, "m")?;
+        }
         crate::error::require_ratio_below_one(&field("damping_ratio"), self.damping_ratio)
     }
 
@@ -82,6 +88,9 @@ impl Ramp<'_> {
         settings.dt_initial = settings.dt_initial.min(settings.dt_max);
         if let Some(max) = self.max_newton_increment {
             settings.newton.max_increment = Some(max);
+        }
+        if let Some(tol) = self.event_displacement_tol {
+            settings.event_time_tol = Some(tol / self.velocity);
         }
         settings
     }

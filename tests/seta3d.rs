@@ -11,7 +11,7 @@ use cgcm::rod3d::element::NODE_DOFS;
 use cgcm::rod3d::Rod3Dynamics;
 use cgcm::seta::geometry::{first_frequency, SetaGeometry, TipSupport};
 use cgcm::seta::geometry3d::{calibrate_stalk_diameter3, Fan, Seta3Geometry};
-use cgcm::seta::pulloff::{run_seta_pulloff, SetaPullOffSettings};
+use cgcm::seta::pulloff::{run_seta_pulloff, SetaPullOffSettings, EVENT_DISPLACEMENT_TOL};
 use cgcm::seta::pulloff3d::{run_seta3_pulloff, Seta3PullOffSettings};
 use cgcm::seta::tip_law::{SpatulaLaw, SpatulaTipLaw, TipNode};
 use cgcm::solve::{DynamicSettings, Integrator};
@@ -94,76 +94,96 @@ fn planar_fans_build_the_planar_tree() {
 
 // Goal: the 3-D pull-off chain (prescribed motion and its reaction, the tip law through the
 // translational view, the paper's constant Rayleigh damping, Newmark with gamma = 0.6, the
-// sparse solver) reproduces the verified planar seta on the planar tree, detachments included;
-// and its energy ledger closes.
+// sparse solver, the location of tip releases in time) reproduces the verified planar seta on the
+// planar tree, detachments included; and its energy ledger closes.
 // Setup: the coarse reference tree, v = 1 m/s, to u = 4 um (the first tips detach near 3 um),
-// fixed steps of 20 nm / v; the planar run with Newmark (beta 0.3025, gamma 0.6) and the same fixed
-// step (dt_initial = dt_max), so both solve the same discrete problem step by step.
+// steps of 20 nm / v; the planar run with Newmark (beta 0.3025, gamma 0.6) and the same step
+// (dt_initial = dt_max), so both solve the same discrete problem step by step; once with the
+// releases at the end of the step that passes them (`event_displacement_tol = None`), once with
+// them located to the default 0.01 nm (the step bisected at each release, 37 bisection steps
+// here).
 // Reference: the planar seta pull-off (src/seta/pulloff.rs, verified in reproduce/tests).
-// Tolerance: P within 1e-6 of P_max at every step (both Newton solves stop at 1e-9 of their force
-// scales; measured 2.5e-9), identical detachments (tips, steps); ledger: |T + U + D + W_eff -
-// W_sup| below 5e-3 of the support's work (measured 6.3e-4): the work against the tip forces is
-// booked by the trapezoid of the step's end forces, second order while the tips hold but first
-// order across a release, where a tip's force N P drops to zero within one step (about
-// N P du_tip / 2 per release, 6 releases here).
+// Tolerance: P within 1e-6 of P_max at every step without location (both Newton solves stop at
+// 1e-9 of their force scales; measured 2.5e-9), 2e-5 with it (measured 4.4e-6, at the first full
+// step after a release: the bisection ends in a step of 1e-11 s whose accelerations,
+// (u1 - u0 - ...) / (beta dt^2), magnify the round-off of the positions by 1/dt^2, and the 3-D
+// rod carries absolute positions (1e-5 m), the planar one displacements); identical steps and
+// detachments (tips, times); ledger: |T + U + D + W_eff - W_sup| below 5e-3 of the support's work
+// (measured 6.3e-4 without location): the work against the tip forces is booked by the trapezoid
+// of the step's end forces, second order while the tips hold but first order across a release,
+// where a tip's force N P drops to zero within one step (about N P du_tip / 2 per release, 6
+// releases here).
 #[test]
 fn planar_tree_in_3d_reproduces_the_planar_pulloff() {
     let law = fig5_law();
     let tree = coarse_tree();
     let (v, end, step) = (1.0, 4e-6, 20e-9);
     let dt = step / v;
-    let s2 = SetaPullOffSettings {
-        velocity: v,
-        end_displacement: end,
-        max_displacement_step: step,
-        dynamics: DynamicSettings {
-            integrator: Integrator::Newmark {
-                beta: 0.3025,
-                gamma: 0.6,
+    for (events, tol) in [(None, 1e-6), (Some(EVENT_DISPLACEMENT_TOL), 2e-5)] {
+        let s2 = SetaPullOffSettings {
+            velocity: v,
+            end_displacement: end,
+            max_displacement_step: step,
+            event_displacement_tol: events,
+            dynamics: DynamicSettings {
+                integrator: Integrator::Newmark {
+                    beta: 0.3025,
+                    gamma: 0.6,
+                },
+                dt_initial: dt,
+                dt_max: dt,
+                ..SetaPullOffSettings::default().dynamics
             },
-            dt_initial: dt,
-            dt_max: dt,
-            ..SetaPullOffSettings::default().dynamics
-        },
-        ..SetaPullOffSettings::default()
-    };
-    let r2 = run_seta_pulloff(&tree, &law, &s2, &mut |_| {}).unwrap();
-    let s3 = Seta3PullOffSettings {
-        velocity: v,
-        end_displacement: end,
-        max_displacement_step: step,
-        gamma: 0.6,
-        ..Seta3PullOffSettings::default()
-    };
-    let r3 = run_seta3_pulloff(&Seta3Geometry::planar(tree), &law, &s3, &mut |_| {}).unwrap();
-    assert!((r3.omega1 / r2.omega1 - 1.0).abs() < 1e-8);
-    let (c2, c3) = (&r2.curve.samples, &r3.curve.samples);
-    assert_eq!(c2.len(), c3.len(), "the same steps");
-    let p_max = r2.analysis.p_max;
-    let mut worst = 0.0f64;
-    for (a, b) in c2.iter().zip(c3) {
-        assert!((a.time - b.time).abs() < 1e-12 * a.time.max(1e-9));
-        worst = worst.max((a.p - b.p).abs() / p_max);
+            ..SetaPullOffSettings::default()
+        };
+        let r2 = run_seta_pulloff(&tree, &law, &s2, &mut |_| {}).unwrap();
+        let s3 = Seta3PullOffSettings {
+            velocity: v,
+            end_displacement: end,
+            max_displacement_step: step,
+            gamma: 0.6,
+            event_displacement_tol: events,
+            ..Seta3PullOffSettings::default()
+        };
+        let r3 = run_seta3_pulloff(&Seta3Geometry::planar(tree.clone()), &law, &s3, &mut |_| {})
+            .unwrap();
+        assert!((r3.omega1 / r2.omega1 - 1.0).abs() < 1e-8);
+        let (c2, c3) = (&r2.curve.samples, &r3.curve.samples);
+        assert_eq!(c2.len(), c3.len(), "the same steps");
+        assert_eq!(r2.stats.event_rejected, r3.stats.event_rejected);
+        assert_eq!(r2.stats.events, r3.stats.events);
+        assert_eq!(r2.stats.events, r2.curve.detachments.len());
+        if events.is_some() {
+            assert!(r2.stats.event_rejected > 0, "the releases must be located");
+        }
+        let p_max = r2.analysis.p_max;
+        let mut worst = 0.0f64;
+        for (a, b) in c2.iter().zip(c3) {
+            assert!((a.time - b.time).abs() < 1e-12 * a.time.max(1e-9));
+            worst = worst.max((a.p - b.p).abs() / p_max);
+        }
+        println!(
+            "events {events:?}: P_max {p_max:e} N, {} steps ({} event rejections), {} detachments, \
+             worst |dP|/P_max = {worst:e}",
+            c2.len(),
+            r2.stats.event_rejected,
+            r2.curve.detachments.len()
+        );
+        assert!(worst < tol, "P differs by {worst:e} of P_max");
+        assert!(
+            !r2.curve.detachments.is_empty(),
+            "the run must include releases"
+        );
+        assert_eq!(r2.curve.detachments.len(), r3.curve.detachments.len());
+        for (a, b) in r2.curve.detachments.iter().zip(&r3.curve.detachments) {
+            assert_eq!(a.tip, b.tip);
+            assert!((a.time - b.time).abs() < 1e-12 * a.time);
+        }
+        let l = r3.ledger;
+        let rel = l.balance().abs() / l.support_work;
+        println!("ledger {l:?}: balance / W_sup = {rel:e}");
+        assert!(l.support_work > 0.0 && rel < 5e-3, "ledger {l:?}");
     }
-    println!(
-        "P_max {p_max:e} N, {} steps, {} detachments, worst |dP|/P_max = {worst:e}",
-        c2.len(),
-        r2.curve.detachments.len()
-    );
-    assert!(worst < 1e-6, "P differs by {worst:e} of P_max");
-    assert!(
-        !r2.curve.detachments.is_empty(),
-        "the run must include releases"
-    );
-    assert_eq!(r2.curve.detachments.len(), r3.curve.detachments.len());
-    for (a, b) in r2.curve.detachments.iter().zip(&r3.curve.detachments) {
-        assert_eq!(a.tip, b.tip);
-        assert!((a.time - b.time).abs() < 1e-12 * a.time);
-    }
-    let l = r3.ledger;
-    let rel = l.balance().abs() / l.support_work;
-    println!("ledger {l:?}: balance / W_sup = {rel:e}");
-    assert!(l.support_work > 0.0 && rel < 5e-3, "ledger {l:?}");
 }
 
 // Goal: the sparse solver and the dense LU give the same steps (with the tip law, the prescribed

@@ -100,6 +100,14 @@ pub trait Effect: Send + Sync + std::fmt::Debug {
     /// Called when a step is accepted (history-dependent effects update their state here).
     fn commit(&mut self, _s: &State) {}
 
+    /// The number of discrete events (a tip letting go, ...) that committing the trial state `s`
+    /// would trigger: `commit(s)` must change the effect's history exactly when this is nonzero.
+    /// The time integrators locate such events in time when asked to
+    /// ([`DynamicSettings::event_time_tol`](crate::solve::DynamicSettings::event_time_tol)).
+    fn pending_events(&self, _s: &State) -> usize {
+        0
+    }
+
     /// A one-line description of the effect's internal state for reports (e.g. "12 tips attached").
     fn status(&self) -> Option<String> {
         None

@@ -241,6 +241,12 @@ impl Model {
             e.commit(s);
         }
     }
+
+    /// The discrete events committing `s` would trigger, summed over the effects
+    /// ([`Effect::pending_events`]).
+    pub fn pending_events(&self, s: &State) -> usize {
+        self.effects.iter().map(|e| e.pending_events(s)).sum()
+    }
 }
 
 /// Inertia: adds `M a` with the constant consistent mass `M` (paper Sec. 4, [23]).

@@ -216,6 +216,12 @@ pub struct Dyn3Settings {
     pub force_floor: f64,
     /// Increment tolerance (times the model size for translations; radians).
     pub increment_tol: f64,
+    /// Optional event location in time [s], as
+    /// [`DynamicSettings::event_time_tol`](crate::solve::DynamicSettings::event_time_tol) of the
+    /// planar integrator (same bisection, same restart; there the module docs): events are those
+    /// of the extra effects ([`Extras3::effects`]). With it, prescribed dofs take their motion's
+    /// velocity and the acceleration Newmark's velocity update gives from it.
+    pub event_time_tol: Option<f64>,
 }
 
 impl Default for Dyn3Settings {
@@ -234,6 +240,7 @@ impl Default for Dyn3Settings {
             rel_tol: 1e-11,
             force_floor: 0.0,
             increment_tol: 1e-14,
+            event_time_tol: None,
         }
     }
 }
@@ -562,6 +569,11 @@ pub struct Dyn3Stats {
     pub iterations: usize,
     /// Smallest and largest accepted step [s].
     pub dt_range: (f64, f64),
+    /// Of the rejected attempts, those that would have triggered an event in a step longer
+    /// than [`Dyn3Settings::event_time_tol`].
+    pub event_rejected: usize,
+    /// Events triggered by accepted steps.
+    pub events: usize,
 }
 
 /// A dynamic run of a [`Rod3Model`] (module docs).
@@ -597,6 +609,10 @@ pub struct Rod3Dynamics<'m> {
     solver: Option<(Pattern, RefCell<LinearSolver>)>,
     /// `beta_k K_el,0` as `(i, j, value)` for [`StiffnessDamping::ReferenceTangent`] (else empty).
     c0: Vec<(usize, usize, f64)>,
+    /// While an event is being located: the earliest step end known to trigger it [s].
+    event_bound: Option<f64>,
+    /// After a bracket closed without the event: the largest next step, doubling [s].
+    event_restart: Option<f64>,
 }
 
 impl<'m> Rod3Dynamics<'m> {
@@ -741,6 +757,8 @@ impl<'m> Rod3Dynamics<'m> {
             residual: vec![0.0; nd],
             solver,
             c0: Vec::new(),
+            event_bound: None,
+            event_restart: None,
         };
         if settings.stiffness_damping == StiffnessDamping::ReferenceTangent
             && settings.beta_k != 0.0
@@ -969,7 +987,18 @@ impl<'m> Rod3Dynamics<'m> {
     ) -> (Vec<f64>, Rates3, f64) {
         let st = &self.settings;
         let want_k = target.is_some();
-        let (r1, lin) = newmark_rates(&self.state, &self.rates, s1, h, st.beta, st.gamma);
+        let (mut r1, lin) = newmark_rates(&self.state, &self.rates, s1, h, st.beta, st.gamma);
+        if st.event_time_tol.is_some() {
+            // prescribed dofs: the motion's velocity (planar integrator's module docs)
+            for p in &self.prescribed {
+                let (node, c) = (p.dof / NODE_DOFS, p.dof % NODE_DOFS);
+                let v = p.motion.at_time(self.time + h).1;
+                r1.v[node][c] = v;
+                r1.xdd[node][c] =
+                    (v - self.rates.v[node][c] - h * (1.0 - st.gamma) * self.rates.xdd[node][c])
+                        / (st.gamma * h);
+            }
+        }
         let lambda = (self.load_factor)(self.time + h);
         let mut r = vec![0.0; NODE_DOFS * self.model.n_nodes()];
         self.model
@@ -1138,6 +1167,18 @@ impl<'m> Rod3Dynamics<'m> {
             } else if remaining < 2.0 * h {
                 h = 0.5 * remaining;
             }
+            if let Some(tol) = self.settings.event_time_tol {
+                if let Some(bound) = self.event_bound {
+                    let gap = bound - self.time;
+                    h = h.min(if gap <= tol * (1.0 + 1e-9) {
+                        gap
+                    } else {
+                        0.5 * gap
+                    });
+                } else if let Some(restart) = self.event_restart {
+                    h = h.min(restart);
+                }
+            }
             match self.attempt(h, step) {
                 Ok((s1, r1, iterations, residual)) => {
                     let mut factor = 1.0;
@@ -1158,7 +1199,30 @@ impl<'m> Rod3Dynamics<'m> {
                         }
                         factor = (0.9 / eta.max(1e-12).cbrt()).clamp(1.0, 1.5);
                     }
+                    let events = self.pending_events(&s1, &r1, self.time + h);
+                    if let Some(tol) = self.settings.event_time_tol {
+                        if events > 0 && h > tol * (1.0 + 1e-9) {
+                            self.event_bound = Some(self.time + h);
+                            self.stats.rejected += 1;
+                            self.stats.event_rejected += 1;
+                            continue;
+                        }
+                    }
                     self.accept(s1, r1, h, residual);
+                    self.stats.events += events;
+                    if events > 0 {
+                        self.event_bound = None;
+                        self.event_restart = None;
+                    } else if let Some(bound) = self.event_bound {
+                        if self.time >= bound {
+                            self.event_bound = None;
+                            self.event_restart = Some(2.0 * h);
+                        }
+                    } else if let Some(restart) = self.event_restart {
+                        if h >= restart * (1.0 - 1e-9) {
+                            self.event_restart = Some(2.0 * restart).filter(|&r| r < self.dt);
+                        }
+                    }
                     self.stats.steps = step;
                     self.stats.iterations += iterations;
                     self.stats.dt_range.0 = self.stats.dt_range.0.min(h);
@@ -1197,6 +1261,24 @@ impl<'m> Rod3Dynamics<'m> {
                 }
             }
         }
+    }
+
+    /// The events the extra effects would trigger if `(s1, r1)` at `t1` were committed.
+    fn pending_events(&self, s1: &Rod3State, r1: &Rates3, t1: f64) -> usize {
+        if self.effects.is_empty() {
+            return 0;
+        }
+        let (u, v, a) = translational_view(self.model, s1, r1);
+        let state = State {
+            u: &u,
+            v: &v,
+            a: &a,
+            time: t1,
+            load_factor: (self.load_factor)(t1),
+            c_v: 0.0,
+            c_a: 0.0,
+        };
+        self.effects.iter().map(|e| e.pending_events(&state)).sum()
     }
 
     fn accept(&mut self, s1: Rod3State, r1: Rates3, h: f64, residual: Vec<f64>) {

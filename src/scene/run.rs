@@ -576,6 +576,8 @@ fn dynamic(
                 .unwrap_or(crate::solve::dynamics::DEFAULT_MIN_WALL_CLEARANCE),
         ),
         max_energy_gain: d.max_energy_gain,
+        // scenes build no effect with discrete events
+        event_time_tol: None,
         max_steps: Some(budget.max_steps),
         newton: d.newton,
     };

@@ -18,7 +18,10 @@
 //! `rho_inf = 0.5` instead of the paper's Newmark (see [`SetaPullOffSettings::default`]).
 //!
 //! Tips detach one by one: a tip whose normal displacement reaches the law's `u_jump(u_dot)` in an
-//! accepted step lets go for good ([`SpatulaTipLaw`] commits it). The jump-off is evaluated at the
+//! accepted step lets go for good ([`SpatulaTipLaw`] commits it); the step control locates each
+//! release in time to [`SetaPullOffSettings::event_displacement_tol`] of pull displacement (see
+//! *Event location* in [`crate::solve::dynamics`]), so the releases do not move with the step
+//! sequence. The jump-off is evaluated at the
 //! tip's rate of the last accepted state ([`JumpOffRate::Committed`]; the force takes the current
 //! rate): with the current rate the jump-off moves with the Newton iterate at small steps and a tip
 //! hovering at its jump-off stalls the run (see [`JumpOffRate`]). The run continues past the last
@@ -36,6 +39,13 @@ use crate::protocol::{adhered_start, deformed_segments, run_ramp, Ramp, RampReco
 use crate::solve::{DynamicSettings, Integrator, NewtonSettings, RunStats, StaticSettings};
 use crate::{Error, Result};
 
+/// Default location of a tip release in time, as a pull displacement [m]: 0.01 nm, 1/2000 of the
+/// default 20 nm step (about 11 bisections per release). A release located to `tol` lets the
+/// tip's force act for at most `tol / v` beyond it, an impulse `N P_jump tol / v`; at this value
+/// that is below 1e-4 of what a step-long delay gives, so `P_max` and `u_jump` converge with the
+/// step like the integrator (the step ladder of `figures/accuracy`).
+pub const EVENT_DISPLACEMENT_TOL: f64 = 1e-11;
+
 /// Settings of a seta pull-off run.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -51,6 +61,11 @@ pub struct SetaPullOffSettings {
     pub damping_ratio: f64,
     /// Largest pull displacement per time step [m] (sets dt_max = this / v).
     pub max_displacement_step: f64,
+    /// Tip releases are located in time to this pull displacement [m]
+    /// (`dynamics.event_time_tol = this / v`; default [`EVENT_DISPLACEMENT_TOL`]; `None`: a tip
+    /// lets go at the end of the step in which it passes its jump-off).
+    #[serde(default)]
+    pub event_displacement_tol: Option<f64>,
     /// Time stepping (dt_max is overridden by `max_displacement_step / v` if smaller).
     pub dynamics: DynamicSettings,
     /// Pull displacements at which the deformed shape is recorded [m] (paper Fig. 4).
@@ -65,6 +80,7 @@ impl Default for SetaPullOffSettings {
             end_displacement: 32e-6, // past the paper's last frame, 30 um
             damping_ratio: crate::seta::geometry::DAMPING_RATIO_PAPER,
             max_displacement_step: 20e-9,
+            event_displacement_tol: Some(EVENT_DISPLACEMENT_TOL),
             dynamics: DynamicSettings {
                 // Generalized-alpha with rho_inf = 0.5 rather than Newmark's average acceleration
                 // (the spatula, src/spatula/pulloff.rs, uses 0.9 for the same reason): the trapezoidal
@@ -113,6 +129,7 @@ impl SetaPullOffSettings {
             damping_ratio: self.damping_ratio,
             max_displacement_step: self.max_displacement_step,
             max_newton_increment: None,
+            event_displacement_tol: self.event_displacement_tol,
             dynamics: &self.dynamics,
             snapshots: &self.snapshots,
         }
@@ -393,8 +410,13 @@ pub fn run_seta_pulloff(
             u0: 0.0, // the seta starts undeformed on the substrate
         })
         .collect();
-    let tip_law = SpatulaTipLaw::new(tips, law.clone(), seta.group_size)?
-        .with_jump_off_rate(JumpOffRate::Committed);
+    let tip_law = SpatulaTipLaw::new(tips, law.clone(), seta.group_size)?.with_jump_off_rate(
+        if settings.event_displacement_tol.is_some() {
+            JumpOffRate::Located
+        } else {
+            JumpOffRate::Committed
+        },
+    );
     let effects: Vec<Box<dyn Effect>> = vec![Box::new(seta.mesh.elastic_rod()), Box::new(tip_law)];
     // The initial state: static equilibrium with all tips attached and the top in place (P = 0 at
     // u = 0, so it is the undeformed seta; solved as a check).

@@ -2,7 +2,8 @@
 //!
 //! The protocol is the planar seta's ([`super::pulloff`]): every tip starts attached on `y = 0`
 //! and carries `N P(u, u_dot)` along the substrate normal through the same tip effect
-//! ([`SpatulaTipLaw`], jump-off at the committed rate), acting on the tips' `u_y` dofs through
+//! ([`SpatulaTipLaw`], releases located in time as in the planar seta), acting on the tips' `u_y`
+//! dofs through
 //! [`crate::rod3d::dynamics::Extras3::effects`]; the tips are otherwise free (no friction). The
 //! stalk top is clamped (all six dofs) and moved along `+y` with the velocity ramped from 0 to `v`
 //! over `T_ramp = 10 um / v`; the pull-off force P is the vertical reaction there (inertia and
@@ -20,7 +21,8 @@
 //! of first-order accuracy: it adds a damping ratio of about `(gamma - 1/2) omega h / 2` to a
 //! resolved mode, 0.23 % for mode 1 at the default steps at 0.1 m/s (`omega_1 h = 0.046`), beside
 //! the physical 5 %. Fixed steps of `max_displacement_step / v` (the planar seta's `dt_max`, which its
-//! runs take almost throughout), halved when Newton fails and doubled back after.
+//! runs take almost throughout), halved when Newton fails and doubled back after, and bisected
+//! where a tip lets go until the release is located to `event_displacement_tol`.
 //!
 //! Units: SI (m, N, s).
 
@@ -58,6 +60,12 @@ pub struct Seta3PullOffSettings {
     pub max_iterations: usize,
     /// Relative residual tolerance of Newton.
     pub rel_tol: f64,
+    /// Tip releases are located in time to this pull displacement [m], as in the planar seta
+    /// ([`super::pulloff::SetaPullOffSettings::event_displacement_tol`]; default
+    /// [`super::pulloff::EVENT_DISPLACEMENT_TOL`]); `None`: a tip lets go at the end of the step in
+    /// which it passes its jump-off (lagged by the committed rate).
+    #[serde(default)]
+    pub event_displacement_tol: Option<f64>,
     /// Pull displacements at which the deformed seta is recorded [m] (paper Fig. 4).
     pub snapshots: Vec<f64>,
 }
@@ -74,6 +82,7 @@ impl Default for Seta3PullOffSettings {
             dt_min: 1e-16,
             max_iterations: 30,
             rel_tol: 1e-9,
+            event_displacement_tol: Some(super::pulloff::EVENT_DISPLACEMENT_TOL),
             snapshots: vec![],
         }
     }
@@ -112,6 +121,9 @@ impl Seta3PullOffSettings {
                 0,
                 "must be at least 1",
             ));
+        }
+        if let Some(tol) = self.event_displacement_tol {
+            require_positive("seta3_pulloff.event_displacement_tol", tol, "m")?;
         }
         require_positive("seta3_pulloff.rel_tol", self.rel_tol, "-")
     }
@@ -193,8 +205,13 @@ pub fn run_seta3_pulloff(
             u0: 0.0, // the seta starts undeformed on the substrate
         })
         .collect();
-    let tip_law = SpatulaTipLaw::new(tips, law.clone(), seta.group_size)?
-        .with_jump_off_rate(JumpOffRate::Committed);
+    let tip_law = SpatulaTipLaw::new(tips, law.clone(), seta.group_size)?.with_jump_off_rate(
+        if settings.event_displacement_tol.is_some() {
+            JumpOffRate::Located
+        } else {
+            JumpOffRate::Committed
+        },
+    );
     let mut model = seta.model.clone();
     model.clamp(seta.top_node);
     let pulled = NODE_DOFS * seta.top_node + 1;
@@ -216,6 +233,9 @@ pub fn run_seta3_pulloff(
         // the tips' force scale: once every tip has let go, the forces of the ringing seta fall
         // towards the residual's round-off (1e-16 N) and a purely relative test cannot pass
         force_floor: seta.group_size * law.peak(1.0, 200).0,
+        event_time_tol: settings
+            .event_displacement_tol
+            .map(|tol| tol / settings.velocity),
         ..Dyn3Settings::default()
     };
     let n = model.n_nodes();

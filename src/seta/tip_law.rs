@@ -615,6 +615,18 @@ pub enum JumpOffRate {
     /// only the jump-off lags, by one step. Between the current and the lagged jump-off the force
     /// is held at its value at the current rate's jump-off.
     Committed,
+    /// The current rate, decided on converged states only: within a step an attached tip's force
+    /// is the law continued past its jump-off (held at its value at the jump-off, as between the
+    /// two jump-offs of `Committed`), so Newton never meets the jump, and a tip lets go when an
+    /// accepted state has `u >= u_jump(u_dot)`. Meant for runs that locate releases in time
+    /// ([`crate::solve::DynamicSettings::event_time_tol`]: the step in which a tip passes its
+    /// jump-off is bisected until it is within the tolerance), where the continued force acts
+    /// for at most the tolerance; without location it acts to the end of the step. Unlike the
+    /// lagged jump-off of `Committed`, whose event time moves with the step that sees it (a tip
+    /// whose rate rises as it nears its jump-off keeps its lagged jump-off one step ahead, so a
+    /// bisection never closes on it: measured on the seta at 0.1 m/s, the first release took
+    /// 240 attempts), this criterion is a function of the state alone.
+    Located,
 }
 
 /// The spatula law on the tips of a seta model (see the module docs): an [`Effect`].
@@ -691,7 +703,20 @@ impl SpatulaTipLaw {
                 let uj = self.law.u_jump(self.committed_rate[i]).0;
                 self.law.eval_with_jump_at(u, v, uj)
             }
+            JumpOffRate::Located => self.law.eval_with_jump_at(u, v, f64::INFINITY),
         }
+    }
+
+    /// Would tip `i` let go if `s` were committed? (Attached, and at or beyond the jump-off the
+    /// step was solved with.)
+    fn releases(&self, i: usize, s: &State) -> bool {
+        let t = &self.tips[i];
+        let u = s.u[t.normal_dof] - t.u0;
+        let u_jump = match self.jump_rate {
+            JumpOffRate::Located => self.law.u_jump(s.v[t.normal_dof]).0,
+            _ => self.tip_value(i, s).u_jump,
+        };
+        self.attached[i] && u >= u_jump
     }
 
     /// The tips.
@@ -776,17 +801,18 @@ impl Effect for SpatulaTipLaw {
 
     fn commit(&mut self, s: &State) {
         for i in 0..self.tips.len() {
-            let d = self.tips[i].normal_dof;
-            if self.attached[i] {
-                // the jump-off the accepted step was solved with
-                let uj = self.tip_value(i, s).u_jump;
-                if s.u[d] - self.tips[i].u0 >= uj {
-                    self.attached[i] = false;
-                    self.detached_at[i] = Some(s.time);
-                }
+            if self.releases(i, s) {
+                self.attached[i] = false;
+                self.detached_at[i] = Some(s.time);
             }
-            self.committed_rate[i] = s.v[d];
+            self.committed_rate[i] = s.v[self.tips[i].normal_dof];
         }
+    }
+
+    fn pending_events(&self, s: &State) -> usize {
+        (0..self.tips.len())
+            .filter(|&i| self.releases(i, s))
+            .count()
     }
 
     fn status(&self) -> Option<String> {

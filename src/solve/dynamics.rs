@@ -19,6 +19,25 @@
 //! (1991), `e = dt^2 (beta - 1/6)(a_{n+1} - a_n)`, is held below a displacement tolerance.
 //! Requested output times are hit exactly.
 //!
+//! **Event location** ([`DynamicSettings::event_time_tol`]): effects with discrete events (a seta
+//! tip that lets go when its displacement reaches the jump-off, [`crate::seta::tip_law`]) report
+//! the events a trial end state would trigger ([`Effect::pending_events`]). A step that would
+//! trigger one and is longer than the tolerance is rejected; its end becomes the bound of the
+//! event, and the next attempts take half the remaining bracket (an attempt without the event is
+//! accepted and moves the bracket's start), until the attempt that triggers it is at most the
+//! tolerance long. A bracket can close without the event (the long attempt's integration error put
+//! the event earlier than the short steps find it, when the event function approaches zero
+//! slowly): the steps then double from the last one until the event is bracketed again or the step
+//! size is back. So the last state committed before an event lies within the tolerance of it,
+//! whatever the step size, and the force that drops at the event acts for at most the tolerance
+//! beyond it; without location it acts to the end of the step in which the event happens, which
+//! couples a result such as the seta's `P_max` to the step sequence. Bisection, not a secant on
+//! the event function: the trial state that triggers the event is solved with the event's
+//! consequence (a released tip carries no force), so the event function is discontinuous there.
+//! The cost is about `2 log2(dt / tol)` attempts per event.
+//!
+//! [`Effect::pending_events`]: crate::model::Effect::pending_events
+//!
 //! **Wall check** ([`DynamicSettings::min_wall_clearance`], default 0.5): an effect with a repulsive
 //! wall (the adhesion line load's Lennard-Jones law) reports the *wall clearance* of a state, its
 //! lowest gap at the quadrature points over the zero-traction gap `g0 = 15^(-1/6) r0`
@@ -170,6 +189,14 @@ pub struct DynamicSettings {
     /// every effect is conservative or accounted (not with the neglected moment or a rate-dependent
     /// tip law), so off by default.
     pub max_energy_gain: Option<f64>,
+    /// Optional event location in time [s]: a step whose end state would trigger a discrete event
+    /// ([`Effect::pending_events`](crate::model::Effect::pending_events), e.g. a seta tip letting
+    /// go) is retried, bisecting the interval between the step's start and the earliest end known
+    /// to trigger it, until the step that triggers it is at most this long; the state committed
+    /// before that step then lies within this time of the event (module docs). `None` (default):
+    /// events happen wherever a step ends.
+    #[serde(default)]
+    pub event_time_tol: Option<f64>,
     /// Optional budget of accepted steps: [`Dynamics::run`] stops after this many with
     /// [`Termination::StepBudget`] (a bound on the cost of a run whose valid settings would make
     /// it endless, e.g. a tiny constant step). Default none.
@@ -190,6 +217,7 @@ impl Default for DynamicSettings {
             displacement_tol: None,
             min_wall_clearance: Some(DEFAULT_MIN_WALL_CLEARANCE),
             max_energy_gain: None,
+            event_time_tol: None,
             max_steps: None,
             newton: NewtonSettings::default(),
         }
@@ -295,6 +323,11 @@ pub struct RunStats {
     /// Of the rejected attempts, those that created too much energy
     /// ([`DynamicSettings::max_energy_gain`]).
     pub energy_rejected: usize,
+    /// Of the rejected attempts, those that would have triggered a discrete event in a step
+    /// longer than [`DynamicSettings::event_time_tol`] (the bisection of the event's time).
+    pub event_rejected: usize,
+    /// Discrete events triggered by accepted steps (with `event_time_tol`: each located in time).
+    pub events: usize,
     /// Newton iterations in accepted steps.
     pub newton_iterations: usize,
     /// Newton iterations spent in rejected attempts.
@@ -374,6 +407,11 @@ pub struct Dynamics<'m> {
     energy_scale: f64,
     energies: Energies,
     initial_balance: f64,
+    /// While an event is being located: the earliest step end known to trigger it [s].
+    event_bound: Option<f64>,
+    /// After a bracket closed without the event (module docs): the step the next attempt takes at
+    /// most, doubled after each step of that size [s].
+    event_restart: Option<f64>,
     stats: RunStats,
 }
 
@@ -396,6 +434,9 @@ impl<'m> Dynamics<'m> {
         }
         if let Some(g) = settings.max_energy_gain {
             crate::error::require_positive("dynamics.max_energy_gain", g, "-")?;
+        }
+        if let Some(tol) = settings.event_time_tol {
+            crate::error::require_positive("dynamics.event_time_tol", tol, "s")?;
         }
         if settings.growth.is_nan() || settings.growth < 1.0 {
             return Err(Error::invalid(
@@ -425,6 +466,8 @@ impl<'m> Dynamics<'m> {
             dt: settings.dt_initial.min(settings.dt_max),
             clearance: f64::INFINITY,
             energy_scale: 0.0,
+            event_bound: None,
+            event_restart: None,
             settings,
             energies: Energies::default(),
             initial_balance: 0.0,
@@ -434,6 +477,8 @@ impl<'m> Dynamics<'m> {
                 rejected: 0,
                 wall_rejected: 0,
                 energy_rejected: 0,
+                event_rejected: 0,
+                events: 0,
                 newton_iterations: 0,
                 wasted_iterations: 0,
                 dt_range: (f64::INFINITY, 0.0),
@@ -585,6 +630,30 @@ impl<'m> Dynamics<'m> {
             let u1 = c.motion.at_time(t1).0;
             b.w[c.dof] = (1.0 - alpha_f) * u1 + alpha_f * self.u[c.dof];
         }
+        let prescribed_rates = self.settings.event_time_tol.is_some();
+        if prescribed_rates {
+            // With event location the step size changes by orders of magnitude within a few
+            // steps, and the Newmark recursion of a prescribed dof's rates amplifies the
+            // difference between v_n and the motion's velocity by 1/(beta dt) at each change
+            // (measured on the seta at 1 m/s: the reaction, which carries M a of the pulled dofs,
+            // rang at +-60 N after the releases). So prescribed dofs take their motion's own
+            // velocity, and the acceleration that Newmark's velocity update gives from it,
+            // a1 = (v1 - v0 - dt (1 - gamma) a0) / (gamma dt): bounded by the motion's mean
+            // acceleration over the step, with errors in a0 decaying by -(1 - gamma)/gamma. (The
+            // motion's exact acceleration instead steps where the velocity ramp ends, and that
+            // step rang in the reaction at the Nyquist frequency, measured at 1 m/s, 80 nm steps.)
+            // Newton sees them through v0, a0 of its kinematics at the fixed w. Runs without
+            // event location keep the recursion, which their reviewed results were computed with
+            // (at smoothly varying steps the two agree to the scheme's order).
+            for c in self.model.constraints() {
+                let i = c.dof;
+                let v1 = c.motion.at_time(t1).1;
+                let a1 = (v1 - self.v[i] - dt * (1.0 - gamma) * self.a[i]) / (gamma * dt);
+                let d = b.w[i] - self.u[i];
+                b.v0[i] = (1.0 - alpha_f) * v1 + alpha_f * self.v[i] - c_v * d;
+                b.a0[i] = (1.0 - alpha_m) * a1 + alpha_m * self.a[i] - c_a * d;
+            }
+        }
         let kin = Kinematics {
             u0: &self.u,
             v0: &b.v0,
@@ -610,6 +679,14 @@ impl<'m> Dynamics<'m> {
             b.a1[i] = (b.u1[i] - self.u[i] - dt * self.v[i] - dt * dt * (0.5 - beta) * self.a[i])
                 / (beta * dt * dt);
             b.v1[i] = self.v[i] + dt * ((1.0 - gamma) * self.a[i] + gamma * b.a1[i]);
+        }
+        if prescribed_rates {
+            // the prescribed rates Newton was given (above)
+            for c in self.model.constraints() {
+                let (i, v1) = (c.dof, c.motion.at_time(t1).1);
+                b.v1[i] = v1;
+                b.a1[i] = (v1 - self.v[i] - dt * (1.0 - gamma) * self.a[i]) / (gamma * dt);
+            }
         }
         if b.u1
             .iter()
@@ -660,6 +737,19 @@ impl<'m> Dynamics<'m> {
                 dt = remaining;
             } else if remaining < 2.0 * dt {
                 dt = 0.5 * remaining; // avoid a sliver step before the limit
+            }
+            if let Some(tol) = self.settings.event_time_tol {
+                if let Some(bound) = self.event_bound {
+                    // Bisect towards the event: half the bracket, or all of it once within tol.
+                    let gap = bound - self.time;
+                    dt = dt.min(if gap <= tol * (1.0 + 1e-9) {
+                        gap
+                    } else {
+                        0.5 * gap
+                    });
+                } else if let Some(restart) = self.event_restart {
+                    dt = dt.min(restart);
+                }
             }
             match self.attempt(dt, step) {
                 Ok((iterations, Some(_too_deep))) => {
@@ -723,7 +813,45 @@ impl<'m> Dynamics<'m> {
                             continue;
                         }
                     }
+                    // Event location (module docs): a step that would trigger an event is
+                    // retried shorter until it is at most event_time_tol long.
+                    let events = self.model.pending_events(&State {
+                        u: &self.buf.u1,
+                        v: &self.buf.v1,
+                        a: &self.buf.a1,
+                        time: self.time + dt,
+                        load_factor: 1.0,
+                        c_v: 0.0,
+                        c_a: 0.0,
+                    });
+                    if let Some(tol) = self.settings.event_time_tol {
+                        if events > 0 && dt > tol * (1.0 + 1e-9) {
+                            self.event_bound = Some(self.time + dt);
+                            rejected += 1;
+                            self.stats.rejected += 1;
+                            self.stats.event_rejected += 1;
+                            self.stats.wasted_iterations += iterations;
+                            continue;
+                        }
+                    }
                     self.accept(dt)?;
+                    self.stats.events += events;
+                    if events > 0 {
+                        self.event_bound = None;
+                        self.event_restart = None;
+                    } else if let Some(bound) = self.event_bound {
+                        if self.time >= bound {
+                            // The bracket closed without the event: the long attempt that
+                            // triggered it ran ahead of the short steps' solution. Approach it
+                            // again with steps doubling from this one.
+                            self.event_bound = None;
+                            self.event_restart = Some(2.0 * dt);
+                        }
+                    } else if let Some(restart) = self.event_restart {
+                        if dt >= restart * (1.0 - 1e-9) {
+                            self.event_restart = Some(2.0 * restart).filter(|&r| r < self.dt);
+                        }
+                    }
                     self.stats.steps = step;
                     self.stats.newton_iterations += iterations;
                     self.stats.dt_range.0 = self.stats.dt_range.0.min(dt);

@@ -181,6 +181,7 @@ impl PullOffSettings {
             damping_ratio: self.damping_ratio,
             max_displacement_step: self.max_displacement_step,
             max_newton_increment: Some(self.max_newton_increment),
+            event_displacement_tol: None, // the spatula has no discrete events
             dynamics: &self.dynamics,
             snapshots: &self.snapshots,
         }
