@@ -1229,19 +1229,24 @@ const SETA_NOTE: &str = "
 - **Data**: run with the law the seta figures use (`seta::fit_law`: the piecewise fit of the
   committed Fig. 3 of the identified, rounded-end spatula, 8 rise / 2 decay intervals and the 1 nm
   release window).
-- **The mesh has converged**: at a fixed 20 nm step, stalk 4 / 8 (default) / 16 / 32 elements
-  give P_max 0.52804, 0.52704, 0.52703, 0.52703 uN at 0.1 m/s and 1.14516, 1.14387, 1.14380,
-  1.14380 uN at 1 m/s: beyond the default mesh P_max moves by less than 1e-4.
-- **The step sets the error, without a clean order at 0.1 m/s**: at the default mesh the steps
-  80, 40, 20, 10, 5 nm give 0.53256, 0.52396, 0.52704, 0.52628, 0.52812 uN at 0.1 m/s (not
-  asymptotic: the reference is the finest run, with its last difference, 0.34 %, as its error) and
-  1.11699, 1.13859, 1.14387, 1.14278, 1.14339 uN at 1 m/s (order 2.0 over the ladder, estimated
-  error 3e-3 %); the figures' 20 nm step is within 0.20 % (0.1 m/s) and 0.05 % (1 m/s) of the
-  references. The scatter is the tips' release sequence moving with the step sequence
-  (`reproduce/examples/seta_probe.rs`); a step control on tip events would be needed to converge
-  it further.
-- **u_jump** (the last tip's release) is converged to 0.02 % (0.1 m/s, 10.63 um) and 0.2 %
-  (1 m/s, 7.16 um): this planar seta lets go well before the paper's 27-30 um (the 3-D issue).
+- **Tip releases are located in time** (the step that passes a tip's jump-off is bisected to
+  0.01 nm of pull, `SetaPullOffSettings::event_displacement_tol`), so the release sequence no
+  longer moves with the step sequence. Without it the step ladder 80, 40, 20, 10, 5 nm gave
+  0.53256, 0.52396, 0.52704, 0.52628, 0.52812 uN at 0.1 m/s, a 0.3-0.5 % scatter with no order.
+- **The step ladder** (default mesh) now gives 0.52805, 0.52787, 0.52634, 0.52963, 0.52960 uN at
+  0.1 m/s and 1.15179, 1.14779, 1.14919, 1.14574, 1.14485 uN at 1 m/s. The last two steps agree to
+  6e-5 at 0.1 m/s, and at 1 m/s they differ by 0.08 %. The ladder is not monotone because P_max
+  sits in the transient of a release: the reaction overshoots while the releasing tip's force
+  falls past its peak towards the jump-off. Steps of 20 nm and more under-resolve that transient.
+- **The mesh** moves P_max by up to 0.15 % at the finest step (stalk 8 / 32 elements at 5 nm:
+  0.52960 / 0.52879 uN at 0.1 m/s). At 20 nm, stalk 4 / 8 / 16 / 32 give 0.52757, 0.52634,
+  0.52634, 0.52716 uN (0.1 m/s) and 1.14823, 1.14919, 1.14908, 1.14908 uN (1 m/s).
+- **The references**: the together ladder's last two runs agree to 0.04 % (0.1 m/s) and 0.03 %
+  (1 m/s), which is their estimated error. The figures' runs (20 nm, default mesh) lie within
+  0.46 % and 0.42 % of them.
+- **u_jump** (the last tip's release) agrees within 0.07 % over every run at 0.1 m/s (10.66 um)
+  and within 0.37 % at 1 m/s (7.20 um). This planar seta lets go well before the paper's
+  27-30 um; `figures/seta3d` has the 3-D tree.
 ";
 /// One row of `seta_runs.csv`.
 #[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
