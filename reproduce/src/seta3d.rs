@@ -382,13 +382,16 @@ fn caption(
          - Why the jump-off falls short, in numbers: at P_max {} of 16 tips adhere and the tree's secant\n\
            compliance there is u / P = {:.2} um/uN; at that compliance even all spatulae peaking together\n\
            ({:.2} uN) would hold only to about {:.1} um. The tips let go in groups of four (each lateral pair\n\
-           of branches and its mirror image load alike, `detachments.csv`), so P_max stays at a fifth of that\n\
+           of branches and its mirror image load alike; in each group one mirror pair reaches its jump-off and\n\
+           snaps the other off within a few nm of pull, `detachments.csv`), so P_max stays at a fifth of that\n\
            capacity and the last group lets go at u_jump. Reaching the paper's 27-30 um needs a tree both\n\
            more compliant between top and tips at the same omega_1 and loading its tips more evenly: the\n\
            geometry (Sauer 2009) is the open input, and the branching planes, fan angles and inclination are\n\
            chosen, not measured (provenance in `cgcm::seta::geometry3d` and `cgcm::seta::geometry`).\n\
-         - Tip releases are located to one step here (a tip's displacement at release overshoots the law's\n\
-           u_jump by up to a step's tip motion, `detachments.csv`); locating them in time is not done yet.\n",
+         - Tip releases are located in time to 0.01 nm of pull (the step that passes a tip's jump-off is\n\
+           bisected), so each tip lets go at the law's u_jump (`detachments.csv`); the time-step study at\n\
+           0.1 m/s (`step_study.md`, `seta3d --step-study`) measures how far the figure's 20 nm steps are\n\
+           from converged.\n",
         q[0] * 1e6,
         q[1] * 1e6,
         q[2] * 1e6,
@@ -437,4 +440,106 @@ pub fn regenerate(
         &planar_pmax(),
         &law,
     )
+}
+
+/// Pull displacement at which the step study's runs end [m]: past the last release at 0.1 m/s
+/// (11.7 um), short of the figure's 32 um of ringing, which does not enter P_max or u_jump.
+pub const STEP_STUDY_END: f64 = 16e-6;
+
+/// One run of the step study.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct StepStudyRow {
+    /// Pull displacement per step [nm].
+    pub step_nm: f64,
+    /// P_max [N].
+    pub p_max_n: f64,
+    /// Pull displacement at P_max [m].
+    pub u_at_p_max_m: f64,
+    /// First tip off [m].
+    pub u_first_detach_m: f64,
+    /// Last tip off [m].
+    pub u_jump_m: f64,
+    /// Accepted steps.
+    pub steps: usize,
+    /// Attempts rejected while locating releases.
+    pub event_rejected: usize,
+    /// Newton iterations.
+    pub newton_iterations: usize,
+    /// Wall time of the run [s] (the runs share the cores).
+    pub wall_s: f64,
+}
+
+/// The time-step study of the 3-D seta (`seta3d --step-study`): the figure's calibrated tree and
+/// law at velocity `v`, run to [`STEP_STUDY_END`] with each pull step of `steps_nm` (in parallel);
+/// writes `step_study.csv` and `step_study.md` (differences against the finest step) into `dir`.
+pub fn step_study(dir: &Path, v: f64, steps_nm: &[f64]) -> anyhow::Result<Vec<StepStudyRow>> {
+    let law = figure_law()?;
+    let calibration = calibrated_geometry3()?;
+    let rows: Vec<StepStudyRow> = steps_nm
+        .par_iter()
+        .map(|&step| {
+            let settings = Seta3PullOffSettings {
+                velocity: v,
+                end_displacement: STEP_STUDY_END,
+                max_displacement_step: step * 1e-9,
+                ..Seta3PullOffSettings::default()
+            };
+            let t = std::time::Instant::now();
+            let r = run_seta3_pulloff(&calibration.geometry, &law, &settings, &mut |_| {})
+                .map_err(|e| anyhow::anyhow!("3-D seta at {v} m/s, step {step} nm failed: {e}"))?;
+            Ok(StepStudyRow {
+                step_nm: step,
+                p_max_n: r.analysis.p_max,
+                u_at_p_max_m: r.analysis.u_at_p_max,
+                u_first_detach_m: r.analysis.u_first_detach,
+                u_jump_m: r.analysis.u_jump,
+                steps: r.stats.steps,
+                event_rejected: r.stats.event_rejected,
+                newton_iterations: r.stats.iterations,
+                wall_s: t.elapsed().as_secs_f64(),
+            })
+        })
+        .collect::<anyhow::Result<_>>()?;
+    let mut csv = csv::Writer::from_writer(Vec::new());
+    for r in &rows {
+        csv.serialize(r)?;
+    }
+    write_atomic(&dir.join("step_study.csv"), &csv.into_inner()?)?;
+    let finest = rows
+        .iter()
+        .min_by(|a, b| a.step_nm.total_cmp(&b.step_nm))
+        .expect("at least one step");
+    let mut md = String::new();
+    writeln!(
+        md,
+        "# 3-D seta: time-step study at {v} m/s\n\n`cargo run --release -p reproduce --bin seta3d -- \
+         --step-study` (data: `step_study.csv`). The figure's calibrated tree and fitted law, \
+         runs to {:.0} um (past the last release), tip releases located to 0.01 nm of pull; \
+         differences against the finest step ({} nm).\n",
+        STEP_STUDY_END * 1e6,
+        finest.step_nm
+    )?;
+    writeln!(
+        md,
+        "| step [nm] | P_max [uN] | at u [um] | P_max diff | first tip off [um] | u_jump [um] | u_jump diff | steps | bisection attempts | Newton | wall [s] |\n|---|---|---|---|---|---|---|---|---|---|---|"
+    )?;
+    for r in &rows {
+        writeln!(
+            md,
+            "| {} | {:.5} | {:.3} | {:.2e} | {:.3} | {:.4} | {:.2e} | {} | {} | {} | {:.0} |",
+            r.step_nm,
+            r.p_max_n * 1e6,
+            r.u_at_p_max_m * 1e6,
+            (r.p_max_n / finest.p_max_n - 1.0).abs(),
+            r.u_first_detach_m * 1e6,
+            r.u_jump_m * 1e6,
+            (r.u_jump_m / finest.u_jump_m - 1.0).abs(),
+            r.steps,
+            r.event_rejected,
+            r.newton_iterations,
+            r.wall_s
+        )?;
+    }
+    write_atomic(&dir.join("step_study.md"), md.as_bytes())?;
+    Ok(rows)
 }

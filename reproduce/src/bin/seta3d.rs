@@ -1,11 +1,30 @@
 //! The 3-D seta's Fig. 4 and Fig. 5 (`figures/seta3d`): the reference tree branching in 3-D,
 //! calibrated to the paper's omega_1, pulled off at the seven velocities (in parallel, the slow
-//! runs first) with the spatula law fitted to Fig. 3.
+//! runs first) with the spatula law fitted to Fig. 3. `--step-study` instead runs the time-step
+//! study at 0.1 m/s (`figures/seta3d/step_study.md`).
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 use reproduce::{output::figures_dir, seta, seta3d};
 
 fn main() -> anyhow::Result<()> {
     let t = std::time::Instant::now();
+    if std::env::args().any(|a| a == "--step-study") {
+        // the time-step study at 0.1 m/s (figures/seta3d/step_study.*)
+        let dir = figures_dir().join("seta3d");
+        std::fs::create_dir_all(&dir)?;
+        eprintln!("seta3d --step-study: 0.1 m/s at 20, 10 and 5 nm per step ...");
+        for r in seta3d::step_study(&dir, 0.1, &[20.0, 10.0, 5.0])? {
+            eprintln!(
+                "  {} nm: P_max = {:.5} uN, u_jump = {:.4} um ({} steps, {:.0} s)",
+                r.step_nm,
+                r.p_max_n * 1e6,
+                r.u_jump_m * 1e6,
+                r.steps,
+                r.wall_s
+            );
+        }
+        eprintln!("seta3d --step-study: {:.1} s", t.elapsed().as_secs_f64());
+        return Ok(());
+    }
     let multi = MultiProgress::new();
     let style = ProgressStyle::with_template("{prefix:>10} {bar:40} {percent:>3}% {elapsed}")?;
     let bars: Vec<ProgressBar> = seta::VELOCITIES
