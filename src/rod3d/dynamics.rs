@@ -178,6 +178,7 @@ use super::element::{InertiaLinearisation, Rod3Element, MAX_DOFS, MAX_NODES, NOD
 use super::rotation::{exp_map, log_map, skew, tangent_inv};
 use super::statics::{element_dofs, gather, newton_increment, Rod3Model, Rod3State, Tangent3};
 use crate::model::{Effect, MatrixSink, Motion, Pattern, State};
+use crate::solve::dynamics::EventLocator;
 use crate::solve::LinearSolver;
 use crate::{Error, Result};
 use nalgebra::{DMatrix, DVector, Matrix3, UnitQuaternion, Vector3};
@@ -609,10 +610,8 @@ pub struct Rod3Dynamics<'m> {
     solver: Option<(Pattern, RefCell<LinearSolver>)>,
     /// `beta_k K_el,0` as `(i, j, value)` for [`StiffnessDamping::ReferenceTangent`] (else empty).
     c0: Vec<(usize, usize, f64)>,
-    /// While an event is being located: the earliest step end known to trigger it [s].
-    event_bound: Option<f64>,
-    /// After a bracket closed without the event: the largest next step, doubling [s].
-    event_restart: Option<f64>,
+    /// Event location (as in the planar integrator).
+    events: EventLocator,
 }
 
 impl<'m> Rod3Dynamics<'m> {
@@ -757,8 +756,7 @@ impl<'m> Rod3Dynamics<'m> {
             residual: vec![0.0; nd],
             solver,
             c0: Vec::new(),
-            event_bound: None,
-            event_restart: None,
+            events: EventLocator::default(),
         };
         if settings.stiffness_damping == StiffnessDamping::ReferenceTangent
             && settings.beta_k != 0.0
@@ -1168,16 +1166,7 @@ impl<'m> Rod3Dynamics<'m> {
                 h = 0.5 * remaining;
             }
             if let Some(tol) = self.settings.event_time_tol {
-                if let Some(bound) = self.event_bound {
-                    let gap = bound - self.time;
-                    h = h.min(if gap <= tol * (1.0 + 1e-9) {
-                        gap
-                    } else {
-                        0.5 * gap
-                    });
-                } else if let Some(restart) = self.event_restart {
-                    h = h.min(restart);
-                }
+                h = self.events.limit(self.time, h, tol);
             }
             match self.attempt(h, step) {
                 Ok((s1, r1, iterations, residual)) => {
@@ -1201,8 +1190,7 @@ impl<'m> Rod3Dynamics<'m> {
                     }
                     let events = self.pending_events(&s1, &r1, self.time + h);
                     if let Some(tol) = self.settings.event_time_tol {
-                        if events > 0 && h > tol * (1.0 + 1e-9) {
-                            self.event_bound = Some(self.time + h);
+                        if self.events.reject(events, h, self.time + h, tol) {
                             self.stats.rejected += 1;
                             self.stats.event_rejected += 1;
                             continue;
@@ -1210,19 +1198,7 @@ impl<'m> Rod3Dynamics<'m> {
                     }
                     self.accept(s1, r1, h, residual);
                     self.stats.events += events;
-                    if events > 0 {
-                        self.event_bound = None;
-                        self.event_restart = None;
-                    } else if let Some(bound) = self.event_bound {
-                        if self.time >= bound {
-                            self.event_bound = None;
-                            self.event_restart = Some(2.0 * h);
-                        }
-                    } else if let Some(restart) = self.event_restart {
-                        if h >= restart * (1.0 - 1e-9) {
-                            self.event_restart = Some(2.0 * restart).filter(|&r| r < self.dt);
-                        }
-                    }
+                    self.events.accepted(events, self.time, h, self.dt);
                     self.stats.steps = step;
                     self.stats.iterations += iterations;
                     self.stats.dt_range.0 = self.stats.dt_range.0.min(h);

@@ -162,6 +162,66 @@ impl Integrator {
 /// Default [`DynamicSettings::min_wall_clearance`]: half the zero-traction gap (module docs).
 pub const DEFAULT_MIN_WALL_CLEARANCE: f64 = 0.5;
 
+/// The state of the event location of the module docs, shared by the planar and the 3-D rod's
+/// integrators: the bracket's end while an event is being located, or the restart step after a
+/// bracket closed without it.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub(crate) struct EventLocator {
+    /// While an event is being located: the earliest step end known to trigger it [s].
+    bound: Option<f64>,
+    /// After a bracket closed without the event: the largest next step, doubling [s].
+    restart: Option<f64>,
+}
+
+impl EventLocator {
+    /// The step to attempt from `time`, at most `dt`, with tolerance `tol`: half the bracket, or
+    /// all of it once within `tol`; the restart step after a bracket closed without the event.
+    pub(crate) fn limit(&self, time: f64, dt: f64, tol: f64) -> f64 {
+        if let Some(bound) = self.bound {
+            let gap = bound - time;
+            dt.min(if gap <= tol * (1.0 + 1e-9) {
+                gap
+            } else {
+                0.5 * gap
+            })
+        } else if let Some(restart) = self.restart {
+            dt.min(restart)
+        } else {
+            dt
+        }
+    }
+
+    /// Should an attempt of size `dt` ending at `t_end` with `events` pending be rejected? If so,
+    /// its end becomes the bracket's.
+    pub(crate) fn reject(&mut self, events: usize, dt: f64, t_end: f64, tol: f64) -> bool {
+        let reject = events > 0 && dt > tol * (1.0 + 1e-9);
+        if reject {
+            self.bound = Some(t_end);
+        }
+        reject
+    }
+
+    /// After an accepted step of size `dt` ending at `time` that triggered `events`; `nominal`
+    /// is the integrator's own next step, where the restart ends.
+    pub(crate) fn accepted(&mut self, events: usize, time: f64, dt: f64, nominal: f64) {
+        if events > 0 {
+            *self = EventLocator::default();
+        } else if let Some(bound) = self.bound {
+            if time >= bound {
+                // The bracket closed without the event: the long attempt that triggered it ran
+                // ahead of the short steps' solution. Approach it again with steps doubling
+                // from this one.
+                self.bound = None;
+                self.restart = Some(2.0 * dt);
+            }
+        } else if let Some(restart) = self.restart {
+            if dt >= restart * (1.0 - 1e-9) {
+                self.restart = Some(2.0 * restart).filter(|&r| r < nominal);
+            }
+        }
+    }
+}
+
 /// Time-stepping settings.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -407,11 +467,8 @@ pub struct Dynamics<'m> {
     energy_scale: f64,
     energies: Energies,
     initial_balance: f64,
-    /// While an event is being located: the earliest step end known to trigger it [s].
-    event_bound: Option<f64>,
-    /// After a bracket closed without the event (module docs): the step the next attempt takes at
-    /// most, doubled after each step of that size [s].
-    event_restart: Option<f64>,
+    /// Event location (module docs).
+    events: EventLocator,
     stats: RunStats,
 }
 
@@ -466,8 +523,7 @@ impl<'m> Dynamics<'m> {
             dt: settings.dt_initial.min(settings.dt_max),
             clearance: f64::INFINITY,
             energy_scale: 0.0,
-            event_bound: None,
-            event_restart: None,
+            events: EventLocator::default(),
             settings,
             energies: Energies::default(),
             initial_balance: 0.0,
@@ -739,17 +795,7 @@ impl<'m> Dynamics<'m> {
                 dt = 0.5 * remaining; // avoid a sliver step before the limit
             }
             if let Some(tol) = self.settings.event_time_tol {
-                if let Some(bound) = self.event_bound {
-                    // Bisect towards the event: half the bracket, or all of it once within tol.
-                    let gap = bound - self.time;
-                    dt = dt.min(if gap <= tol * (1.0 + 1e-9) {
-                        gap
-                    } else {
-                        0.5 * gap
-                    });
-                } else if let Some(restart) = self.event_restart {
-                    dt = dt.min(restart);
-                }
+                dt = self.events.limit(self.time, dt, tol);
             }
             match self.attempt(dt, step) {
                 Ok((iterations, Some(_too_deep))) => {
@@ -825,8 +871,7 @@ impl<'m> Dynamics<'m> {
                         c_a: 0.0,
                     });
                     if let Some(tol) = self.settings.event_time_tol {
-                        if events > 0 && dt > tol * (1.0 + 1e-9) {
-                            self.event_bound = Some(self.time + dt);
+                        if self.events.reject(events, dt, self.time + dt, tol) {
                             rejected += 1;
                             self.stats.rejected += 1;
                             self.stats.event_rejected += 1;
@@ -836,22 +881,7 @@ impl<'m> Dynamics<'m> {
                     }
                     self.accept(dt)?;
                     self.stats.events += events;
-                    if events > 0 {
-                        self.event_bound = None;
-                        self.event_restart = None;
-                    } else if let Some(bound) = self.event_bound {
-                        if self.time >= bound {
-                            // The bracket closed without the event: the long attempt that
-                            // triggered it ran ahead of the short steps' solution. Approach it
-                            // again with steps doubling from this one.
-                            self.event_bound = None;
-                            self.event_restart = Some(2.0 * dt);
-                        }
-                    } else if let Some(restart) = self.event_restart {
-                        if dt >= restart * (1.0 - 1e-9) {
-                            self.event_restart = Some(2.0 * restart).filter(|&r| r < self.dt);
-                        }
-                    }
+                    self.events.accepted(events, self.time, dt, self.dt);
                     self.stats.steps = step;
                     self.stats.newton_iterations += iterations;
                     self.stats.dt_range.0 = self.stats.dt_range.0.min(dt);
