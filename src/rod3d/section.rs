@@ -35,7 +35,8 @@
 use crate::rod::{Material, SectionProfile, SectionShape};
 
 /// Resultant stiffnesses [N, N m^2] and inertias of a 3-D section.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Section3 {
     /// Axial stiffness EA [N].
     pub ea: f64,

@@ -47,6 +47,7 @@
 //! [`section_surface`] gives the deformed rod as a surface made of the cross-sections (a tube for
 //! circles, a box for rectangles), which `cgcm run` writes as VTK frames.
 
+use super::validate::check_name;
 use crate::error::require_positive;
 use crate::rod::shape::node_coordinates;
 use crate::rod::{Material, SectionProfile, SectionShape};
@@ -157,57 +158,21 @@ pub struct Section3Spec {
 /// Resultant stiffnesses and inertias of a uniform section ([`Section3`]); all finite and > 0.
 /// Drawn in the frames as the rectangle with the same radii of gyration: thickness
 /// `sqrt(12 ei3 / ea)` along `a2`, width `sqrt(12 ei2 / ea)` along `a3`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Resultants {
-    /// Axial stiffness EA [N].
-    pub ea: f64,
-    /// Shear stiffness along `a2` [N].
-    pub ga2: f64,
-    /// Shear stiffness along `a3` [N].
-    pub ga3: f64,
-    /// Torsional stiffness GJ [N m^2].
-    pub gj: f64,
-    /// Bending stiffness about `a2` [N m^2].
-    pub ei2: f64,
-    /// Bending stiffness about `a3` [N m^2].
-    pub ei3: f64,
-    /// Mass per length [kg/m].
-    pub rho_a: f64,
-    /// Rotary inertia per length about `a2` [kg m].
-    pub rho_i2: f64,
-    /// Rotary inertia per length about `a3` [kg m].
-    pub rho_i3: f64,
-}
+pub type Resultants = Section3;
 
-impl Resultants {
-    fn section(&self) -> Section3 {
-        Section3 {
-            ea: self.ea,
-            ga2: self.ga2,
-            ga3: self.ga3,
-            gj: self.gj,
-            ei2: self.ei2,
-            ei3: self.ei3,
-            rho_a: self.rho_a,
-            rho_i2: self.rho_i2,
-            rho_i3: self.rho_i3,
-        }
-    }
-
-    fn fields(&self) -> [(&'static str, f64, &'static str); 9] {
-        [
-            ("ea", self.ea, "N"),
-            ("ga2", self.ga2, "N"),
-            ("ga3", self.ga3, "N"),
-            ("gj", self.gj, "N m^2"),
-            ("ei2", self.ei2, "N m^2"),
-            ("ei3", self.ei3, "N m^2"),
-            ("rho_a", self.rho_a, "kg/m"),
-            ("rho_i2", self.rho_i2, "kg m"),
-            ("rho_i3", self.rho_i3, "kg m"),
-        ]
-    }
+/// The resultants with their scene field names and units, for validation.
+fn resultant_fields(r: &Resultants) -> [(&'static str, f64, &'static str); 9] {
+    [
+        ("ea", r.ea, "N"),
+        ("ga2", r.ga2, "N"),
+        ("ga3", r.ga3, "N"),
+        ("gj", r.gj, "N m^2"),
+        ("ei2", r.ei2, "N m^2"),
+        ("ei3", r.ei3, "N m^2"),
+        ("rho_a", r.rho_a, "kg/m"),
+        ("rho_i2", r.rho_i2, "kg m"),
+        ("rho_i3", r.rho_i3, "kg m"),
+    ]
 }
 
 /// A named point of interest.
@@ -508,28 +473,6 @@ fn locate(
     }
 }
 
-fn check_name(field: &str, name: &str, seen: &mut BTreeSet<String>) -> Result<()> {
-    if name.is_empty()
-        || !name
-            .chars()
-            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
-    {
-        return Err(Error::invalid(
-            field,
-            format!("{name:?}"),
-            "must be non-empty and use only letters, digits, `_` and `-`",
-        ));
-    }
-    if !seen.insert(name.to_string()) {
-        return Err(Error::invalid(
-            field,
-            format!("{name:?}"),
-            "is already used by another entry of this kind",
-        ));
-    }
-    Ok(())
-}
-
 /// A built 3-D scene: the model, its probe and support nodes.
 #[derive(Debug, Clone)]
 pub struct BuiltRod3 {
@@ -746,7 +689,7 @@ impl Rod3Scene {
                             "resultants are uniform: no `end`",
                         ));
                     }
-                    for (k, v, unit) in r.fields() {
+                    for (k, v, unit) in resultant_fields(r) {
                         require_positive(&format!("{f}.section.resultants.{k}"), v, unit)?;
                     }
                 }
@@ -1070,7 +1013,7 @@ impl Rod3Scene {
                         material: s.material.expect("validated"),
                         t_range: [fr[0], fr[1]],
                     },
-                    (None, Some(r)) => SectionSource::Uniform(r.section()),
+                    (None, Some(r)) => SectionSource::Uniform(*r),
                     (None, None) => unreachable!("validated"),
                 };
                 let xr: Vec<Vector3<f64>> = node_ids.iter().map(|&i| x[i]).collect();

@@ -682,7 +682,8 @@ fn check_newton(f: &str, n: &NewtonSettings) -> Result<()> {
     Ok(())
 }
 
-fn check_name(field: &str, name: &str, seen: &mut BTreeSet<String>) -> Result<()> {
+/// A name: non-empty, letters/digits/`_`/`-`, not among `seen` (then added to it).
+pub(super) fn check_name(field: &str, name: &str, seen: &mut BTreeSet<String>) -> Result<()> {
     if name.is_empty()
         || !name
             .chars()
