@@ -21,10 +21,12 @@
 //! accepted step lets go for good ([`SpatulaTipLaw`] commits it); the step control locates each
 //! release in time to [`SetaPullOffSettings::event_displacement_tol`] of pull displacement (see
 //! *Event location* in [`crate::solve::dynamics`]), so the releases do not move with the step
-//! sequence. The jump-off is evaluated at the
-//! tip's rate of the last accepted state ([`JumpOffRate::Committed`]; the force takes the current
-//! rate): with the current rate the jump-off moves with the Newton iterate at small steps and a tip
-//! hovering at its jump-off stalls the run (see [`JumpOffRate`]). The run continues past the last
+//! sequence. With location the release is decided at the tip's current rate on converged states
+//! only ([`JumpOffRate::Located`]); without it the jump-off is evaluated at the tip's rate of the
+//! last accepted state ([`JumpOffRate::Committed`]; the force takes the current rate), because
+//! with the current rate inside a solve the jump-off moves with the Newton iterate at small steps
+//! and a tip hovering at its jump-off stalls the run (see [`JumpOffRate`]). The run continues past
+//! the last
 //! detachment to `end_displacement` (paper Fig. 4 shows the seta to u = 30 um), so the free seta's
 //! damped ringing is part of the record. Jump-off is data: [`SetaPullOffCurve::analyse`] gives
 //! `P_max`, where it occurs, the detach events and `u_jump`, the pull displacement at which the last
@@ -41,9 +43,9 @@ use crate::{Error, Result};
 
 /// Default location of a tip release in time, as a pull displacement [m]: 0.01 nm, 1/2000 of the
 /// default 20 nm step (about 11 bisections per release). A release located to `tol` lets the
-/// tip's force act for at most `tol / v` beyond it, an impulse `N P_jump tol / v`; at this value
-/// that is below 1e-4 of what a step-long delay gives, so `P_max` and `u_jump` converge with the
-/// step like the integrator (the step ladder of `figures/accuracy`).
+/// tip's force act for at most `tol / v` beyond it, an impulse `N P_jump tol / v`: at this value
+/// 5e-4 of what a delay of one default step gives, so the release sequence no longer moves with
+/// the step sequence (the step ladders of `figures/accuracy` and `figures/seta3d/step_study.md`).
 pub const EVENT_DISPLACEMENT_TOL: f64 = 1e-11;
 
 /// Settings of a seta pull-off run.

@@ -707,16 +707,19 @@ impl SpatulaTipLaw {
         }
     }
 
-    /// Would tip `i` let go if `s` were committed? (Attached, and at or beyond the jump-off the
-    /// step was solved with.)
+    /// Would tip `i` let go if `s` were committed? (Attached, and at or beyond its jump-off: the
+    /// one the step was solved with, or for [`JumpOffRate::Located`] the one at the rate of `s`.)
     fn releases(&self, i: usize, s: &State) -> bool {
+        if !self.attached[i] {
+            return false;
+        }
         let t = &self.tips[i];
         let u = s.u[t.normal_dof] - t.u0;
         let u_jump = match self.jump_rate {
             JumpOffRate::Located => self.law.u_jump(s.v[t.normal_dof]).0,
             _ => self.tip_value(i, s).u_jump,
         };
-        self.attached[i] && u >= u_jump
+        u >= u_jump
     }
 
     /// The tips.
