@@ -39,7 +39,7 @@ fn spatula_model(geometry: &SpatulaGeometry) -> (SpatulaMesh, Model, Vec<f64>) {
     let settings = PullOffSettings::default();
     let mesh = geometry.build().unwrap();
     let AdheredSpatula { mut model, u0, .. } =
-        held_equilibrium(&mesh, &settings, Motion::Fixed, false).unwrap();
+        held_equilibrium(&mesh, &settings, [Motion::Fixed; 2], false).unwrap();
     model.add_inertia();
     model.add_rayleigh_damping(0.0, 6.2e-10).unwrap();
     (mesh, model, u0)

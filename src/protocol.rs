@@ -1,9 +1,14 @@
 //! The velocity-ramp pull-off protocol (paper Sec. 5) that the spatula ([`crate::spatula::pulloff`])
 //! and the seta ([`crate::seta::pulloff`]) share.
 //!
-//! A structure is held at one node, its rotation and horizontal displacement fixed and its
-//! vertical displacement the velocity ramp `u(t)` (`T_ramp = ramp_distance / v`,
-//! [`crate::model::Motion::VelocityRamp`]); the pull-off force is the vertical reaction there.
+//! A structure is held at one node, its rotation fixed and its displacement the velocity ramp
+//! `u(t)` (`T_ramp = ramp_distance / v`, [`crate::model::Motion::VelocityRamp`]) along a unit
+//! pull direction `d` ([`Ramp::direction`]); the pull displacement is `u . d` and the pull-off
+//! force the reaction there along `d`. The paper's pull is normal to the substrate, `d = (0, 1)`:
+//! then the horizontal displacement is held fixed ([`Motion::Fixed`]), the pull displacement is
+//! the vertical displacement and the force the vertical reaction, exactly. A pull at an angle
+//! ([`pull_direction`]) prescribes both components of the node's displacement, each the ramp
+//! scaled by its component of `d`.
 //! The protocol, in order:
 //!
 //! 1. [`adhered_start`]: the model of the structure with those constraints, in static equilibrium
@@ -49,6 +54,25 @@ pub struct Ramp<'a> {
     pub dynamics: &'a DynamicSettings,
     /// Pull displacements at which the deformed shape is recorded [m].
     pub snapshots: &'a [f64],
+    /// Unit direction `(x, y)` of the pull ([`pull_direction`]); `[0, 1]`: normal to the
+    /// substrate (the paper's).
+    pub direction: [f64; 2],
+}
+
+/// The direction of the pull-off [`NORMAL_PULL`] by default: normal to the substrate.
+pub const NORMAL_PULL: [f64; 2] = [0.0, 1.0];
+
+/// The unit pull direction `(-cos theta, sin theta)` for the pull angle `theta` [rad] to the
+/// substrate, measured on the side of `-x`: for a spatula or seta whose shaft rises from the heel
+/// towards `-x` and whose pad lies along `+x`, `theta < pi/2` drags the pad behind the pull (the
+/// peel angle of a tape is `theta`: 0 is lap shear) and `theta > pi/2` pulls over the pad.
+/// `theta = pi/2` gives [`NORMAL_PULL`] exactly.
+pub fn pull_direction(theta: f64) -> [f64; 2] {
+    if theta == std::f64::consts::FRAC_PI_2 {
+        NORMAL_PULL
+    } else {
+        [-theta.cos(), theta.sin()]
+    }
 }
 
 impl Ramp<'_> {
@@ -70,12 +94,38 @@ impl Ramp<'_> {
         if let Some(tol) = self.event_displacement_tol {
             pos(&field("event_displacement_tol"), tol, "m")?;
         }
+        let [dx, dy] = self.direction;
+        if !(dx.is_finite() && dy.is_finite() && ((dx * dx + dy * dy) - 1.0).abs() < 1e-12) {
+            return Err(crate::Error::invalid(
+                field("direction"),
+                format!("[{dx}, {dy}]"),
+                "must be a unit vector",
+            ));
+        }
         crate::error::require_ratio_below_one(&field("damping_ratio"), self.damping_ratio)
     }
 
-    /// The velocity ramp of paper Sec. 5.
+    /// The velocity ramp of paper Sec. 5 along the pull direction (the pull displacement `u . d`).
     pub fn motion(&self) -> Motion {
         Motion::pull_off_ramp(self.velocity, self.ramp_distance)
+    }
+
+    /// The motions of the pulled node's x and y displacements: the ramp scaled by each component
+    /// of the direction, [`Motion::Fixed`] for a zero component (so a normal pull holds x fixed
+    /// and moves y by [`Ramp::motion`] exactly).
+    pub fn motions(&self) -> [Motion; 2] {
+        self.direction.map(|c| {
+            if c == 0.0 {
+                Motion::Fixed
+            } else if c == 1.0 {
+                self.motion()
+            } else {
+                Motion::VelocityRamp {
+                    velocity: c * self.velocity,
+                    ramp_time: self.ramp_distance / self.velocity,
+                }
+            }
+        })
     }
 
     /// The time stepping of the run: `dynamics` with `dt_max` capped at
@@ -102,8 +152,8 @@ pub fn stiffness_damping_coefficient(omega1: f64, zeta: f64) -> f64 {
     2.0 * zeta / omega1
 }
 
-/// A pull-off model (the pulled node held in x and rotation, its vertical motion the velocity
-/// ramp) in its initial static equilibrium, without mass or damping.
+/// A pull-off model (the pulled node held in rotation, its x and y displacements prescribed) in
+/// its initial static equilibrium, without mass or damping.
 pub struct Adhered {
     /// The model.
     pub model: Model,
@@ -117,24 +167,25 @@ pub struct Adhered {
 }
 
 /// Build the pull-off model of a structure (`nodes`, `effects`) pulled at node `pulled` with
-/// `motion`, and solve its static equilibrium with `statics` (from `u = 0`); if the load steps
-/// stall and `after_stall` is set, the equilibrium comes from pseudo-transient continuation.
+/// `motions` of its x and y displacements ([`Ramp::motions`]; its rotation is held), and solve its
+/// static equilibrium with `statics` (from `u = 0`); if the load steps stall and `after_stall` is
+/// set, the equilibrium comes from pseudo-transient continuation.
 pub fn adhered_start(
     nodes: Vec<Vector2<f64>>,
     effects: Vec<Box<dyn Effect>>,
     pulled: usize,
-    motion: Motion,
+    motions: [Motion; 2],
     statics: &StaticSettings,
     after_stall: bool,
 ) -> Result<Adhered> {
     let constraints = vec![
         Constraint {
             dof: dof(pulled, 0),
-            motion: Motion::Fixed,
+            motion: motions[0],
         },
         Constraint {
             dof: dof(pulled, 1),
-            motion,
+            motion: motions[1],
         },
         Constraint {
             dof: dof(pulled, 2),
@@ -210,10 +261,12 @@ pub fn deformed_segments(
 pub struct RampState<'a> {
     /// The accepted step (`None` at the start).
     pub step: Option<&'a StepRecord>,
-    /// Pull displacement of the pulled node [m].
+    /// Pull displacement of the pulled node along the pull direction [m].
     pub u_pull: f64,
-    /// Pull-off force: the reaction at the pulled dof [N].
+    /// Pull-off force: the reaction at the pulled node along the pull direction [N].
     pub p: f64,
+    /// The reaction at the pulled node, `(x, y)` [N].
+    pub reaction: [f64; 2],
     /// The model.
     pub model: &'a Model,
     /// Displacements.
@@ -263,13 +316,14 @@ pub struct RampRun<R: RampRecord> {
     pub model: Model,
 }
 
-/// Run the pull-off from `start`: the pulled node's vertical dof is `pulled_dof`;
+/// Run the pull-off from `start`: the pulled node is `pulled` (its displacements follow
+/// [`Ramp::motions`], as [`adhered_start`] was given them);
 /// `first_frequency` gives omega_1 from the model with its mass (no damping yet) at the
 /// equilibrium `u0`; `progress` is called with the fraction of the end displacement reached.
 pub fn run_ramp<R: RampRecord>(
     ramp: &Ramp,
     start: Adhered,
-    pulled_dof: usize,
+    pulled: usize,
     first_frequency: impl FnOnce(&Model, &[f64]) -> Result<f64>,
     record: R,
     progress: &mut dyn FnMut(f64),
@@ -299,7 +353,8 @@ pub fn run_ramp<R: RampRecord>(
 
     let mut observer = RampObserver {
         record,
-        pulled_dof,
+        pulled,
+        direction: ramp.direction,
         samples: Vec::new(),
         snapshots: Vec::new(),
         targets: ramp.snapshots,
@@ -323,7 +378,8 @@ pub fn run_ramp<R: RampRecord>(
 /// The observer of [`run_ramp`]: the level's record, the snapshot displacements and progress.
 struct RampObserver<'a, R: RampRecord> {
     record: R,
-    pulled_dof: usize,
+    pulled: usize,
+    direction: [f64; 2],
     samples: Vec<R::Sample>,
     snapshots: Vec<R::Snapshot>,
     targets: &'a [f64],
@@ -331,13 +387,32 @@ struct RampObserver<'a, R: RampRecord> {
     progress: &'a mut dyn FnMut(f64),
 }
 
+impl<R: RampRecord> RampObserver<'_, R> {
+    /// The pull displacement, the force along the pull and the reaction `(x, y)`.
+    fn pull(&self, u: &[f64], reactions: &[f64]) -> (f64, f64, [f64; 2]) {
+        let (ix, iy) = (dof(self.pulled, 0), dof(self.pulled, 1));
+        let [dx, dy] = self.direction;
+        let reaction = [reactions[ix], reactions[iy]];
+        if self.direction == NORMAL_PULL {
+            return (u[iy], reaction[1], reaction);
+        }
+        (
+            dx * u[ix] + dy * u[iy],
+            dx * reaction[0] + dy * reaction[1],
+            reaction,
+        )
+    }
+}
+
 impl<R: RampRecord> Observer for RampObserver<'_, R> {
     fn initial(&mut self, model: &Model, u: &[f64], reactions: &[f64]) {
         let zero = vec![0.0; u.len()];
+        let (u_pull, p, reaction) = self.pull(u, reactions);
         let sample = self.record.sample(&RampState {
             step: None,
-            u_pull: u[self.pulled_dof],
-            p: reactions[self.pulled_dof],
+            u_pull,
+            p,
+            reaction,
             model,
             u,
             v: &zero,
@@ -354,11 +429,12 @@ impl<R: RampRecord> Observer for RampObserver<'_, R> {
         v: &[f64],
         reactions: &[f64],
     ) -> Control {
-        let u_pull = u[self.pulled_dof];
+        let (u_pull, p, reaction) = self.pull(u, reactions);
         let sample = self.record.sample(&RampState {
             step: Some(rec),
             u_pull,
-            p: reactions[self.pulled_dof],
+            p,
+            reaction,
             model,
             u,
             v,

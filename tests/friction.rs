@@ -6,6 +6,8 @@
 //! finite differences (`cgcm::model::check_effect_derivatives`), and Kendall's peel equations
 //! (derived in `kendall`).
 
+#[path = "friction/angle.rs"]
+mod angle;
 #[path = "friction/assembly.rs"]
 mod assembly;
 #[path = "friction/block.rs"]

@@ -65,7 +65,7 @@ pub fn trace_static(geometry: &SpatulaGeometry) -> anyhow::Result<StaticPath> {
     // The initial equilibrium exactly as run_pulloff computes it, the shaft end fixed (the
     // continuation drives it).
     let AdheredSpatula { model, u0, .. } =
-        held_equilibrium(&mesh, &settings, Motion::Fixed, false)?;
+        held_equilibrium(&mesh, &settings, [Motion::Fixed; 2], false)?;
     let stop = STOP_GAP_R0 * settings.law.r0;
     let mut min_gap = Vec::new();
     let mut p_max = 0.0f64;

@@ -134,6 +134,7 @@ impl SetaPullOffSettings {
             event_displacement_tol: self.event_displacement_tol,
             dynamics: &self.dynamics,
             snapshots: &self.snapshots,
+            direction: crate::protocol::NORMAL_PULL,
         }
     }
 }
@@ -430,7 +431,7 @@ pub fn run_seta_pulloff(
         seta.mesh.nodes.clone(),
         effects,
         seta.top_node,
-        settings.motion(),
+        settings.ramp().motions(),
         &statics,
         false,
     )?;
@@ -443,7 +444,7 @@ pub fn run_seta_pulloff(
     let run = run_ramp(
         &settings.ramp(),
         start,
-        dof(seta.top_node, 1),
+        seta.top_node,
         first_frequency,
         recorder,
         progress,

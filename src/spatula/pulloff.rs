@@ -34,19 +34,22 @@ pub use super::calibration::{
     first_frequency_with,
 };
 use super::geometry::{SpatulaGeometry, SpatulaMesh};
+use crate::adhesion::friction::{FrictionLaw, FrictionLineLoad, FrictionMeter, FrictionRecord};
 use crate::adhesion::{
     AdhesionLineLoad, FlatSubstrate, LineLoadElement, LineLoadQuadrature, MomentTreatment,
 };
 use crate::model::{dof, Effect, Model, Motion};
 use crate::potential::HamakerLaw;
 use crate::protocol::{
-    adhered_start, deformed_segments, run_ramp, Adhered, Ramp, RampRecord, RampState,
+    adhered_start, deformed_segments, pull_direction, run_ramp, Adhered, Ramp, RampRecord,
+    RampState,
 };
 use crate::solve::{
     modal_analysis, Control, DynamicSettings, Energies, Integrator, NewtonSettings, RunStats,
     StaticSettings,
 };
 use crate::Result;
+use nalgebra::Vector2;
 
 /// Gap (in units of r0) beyond which a pad point counts as detached.
 pub const DETACHED_GAP_R0: f64 = 2.5;
@@ -93,6 +96,21 @@ pub struct PullOffSettings {
     /// (for studies that need only P_max and u_jump; the figures run to `end_displacement`).
     #[serde(default)]
     pub stop_at_jump_off: bool,
+    /// Angle of the pull to the substrate [rad], measured on the shaft's side
+    /// ([`crate::protocol::pull_direction`]): `pi/2` (the default, the paper's) pulls normal to
+    /// the substrate with the shaft end's horizontal displacement held; below `pi/2` the pull
+    /// drags the pad behind it, above it pulls over the pad.
+    #[serde(default = "normal_pull_angle")]
+    pub pull_angle: f64,
+    /// Adhesive friction between the rod's contact face and the substrate
+    /// ([`crate::adhesion::friction`]); `None` (the default, the paper's): frictionless, and no
+    /// friction effect is built.
+    #[serde(default)]
+    pub friction: Option<FrictionLaw>,
+}
+
+fn normal_pull_angle() -> f64 {
+    std::f64::consts::FRAC_PI_2
 }
 
 /// The boundary conditions of the "linear modal analysis" (paper Sec. 5) whose first mode sets the
@@ -157,6 +175,8 @@ impl Default for PullOffSettings {
             snapshots: vec![],
             modal_support: ModalSupport::default(),
             stop_at_jump_off: false,
+            pull_angle: normal_pull_angle(),
+            friction: None,
         }
     }
 }
@@ -164,10 +184,21 @@ impl Default for PullOffSettings {
 impl PullOffSettings {
     /// Check the settings.
     pub fn validate(&self) -> Result<()> {
+        let a = self.pull_angle;
+        if !(a.is_finite() && a > 0.0 && a < std::f64::consts::PI) {
+            return Err(crate::Error::invalid(
+                "pulloff.pull_angle",
+                a,
+                "must lie strictly between 0 and pi [rad] (a pull away from the substrate)",
+            ));
+        }
+        if let Some(friction) = &self.friction {
+            friction.validate("pulloff.friction")?;
+        }
         self.ramp().validate("pulloff")
     }
 
-    /// The velocity ramp of paper Sec. 5.
+    /// The velocity ramp of paper Sec. 5 (along the pull direction).
     pub fn motion(&self) -> Motion {
         self.ramp().motion()
     }
@@ -184,6 +215,7 @@ impl PullOffSettings {
             event_displacement_tol: None, // the spatula has no discrete events
             dynamics: &self.dynamics,
             snapshots: &self.snapshots,
+            direction: pull_direction(self.pull_angle),
         }
     }
 }
@@ -193,12 +225,21 @@ impl PullOffSettings {
 pub struct PullOffSample {
     /// Time [s].
     pub time: f64,
-    /// Pull displacement of the shaft end [m].
+    /// Pull displacement of the shaft end along the pull direction [m].
     pub u: f64,
-    /// Pull-off force P: the vertical reaction at the shaft end [N].
+    /// Pull-off force P: the reaction at the shaft end along the pull direction (the vertical
+    /// reaction for the paper's normal pull) [N].
     pub p: f64,
+    /// The reaction at the shaft end, `(x, y)` [N].
+    pub reaction: [f64; 2],
     /// Lowest gap between the pad and the substrate [m].
     pub min_gap: f64,
+    /// Angle of the peeled pad to the substrate [rad]: that of the chord from the pad's heel node
+    /// to its contact front, the pad node nearest the heel whose gap is at most
+    /// [`DETACHED_GAP_R0`] r0 (NaN when the heel itself is attached or the whole pad has let go).
+    pub pad_angle: f64,
+    /// Work dissipated by friction so far [J] (0 without friction).
+    pub friction_dissipated: f64,
     /// Energies [J].
     pub energies: Energies,
     /// Newton iterations of the step.
@@ -295,12 +336,28 @@ pub struct PullOffResult {
     pub stats: RunStats,
     /// Newton iterations of the initial static equilibrium.
     pub initial_iterations: usize,
+    /// The friction effect's record at the end of the run (`None` without friction).
+    pub friction: Option<FrictionRecord>,
 }
 
-/// The adhesion line load over every element of a mesh (the cutoff skips the far ones).
-pub fn line_load_for(mesh: &SpatulaMesh, settings: &PullOffSettings) -> Result<AdhesionLineLoad> {
-    let elements = mesh
-        .mesh
+/// The adhesive friction on every element of a mesh (the threshold is zero beyond the contact),
+/// with `law` and the line load's adhesion law.
+pub fn friction_for(
+    mesh: &SpatulaMesh,
+    settings: &PullOffSettings,
+    law: FrictionLaw,
+) -> Result<FrictionLineLoad> {
+    FrictionLineLoad::new(
+        line_load_elements(mesh)?,
+        law,
+        settings.law,
+        FlatSubstrate { height: 0.0 },
+    )
+}
+
+/// The line-load elements of every rod element of a mesh (width and thickness at the ends).
+fn line_load_elements(mesh: &SpatulaMesh) -> Result<Vec<LineLoadElement>> {
+    mesh.mesh
         .elements
         .iter()
         .map(|e| {
@@ -312,9 +369,13 @@ pub fn line_load_for(mesh: &SpatulaMesh, settings: &PullOffSettings) -> Result<A
                 [e.thickness_at(-1.0), e.thickness_at(1.0)],
             )
         })
-        .collect::<Result<Vec<_>>>()?;
+        .collect()
+}
+
+/// The adhesion line load over every element of a mesh (the cutoff skips the far ones).
+pub fn line_load_for(mesh: &SpatulaMesh, settings: &PullOffSettings) -> Result<AdhesionLineLoad> {
     AdhesionLineLoad::new(
-        elements,
+        line_load_elements(mesh)?,
         settings.law,
         FlatSubstrate { height: 0.0 },
         settings.moment,
@@ -334,6 +395,8 @@ struct Recorder<'a> {
     stop_after_jump: Option<f64>,
     detached_gap: f64,
     u_detached: Option<f64>,
+    /// The friction effect's record, if the model has one.
+    friction: Option<FrictionMeter>,
 }
 
 impl Recorder<'_> {
@@ -344,6 +407,24 @@ impl Recorder<'_> {
             u,
             self.substrate,
         )
+    }
+
+    /// [`PullOffSample::pad_angle`]: the chord from the heel node to the first node of the first
+    /// pad element (from the heel) that is attached.
+    fn pad_angle(&self, model: &Model, u: &[f64]) -> f64 {
+        let elements = &self.mesh.mesh.elements[self.mesh.pad_elements.clone()];
+        let front = elements.iter().position(|e| {
+            lowest_gap(model, std::slice::from_ref(e), u, self.substrate) <= self.detached_gap
+        });
+        let position = |n: usize| model.nodes()[n] + Vector2::new(u[dof(n, 0)], u[dof(n, 1)]);
+        match front {
+            Some(k) if k > 0 => {
+                let heel = position(self.mesh.pad_nodes[0]);
+                let front = position(elements[k].nodes()[0]);
+                (heel.y - front.y).atan2(front.x - heel.x)
+            }
+            _ => f64::NAN,
+        }
     }
 }
 
@@ -357,7 +438,10 @@ impl RampRecord for Recorder<'_> {
             time: step.map_or(0.0, |r| r.time),
             u: at.u_pull,
             p: at.p,
+            reaction: at.reaction,
             min_gap: self.min_gap(at.model, at.u),
+            pad_angle: self.pad_angle(at.model, at.u),
+            friction_dissipated: self.friction.as_ref().map_or(0.0, |m| m.read().dissipated),
             energies: step.map_or_else(Energies::default, |r| r.energies),
             iterations: step.map_or(0, |r| r.iterations),
             dt: step.map_or(0.0, |r| r.dt),
@@ -410,8 +494,9 @@ impl RampRecord for Recorder<'_> {
     }
 }
 
-/// The spatula model of a pull-off (rod and line load; shaft end held in x and rotation, its
-/// vertical motion the velocity ramp) in its initial static equilibrium, without mass or damping.
+/// The spatula model of a pull-off (rod, line load and, if asked, friction; shaft end held in
+/// rotation, its displacement the velocity ramp along the pull) in its initial static
+/// equilibrium, without mass or damping.
 pub type AdheredSpatula = Adhered;
 
 /// Build the pull-off model of `mesh` and solve its initial equilibrium: the pad adhering, the
@@ -420,39 +505,57 @@ pub fn adhered_equilibrium(
     mesh: &SpatulaMesh,
     settings: &PullOffSettings,
 ) -> Result<AdheredSpatula> {
-    held_equilibrium(mesh, settings, settings.motion(), true)
+    held_equilibrium(mesh, settings, settings.ramp().motions(), true)
 }
 
-/// The spatula of `mesh` (rod and the line load of `settings`) with its shaft end fixed in x and
-/// rotation and held by `motion` in y (the velocity ramp of a pull-off, or [`Motion::Fixed`] for a
-/// quasi-static study that drives it otherwise), in static equilibrium: one load step of Newton
+/// The spatula of `mesh` (rod, the line load of `settings` and its friction if it has one) with
+/// its shaft end fixed in rotation and held by `motions` in x and y (the velocity ramp of a
+/// pull-off, [`Ramp::motions`], or [`Motion::Fixed`] for a quasi-static study that drives it
+/// otherwise), in static equilibrium: one load step of Newton
 /// from the reference state with the trust region `max_newton_increment` and up to 100
 /// iterations; where it stalls (a thin pad or a neck near the heel zipping onto the substrate)
 /// and `after_stall` is set, the same static equations by pseudo-transient continuation.
 pub fn held_equilibrium(
     mesh: &SpatulaMesh,
     settings: &PullOffSettings,
-    motion: Motion,
+    motions: [Motion; 2],
     after_stall: bool,
 ) -> Result<AdheredSpatula> {
-    let effects: Vec<Box<dyn Effect>> = vec![
+    Ok(equilibrium_and_meter(mesh, settings, motions, after_stall)?.0)
+}
+
+/// [`held_equilibrium`] with a handle on the friction effect's record (if it has one).
+fn equilibrium_and_meter(
+    mesh: &SpatulaMesh,
+    settings: &PullOffSettings,
+    motions: [Motion; 2],
+    after_stall: bool,
+) -> Result<(AdheredSpatula, Option<FrictionMeter>)> {
+    let mut meter = None;
+    let mut effects: Vec<Box<dyn Effect>> = vec![
         Box::new(mesh.mesh.elastic_rod()),
         Box::new(line_load_for(mesh, settings)?),
     ];
+    if let Some(law) = settings.friction {
+        let friction = friction_for(mesh, settings, law)?;
+        meter = Some(friction.meter());
+        effects.push(Box::new(friction));
+    }
     let mut statics = StaticSettings {
         steps: 1,
         ..StaticSettings::default()
     };
     statics.newton.max_increment = Some(settings.max_newton_increment);
     statics.newton.max_iterations = 100;
-    adhered_start(
+    let start = adhered_start(
         mesh.mesh.nodes.clone(),
         effects,
         mesh.top,
-        motion,
+        motions,
         &statics,
         after_stall,
-    )
+    )?;
+    Ok((start, meter))
 }
 
 /// Run a pull-off. `progress` is called with the fraction of the end displacement reached.
@@ -463,7 +566,8 @@ pub fn run_pulloff(
 ) -> Result<PullOffResult> {
     settings.validate()?;
     let mesh = geometry.build()?;
-    let start = adhered_equilibrium(&mesh, settings)?;
+    let (start, friction) =
+        equilibrium_and_meter(&mesh, settings, settings.ramp().motions(), true)?;
     let first_frequency = |model: &Model, u0: &[f64]| match settings.modal_support {
         ModalSupport::PadFree => pad_free_frequency(&mesh),
         ModalSupport::Adhered => Ok(modal_analysis(model, u0, 1)?.omega[0]),
@@ -474,11 +578,12 @@ pub fn run_pulloff(
         stop_after_jump: settings.stop_at_jump_off.then_some(settings.ramp_distance),
         detached_gap: DETACHED_GAP_R0 * settings.law.r0,
         u_detached: None,
+        friction: friction.clone(),
     };
     let run = run_ramp(
         &settings.ramp(),
         start,
-        dof(mesh.top, 1),
+        mesh.top,
         first_frequency,
         recorder,
         progress,
@@ -495,5 +600,6 @@ pub fn run_pulloff(
         snapshots: run.snapshots,
         stats: run.stats,
         initial_iterations: run.initial_iterations,
+        friction: friction.map(|m| m.read()),
     })
 }

@@ -56,7 +56,7 @@ pub fn static_spatula_with(
     settings: &PullOffSettings,
 ) -> cgcm::Result<StaticSpatula> {
     let mesh = g.build()?;
-    let start = held_equilibrium(&mesh, settings, Motion::Fixed, false)?;
+    let start = held_equilibrium(&mesh, settings, [Motion::Fixed; 2], false)?;
     Ok(StaticSpatula {
         mesh,
         model: start.model,

@@ -536,7 +536,11 @@ fn u_jump(
                 time: s.time,
                 u: motion.at_time(s.time).0,
                 p: sign * s.reactions[j],
+                // Only u, p and min_gap enter the jump-off analysis.
+                reaction: [f64::NAN, s.reactions[j]],
                 min_gap: s.lowest_gap?,
+                pad_angle: f64::NAN,
+                friction_dissipated: 0.0,
                 energies: s.energies,
                 iterations: s.iterations,
                 dt: 0.0,
