@@ -1,7 +1,9 @@
 //! From a validated scene to a [`Model`]: mesh the segments, snap probes and points to nodes,
 //! collect constraints, and add exactly the effects the scene asks for.
 
-use super::{AdhesionSpec, Analysis, Component, Scene, SupportKind, DEFAULT_SNAP_TOLERANCE};
+use super::{
+    AdhesionSpec, Analysis, Component, FrictionSpec, Scene, SupportKind, DEFAULT_SNAP_TOLERANCE,
+};
 use crate::adhesion::{AdhesionLineLoad, FlatSubstrate, LineLoadElement, MomentTreatment};
 use crate::geometry::{mesh_segments, RodMesh, Segment};
 use crate::model::{
@@ -236,6 +238,9 @@ impl Scene {
         let mut effects: Vec<Box<dyn Effect>> = vec![Box::new(prep.mesh.elastic_rod())];
         if let Some(a) = &self.effects.adhesion {
             effects.push(Box::new(self.adhesion(a, &prep.mesh)?));
+            if let Some(fr) = &self.effects.friction {
+                effects.push(Box::new(self.friction(fr, a, &prep.mesh)?));
+            }
         }
         let mut dead = Vec::new();
         let mut released: BTreeMap<u64, Vec<(usize, f64)>> = BTreeMap::new();
@@ -341,13 +346,60 @@ impl Scene {
 }
 
 impl Scene {
-    /// The adhesion line load on the listed segments' elements (all segments by default).
-    pub(super) fn adhesion(&self, a: &AdhesionSpec, mesh: &RodMesh) -> Result<AdhesionLineLoad> {
-        let f = "effects.adhesion";
-        let law = HamakerLaw {
+    /// The adhesive friction on the adhesion's elements, against its substrate with its law.
+    fn friction(
+        &self,
+        fr: &FrictionSpec,
+        a: &AdhesionSpec,
+        mesh: &RodMesh,
+    ) -> Result<crate::adhesion::friction::FrictionLineLoad> {
+        use crate::adhesion::friction::{FrictionLaw, FrictionLineLoad, DEFAULT_FRICTION_POINTS};
+        FrictionLineLoad::with_points(
+            self.adhesive_elements(a, mesh)?,
+            FrictionLaw {
+                threshold: fr.threshold,
+                penalty: fr.penalty,
+            },
+            Self::hamaker_law(a),
+            FlatSubstrate {
+                height: a.substrate_height,
+            },
+            fr.points.unwrap_or(DEFAULT_FRICTION_POINTS),
+        )
+    }
+
+    /// The Hamaker law of an adhesion spec (the paper's by default).
+    fn hamaker_law(a: &AdhesionSpec) -> HamakerLaw {
+        HamakerLaw {
             hamaker: a.hamaker.unwrap_or(HamakerLaw::PAPER.hamaker),
             r0: a.r0.unwrap_or(HamakerLaw::PAPER.r0),
-        };
+        }
+    }
+
+    /// The adhesion line load on the listed segments' elements (all segments by default).
+    pub(super) fn adhesion(&self, a: &AdhesionSpec, mesh: &RodMesh) -> Result<AdhesionLineLoad> {
+        let elements = self.adhesive_elements(a, mesh)?;
+        let law = Self::hamaker_law(a);
+        let mut load = AdhesionLineLoad::new(
+            elements,
+            law,
+            FlatSubstrate {
+                height: a.substrate_height,
+            },
+            a.moment.unwrap_or(MomentTreatment::Neglected),
+        )?;
+        if let Some(q) = a.quadrature {
+            load = load.with_quadrature(q)?;
+        }
+        if let Some(c) = a.cutoff {
+            load = load.with_cutoff(c)?;
+        }
+        Ok(load)
+    }
+
+    /// The line-load elements of the adhesive segments, each checked to start above the substrate.
+    fn adhesive_elements(&self, a: &AdhesionSpec, mesh: &RodMesh) -> Result<Vec<LineLoadElement>> {
+        let f = "effects.adhesion";
         let mut elements = Vec::new();
         for (si, seg) in self.segments.iter().enumerate() {
             if let Some(list) = &a.segments {
@@ -386,21 +438,7 @@ impl Scene {
                 elements.push(el);
             }
         }
-        let mut load = AdhesionLineLoad::new(
-            elements,
-            law,
-            FlatSubstrate {
-                height: a.substrate_height,
-            },
-            a.moment.unwrap_or(MomentTreatment::Neglected),
-        )?;
-        if let Some(q) = a.quadrature {
-            load = load.with_quadrature(q)?;
-        }
-        if let Some(c) = a.cutoff {
-            load = load.with_cutoff(c)?;
-        }
-        Ok(load)
+        Ok(elements)
     }
 }
 

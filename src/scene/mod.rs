@@ -263,6 +263,25 @@ pub struct EffectsSpec {
     pub damping: Option<DampingSpec>,
     /// The rod adhesion line load of paper eq. (10-13) against a rigid flat substrate.
     pub adhesion: Option<AdhesionSpec>,
+    /// Adhesive friction of the adhesive segments' contact faces against the same substrate
+    /// ([`crate::adhesion::friction`]); requires `adhesion`. Not built unless asked for. (Boxed:
+    /// it is rarely given, and the scene stays small.)
+    pub friction: Option<Box<FrictionSpec>>,
+}
+
+/// Adhesive friction on the adhesive segments (those of `effects.adhesion`, against its substrate
+/// and with its Hamaker law), see [`crate::adhesion::friction`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FrictionSpec {
+    /// The sliding threshold: `{ kind = "shifted_amontons", friction_coefficient }` or
+    /// `{ kind = "constant_shear", shear_strength, full_gap, cutoff_gap }`.
+    pub threshold: crate::adhesion::friction::SlidingThreshold,
+    /// Tangential stick penalty per contact area [Pa/m] > 0.
+    pub penalty: f64,
+    /// Gauss points per element, 1..=64 (default
+    /// [`crate::adhesion::friction::DEFAULT_FRICTION_POINTS`]).
+    pub points: Option<usize>,
 }
 
 /// Adhesion of some segments to a rigid flat substrate `y = substrate_height` (normal `+e_y`),

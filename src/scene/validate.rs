@@ -392,6 +392,29 @@ impl Scene {
                 }
             }
         }
+        if let Some(fr) = &e.friction {
+            let f = "effects.friction";
+            if e.adhesion.is_none() {
+                return Err(Error::invalid(
+                    f,
+                    "(given)",
+                    "needs `effects.adhesion`: friction acts on its segments, against its \
+                     substrate and with its law",
+                ));
+            }
+            fr.threshold.validate(&format!("{f}.threshold"))?;
+            crate::error::require_positive(&format!("{f}.penalty"), fr.penalty, "Pa/m")?;
+            if let Some(n) = fr.points {
+                use crate::adhesion::friction::MAX_FRICTION_POINTS;
+                if !(1..=MAX_FRICTION_POINTS).contains(&n) {
+                    return Err(Error::invalid(
+                        format!("{f}.points"),
+                        n,
+                        format!("must be in 1..={MAX_FRICTION_POINTS}"),
+                    ));
+                }
+            }
+        }
         Ok(())
     }
 
