@@ -3,6 +3,7 @@
 
 pub mod accuracy;
 pub mod continuum;
+pub mod friction;
 pub mod identify;
 pub mod output;
 pub mod plot;

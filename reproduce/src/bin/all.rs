@@ -18,6 +18,7 @@ const FIGURES: &[&str] = &[
     "seta3d",
     "quasistatic",
     "sphere3d",
+    "friction",
 ];
 
 fn main() -> anyhow::Result<()> {
