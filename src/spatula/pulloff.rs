@@ -27,6 +27,12 @@
 //! 8.37 nN with 40, 80, 160 pad elements, a crest of the snap 8.61 nN with 160). The window does not
 //! move a peak that lies earlier (the thick-neck spatula's peel-onset peak, the tape-neck spatula's
 //! peak at 1 m/s, 3.5 nm before jump-off).
+//!
+//! Beyond the paper: [`PullOffSettings::pull_angle`] moves the shaft end at an angle to the
+//! substrate ([`crate::protocol::pull_direction`]; `P` is then the reaction along the pull), and
+//! [`PullOffSettings::friction`] adds the adhesive friction of [`crate::adhesion::friction`] on the
+//! rod's contact face (`figures/friction`, `reproduce/src/friction.rs`). Their defaults (normal pull,
+//! no friction) are the paper's model, and leave every run unchanged.
 
 use super::calibration::pad_free_frequency;
 pub use super::calibration::{
@@ -235,8 +241,9 @@ pub struct PullOffSample {
     /// Lowest gap between the pad and the substrate [m].
     pub min_gap: f64,
     /// Angle of the peeled pad to the substrate [rad]: that of the chord from the pad's heel node
-    /// to its contact front, the pad node nearest the heel whose gap is at most
-    /// [`DETACHED_GAP_R0`] r0 (NaN when the heel itself is attached or the whole pad has let go).
+    /// to its contact front, the first node of the first pad element (from the heel) whose lowest
+    /// gap is at most [`DETACHED_GAP_R0`] r0 (NaN while the first pad element is attached and
+    /// once the whole pad has let go).
     pub pad_angle: f64,
     /// Work dissipated by friction so far [J] (0 without friction).
     pub friction_dissipated: f64,
