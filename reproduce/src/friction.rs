@@ -65,10 +65,15 @@ pub const PENALTY_CHECK: [(f64, f64); 4] = [(45.0, 1e18), (45.0, 1e20), (90.0, 1
 /// with its consistent moment).
 pub const LEDGER_PULL_ANGLES_DEG: [f64; 2] = [30.0, 90.0];
 
+/// Pull angles of the refinement check [deg] (with [`VARIANT_MU`]: the pad, pad-end and neck
+/// meshes twice as fine, and the largest pull per step halved).
+pub const REFINEMENT_PULL_ANGLES_DEG: [f64; 2] = [45.0, 90.0];
+
 /// One run of the study.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Case {
-    /// Which part of the study: `sweep`, `shaft`, `thickness`, `penalty` or `ledger`.
+    /// Which part of the study: `sweep`, `shaft`, `thickness`, `penalty`, `ledger` or
+    /// `refinement`.
     pub family: &'static str,
     /// Pull angle to the substrate [deg].
     pub pull_angle_deg: f64,
@@ -83,6 +88,11 @@ pub struct Case {
     /// The line load with its consistent moment (conservative) instead of the paper's
     /// (moment neglected, not conservative): the `ledger` family, whose energy ledger can close.
     pub consistent_moment: bool,
+    /// Factor on the pad's, its rounded end's and the neck's element counts (the `refinement`
+    /// family: 2).
+    pub mesh_factor: usize,
+    /// Factor on the largest pull per time step, 0.25 nm (the `refinement` family: 0.5).
+    pub step_factor: f64,
 }
 
 impl Case {
@@ -93,14 +103,19 @@ impl Case {
         g.pad_thickness_heel *= self.thickness_scale;
         g.pad_thickness_tip *= self.thickness_scale;
         g.neck_thickness_top *= self.thickness_scale;
+        g.pad_elements *= self.mesh_factor;
+        g.pad_end_elements *= self.mesh_factor;
+        g.neck_elements *= self.mesh_factor;
         g
     }
 
     /// The pull-off settings: the figures' defaults at [`VELOCITY`], the pull angle, the friction
     /// law if any, and a stop 10 nm after jump-off (low pull angles move far before the pad lets go).
     pub fn settings(&self) -> PullOffSettings {
+        let defaults = PullOffSettings::default();
         PullOffSettings {
             velocity: VELOCITY,
+            max_displacement_step: defaults.max_displacement_step * self.step_factor,
             pull_angle: self.pull_angle_deg.to_radians(),
             end_displacement: 3000e-9,
             stop_at_jump_off: true,
@@ -115,7 +130,7 @@ impl Case {
             } else {
                 MomentTreatment::Neglected
             },
-            ..PullOffSettings::default()
+            ..defaults
         }
     }
 }
@@ -133,6 +148,8 @@ pub fn cases() -> Vec<Case> {
         thickness_scale: 1.0,
         penalty: PENALTY,
         consistent_moment: false,
+        mesh_factor: 1,
+        step_factor: 1.0,
     };
     let mut out = Vec::new();
     for mu in std::iter::once(0.0).chain(FRICTION_COEFFICIENTS) {
@@ -174,6 +191,18 @@ pub fn cases() -> Vec<Case> {
             penalty,
             ..base
         });
+    }
+    for theta in REFINEMENT_PULL_ANGLES_DEG {
+        for (mesh_factor, step_factor) in [(2, 1.0), (1, 0.5)] {
+            out.push(Case {
+                family: "refinement",
+                pull_angle_deg: theta,
+                friction_coefficient: VARIANT_MU,
+                mesh_factor,
+                step_factor,
+                ..base
+            });
+        }
     }
     for mu in [0.0, VARIANT_MU] {
         for theta in LEDGER_PULL_ANGLES_DEG {
@@ -285,9 +314,11 @@ pub fn run_all(cases: &[Case]) -> anyhow::Result<Vec<(Row, PullOffResult)>> {
 }
 
 /// The CSV columns of [`Row`] (the family as its index in [`FAMILIES`]).
-pub const COLUMNS: [&str; 22] = [
+pub const COLUMNS: [&str; 24] = [
     "family",
     "consistent_moment",
+    "mesh_factor",
+    "step_factor",
     "pull_angle_deg",
     "friction_coefficient",
     "shaft_angle_deg",
@@ -311,7 +342,14 @@ pub const COLUMNS: [&str; 22] = [
 ];
 
 /// The families in the order of the CSV's `family` column.
-pub const FAMILIES: [&str; 5] = ["sweep", "shaft", "thickness", "penalty", "ledger"];
+pub const FAMILIES: [&str; 6] = [
+    "sweep",
+    "shaft",
+    "thickness",
+    "penalty",
+    "ledger",
+    "refinement",
+];
 
 /// The frictionless sweep's P_max at the same pull angle (NaN if none).
 fn frictionless_p_max(rows: &[Row], theta: f64) -> f64 {
@@ -338,6 +376,8 @@ pub fn table(rows: &[Row]) -> Vec<Vec<f64>> {
             vec![
                 family,
                 f64::from(u8::from(c.consistent_moment)),
+                c.mesh_factor as f64,
+                c.step_factor,
                 c.pull_angle_deg,
                 c.friction_coefficient,
                 c.shaft_angle_deg,
@@ -593,7 +633,8 @@ pub fn caption(rows: &[Row]) -> String {
         "# Adhesive friction: the spatula pulled at an angle\n\n\
          `cargo run --release -p reproduce --bin friction` regenerates this folder: \
          `angle_sweep.csv` (one row per run; `family` 0 = pull-angle sweep, 1 = shaft angle, \
-         2 = pad thickness, 3 = penalty check, 4 = energy ledger with the consistent moment; `p_max_ratio_to_frictionless` for the sweep), \
+         2 = pad thickness, 3 = penalty check, 4 = energy ledger with the consistent moment, \
+         5 = mesh and step refinement; `p_max_ratio_to_frictionless` for the sweep), \
          `curves.csv` (P(u) and the reaction at 30, 90 and 120 deg, frictionless and mu = 0.3, \
          thinned to a sample per 0.2 nm of pull or 1 % change of P), `summary.json`, \
          `scene.toml` (the resolved settings), `friction.svg`.\n\n\
@@ -835,6 +876,29 @@ pub fn caption(rows: &[Row]) -> String {
             pen(theta, 1e18),
             pen(theta, 1e19),
             pen(theta, 1e20)
+        ));
+    }
+    let refined = |theta: f64, mesh: usize, step: f64| {
+        rows.iter()
+            .find(|r| {
+                r.case.family == "refinement"
+                    && r.case.pull_angle_deg == theta
+                    && r.case.mesh_factor == mesh
+                    && r.case.step_factor == step
+            })
+            .map_or(f64::NAN, |r| r.p_max_n)
+    };
+    for theta in REFINEMENT_PULL_ANGLES_DEG {
+        let base = find(rows, "sweep", VARIANT_MU, theta)
+            .next()
+            .map_or(f64::NAN, |r| r.p_max_n);
+        s.push_str(&format!(
+            "- Refinement at {theta} deg (mu = {VARIANT_MU}): P_max = {:.3} nN; pad, pad-end and \
+             neck meshes twice as fine: {:+.2} %; the largest pull per step halved \
+             (0.125 nm): {:+.2} %.\n",
+            base * 1e9,
+            100.0 * (refined(theta, 2, 1.0) / base - 1.0),
+            100.0 * (refined(theta, 1, 0.5) / base - 1.0),
         ));
     }
     let closure = |family: &str, friction: bool, f: &dyn Fn(&Row) -> f64| {

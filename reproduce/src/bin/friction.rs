@@ -12,13 +12,15 @@ fn main() -> anyhow::Result<()> {
     let runs = friction::run_all(&cases)?;
     for (r, _) in &runs {
         eprintln!(
-            "  {:>9} theta = {:>5} deg, mu = {:.1}, shaft {:.0} deg, h x {}, penalty {:.0e}: P_max = {:.3} nN at u = {:.1} nm, u_jump = {:.1} nm",
+            "  {:>10} theta = {:>5} deg, mu = {:.1}, shaft {:.0} deg, h x {}, penalty {:.0e}, mesh x {}, step x {}: P_max = {:.3} nN at u = {:.1} nm, u_jump = {:.1} nm",
             r.case.family,
             r.case.pull_angle_deg,
             r.case.friction_coefficient,
             r.case.shaft_angle_deg,
             r.case.thickness_scale,
             r.case.penalty,
+            r.case.mesh_factor,
+            r.case.step_factor,
             r.p_max_n * 1e9,
             r.u_at_p_max_m * 1e9,
             r.u_jump_m * 1e9
