@@ -199,3 +199,64 @@ fn bad_pull_angle_and_friction_are_named() {
     let e = s.validate().unwrap_err().to_string();
     assert!(e.contains("pulloff.friction.penalty"), "{e}");
 }
+
+/// Hard cases with friction stay numerically sound: the fastest and slowest of the paper's
+/// velocities at the sweep's extreme pull angles (15 deg drags the pad, 150 deg pulls over it),
+/// mu = 0.3, the figure's penalty. Every run must end at jump-off with every sample finite, the
+/// pad never through the substrate, and a friction record that committed every accepted step and
+/// dissipated work. Measured at commit time (release): P_max 135.7 / 17.5 nN at 1 m/s and 92.3 nN
+/// at 15 deg and 0.01 m/s, 1581-7350 steps.
+#[test]
+fn friction_fast_and_slow_pulls_at_extreme_angles_stay_sound() {
+    let g = SpatulaGeometry::tape_neck();
+    for (v, deg) in [(1.0, 15.0), (1.0, 150.0), (0.01, 15.0)] {
+        let s = PullOffSettings {
+            velocity: v,
+            pull_angle: f64::to_radians(deg),
+            end_displacement: 2000e-9,
+            stop_at_jump_off: true,
+            friction: Some(FrictionLaw {
+                threshold: SlidingThreshold::ShiftedAmontons {
+                    friction_coefficient: 0.3,
+                },
+                penalty: 1e19,
+            }),
+            ..PullOffSettings::default()
+        };
+        let r = run_pulloff(&g, &s, &mut |_| {})
+            .unwrap_or_else(|e| panic!("v = {v} m/s, {deg} deg: {e}"));
+        println!(
+            "v = {v} m/s, {deg} deg: P_max {:.4e} N at {:.4e} m, u_jump {:.4e} m, {} steps",
+            r.analysis.p_max, r.analysis.u_at_p_max, r.analysis.u_jump, r.stats.steps
+        );
+        assert!(
+            r.analysis.u_jump.is_finite(),
+            "v = {v}, {deg} deg: no jump-off"
+        );
+        for x in &r.curve.samples {
+            let e = x.energies;
+            assert!(
+                [x.time, x.u, x.p, x.reaction[0], x.reaction[1], x.min_gap]
+                    .iter()
+                    .chain(&[
+                        e.kinetic,
+                        e.strain,
+                        e.adhesion,
+                        e.dissipated,
+                        e.external_work
+                    ])
+                    .all(|q| q.is_finite()),
+                "v = {v}, {deg} deg: a non-finite sample {x:?}"
+            );
+            assert!(x.min_gap > 0.0, "v = {v}, {deg} deg: gap {:e}", x.min_gap);
+        }
+        let f = r.friction.unwrap();
+        assert!(f.dissipated > 0.0, "{f:?}");
+        assert!(
+            f.commits >= r.stats.steps,
+            "{} commits for {} steps",
+            f.commits,
+            r.stats.steps
+        );
+    }
+}
