@@ -725,9 +725,9 @@ pub fn caption(rows: &[Row]) -> String {
         .collect();
     s.push_str(&format!(
         "\nWith friction the pad is held where it adheres and the spatula is stretched and bent \
-         between the shaft end and the peel front (the \"tangentially constrained\" peeling of \
-         Gouravaraju et al.: partial sliding near the front stretches the spatula and raises the \
-         pull-off force). P_max grows as the pull angle falls, to {:.1}x the frictionless force \
+         between the shaft end and the peel front (what Gouravaraju et al. call tangentially \
+         constrained peeling, whose high forces they explain by partial sliding near the front \
+         stretching the spatula). P_max grows as the pull angle falls, to {:.1}x the frictionless force \
          at {} deg, and at 90 deg (the paper's pull) friction alone raises it {:.1}x. Up to 90 deg \
          the reaction at P_max points at {} deg to the substrate whatever the pull angle, and the \
          pad's angle at P_max is {} deg: the peel angle at the peak is set by the spatula, not by \
