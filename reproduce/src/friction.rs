@@ -53,9 +53,10 @@ pub const SHAFT_ANGLES_DEG: [f64; 2] = [45.0, 60.0];
 /// Scales of the tape thickness (neck and pad) of the variants.
 pub const THICKNESS_SCALES: [f64; 3] = [0.25, 0.5, 2.0];
 
-/// Tangential stick penalty per contact area [Pa/m]. Measured (`PENALTY_CHECK`): P_max at 45 and
-/// 90 deg changes by about 5 % from 1e17 to 1e18 and by 0.5-1 % from 1e18 to 1e19; the figure's
-/// value 1e19 is within 0.1-0.5 % of 1e20, which costs 4-6 times the Newton iterations.
+/// Tangential stick penalty per contact area [Pa/m]. Measured (`PENALTY_CHECK`, and probes at
+/// 1e17): P_max at 45 and 90 deg changes by 5-7 % from 1e17 to 1e18 and by 0.5-0.9 % from 1e18 to
+/// 1e19; the figure's value 1e19 is within 0.06-0.12 % of 1e20, which costs 2.0-2.3 times the
+/// Newton iterations.
 pub const PENALTY: f64 = 1e19;
 
 /// The penalty check: `(pull angle [deg], penalty [Pa/m])` with [`VARIANT_MU`].
