@@ -525,6 +525,20 @@ pub fn write(dir: &Path, runs: &[(Row, PullOffResult)]) -> anyhow::Result<()> {
         a.series
             .push(Series::line(label(mu), sweep(mu, &|r| r.p_max_n * 1e9)));
     }
+    // The frictionless closed form, sin(theta) P_max,normal(v sin(theta)), with Fig. 3's committed
+    // P_max(v) interpolated linearly in v (where fig3 has been generated).
+    let fig3 = fig3_p_max(&dir.join("../fig3/pmax.csv"));
+    if let Some(normal) = &fig3 {
+        let pts = PULL_ANGLES_DEG
+            .iter()
+            .filter_map(|&t| {
+                let s = t.to_radians().sin();
+                interpolate(normal, VELOCITY * s).map(|p| (t, s * p * 1e9))
+            })
+            .collect();
+        a.series
+            .push(Series::markers("sin(theta) P_max,fig3(v sin(theta))", pts));
+    }
     let mut b = Chart {
         title: "b. pad angle at release".into(),
         x_label: "pull angle [deg]".into(),
@@ -587,8 +601,31 @@ pub fn write(dir: &Path, runs: &[(Row, PullOffResult)]) -> anyhow::Result<()> {
     write_svg_atomic(&dir.join("friction.svg"), |p| {
         write_svg(p, &[a, b, c], 520, 420)
     })?;
-    write_atomic(&dir.join("README.md"), caption(&rows).as_bytes())?;
+    write_atomic(
+        &dir.join("README.md"),
+        caption(&rows, fig3.as_deref()).as_bytes(),
+    )?;
     Ok(())
+}
+
+/// Fig. 3's committed `(v, P_max)` rows, if the file is there.
+fn fig3_p_max(path: &Path) -> Option<Vec<(f64, f64)>> {
+    let text = std::fs::read_to_string(path).ok()?;
+    text.lines()
+        .skip(1)
+        .map(|l| {
+            let mut c = l.split(',').map(|x| x.parse::<f64>().ok());
+            Some((c.next()??, c.next()??))
+        })
+        .collect()
+}
+
+/// Linear interpolation in `x` of sorted `(x, y)` points (None outside them).
+fn interpolate(points: &[(f64, f64)], x: f64) -> Option<f64> {
+    points.windows(2).find_map(|w| {
+        let ((x0, y0), (x1, y1)) = (w[0], w[1]);
+        (x0 <= x && x <= x1).then(|| y0 + (y1 - y0) * (x - x0) / (x1 - x0))
+    })
 }
 
 fn find<'a>(rows: &'a [Row], family: &str, mu: f64, theta: f64) -> impl Iterator<Item = &'a Row> {
@@ -622,8 +659,9 @@ fn range_e(values: impl Iterator<Item = f64>) -> String {
     format!("{lo:.1e} to {hi:.1e}")
 }
 
-/// The figure's caption, every number computed from `rows`.
-pub fn caption(rows: &[Row]) -> String {
+/// The figure's caption, every number computed from `rows` (and Fig. 3's committed `(v, P_max)`,
+/// if given).
+pub fn caption(rows: &[Row], fig3: Option<&[(f64, f64)]>) -> String {
     let mut s = String::new();
     let sweep = |mu: f64| -> Vec<&Row> {
         rows.iter()
@@ -679,6 +717,21 @@ pub fn caption(rows: &[Row]) -> String {
              at 30 deg and 0.2 m/s against the normal pull at 0.1 m/s.",
             r30.p_max_n / 0.5 * 1e9,
             r30.u_jump_m * 0.5 * 1e9
+        ));
+    }
+    if let Some(normal) = fig3 {
+        let misses: Vec<f64> = free
+            .iter()
+            .filter_map(|r| {
+                let sn = r.case.pull_angle_deg.to_radians().sin();
+                interpolate(normal, VELOCITY * sn).map(|p| r.p_max_n / (sn * p) - 1.0)
+            })
+            .collect();
+        s.push_str(&format!(
+            " At every pull angle of the sweep, against sin(theta) times Fig. 3's P_max \
+             interpolated linearly in v (panel a's markers; the interpolation's own error \
+             included): within {:.2} %.",
+            100.0 * misses.iter().map(|m| m.abs()).fold(0.0, f64::max)
         ));
     }
     s.push_str(&format!(
