@@ -36,8 +36,9 @@ pub const PULL_ANGLES_DEG: [f64; 10] = [
     15.0, 30.0, 45.0, 60.0, 75.0, 90.0, 105.0, 120.0, 135.0, 150.0,
 ];
 
-/// Friction coefficients of the shifted-Amontons threshold (chosen: 0.1 and 0.3 bracket the
-/// coefficients used for keratin-like polymers on glass; the paper gives none).
+/// Friction coefficients of the shifted-Amontons threshold (chosen; the paper gives none, and no
+/// measured value for the spatula's keratin is used here: 0.3 is the value of the Kendall peel
+/// check, `tests/friction/kendall.rs`, and 0.1 shows the sensitivity).
 pub const FRICTION_COEFFICIENTS: [f64; 2] = [0.1, 0.3];
 
 /// The coefficient of the variants and the penalty check.
