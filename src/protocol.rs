@@ -112,13 +112,11 @@ impl Ramp<'_> {
 
     /// The motions of the pulled node's x and y displacements: the ramp scaled by each component
     /// of the direction, [`Motion::Fixed`] for a zero component (so a normal pull holds x fixed
-    /// and moves y by [`Ramp::motion`] exactly).
+    /// and moves y by [`Ramp::motion`] exactly: `1.0 * v` is `v`).
     pub fn motions(&self) -> [Motion; 2] {
         self.direction.map(|c| {
             if c == 0.0 {
                 Motion::Fixed
-            } else if c == 1.0 {
-                self.motion()
             } else {
                 Motion::VelocityRamp {
                     velocity: c * self.velocity,
@@ -388,14 +386,13 @@ struct RampObserver<'a, R: RampRecord> {
 }
 
 impl<R: RampRecord> RampObserver<'_, R> {
-    /// The pull displacement, the force along the pull and the reaction `(x, y)`.
+    /// The pull displacement, the force along the pull and the reaction `(x, y)`. For the normal
+    /// pull these are `u_y` and `R_y` to the bit (`0 * a + 1 * b = b` for finite `a`, and
+    /// `u_x = 0` under [`Motion::Fixed`]).
     fn pull(&self, u: &[f64], reactions: &[f64]) -> (f64, f64, [f64; 2]) {
         let (ix, iy) = (dof(self.pulled, 0), dof(self.pulled, 1));
         let [dx, dy] = self.direction;
         let reaction = [reactions[ix], reactions[iy]];
-        if self.direction == NORMAL_PULL {
-            return (u[iy], reaction[1], reaction);
-        }
         (
             dx * u[ix] + dy * u[iy],
             dx * reaction[0] + dy * reaction[1],

@@ -19,7 +19,7 @@
 //! at P_max and at release (the last attached sample), the friction's dissipated work and the
 //! energy ledger's closure.
 
-use crate::output::{csv_text, write_atomic, write_svg_atomic};
+use crate::output::{csv_text, read_numeric_csv, write_atomic, write_svg_atomic};
 use crate::svg::{write_svg, Chart, Series};
 use cgcm::adhesion::friction::{FrictionLaw, SlidingThreshold};
 use cgcm::adhesion::MomentTreatment;
@@ -53,6 +53,58 @@ pub const SHAFT_ANGLES_DEG: [f64; 2] = [45.0, 60.0];
 
 /// Scales of the tape thickness (neck and pad) of the variants.
 pub const THICKNESS_SCALES: [f64; 3] = [0.25, 0.5, 2.0];
+
+/// A family of the study that changes one field of the spatula, at [`VARIANT_PULL_ANGLES_DEG`]
+/// with [`VARIANT_MU`].
+pub struct Variant {
+    /// The family's name ([`Case::family`]).
+    pub family: &'static str,
+    /// The values the field takes.
+    pub values: &'static [f64],
+    /// The field of a case.
+    pub get: fn(&Case) -> f64,
+    /// Set the field.
+    pub set: fn(&mut Case, f64),
+    /// The legend of one value in the figure.
+    pub legend: fn(f64) -> String,
+}
+
+/// The shaft-angle and pad-thickness variants.
+pub const VARIANTS: [Variant; 2] = [
+    Variant {
+        family: "shaft",
+        values: &SHAFT_ANGLES_DEG,
+        get: shaft_angle_of,
+        set: set_shaft_angle,
+        legend: shaft_legend,
+    },
+    Variant {
+        family: "thickness",
+        values: &THICKNESS_SCALES,
+        get: thickness_of,
+        set: set_thickness,
+        legend: thickness_legend,
+    },
+];
+
+fn shaft_angle_of(c: &Case) -> f64 {
+    c.shaft_angle_deg
+}
+fn set_shaft_angle(c: &mut Case, v: f64) {
+    c.shaft_angle_deg = v;
+}
+fn shaft_legend(v: f64) -> String {
+    format!("shaft {v} deg")
+}
+fn thickness_of(c: &Case) -> f64 {
+    c.thickness_scale
+}
+fn set_thickness(c: &mut Case, v: f64) {
+    c.thickness_scale = v;
+}
+fn thickness_legend(v: f64) -> String {
+    format!("h x {v}")
+}
 
 /// Tangential stick penalty per contact area [Pa/m]. Measured (`PENALTY_CHECK`, and probes at
 /// 1e17): P_max at 45 and 90 deg changes by 5-7 % from 1e17 to 1e18 and by 0.5-0.9 % from 1e18 to
@@ -163,26 +215,18 @@ pub fn cases() -> Vec<Case> {
             });
         }
     }
-    for shaft in SHAFT_ANGLES_DEG {
-        for theta in VARIANT_PULL_ANGLES_DEG {
-            out.push(Case {
-                family: "shaft",
-                pull_angle_deg: theta,
-                friction_coefficient: VARIANT_MU,
-                shaft_angle_deg: shaft,
-                ..base
-            });
-        }
-    }
-    for scale in THICKNESS_SCALES {
-        for theta in VARIANT_PULL_ANGLES_DEG {
-            out.push(Case {
-                family: "thickness",
-                pull_angle_deg: theta,
-                friction_coefficient: VARIANT_MU,
-                thickness_scale: scale,
-                ..base
-            });
+    for variant in &VARIANTS {
+        for &value in variant.values {
+            for theta in VARIANT_PULL_ANGLES_DEG {
+                let mut case = Case {
+                    family: variant.family,
+                    pull_angle_deg: theta,
+                    friction_coefficient: VARIANT_MU,
+                    ..base
+                };
+                (variant.set)(&mut case, value);
+                out.push(case);
+            }
         }
     }
     for (theta, penalty) in PENALTY_CHECK {
@@ -355,13 +399,7 @@ pub const FAMILIES: [&str; 6] = [
 
 /// The frictionless sweep's P_max at the same pull angle (NaN if none).
 fn frictionless_p_max(rows: &[Row], theta: f64) -> f64 {
-    rows.iter()
-        .find(|r| {
-            r.case.family == "sweep"
-                && r.case.friction_coefficient == 0.0
-                && r.case.pull_angle_deg == theta
-        })
-        .map_or(f64::NAN, |r| r.p_max_n)
+    find(rows, "sweep", 0.0, theta).map_or(f64::NAN, |r| r.p_max_n)
 }
 
 /// The table rows of `rows` as CSV numbers ([`COLUMNS`]).
@@ -552,23 +590,16 @@ pub fn write(dir: &Path, runs: &[(Row, PullOffResult)]) -> anyhow::Result<()> {
             sweep(mu, &|r| r.pad_angle_at_release_deg),
         ));
     }
-    for (family, values, name) in [
-        ("shaft", &SHAFT_ANGLES_DEG[..], "shaft"),
-        ("thickness", &THICKNESS_SCALES[..], "h x"),
-    ] {
-        for &value in values {
+    for variant in &VARIANTS {
+        for &value in variant.values {
             let pts = rows
                 .iter()
-                .filter(|r| {
-                    r.case.family == family
-                        && (r.case.shaft_angle_deg == value || r.case.thickness_scale == value)
-                })
+                .filter(|r| r.case.family == variant.family && (variant.get)(&r.case) == value)
                 .map(|r| (r.case.pull_angle_deg, r.pad_angle_at_release_deg))
                 .filter(|p| p.1.is_finite())
                 .collect();
-            let unit = if family == "shaft" { " deg" } else { "" };
             b.series.push(Series::markers(
-                format!("mu = {VARIANT_MU}, {name} {value}{unit}"),
+                format!("mu = {VARIANT_MU}, {}", (variant.legend)(value)),
                 pts,
             ));
         }
@@ -611,14 +642,12 @@ pub fn write(dir: &Path, runs: &[(Row, PullOffResult)]) -> anyhow::Result<()> {
 
 /// Fig. 3's committed `(v, P_max)` rows, if the file is there.
 fn fig3_p_max(path: &Path) -> Option<Vec<(f64, f64)>> {
-    let text = std::fs::read_to_string(path).ok()?;
-    text.lines()
-        .skip(1)
-        .map(|l| {
-            let mut c = l.split(',').map(|x| x.parse::<f64>().ok());
-            Some((c.next()??, c.next()??))
-        })
-        .collect()
+    path.exists().then(|| {
+        read_numeric_csv(path)
+            .iter()
+            .map(|r| (r[0], r[1]))
+            .collect()
+    })
 }
 
 /// Linear interpolation in `x` of sorted `(x, y)` points (None outside them).
@@ -629,9 +658,10 @@ fn interpolate(points: &[(f64, f64)], x: f64) -> Option<f64> {
     })
 }
 
-fn find<'a>(rows: &'a [Row], family: &str, mu: f64, theta: f64) -> impl Iterator<Item = &'a Row> {
-    let family = family.to_string();
-    rows.iter().filter(move |r| {
+/// The run of `family` with friction coefficient `mu` at pull angle `theta` (the first, for
+/// families with more runs there).
+fn find<'a>(rows: &'a [Row], family: &str, mu: f64, theta: f64) -> Option<&'a Row> {
+    rows.iter().find(|r| {
         r.case.family == family
             && r.case.friction_coefficient == mu
             && r.case.pull_angle_deg == theta
@@ -749,12 +779,8 @@ pub fn caption(rows: &[Row], fig3: Option<&[(f64, f64)]>) -> String {
          |---|---|---|---|---|---|---|---|---|\n",
     );
     for theta in PULL_ANGLES_DEG {
-        let p = |mu: f64| {
-            find(rows, "sweep", mu, theta)
-                .next()
-                .map(|r| r.p_max_n * 1e9)
-        };
-        let f = find(rows, "sweep", VARIANT_MU, theta).next();
+        let p = |mu: f64| find(rows, "sweep", mu, theta).map(|r| r.p_max_n * 1e9);
+        let f = find(rows, "sweep", VARIANT_MU, theta);
         let fmt = |x: Option<f64>| x.map_or("-".into(), |v| format!("{v:.2}"));
         if let Some(f) = f {
             s.push_str(&format!(
@@ -792,12 +818,10 @@ pub fn caption(rows: &[Row], fig3: Option<&[(f64, f64)]>) -> String {
             .fold(f64::NEG_INFINITY, f64::max),
         PULL_ANGLES_DEG[0],
         find(rows, "sweep", VARIANT_MU, 90.0)
-            .next()
             .map_or(f64::NAN, |r| r.p_max_n / frictionless_p_max(rows, 90.0)),
         range(low.iter().map(|r| r.force_angle_at_p_max_deg), 1),
         range(low.iter().map(|r| r.pad_angle_at_p_max_deg), 1),
         find(rows, "sweep", VARIANT_MU, 105.0)
-            .next()
             .map_or(f64::NAN, |r| r.p_max_n / frictionless_p_max(rows, 105.0)),
         range(
             held.iter()
@@ -849,17 +873,18 @@ pub fn caption(rows: &[Row], fig3: Option<&[(f64, f64)]>) -> String {
     variant_line(format!("mu = {VARIANT_MU}, shaft 33 deg, h x 1"), &|r| {
         r.case.family == "sweep" && r.case.friction_coefficient == VARIANT_MU
     });
-    for shaft in SHAFT_ANGLES_DEG {
-        variant_line(
-            format!("mu = {VARIANT_MU}, shaft {shaft} deg, h x 1"),
-            &|r| r.case.family == "shaft" && r.case.shaft_angle_deg == shaft,
-        );
-    }
-    for scale in THICKNESS_SCALES {
-        variant_line(
-            format!("mu = {VARIANT_MU}, shaft 33 deg, h x {scale}"),
-            &|r| r.case.family == "thickness" && r.case.thickness_scale == scale,
-        );
+    for variant in &VARIANTS {
+        for &value in variant.values {
+            let mut case = rows[0].case;
+            (variant.set)(&mut case, value);
+            variant_line(
+                format!(
+                    "mu = {VARIANT_MU}, shaft {} deg, h x {}",
+                    case.shaft_angle_deg, case.thickness_scale
+                ),
+                &|r| r.case.family == variant.family && (variant.get)(&r.case) == value,
+            );
+        }
     }
     s.push_str(&format!(
         "\nWhere cgcm agrees: without friction (free sliding) the release angle changes by \
@@ -874,16 +899,13 @@ pub fn caption(rows: &[Row], fig3: Option<&[(f64, f64)]>) -> String {
         [135.0, 150.0]
             .iter()
             .map(|&t| find(rows, "sweep", VARIANT_MU, t)
-                .next()
                 .map_or("-".into(), |r| format!("{:.1}", r.pad_angle_at_release_deg)))
             .collect::<Vec<_>>()
             .join(" and "),
     ));
     // d. The seta's gap, bounded.
     let n = cgcm::seta::geometry::SetaGeometry::reference().spatula_count();
-    let normal90 = find(rows, "sweep", VARIANT_MU, 90.0)
-        .next()
-        .map_or(f64::NAN, |r| r.p_max_n);
+    let normal90 = find(rows, "sweep", VARIANT_MU, 90.0).map_or(f64::NAN, |r| r.p_max_n);
     let free90 = frictionless_p_max(rows, 90.0);
     let best_normal = held
         .iter()
@@ -944,9 +966,7 @@ pub fn caption(rows: &[Row], fig3: Option<&[(f64, f64)]>) -> String {
             .map_or(f64::NAN, |r| r.p_max_n)
     };
     for theta in REFINEMENT_PULL_ANGLES_DEG {
-        let base = find(rows, "sweep", VARIANT_MU, theta)
-            .next()
-            .map_or(f64::NAN, |r| r.p_max_n);
+        let base = find(rows, "sweep", VARIANT_MU, theta).map_or(f64::NAN, |r| r.p_max_n);
         s.push_str(&format!(
             "- Refinement at {theta} deg (mu = {VARIANT_MU}): P_max = {:.3} nN; pad, pad-end and \
              neck meshes twice as fine: {:+.2} %; the largest pull per step halved \

@@ -407,31 +407,26 @@ struct Recorder<'a> {
 }
 
 impl Recorder<'_> {
-    fn min_gap(&self, model: &Model, u: &[f64]) -> f64 {
-        lowest_gap(
-            model,
-            &self.mesh.mesh.elements[self.mesh.pad_elements.clone()],
-            u,
-            self.substrate,
-        )
-    }
-
-    /// [`PullOffSample::pad_angle`]: the chord from the heel node to the first node of the first
-    /// pad element (from the heel) that is attached.
-    fn pad_angle(&self, model: &Model, u: &[f64]) -> f64 {
+    /// The pad's lowest gap ([`PullOffSample::min_gap`]) and its angle
+    /// ([`PullOffSample::pad_angle`]: the chord from the heel node to the first node of the first
+    /// pad element, from the heel, that is attached), from one pass over the pad's elements.
+    fn gap_and_angle(&self, model: &Model, u: &[f64]) -> (f64, f64) {
         let elements = &self.mesh.mesh.elements[self.mesh.pad_elements.clone()];
-        let front = elements.iter().position(|e| {
-            lowest_gap(model, std::slice::from_ref(e), u, self.substrate) <= self.detached_gap
-        });
+        let gaps: Vec<f64> = elements
+            .iter()
+            .map(|e| lowest_gap(model, std::slice::from_ref(e), u, self.substrate))
+            .collect();
+        let min_gap = gaps.iter().copied().fold(f64::INFINITY, f64::min);
         let position = |n: usize| model.nodes()[n] + Vector2::new(u[dof(n, 0)], u[dof(n, 1)]);
-        match front {
+        let angle = match gaps.iter().position(|&g| g <= self.detached_gap) {
             Some(k) if k > 0 => {
                 let heel = position(self.mesh.pad_nodes[0]);
                 let front = position(elements[k].nodes()[0]);
                 (heel.y - front.y).atan2(front.x - heel.x)
             }
             _ => f64::NAN,
-        }
+        };
+        (min_gap, angle)
     }
 }
 
@@ -441,13 +436,14 @@ impl RampRecord for Recorder<'_> {
 
     fn sample(&mut self, at: &RampState) -> PullOffSample {
         let step = at.step;
+        let (min_gap, pad_angle) = self.gap_and_angle(at.model, at.u);
         PullOffSample {
             time: step.map_or(0.0, |r| r.time),
             u: at.u_pull,
             p: at.p,
             reaction: at.reaction,
-            min_gap: self.min_gap(at.model, at.u),
-            pad_angle: self.pad_angle(at.model, at.u),
+            min_gap,
+            pad_angle,
             friction_dissipated: self.friction.as_ref().map_or(0.0, |m| m.read().dissipated),
             energies: step.map_or_else(Energies::default, |r| r.energies),
             iterations: step.map_or(0, |r| r.iterations),

@@ -536,8 +536,8 @@ fn u_jump(
                 time: s.time,
                 u: motion.at_time(s.time).0,
                 p: sign * s.reactions[j],
-                // Only u, p and min_gap enter the jump-off analysis.
-                reaction: [f64::NAN, s.reactions[j]],
+                // Only u, p and min_gap enter the jump-off analysis; the rest is not recorded.
+                reaction: [f64::NAN; 2],
                 min_gap: s.lowest_gap?,
                 pad_angle: f64::NAN,
                 friction_dissipated: 0.0,
