@@ -434,3 +434,204 @@ fn group_scaling() {
     let e = SpatulaTipLaw::new(vec![tip, tip], exact_linear_law(), 1.0).unwrap_err();
     assert!(e.to_string().contains("`tip_law.tips[1].normal_dof`"));
 }
+
+// ---------------------------------------------------------------------------------------------
+// Friction at the tips (`cgcm::seta::tip_law::friction`)
+// ---------------------------------------------------------------------------------------------
+
+/// Shear capacity and stick stiffness of one spatula of the friction tests (the magnitudes of
+/// `figures/friction/seta`: ~90 nN and ~3 N/m).
+const T_S: f64 = 90e-9;
+const K_S: f64 = 3.0;
+
+/// The three tips of [`three_tips`] with tangential dofs 0 and 2 of each node (a 3-D tip's two
+/// tangential directions, here on a 9-dof system) and `N` spatulae each.
+fn rubbing_tips(n: f64) -> SpatulaTipLaw {
+    three_tips(exact_linear_law(), n)
+        .with_friction(
+            TipFrictionLaw {
+                capacity: T_S,
+                stiffness: K_S,
+            },
+            (0..3).map(|i| vec![3 * i, 3 * i + 2]).collect(),
+        )
+        .unwrap()
+}
+
+/// Goal: the return mapping is the closed form of the module docs. Setup: one spatula, anchor at
+/// the origin; a trial inside the disc |f| <= T (stick: f = k x, the anchor stays), one outside
+/// at an oblique direction (slip: |f| = T along the trial, anchor at x - f/k), a one-component
+/// slip (tangent 0). Tolerance: 1e-15 relative (a few flops).
+#[test]
+fn tip_friction_return_mapping_closed_forms() {
+    let law = TipFrictionLaw {
+        capacity: T_S,
+        stiffness: K_S,
+    };
+    let x = [0.3 * T_S / K_S, -0.4 * T_S / K_S]; // |k x| = 0.5 T
+    let s = law.map(x, [0.0; 2], 2);
+    assert!(!s.slipping);
+    assert_eq!(s.force, [K_S * x[0], K_S * x[1]]);
+    assert_eq!(s.anchor, [0.0; 2]);
+    assert_eq!(s.tangent, [[K_S, 0.0], [0.0, K_S]]);
+    let x = [3.0 * T_S / K_S, -4.0 * T_S / K_S]; // |k x| = 5 T
+    let s = law.map(x, [0.0; 2], 2);
+    assert!(s.slipping);
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-15 * b.abs().max(T_S);
+    assert!(close(s.force[0], 0.6 * T_S) && close(s.force[1], -0.8 * T_S));
+    assert!(close(s.anchor[0] * K_S, 2.4 * T_S) && close(s.anchor[1] * K_S, -3.2 * T_S));
+    // tangent T/|f*| k (I - e e^T) with e = (0.6, -0.8), T / |f*| = 1/5
+    let e = [0.6, -0.8];
+    for c in 0..2 {
+        for d in 0..2 {
+            let want = 0.2 * K_S * (f64::from(u8::from(c == d)) - e[c] * e[d]);
+            assert!((s.tangent[c][d] - want).abs() <= 1e-15 * K_S, "({c},{d})");
+        }
+    }
+    let s = law.map([-2.0 * T_S / K_S, 0.0], [0.0; 2], 1);
+    assert!(s.slipping && s.force == [-T_S, 0.0] && s.tangent == [[0.0; 2]; 2]);
+}
+
+/// Goal: the tip law's tangent with friction matches central differences of its residual, in
+/// stick and in slip (the slip block is the projection, off-diagonal and symmetric). Setup: 3
+/// tips, N = 5, anchors committed at an earlier state, tips 0 and 2 slipping (|f*| = 2.5 T and
+/// 1.7 T), tip 1 sticking (0.6 T); normal dofs inside the law. FD step 1e-7 T / k (the slip
+/// tangent varies over T / k). Tolerance 1e-6 of k N: truncation h^2 / (T/k)^2 ~ 1e-14 times the
+/// curvature, round-off 1e-16 T / h ~ 1e-9 k.
+#[test]
+fn tip_friction_tangent_matches_finite_differences() {
+    let mut e = rubbing_tips(5.0);
+    let v = vec![0.0; 9];
+    let mut u0 = vec![0.0; 9];
+    for i in 0..3 {
+        u0[3 * i + 1] = 0.3 * U0;
+        u0[3 * i] = 0.2 * T_S / K_S * i as f64;
+    }
+    e.commit(&state(&u0, &v, 0.0, 1e-6));
+    let a = T_S / K_S;
+    let mut u = u0.clone();
+    u[0] += 1.5 * a;
+    u[2] += 2.0 * a; // tip 0: |(1.5, 2.0)| a = 2.5 a
+    u[3] += 0.6 * a; // tip 1: 0.6 a
+    u[6] -= 0.8 * a;
+    u[8] += 1.5 * a; // tip 2: |(-0.8, 1.5)| a = 1.7 a
+    let (_, k) = assemble(&e, &u, &v, 0.0);
+    let h = 1e-7 * a;
+    let mut off_diagonal = 0.0f64;
+    for j in [0, 2, 3, 5, 6, 8] {
+        let (mut up, mut um) = (u.clone(), u.clone());
+        up[j] += h;
+        um[j] -= h;
+        let (rp, rm) = (assemble(&e, &up, &v, 0.0).0, assemble(&e, &um, &v, 0.0).0);
+        for i in [0, 2, 3, 5, 6, 8] {
+            let fd = (rp[i] - rm[i]) / (2.0 * h);
+            assert!(
+                (k[i * 9 + j] - fd).abs() < 1e-6 * 5.0 * K_S,
+                "({i},{j}): {:e} vs {fd:e}",
+                k[i * 9 + j]
+            );
+            if i != j && i / 3 == j / 3 {
+                off_diagonal = off_diagonal.max(k[i * 9 + j].abs());
+                assert_eq!(k[i * 9 + j], k[j * 9 + i], "symmetric");
+            }
+        }
+    }
+    assert!(
+        off_diagonal > 0.1 * K_S,
+        "the slip block must couple x and z"
+    );
+    assert_eq!(e.slipping_count(), 0, "assemble leaves the history");
+}
+
+/// Goal: friction history. Assembly leaves the anchors; a monotone drag committed in steps
+/// slips at N T and dissipates N T (X - T/k) (closed form of a spring-slider dragged by X); the
+/// reverse drag unloads elastically over 2 T / k and then slips at -N T; a released tip carries
+/// no tangential force; bad input names its field; a tip law built without friction has none.
+/// Tolerance: 1e-12 relative (sums of a few hundred exact increments).
+#[test]
+fn tip_friction_history_release_and_validation() {
+    let n = 4.0;
+    let mut e = rubbing_tips(n);
+    let v = vec![0.0; 9];
+    let mut u = vec![0.0; 9];
+    for i in 0..3 {
+        u[3 * i + 1] = 0.3 * U0;
+    }
+    let a = T_S / K_S;
+    let steps = 200;
+    let x_end = 5.0 * a;
+    for s in 1..=steps {
+        u[0] = x_end * s as f64 / steps as f64;
+        let before = e.tangential_forces(&state(&u, &v, 0.0, 0.0));
+        let _ = assemble(&e, &u, &v, 0.0);
+        assert_eq!(before, e.tangential_forces(&state(&u, &v, 0.0, 0.0)));
+        e.commit(&state(&u, &v, 0.0, s as f64 * 1e-9));
+    }
+    let f = e.tangential_forces(&state(&u, &v, 0.0, 0.0));
+    assert!((f[0][0] - n * T_S).abs() < 1e-12 * n * T_S, "{:e}", f[0][0]);
+    assert_eq!(f[1], [0.0; 2], "an undragged tip carries nothing");
+    assert_eq!(e.slipping_count(), 1);
+    let want = n * T_S * (x_end - a);
+    assert!(
+        (e.friction_dissipated() - want).abs() < 1e-12 * want,
+        "{:e} vs {want:e}",
+        e.friction_dissipated()
+    );
+    let meter = e.friction_meter().unwrap().read();
+    assert_eq!((meter.slipping, meter.commits), (1, steps));
+    // back by 1.5 a: elastic, f = N (T - k 1.5 a) = -0.5 N T; back by 3 a: slipping at -N T
+    u[0] = x_end - 1.5 * a;
+    let f = e.tangential_forces(&state(&u, &v, 0.0, 0.0))[0][0];
+    assert!((f + 0.5 * n * T_S).abs() < 1e-12 * n * T_S, "{f:e}");
+    u[0] = x_end - 3.0 * a;
+    let f = e.tangential_forces(&state(&u, &v, 0.0, 0.0))[0][0];
+    assert!((f + n * T_S).abs() < 1e-12 * n * T_S, "{f:e}");
+    // tip 0 released: its tangential force goes with its normal one
+    u[1] = 1.05 * e.law().u_jump(0.0).0;
+    e.commit(&state(&u, &v, 0.0, 1.0));
+    assert_eq!(e.attached(), &[false, true, true]);
+    assert_eq!(e.tangential_forces(&state(&u, &v, 0.0, 0.0))[0], [0.0; 2]);
+    assert_eq!(assemble(&e, &u, &v, 0.0).0[0], 0.0);
+    // without friction: nothing built
+    let plain = three_tips(exact_linear_law(), n);
+    assert!(plain.friction_law().is_none() && plain.friction_meter().is_none());
+    let mut groups = Vec::new();
+    plain.connectivity(&mut groups);
+    assert_eq!(groups, vec![vec![1], vec![4], vec![7]]);
+    // bad input
+    let bad = |law: TipFrictionLaw, dofs: Vec<Vec<usize>>| {
+        three_tips(exact_linear_law(), n)
+            .with_friction(law, dofs)
+            .unwrap_err()
+            .to_string()
+    };
+    let good = TipFrictionLaw {
+        capacity: T_S,
+        stiffness: K_S,
+    };
+    let dofs = || (0..3).map(|i| vec![3 * i]).collect::<Vec<_>>();
+    let e = bad(
+        TipFrictionLaw {
+            capacity: -1.0,
+            ..good
+        },
+        dofs(),
+    );
+    assert!(e.contains("`tip_law.friction.capacity`"), "{e}");
+    let e = bad(
+        TipFrictionLaw {
+            stiffness: 0.0,
+            ..good
+        },
+        dofs(),
+    );
+    assert!(e.contains("`tip_law.friction.stiffness`"), "{e}");
+    let e = bad(good, vec![vec![0], vec![3]]);
+    assert!(e.contains("`tip_law.friction.dofs`"), "{e}");
+    let e = bad(good, vec![vec![0], vec![4], vec![6]]);
+    assert!(e.contains("`tip_law.friction.dofs[1]`"), "{e}");
+    let e = bad(good, vec![vec![0], vec![0, 3], vec![6]]);
+    assert!(e.contains("`tip_law.friction.dofs[1]`"), "{e}");
+    let e = bad(good, vec![vec![0], vec![], vec![6]]);
+    assert!(e.contains("`tip_law.friction.dofs[1]`"), "{e}");
+}

@@ -60,6 +60,10 @@
 //! `commit` only (an accepted step with `u >= u_jump(u_dot)` detaches the tip), never in
 //! `assemble`, so rejected Newton iterates and steps leave no trace.
 //!
+//! # Friction along the substrate (beyond the paper)
+//! [`SpatulaTipLaw::with_friction`] adds a tangential stick/slip law per tip ([`friction`]): the
+//! tips are otherwise free along the substrate, as in the paper. Only runs that ask for it build it.
+//!
 //! # Residual, tangent, energy
 //! Sign convention of [`crate::model::Effect`] (internal minus external): the force on the structure
 //! at the tip is `-N P n_s` (toward the substrate), so the effect adds `+N P` to the residual at the
@@ -74,7 +78,9 @@ use crate::model::{Effect, MatrixSink, State};
 use crate::{Error, Result};
 use nalgebra::{DMatrix, DVector};
 
+pub mod friction;
 pub mod piecewise;
+pub use friction::{TipFriction, TipFrictionLaw, TipFrictionMeter, TipFrictionRecord};
 pub use piecewise::PiecewiseSettings;
 
 /// One spatula pull-off curve at a constant pull-off velocity (the data of paper Fig. 3a).
@@ -640,6 +646,8 @@ pub struct SpatulaTipLaw {
     jump_rate: JumpOffRate,
     /// Per tip: the rate of the last accepted state (0 at the start: the seta starts at rest).
     committed_rate: Vec<f64>,
+    /// Tangential stick and slip of the attached tips ([`friction`]), if asked for.
+    friction: Option<TipFriction>,
 }
 
 impl SpatulaTipLaw {
@@ -679,7 +687,61 @@ impl SpatulaTipLaw {
             detached_at: vec![None; n],
             jump_rate: JumpOffRate::Current,
             committed_rate: vec![0.0; n],
+            friction: None,
         })
+    }
+
+    /// The same law with friction along the substrate ([`friction`]): `tangential_dofs[i]` are
+    /// tip `i`'s 1 (planar) or 2 (3-D) tangential dofs. Fails on a bad law (naming
+    /// `tip_law.friction.capacity` or `.stiffness`) or dofs that are missing, shared or normal.
+    pub fn with_friction(
+        mut self,
+        law: TipFrictionLaw,
+        tangential_dofs: Vec<Vec<usize>>,
+    ) -> Result<Self> {
+        let normal: Vec<usize> = self.tips.iter().map(|t| t.normal_dof).collect();
+        self.friction = Some(TipFriction::new(law, tangential_dofs, &normal)?);
+        Ok(self)
+    }
+
+    /// The tangential law, if any.
+    pub fn friction_law(&self) -> Option<TipFrictionLaw> {
+        self.friction.as_ref().map(|f| f.law)
+    }
+
+    /// Per tip: the tangential force `N f` [N] at `s` (zero for a detached tip, or without
+    /// friction); the structure feels its negative.
+    pub fn tangential_forces(&self, s: &State) -> Vec<[f64; 2]> {
+        (0..self.tips.len())
+            .map(|i| match &self.friction {
+                Some(f) if self.attached[i] => {
+                    let fv = f.value(i, s.u);
+                    [self.group_size * fv.force[0], self.group_size * fv.force[1]]
+                }
+                _ => [0.0; 2],
+            })
+            .collect()
+    }
+
+    /// Number of attached tips that slipped in the last committed step (0 without friction).
+    pub fn slipping_count(&self) -> usize {
+        self.friction.as_ref().map_or(0, |f| {
+            f.slipping
+                .iter()
+                .zip(&self.attached)
+                .filter(|(&s, &a)| s && a)
+                .count()
+        })
+    }
+
+    /// A handle on the tip friction's record of its last commit (None without friction).
+    pub fn friction_meter(&self) -> Option<TipFrictionMeter> {
+        self.friction.as_ref().map(|f| f.meter.clone())
+    }
+
+    /// Work dissipated by the tips' slip over the committed steps [J] (0 without friction).
+    pub fn friction_dissipated(&self) -> f64 {
+        self.friction.as_ref().map_or(0.0, |f| f.dissipated)
     }
 
     /// The same law with the jump-off evaluated at `rate` ([`JumpOffRate`]).
@@ -777,6 +839,9 @@ impl Effect for SpatulaTipLaw {
 
     fn connectivity(&self, groups: &mut Vec<Vec<usize>>) {
         groups.extend(self.tips.iter().map(|t| vec![t.normal_dof]));
+        if let Some(f) = &self.friction {
+            groups.extend(f.dofs.iter().cloned());
+        }
     }
 
     fn assemble(&self, s: &State, r: &mut [f64], mut k: Option<&mut MatrixSink>) -> Result<()> {
@@ -790,19 +855,71 @@ impl Effect for SpatulaTipLaw {
             if let Some(k) = k.as_deref_mut() {
                 k.add(d, d, self.group_size * (lv.dp_du + s.c_v * lv.dp_dv));
             }
+            if let Some(f) = &self.friction {
+                let fv = f.value(i, s.u);
+                let dofs = &f.dofs[i];
+                for (c, &g) in dofs.iter().enumerate() {
+                    r[g] += self.group_size * fv.force[c];
+                    if let Some(k) = k.as_deref_mut() {
+                        for (e, &h) in dofs.iter().enumerate() {
+                            k.add(g, h, self.group_size * fv.tangent[c][e]);
+                        }
+                    }
+                }
+            }
         }
         Ok(())
     }
 
     fn dissipation_power(&self, s: &State) -> f64 {
-        self.tips
+        let normal: f64 = self
+            .tips
             .iter()
             .zip(self.tip_forces(s))
             .map(|(t, f)| f * s.v[t.normal_dof])
-            .sum()
+            .sum();
+        let tangential: f64 = match &self.friction {
+            Some(f) => self
+                .tangential_forces(s)
+                .iter()
+                .zip(&f.dofs)
+                .map(|(force, dofs)| {
+                    dofs.iter()
+                        .enumerate()
+                        .map(|(c, &g)| force[c] * s.v[g])
+                        .sum::<f64>()
+                })
+                .sum(),
+            None => 0.0,
+        };
+        normal + tangential
     }
 
     fn commit(&mut self, s: &State) {
+        if let Some(f) = self.friction.as_mut() {
+            for i in 0..self.tips.len() {
+                if !self.attached[i] {
+                    continue;
+                }
+                let fv = f.value(i, s.u);
+                let da = [
+                    fv.anchor[0] - f.anchors[i][0],
+                    fv.anchor[1] - f.anchors[i][1],
+                ];
+                f.dissipated += self.group_size * (fv.force[0] * da[0] + fv.force[1] * da[1]);
+                f.anchors[i] = fv.anchor;
+                f.slipping[i] = fv.slipping;
+            }
+            let slipping = (0..self.tips.len())
+                .filter(|&i| self.attached[i] && f.slipping[i])
+                .count();
+            let old = f.meter.read();
+            f.meter.write(TipFrictionRecord {
+                slipping,
+                dissipated: f.dissipated,
+                commits: old.commits + 1,
+            });
+        }
         for i in 0..self.tips.len() {
             if self.releases(i, s) {
                 self.attached[i] = false;
@@ -819,8 +936,16 @@ impl Effect for SpatulaTipLaw {
     }
 
     fn status(&self) -> Option<String> {
+        let sliding = match &self.friction {
+            Some(f) => format!(
+                ", {} slipping; slip dissipated {:.4e} J",
+                self.slipping_count(),
+                f.dissipated
+            ),
+            None => String::new(),
+        };
         Some(format!(
-            "{} of {} tips attached",
+            "{} of {} tips attached{sliding}",
             self.attached_count(),
             self.tips.len()
         ))
