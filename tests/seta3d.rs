@@ -12,8 +12,10 @@ use cgcm::rod3d::Rod3Dynamics;
 use cgcm::seta::geometry::{first_frequency, SetaGeometry, TipSupport};
 use cgcm::seta::geometry3d::{calibrate_stalk_diameter3, Fan, Seta3Geometry};
 use cgcm::seta::pulloff::{run_seta_pulloff, SetaPullOffSettings, EVENT_DISPLACEMENT_TOL};
-use cgcm::seta::pulloff3d::{run_seta3_pulloff, Seta3PullOffSettings};
-use cgcm::seta::tip_law::{SpatulaLaw, SpatulaTipLaw, TipNode};
+use cgcm::seta::pulloff3d::{
+    run_seta3_protocol, run_seta3_pulloff, Seta3PullOffSettings, SetaProtocol,
+};
+use cgcm::seta::tip_law::{SpatulaLaw, SpatulaTipLaw, TipFrictionLaw, TipNode};
 use cgcm::solve::{DynamicSettings, Integrator};
 use nalgebra::Vector3;
 
@@ -285,6 +287,259 @@ fn calibration_3d_to_paper_first_mode() {
     assert!(c.history.len() <= 6);
     let d = c.geometry.tree.stalk_diameter;
     assert!(d > 1e-6 && d < 4.2e-6, "d_0 = {d:e}");
+}
+
+/// The coarse 3-D reference tree at 1 m/s with 20 nm steps, releases located, ending at `end`.
+fn coarse_settings(end: f64) -> Seta3PullOffSettings {
+    Seta3PullOffSettings {
+        velocity: 1.0,
+        end_displacement: end,
+        max_displacement_step: 20e-9,
+        ..Seta3PullOffSettings::default()
+    }
+}
+
+fn coarse_tree3() -> Seta3Geometry {
+    Seta3Geometry {
+        tree: coarse_tree(),
+        ..Seta3Geometry::reference()
+    }
+}
+
+// Goal: a protocol without preload and drag is the paper's pull: the velocity path through
+// (0, 0), (T_ramp, v) is the velocity ramp.
+// Setup: the coarse 3-D tree pulled at up to 1 m/s (ramped over 20 um, so 0.95 m/s at the end) to
+// 9 um (releases located), by `run_seta3_pulloff`
+// and by `run_seta3_protocol` with no preload, no drag, no friction.
+// Reference: the plain pull (tests above check it against the planar seta).
+// Tolerance: the same steps and releases; P within 1e-9 of P_max before the first release (the two
+// motions are the same formula evaluated in a different order, 1e-16 apart, and Newton stops at
+// 1e-9 of the residual); each release within the event tolerance (bisection brackets that
+// round-off moves), P_max within 1e-6.
+#[test]
+fn plain_protocol_is_the_plain_pull() {
+    let law = fig5_law();
+    // the ramp outlasts the run (the plain pull's steps do not stop at its end; a protocol's do)
+    let settings = Seta3PullOffSettings {
+        ramp_distance: 20e-6,
+        max_displacement_step: 40e-9, // equality, not accuracy, is tested: coarse steps suffice
+        ..coarse_settings(9e-6)
+    };
+    let plain = run_seta3_pulloff(&coarse_tree3(), &law, &settings, &mut |_| {}).unwrap();
+    let protocol = SetaProtocol {
+        preload: 0.0,
+        drag: 0.0,
+        leg_velocity: 1.0,
+        leg_ramp: 0.1e-6,
+    };
+    let p = run_seta3_protocol(
+        &coarse_tree3(),
+        &law,
+        None,
+        &settings,
+        &protocol,
+        &mut |_| {},
+    )
+    .unwrap();
+    let (a, b) = (&plain.curve.samples, &p.curve.samples);
+    assert_eq!(a.len(), b.len());
+    assert_eq!(plain.curve.detachments.len(), p.curve.detachments.len());
+    assert!(
+        !p.curve.detachments.is_empty(),
+        "the run must include releases"
+    );
+    // before the first release the two runs are the same sums in another order; a release is
+    // located by bisection, whose brackets round-off can move within the event tolerance
+    let t_first = plain.curve.detachments[0].time;
+    let worst = a
+        .iter()
+        .zip(b)
+        .filter(|(x, _)| x.time < t_first)
+        .map(|(x, y)| (x.p - y.p).abs())
+        .fold(0.0, f64::max)
+        / plain.analysis.p_max;
+    let dp = (p.analysis.p_max / plain.analysis.p_max - 1.0).abs();
+    let du = plain
+        .curve
+        .detachments
+        .iter()
+        .zip(&p.curve.detachments)
+        .map(|(x, y)| (x.u - y.u).abs())
+        .fold(0.0, f64::max);
+    println!(
+        "plain protocol vs pull: {} steps, before the first release |dP| / P_max = {worst:e}; \
+         P_max {dp:e}; releases {du:e} m apart",
+        a.len()
+    );
+    assert!(worst < 1e-9, "{worst:e}");
+    assert!(dp < 1e-6, "P_max differs by {dp:e}");
+    assert!(du <= EVENT_DISPLACEMENT_TOL, "releases {du:e} m apart");
+    // the protocol record: the normal force is the pull-off force, the top does not move along x
+    // (its shear reaction is the clamp's: the tree is not symmetric)
+    for (s, q) in p.protocol.iter().zip(b) {
+        assert_eq!(s.normal, q.p);
+        assert_eq!(s.u_x, 0.0);
+    }
+}
+
+// Goal: the preload-drag-pull protocol with friction at the tips: a seta dragged along the
+// substrate far enough that every tip slides carries the tips' summed capacity as shear; without
+// friction it carries none; the energy ledger closes with the friction's work in it.
+// Setup: the coarse 3-D tree, a preload of 0.2 um and a drag of 4 um at 0.1 m/s with 0.1 um
+// ramps, a pull to 0.3 um (0.1 um ramp); the tip law of Fig. 5 along the normal and, for the friction run, a
+// small capacity T = 1 nN per spatula (k = 3 N/m), so all 16 tips of 32 spatulae slip early in
+// the drag.
+// Reference: in steady sliding at constant speed the seta translates rigidly under the sliding
+// tips, so inertia (no acceleration) and the stiffness-proportional damping (C v = c_s K_el,0 v,
+// zero for a rigid translation) vanish and the shear is 16 x 32 x T = 0.512 uN.
+// Tolerance: 1 % of it at the end of the steady drag (before the leg's ramp-down: the seta's
+// transients after the last tip starts to slide decay at the 5 % modal damping; measured below);
+// frictionless shear below 1 % of it; ledger |balance| / W_sup < 5e-3 (the other runs' bound; the
+// frictionless run with the trapezoidal rule, gamma = 1/2, see there).
+#[test]
+fn drag_with_tip_friction_carries_the_tips_capacity() {
+    let law = fig5_law();
+    let settings = Seta3PullOffSettings {
+        velocity: 0.1,
+        ramp_distance: 0.1e-6,
+        end_displacement: 0.3e-6,
+        ..Seta3PullOffSettings::default()
+    };
+    let protocol = SetaProtocol {
+        preload: 0.2e-6,
+        drag: 4e-6,
+        leg_velocity: 0.1,
+        leg_ramp: 0.1e-6,
+    };
+    let friction = TipFrictionLaw {
+        capacity: 1e-9,
+        stiffness: 3.0,
+    };
+    let ([_, _], [t_preload, t_drag], _) = protocol.motions(&settings).unwrap();
+    let t_steady = t_drag - protocol.leg_ramp / protocol.leg_velocity;
+    let steady = |r: &cgcm::seta::pulloff3d::Seta3PullOffResult| {
+        *r.protocol
+            .iter()
+            .rev()
+            .find(|s| s.time <= t_steady * (1.0 + 1e-9))
+            .unwrap()
+    };
+    let with = run_seta3_protocol(
+        &coarse_tree3(),
+        &law,
+        Some(friction),
+        &settings,
+        &protocol,
+        &mut |_| {},
+    )
+    .unwrap();
+    // the frictionless run with the trapezoidal rule: its work is small and mostly kinetic, and
+    // Newmark's gamma = 0.6 dissipates 5.5 % of it numerically (measured), outside the ledger
+    let trapezoidal = Seta3PullOffSettings {
+        gamma: 0.5,
+        ..settings.clone()
+    };
+    let without = run_seta3_protocol(
+        &coarse_tree3(),
+        &law,
+        None,
+        &trapezoidal,
+        &protocol,
+        &mut |_| {},
+    )
+    .unwrap();
+    let capacity = 16.0 * 32.0 * friction.capacity;
+    let (s, s0) = (steady(&with), steady(&without));
+    for q in with.protocol.iter().step_by(10) {
+        println!(
+            "t {:e} u_x {:e} shear {:e} slipping {}",
+            q.time, q.u_x, q.shear, q.slipping
+        );
+    }
+    println!(
+        "steady drag at t = {:e} s (u_x = {:e} m): shear {:e} N with friction ({} slipping), {:e} N without; capacity {capacity:e} N",
+        s.time, s.u_x, s.shear, s.slipping, s0.shear
+    );
+    assert_eq!(s.slipping, 16);
+    assert!((s.shear / capacity - 1.0).abs() < 1e-2, "{:e}", s.shear);
+    assert!(s0.shear.abs() < 1e-2 * capacity, "{:e}", s0.shear);
+    // the top has dragged about drag - ramp / 2 by then (the last step ends within one step of it)
+    assert!(
+        (s.u_x + protocol.drag - protocol.leg_ramp / 2.0).abs()
+            <= settings.max_displacement_step * 1.001,
+        "u_x {:e}",
+        s.u_x
+    );
+    // the preload pushes: the normal force is negative at its end
+    let pre = with
+        .protocol
+        .iter()
+        .rev()
+        .find(|q| q.time <= t_preload * (1.0 + 1e-9))
+        .unwrap();
+    assert!(pre.normal < 0.0 && (pre.u_y + protocol.preload).abs() < 1e-12);
+    assert!(with.protocol.last().unwrap().slip_dissipated > 0.0);
+    for r in [&with, &without] {
+        let l = r.ledger;
+        let rel = l.balance().abs() / l.support_work.abs();
+        println!("ledger {l:?}: |balance| / W_sup = {rel:e}");
+        assert!(rel < 5e-3, "ledger {l:?}");
+    }
+}
+
+// Goal: the protocol's motions are the legs it declares, and bad protocols or velocity paths are
+// refused naming the field.
+// Setup: preload 0.5 um, drag 5 um at 0.1 m/s with 0.25 um ramps, the pull at 0.1 m/s (10 um ramp)
+// to 32 um.
+// Reference: each leg's distance (trapezoidal velocity: d = v_l (T - t_r)); the pull's height
+// -preload + v t_ramp / 2 + v (t - t_2 - t_ramp) after its ramp.
+// Tolerance: 1e-12 m on distances of um (a few sums of products).
+#[test]
+fn protocol_motions_and_errors() {
+    let settings = Seta3PullOffSettings::default();
+    let p = SetaProtocol {
+        preload: 0.5e-6,
+        drag: 5e-6,
+        leg_velocity: 0.1,
+        leg_ramp: 0.25e-6,
+    };
+    let ([x, y], [t1, t2], t_end) = p.motions(&settings).unwrap();
+    let close = |a: f64, b: f64| (a - b).abs() < 1e-12;
+    assert!(close(y.at_time(t1).0, -p.preload) && y.at_time(t1).1 == 0.0);
+    assert!(close(y.at_time(t2).0, -p.preload) && close(x.at_time(t1).0, 0.0));
+    assert!(close(x.at_time(t2).0, -p.drag) && x.at_time(t2).1 == 0.0);
+    assert!(close(x.at_time(t_end).0, -p.drag));
+    assert!(close(y.at_time(t_end).0, settings.end_displacement));
+    assert!(close(y.at_time(t_end).1, settings.velocity));
+    // leg speeds and the pull's speed are reached
+    assert!(close(y.at_time(0.5 * t1).1, -p.leg_velocity));
+    assert!(close(x.at_time(0.5 * (t1 + t2)).1, -p.leg_velocity));
+    let bad = |q: SetaProtocol| q.motions(&settings).unwrap_err().to_string();
+    let e = bad(SetaProtocol {
+        preload: -1e-6,
+        ..p
+    });
+    assert!(e.contains("`seta_protocol.preload`"), "{e}");
+    let e = bad(SetaProtocol { drag: 0.1e-6, ..p });
+    assert!(
+        e.contains("`seta_protocol.drag`") && e.contains("leg_ramp"),
+        "{e}"
+    );
+    let e = bad(SetaProtocol {
+        leg_velocity: 0.0,
+        ..p
+    });
+    assert!(e.contains("`seta_protocol.leg_velocity`"), "{e}");
+    let e = Motion::velocity_path(&[(0.0, 0.0), (1e-6, 1.0), (1e-6, 2.0)])
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("`velocity_path.knots[2]`"), "{e}");
+    let e = Motion::velocity_path(&[(1e-6, 0.0)])
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("`velocity_path.knots[0]`"), "{e}");
+    let e = Motion::velocity_path(&[]).unwrap_err().to_string();
+    assert!(e.contains("`velocity_path.knots`"), "{e}");
 }
 
 // Goal: bad input names the field, its value and the rule.

@@ -24,12 +24,18 @@
 //! runs take almost throughout), halved when Newton fails and doubled back after, and bisected
 //! where a tip lets go until the release is located to `event_displacement_tol`.
 //!
+//! **Beyond the paper** ([`run_seta3_protocol`]): a [`SetaProtocol`] pushes the stalk top towards
+//! the substrate and drags it along before the pull, and the tips may carry friction along the
+//! substrate ([`crate::seta::tip_law::friction`]); the steps of a protocol run end at every kink of
+//! its prescribed motions, and every accepted state records both force components
+//! ([`ProtocolSample`]). Without a protocol the run is the paper's, step for step.
+//!
 //! Units: SI (m, N, s).
 
 use super::geometry::{stiffness_damping_coefficient, TipSupport};
 use super::geometry3d::{Seta3, Seta3Geometry};
 use super::pulloff::{SetaPullOffAnalysis, SetaPullOffCurve, SetaSample, TipTracker};
-use super::tip_law::{JumpOffRate, SpatulaLaw, SpatulaTipLaw, TipNode};
+use super::tip_law::{JumpOffRate, SpatulaLaw, SpatulaTipLaw, TipFrictionLaw, TipNode};
 use crate::model::{Effect, Motion};
 use crate::rod3d::dynamics::{
     Dyn3Settings, Dyn3Stats, Extras3, Ledger3, Prescribed3, Rates3, Rod3Dynamics, StiffnessDamping,
@@ -134,6 +140,124 @@ impl Seta3PullOffSettings {
     }
 }
 
+/// A loading protocol before the pull (beyond the paper, after the single-seta experiments of
+/// Autumn et al., Nature 2000): the stalk top is pushed towards the substrate by `preload`, then
+/// dragged along it by `drag` (positive: along `-x`, away from the tips, which lie at `+x`, so
+/// the stalk's lean flattens and the tips trail, the direction in which a seta grips; negative:
+/// along `+x`, over the tips), then pulled away as in the paper's
+/// protocol (velocity ramped from 0 to `v` over `ramp_distance`) until the pull displacement, the
+/// top's height above its start, reaches `end_displacement`. Each leg's speed ramps linearly up
+/// and down over `leg_ramp`, so the velocity of the top is continuous throughout
+/// ([`Motion::VelocityPath`]).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SetaProtocol {
+    /// Normal displacement of the stalk top towards the substrate before the drag [m] (>= 0).
+    pub preload: f64,
+    /// Displacement of the stalk top along `-x` before the pull [m] (negative: along `+x`).
+    pub drag: f64,
+    /// Speed of the preload and drag legs [m/s].
+    pub leg_velocity: f64,
+    /// Distance over which each leg's speed ramps up, and again down [m].
+    pub leg_ramp: f64,
+}
+
+impl SetaProtocol {
+    /// Check the protocol; errors name `seta_protocol.<field>`, its value and the rule.
+    pub fn validate(&self) -> Result<()> {
+        use crate::error::{require_non_negative, require_positive};
+        require_non_negative("seta_protocol.preload", self.preload, "m")?;
+        if !self.drag.is_finite() {
+            return Err(Error::invalid(
+                "seta_protocol.drag",
+                self.drag,
+                "must be finite [m]",
+            ));
+        }
+        require_positive("seta_protocol.leg_velocity", self.leg_velocity, "m/s")?;
+        require_positive("seta_protocol.leg_ramp", self.leg_ramp, "m")?;
+        for (field, d) in [("preload", self.preload), ("drag", self.drag)] {
+            if d != 0.0 && d.abs() < self.leg_ramp {
+                return Err(Error::invalid(
+                    format!("seta_protocol.{field}"),
+                    d,
+                    format!(
+                        "a leg must be at least its ramp, leg_ramp = {:e} m, long (or 0)",
+                        self.leg_ramp
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The motions of the stalk top's `x` and `y` dofs for a pull at `settings`, the times at
+    /// which the legs end (preload, drag), and the time at which the pull displacement reaches
+    /// `settings.end_displacement`.
+    pub fn motions(&self, settings: &Seta3PullOffSettings) -> Result<([Motion; 2], [f64; 2], f64)> {
+        self.validate()?;
+        let (vl, tr) = (self.leg_velocity, self.leg_ramp / self.leg_velocity);
+        // a leg of distance d at speed vl with ramps tr: d = vl (T - tr)
+        let leg = |d: f64| if d != 0.0 { d.abs() / vl + tr } else { 0.0 };
+        let t1 = leg(self.preload);
+        let t2 = t1 + leg(self.drag);
+        let vd = -vl * self.drag.signum();
+        let (v, t_ramp) = (
+            settings.velocity,
+            settings.ramp_distance / settings.velocity,
+        );
+        let mut y = vec![(0.0, 0.0)];
+        if self.preload > 0.0 {
+            y.extend([(tr, -vl), (t1 - tr, -vl), (t1, 0.0)]);
+        }
+        if t2 > t1 {
+            y.push((t2, 0.0));
+        }
+        y.push((t2 + t_ramp, v));
+        let x = if self.drag != 0.0 {
+            let mut x = vec![(0.0, 0.0)];
+            if t1 > 0.0 {
+                x.push((t1, 0.0));
+            }
+            x.extend([(t1 + tr, vd), (t2 - tr, vd), (t2, 0.0)]);
+            Motion::velocity_path(&x)?
+        } else {
+            Motion::Fixed
+        };
+        // after the pull's ramp the height is -preload + v t_ramp / 2 + v (t - t2 - t_ramp)
+        let rise = settings.end_displacement + self.preload;
+        let t_end = if rise >= 0.5 * v * t_ramp {
+            t2 + t_ramp + (rise - 0.5 * v * t_ramp) / v
+        } else {
+            t2 + (2.0 * t_ramp * rise / v).sqrt()
+        };
+        Ok(([x, Motion::velocity_path(&y)?], [t1, t2], t_end))
+    }
+}
+
+/// One accepted state of a 3-D seta run under a [`SetaProtocol`] (or the plain pull).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct ProtocolSample {
+    /// Time [s].
+    pub time: f64,
+    /// Stalk top's displacement along `x` [m] (negative in the drag).
+    pub u_x: f64,
+    /// Stalk top's displacement along `y` [m] (negative in the preload).
+    pub u_y: f64,
+    /// Shear force: the support's force on the stalk top along `+x`, negated [N]; positive when
+    /// the seta resists a drag along `-x`.
+    pub shear: f64,
+    /// Normal force: the support's force along `+y` [N]; positive when pulling away, negative
+    /// under the preload.
+    pub normal: f64,
+    /// Tips attached.
+    pub attached: usize,
+    /// Attached tips slipping along the substrate.
+    pub slipping: usize,
+    /// Work dissipated by the tips' slip so far [J].
+    pub slip_dissipated: f64,
+}
+
 /// The deformed 3-D seta at one pull displacement.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Seta3Snapshot {
@@ -162,6 +286,9 @@ pub struct Seta3PullOffResult {
     pub analysis: SetaPullOffAnalysis,
     /// Deformed shapes: the initial state, then the requested displacements.
     pub snapshots: Vec<Seta3Snapshot>,
+    /// Every accepted state with both force components at the stalk top.
+    #[serde(skip)]
+    pub protocol: Vec<ProtocolSample>,
     /// Accepted steps, rejections, Newton iterations, step range.
     #[serde(skip)]
     pub stats: Dyn3Stats,
@@ -190,6 +317,32 @@ pub fn run_seta3_pulloff(
     settings: &Seta3PullOffSettings,
     progress: &mut dyn FnMut(f64),
 ) -> Result<Seta3PullOffResult> {
+    run_seta3(geometry, law, None, settings, None, progress)
+}
+
+/// Run the 3-D seta under `protocol` (preload, drag, pull; [`SetaProtocol`]) with the spatula
+/// `law` on every tip along the normal and, if given, `friction` along the substrate
+/// ([`crate::seta::tip_law::friction`]; without it the tips slide freely, as in the paper).
+/// `progress` is called with the fraction of the run's time reached.
+pub fn run_seta3_protocol(
+    geometry: &Seta3Geometry,
+    law: &SpatulaLaw,
+    friction: Option<TipFrictionLaw>,
+    settings: &Seta3PullOffSettings,
+    protocol: &SetaProtocol,
+    progress: &mut dyn FnMut(f64),
+) -> Result<Seta3PullOffResult> {
+    run_seta3(geometry, law, friction, settings, Some(protocol), progress)
+}
+
+fn run_seta3(
+    geometry: &Seta3Geometry,
+    law: &SpatulaLaw,
+    friction: Option<TipFrictionLaw>,
+    settings: &Seta3PullOffSettings,
+    protocol: Option<&SetaProtocol>,
+    progress: &mut dyn FnMut(f64),
+) -> Result<Seta3PullOffResult> {
     settings.validate()?;
     let seta = geometry.build()?;
     let omega1 = seta.frequencies(TipSupport::Free, 1)?[0];
@@ -205,17 +358,45 @@ pub fn run_seta3_pulloff(
             u0: 0.0, // the seta starts undeformed on the substrate
         })
         .collect();
-    let tip_law = SpatulaTipLaw::new(tips, law.clone(), seta.group_size)?.with_jump_off_rate(
+    let mut tip_law = SpatulaTipLaw::new(tips, law.clone(), seta.group_size)?.with_jump_off_rate(
         if settings.event_displacement_tol.is_some() {
             JumpOffRate::Located
         } else {
             JumpOffRate::Committed
         },
     );
+    if let Some(f) = friction {
+        let dofs = seta
+            .tip_nodes
+            .iter()
+            .map(|&n| vec![NODE_DOFS * n, NODE_DOFS * n + 2])
+            .collect();
+        tip_law = tip_law.with_friction(f, dofs)?;
+    }
+    let meter = tip_law.friction_meter();
     let mut model = seta.model.clone();
     model.clamp(seta.top_node);
-    let pulled = NODE_DOFS * seta.top_node + 1;
-    let motion = settings.motion();
+    let dragged = NODE_DOFS * seta.top_node;
+    let pulled = dragged + 1;
+    // a protocol's steps end where a leg ends and wherever the prescribed acceleration jumps
+    // (the plain pull keeps the paper's steps, through its ramp's end)
+    let (motion, drag_motion, pull_start, mut kinks, t_end) = match protocol {
+        None => {
+            let motion = settings.motion();
+            let t_end = motion
+                .time_of_displacement(settings.end_displacement)
+                .expect("a velocity ramp reaches every displacement");
+            (motion, None, 0.0, vec![], t_end)
+        }
+        Some(p) => {
+            let ([x, y], [_, t_drag], t_end) = p.motions(settings)?;
+            let mut kinks = x.kinks();
+            kinks.extend(y.kinks());
+            (y, (x != Motion::Fixed).then_some(x), t_drag, kinks, t_end)
+        }
+    };
+    kinks.sort_by(f64::total_cmp);
+    kinks.dedup();
     let dt = settings.max_displacement_step / settings.velocity;
     let gamma = settings.gamma;
     let dyn_settings = Dyn3Settings {
@@ -240,10 +421,15 @@ pub fn run_seta3_pulloff(
     };
     let n = model.n_nodes();
     let extras = Extras3 {
-        prescribed: vec![Prescribed3 {
+        prescribed: std::iter::once(Prescribed3 {
             dof: pulled,
             motion,
-        }],
+        })
+        .chain(drag_motion.map(|motion| Prescribed3 {
+            dof: dragged,
+            motion,
+        }))
+        .collect(),
         effects: vec![Box::new(tip_law) as Box<dyn Effect>],
         sparse: true,
         ..Extras3::default()
@@ -256,20 +442,24 @@ pub fn run_seta3_pulloff(
         dyn_settings,
         extras,
     )?;
-    let t_end = motion
-        .time_of_displacement(settings.end_displacement)
-        .expect("a velocity ramp reaches every displacement");
-    let mut targets: Vec<f64> = settings
+    // snapshot times: where the pull reaches each displacement (for a protocol, on its last leg)
+    let pull_from = protocol.map_or(0.0, |p| -p.preload);
+    let mut pending: std::collections::VecDeque<(f64, f64)> = settings
         .snapshots
         .iter()
         .copied()
         .filter(|&s| s > 0.0 && s <= settings.end_displacement)
+        .filter_map(|s| {
+            settings
+                .motion()
+                .time_of_displacement(s - pull_from)
+                .map(|t| (pull_start + t, s))
+        })
         .collect();
-    targets.sort_by(f64::total_cmp);
-    let mut pending: std::collections::VecDeque<(f64, f64)> = targets
-        .iter()
-        .filter_map(|&s| motion.time_of_displacement(s).map(|t| (t, s)))
-        .collect();
+    pending
+        .make_contiguous()
+        .sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut stops: std::collections::VecDeque<f64> = kinks.into_iter().collect();
 
     let mut tracker = TipTracker::new(seta.tip_nodes.clone(), seta.group_size, law);
     let y0 = seta.model.reference.x[seta.top_node].y;
@@ -292,9 +482,35 @@ pub fn run_seta3_pulloff(
         dt: 0.0,
     }];
     let mut snapshots = vec![snapshot(&seta, &dynamics.state.x, 0.0, &tracker.attached)];
+    let x0 = seta.model.reference.x[seta.top_node].x;
+    let protocol_sample = |d: &Rod3Dynamics, attached: usize| {
+        let record = meter.as_ref().map(|m| m.read()).unwrap_or_default();
+        ProtocolSample {
+            time: d.time,
+            u_x: d.state.x[seta.top_node].x - x0,
+            u_y: d.state.x[seta.top_node].y - y0,
+            shear: -d.reaction(dragged),
+            normal: d.reaction(pulled),
+            attached,
+            slipping: record.slipping,
+            slip_dissipated: record.dissipated,
+        }
+    };
+    let mut protocol_samples = vec![protocol_sample(&dynamics, seta.tip_nodes.len())];
     let mut last_iterations = 0;
     while dynamics.time < t_end * (1.0 - 1e-12) {
-        let limit = pending.front().map_or(t_end, |&(t, _)| t.min(t_end));
+        while stops
+            .front()
+            .is_some_and(|&t| dynamics.time >= t * (1.0 - 1e-12))
+        {
+            stops.pop_front();
+        }
+        let limit = pending
+            .front()
+            .map(|&(t, _)| t)
+            .into_iter()
+            .chain(stops.front().copied())
+            .fold(t_end, f64::min);
         let h = dynamics.step(limit)?;
         let iterations = dynamics.stats.iterations - last_iterations;
         last_iterations = dynamics.stats.iterations;
@@ -311,13 +527,14 @@ pub fn run_seta3_pulloff(
             iterations,
             dt: h,
         });
+        protocol_samples.push(protocol_sample(&dynamics, attached));
         if let Some(&(t, s)) = pending.front() {
             if dynamics.time >= t * (1.0 - 1e-12) {
                 snapshots.push(snapshot(&seta, &dynamics.state.x, s, &tracker.attached));
                 pending.pop_front();
             }
         }
-        progress((u_pull / settings.end_displacement).clamp(0.0, 1.0));
+        progress((dynamics.time / t_end).clamp(0.0, 1.0));
     }
     // the tracker's detachments must be the tip law's own (same rule, same accepted states)
     let law_count = dynamics
@@ -347,6 +564,7 @@ pub fn run_seta3_pulloff(
         curve,
         analysis,
         snapshots,
+        protocol: protocol_samples,
         stats: dynamics.stats,
         ledger: dynamics.ledger(),
     })
