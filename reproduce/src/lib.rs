@@ -11,5 +11,6 @@ pub mod quasistatic;
 pub mod rod_drawing;
 pub mod seta;
 pub mod seta3d;
+pub mod seta_friction;
 pub mod spatula;
 pub mod svg;

@@ -19,6 +19,7 @@ const FIGURES: &[&str] = &[
     "quasistatic",
     "sphere3d",
     "friction",
+    "friction_seta",
 ];
 
 fn main() -> anyhow::Result<()> {
