@@ -641,7 +641,7 @@ pub fn write(dir: &Path, runs: &[(Row, PullOffResult)]) -> anyhow::Result<()> {
 }
 
 /// Fig. 3's committed `(v, P_max)` rows, if the file is there.
-fn fig3_p_max(path: &Path) -> Option<Vec<(f64, f64)>> {
+pub fn fig3_p_max(path: &Path) -> Option<Vec<(f64, f64)>> {
     path.exists().then(|| {
         read_numeric_csv(path)
             .iter()

@@ -26,11 +26,11 @@
 
 use crate::friction::{Case, VARIANT_MU};
 use crate::output::{csv_text, write_atomic, write_svg_atomic};
-use crate::seta3d::{calibrated_geometry3, figure_law};
 use crate::svg::{write_svg, Chart, Series};
 use cgcm::adhesion::tip_law::PiecewiseSettings;
 use cgcm::adhesion::{FitReport, PullOffCurve, SpatulaLaw};
 use cgcm::pulloff::{run_pulloff, PullOffResult};
+use cgcm::seta::geometry3d::Seta3Geometry;
 use cgcm::seta::pulloff3d::{
     run_seta3_protocol, Seta3PullOffResult, Seta3PullOffSettings, SetaProtocol,
 };
@@ -347,14 +347,15 @@ pub struct SetaRow {
     pub wall_s: f64,
 }
 
-/// Run one variant.
+/// Run one variant on `geometry` (the calibrated 3-D tree, `reproduce::seta3d::calibrated_geometry3`,
+/// built once by the caller).
 pub fn run_variant(
     variant: &Variant,
+    geometry: &Seta3Geometry,
     laws: &TipLaws,
     paper_law: &SpatulaLaw,
     progress: &mut dyn FnMut(f64),
 ) -> anyhow::Result<(SetaRow, Seta3PullOffResult)> {
-    let calibration = calibrated_geometry3()?;
     let (law, friction) = if variant.friction {
         (&laws.normal, Some(laws.tangential))
     } else {
@@ -363,7 +364,7 @@ pub fn run_variant(
     let settings = seta_settings();
     let t = std::time::Instant::now();
     let r = run_seta3_protocol(
-        &calibration.geometry,
+        geometry,
         law,
         friction,
         &settings,
@@ -557,15 +558,7 @@ pub fn write(
     write_svg_atomic(&dir.join("seta_friction.svg"), |p| {
         write_svg(p, &[a, b, c], 520, 420)
     })?;
-    let fig3: Option<Vec<(f64, f64)>> = {
-        let path = dir.join("../../fig3/pmax.csv");
-        path.exists().then(|| {
-            crate::output::read_numeric_csv(&path)
-                .iter()
-                .map(|r| (r[0], r[1]))
-                .collect()
-        })
-    };
+    let fig3 = crate::friction::fig3_p_max(&dir.join("../../fig3/pmax.csv"));
     write_atomic(
         &dir.join("README.md"),
         caption(laws, &rows, fig3.as_deref()).as_bytes(),
@@ -831,9 +824,4 @@ pub fn caption(laws: &TipLaws, rows: &[SetaRow], fig3: Option<&[(f64, f64)]>) ->
             .join(", "),
     );
     s
-}
-
-/// The paper's law of Fig. 5 (fitted to the committed Fig. 3 curves).
-pub fn paper_law() -> anyhow::Result<SpatulaLaw> {
-    figure_law()
 }

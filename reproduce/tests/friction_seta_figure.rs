@@ -97,7 +97,8 @@ fn seta_tip_laws() {
 #[ignore = "about 4 min on 2 cores in release: run by .ci/run (cargo test --release -p reproduce --test friction_seta_figure -- --ignored)"]
 fn seta_friction_runs() {
     let laws = seta_friction::tip_laws().unwrap();
-    let paper = seta_friction::paper_law().unwrap();
+    let paper = reproduce::seta3d::figure_law().unwrap();
+    let geometry = reproduce::seta3d::calibrated_geometry3().unwrap().geometry;
     let names = ["friction, plain pull", "friction, drag 0.5 um"];
     let variants: Vec<_> = seta_friction::variants()
         .into_iter()
@@ -109,7 +110,7 @@ fn seta_friction_runs() {
         variants
             .par_iter()
             .map(|v| {
-                seta_friction::run_variant(v, &laws, &paper, &mut |_| {})
+                seta_friction::run_variant(v, &geometry, &laws, &paper, &mut |_| {})
                     .unwrap()
                     .0
             })

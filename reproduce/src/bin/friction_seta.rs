@@ -20,7 +20,8 @@ fn main() -> anyhow::Result<()> {
             p * 1e9
         );
     }
-    let paper = seta_friction::paper_law()?;
+    let paper = reproduce::seta3d::figure_law()?;
+    let geometry = reproduce::seta3d::calibrated_geometry3()?.geometry;
     let variants = seta_friction::variants();
     eprintln!(
         "friction_seta: {} seta runs in parallel ...",
@@ -31,7 +32,7 @@ fn main() -> anyhow::Result<()> {
         variants
             .par_iter()
             .map(|v| {
-                let r = seta_friction::run_variant(v, &laws, &paper, &mut |_| {});
+                let r = seta_friction::run_variant(v, &geometry, &laws, &paper, &mut |_| {});
                 if let Ok((row, _)) = &r {
                     eprintln!("  {}: done in {:.0} s", v.name, row.wall_s);
                 }
