@@ -260,6 +260,43 @@ fn median_time(mut f: impl FnMut() -> f64) -> f64 {
     samples[3]
 }
 
+/// [`median_time`] of two functions measured in turn (a, b, a, b, ...), so that a change of the
+/// machine's speed during the measurement moves both alike: the medians of each and the median of
+/// the seven paired ratios a / b.
+#[cfg(feature = "lapack")]
+fn paired_median_time(mut a: impl FnMut() -> f64, mut b: impl FnMut() -> f64) -> (f64, f64, f64) {
+    let calibrate = |f: &mut dyn FnMut() -> f64| {
+        let t = Instant::now();
+        let mut reps = 0;
+        while t.elapsed() < Duration::from_millis(20) {
+            black_box(f());
+            reps += 1;
+        }
+        reps
+    };
+    let (ra, rb) = (calibrate(&mut a), calibrate(&mut b));
+    let origin = Instant::now();
+    let sample = |f: &mut dyn FnMut() -> f64, reps: usize| {
+        let t0 = thread_seconds(origin);
+        for _ in 0..reps {
+            black_box(f());
+        }
+        (thread_seconds(origin) - t0) / reps as f64
+    };
+    let (mut ta, mut tb, mut ratio) = (Vec::new(), Vec::new(), Vec::new());
+    for _ in 0..7 {
+        let x = sample(&mut a, ra);
+        let y = sample(&mut b, rb);
+        ta.push(x);
+        tb.push(y);
+        ratio.push(x / y);
+    }
+    for v in [&mut ta, &mut tb, &mut ratio] {
+        v.sort_by(f64::total_cmp);
+    }
+    (ta[3], tb[3], ratio[3])
+}
+
 /// Least-squares slope of log(y) over log(x).
 fn loglog_slope(x: &[f64], y: &[f64]) -> f64 {
     let lx: Vec<f64> = x.iter().map(|v| v.ln()).collect();
@@ -370,7 +407,7 @@ fn scaling_report() {
     );
     println!(
         "  pad  dofs  kl  newton sparse  newton banded  assembly  cgcm gbtf2+gbtrs  \
-         LAPACK dgbtrf+dgbtrs  newton/LAPACK  [us]"
+         LAPACK dgbtrf+dgbtrs  newton/LAPACK (paired)  [us]"
     );
     let mut cols: [Vec<f64>; 5] = Default::default();
     let mut xs = Vec::new();
@@ -379,7 +416,6 @@ fn scaling_report() {
         let mut s = Iteration::new(&geometry, LinearBackend::Sparse);
         let mut b = Iteration::new(&geometry, LinearBackend::Banded);
         let t_sparse = median_time(|| s.run());
-        let t_banded = median_time(|| b.run());
         let t_assembly = median_time(|| {
             let st = state(&b.u, &b.z);
             b.model.assemble(&st, &mut b.r, Some(&mut b.k)).unwrap();
@@ -396,25 +432,30 @@ fn scaling_report() {
             work.factor_solve(&mut ipiv, &mut x).unwrap();
             x[0]
         });
+        // The Newton iteration and LAPACK's factorisation timed in turn, their ratio paired.
         #[cfg(feature = "lapack")]
-        let (t_lapack, diff) = {
+        let (t_banded, t_lapack, ratio, diff) = {
             let x_cgcm = x.clone();
             let mut ip = vec![0; band.n];
-            let t = median_time(|| {
-                work.ab.copy_from_slice(&band.ab);
-                x.copy_from_slice(&rhs);
-                lapack::factor_solve(&mut work, &mut ip, &mut x).unwrap();
-                x[0]
-            });
+            let (t_banded, t, ratio) = paired_median_time(
+                || b.run(),
+                || {
+                    work.ab.copy_from_slice(&band.ab);
+                    x.copy_from_slice(&rhs);
+                    lapack::factor_solve(&mut work, &mut ip, &mut x).unwrap();
+                    x[0]
+                },
+            );
             let scale = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
             let d = x
                 .iter()
                 .zip(&x_cgcm)
                 .fold(0.0f64, |m, (a, c)| m.max((a - c).abs()));
-            (t, d / scale)
+            (t_banded, t, ratio, d / scale)
         };
         #[cfg(not(feature = "lapack"))]
-        let (t_lapack, diff) = (f64::NAN, f64::NAN);
+        let (t_banded, t_lapack, ratio, diff) =
+            (median_time(|| b.run()), f64::NAN, f64::NAN, f64::NAN);
         println!(
             "  {pad:>4} {:>5} {:>3} {:>14.1} {:>14.1} {:>9.1} {:>17.1} {:>21.1} {:>14.2}{}",
             b.model.n_dofs(),
@@ -424,7 +465,7 @@ fn scaling_report() {
             t_assembly * 1e6,
             t_cgcm * 1e6,
             t_lapack * 1e6,
-            t_banded / t_lapack,
+            ratio,
             if diff.is_nan() {
                 String::new()
             } else {

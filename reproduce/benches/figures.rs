@@ -10,11 +10,88 @@
 //!
 //! Writing the CSV and SVG files is not timed. The wall time depends on the cores free: the runs of
 //! a figure are independent, so on 2 cores the slowest velocity (0.01 m/s) bounds it from below.
+//!
+//! `cargo bench -p reproduce --bench figures -- goal` prints, instead, the Fig. 3 goal table: the
+//! wall and CPU time of fig3's seven pull-offs (median of 3 plain runs, the process' CPU time from
+//! `/proc/self/stat`), their Newton iterations and the CPU time per iteration with every overhead
+//! of the step included, and the P_max error at the velocities of the work-precision study
+//! against its references (`figures/accuracy/references.json`). The bare banded factorisation of
+//! the same matrix is in `cargo bench --bench solver -- factorisation`.
 
 use criterion::{criterion_group, Criterion};
 use reproduce::output::figures_dir;
-use reproduce::{seta, spatula};
-use std::time::Duration;
+use reproduce::{accuracy, seta, spatula};
+use std::time::{Duration, Instant};
+
+/// CPU time of the whole process (all threads, user + system) [s], from `/proc/self/stat` (clock
+/// ticks of 10 ms); `None` where the platform does not have it.
+fn process_cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // Fields after the command name (which is in parentheses and may hold spaces): utime and
+    // stime are fields 14 and 15 of the line, 12 and 13 after the name.
+    let rest = &stat[stat.rfind(')')? + 2..];
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let ticks: f64 = f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?;
+    Some(ticks / 100.0)
+}
+
+/// The Fig. 3 goal table (module docs).
+fn goal_report() -> anyhow::Result<()> {
+    let geometry = cgcm::geometry::spatula::SpatulaGeometry::default();
+    let (mut wall, mut cpu) = (Vec::new(), Vec::new());
+    let mut results = Vec::new();
+    for _ in 0..3 {
+        let (t0, c0) = (Instant::now(), process_cpu_seconds());
+        results = spatula::run_all(&geometry, &spatula::VELOCITIES)?;
+        wall.push(t0.elapsed().as_secs_f64());
+        if let (Some(a), Some(b)) = (c0, process_cpu_seconds()) {
+            cpu.push(b - a);
+        }
+    }
+    let median = |x: &mut Vec<f64>| {
+        x.sort_by(f64::total_cmp);
+        x.get(x.len() / 2).copied().unwrap_or(f64::NAN)
+    };
+    let (wall, cpu) = (median(&mut wall), median(&mut cpu));
+    let iterations: usize = results.iter().map(|r| r.stats.newton_iterations).sum();
+    let wasted: usize = results.iter().map(|r| r.stats.wasted_iterations).sum();
+    let steps: usize = results.iter().map(|r| r.stats.steps).sum();
+    println!(
+        "\nfig3 goal table ({} threads; median of 3 runs of the seven pull-offs):",
+        rayon::current_num_threads()
+    );
+    println!(
+        "  wall {wall:.2} s, CPU {cpu:.2} s; {steps} steps, {iterations} Newton iterations \
+         (+{wasted} in rejected attempts): {:.0} us of CPU per iteration, overheads included",
+        1e6 * cpu / (iterations + wasted) as f64
+    );
+    let study = accuracy::read_data(&figures_dir().join("accuracy"))?;
+    let mut worst: f64 = 0.0;
+    for reference in &study.references {
+        let Some((v, r)) = spatula::VELOCITIES
+            .iter()
+            .zip(&results)
+            .find(|(v, _)| (**v - reference.velocity).abs() < 1e-12)
+        else {
+            continue;
+        };
+        let e = (r.analysis.p_max - reference.p_max.value).abs() / reference.p_max.value;
+        worst = worst.max(e + reference.p_max.error / reference.p_max.value);
+        println!(
+            "  v = {v} m/s: P_max {:.5} nN against the reference {:.5} nN: error {:.3} % \
+             (the reference's own estimated error {:.1e} %)",
+            r.analysis.p_max * 1e9,
+            reference.p_max.value * 1e9,
+            100.0 * e,
+            100.0 * reference.p_max.error / reference.p_max.value
+        );
+    }
+    println!(
+        "  worst P_max error with the reference's: {:.3} % (goal: 0.1 % in 2 s wall on 2 cores)",
+        100.0 * worst
+    );
+    Ok(())
+}
 
 fn figures(c: &mut Criterion) {
     let mut g = c.benchmark_group("figures");
@@ -39,6 +116,10 @@ fn figures(c: &mut Criterion) {
 criterion_group!(benches, figures);
 
 fn main() {
+    if std::env::args().skip(1).any(|a| a == "goal") {
+        goal_report().expect("the fig3 goal table");
+        return;
+    }
     benches();
     Criterion::default().configure_from_args().final_summary();
 }

@@ -2,7 +2,7 @@
 //! TOL`, printing P_max, u at P_max, u_jump, steps, rejected attempts, Newton iterations and the
 //! wall time (one thread). CAP_NM: the largest pull displacement per step; DT_MAX_NS: the largest
 //! time step; TOL: the Zienkiewicz-Xie tolerance [m] (0: fixed steps); SQUARE 1: the pad without
-//! its rounded end. `STEP_PROBE_BINS=1` adds steps and Newton iterations per 10 nm of pull.
+//! its rounded end. `STEP_PROBE_PAD=N`: N pad elements. `STEP_PROBE_BINS=1` adds steps and Newton iterations per 10 nm of pull.
 use cgcm::geometry::spatula::SpatulaGeometry;
 use cgcm::pulloff::{run_pulloff, PullOffSettings};
 
@@ -24,6 +24,13 @@ fn main() -> anyhow::Result<()> {
     s.dynamics.displacement_tol = (a[3] > 0.0).then_some(a[3]);
     let t = std::time::Instant::now();
     let mut g = SpatulaGeometry::default();
+    if let Some(p) = std::env::var("STEP_PROBE_PAD")
+        .ok()
+        .and_then(|p| p.parse().ok())
+    {
+        // A finer or coarser pad mesh (`STEP_PROBE_PAD=80`).
+        g.pad_elements = p;
+    }
     if a.get(4) == Some(&1.0) {
         // The square pad end (no rounded end).
         g.pad_end_length = 0.0;
@@ -33,7 +40,7 @@ fn main() -> anyhow::Result<()> {
     let r = run_pulloff(&g, &s, &mut |_| {})?;
     println!(
         "v {} cap {} nm dt_max {} ns tol {:e}: P_max {:.5} nN at {:.2} nm, u_jump {:.3} nm, \
-         {} steps, {} rejected, {} Newton, {:.2} s",
+         {} steps, {} rejected, {} Newton, {} tangents skipped, {} missed, {:.2} s",
         a[0],
         a[1],
         a[2],
@@ -44,6 +51,8 @@ fn main() -> anyhow::Result<()> {
         r.stats.steps,
         r.stats.rejected,
         r.stats.newton_iterations,
+        r.stats.tangents_skipped,
+        r.stats.tangent_misses,
         t.elapsed().as_secs_f64()
     );
     if std::env::var_os("STEP_PROBE_BINS").is_some() {

@@ -134,9 +134,12 @@ fn velocity_of(r: &PullOffResult) -> f64 {
         .unwrap()
 }
 
-/// P(u) of a run sampled at the pull displacements `at` by linear interpolation.
+/// P(u) of a run sampled at the pull displacements `at` by linear interpolation; NaN outside the
+/// recorded range, except within round-off (1e-12 relative) of its ends, where the end sample is
+/// taken (the pull's last step ends at its end displacement up to the round-off of `v t`).
 pub fn resample(r: &PullOffResult, at: &[f64]) -> Vec<f64> {
     let s = &r.curve.samples;
+    let near = |a: f64, b: f64| (a - b).abs() <= 1e-12 * a.abs().max(b.abs());
     at.iter()
         .map(
             |&u| match s.windows(2).find(|w| w[0].u <= u && u <= w[1].u) {
@@ -145,7 +148,11 @@ pub fn resample(r: &PullOffResult, at: &[f64]) -> Vec<f64> {
                     w[0].p + t * (w[1].p - w[0].p)
                 }
                 Some(w) => w[0].p,
-                None => f64::NAN,
+                None => match (s.first(), s.last()) {
+                    (Some(a), _) if near(u, a.u) => a.p,
+                    (_, Some(b)) if near(u, b.u) => b.p,
+                    _ => f64::NAN,
+                },
             },
         )
         .collect()

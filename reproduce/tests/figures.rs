@@ -112,9 +112,15 @@ fn fig2_fig3_spatula_pulloff() {
 
     // Fig. 3a: every curve resampled every 5 nm (3 significant digits; values below 1e-14 N, a
     // millionth of P_max, as 0: the released pad's decayed ringing is round-off there, and the
-    // sparse and banded LU differ in it at 1e-18 N).
+    // sparse and banded LU differ in it at 1e-18 N). After a run's jump-off the force is the
+    // released spatula's ringing, whose phase at a given u follows the step sequence (a change of
+    // round-off that moves one step moves it by 10 % of its amplitude): a sample there below 5 %
+    // of that run's P_max is written `rel`, a larger one with its 3 digits (so a ringing that
+    // grows past 5 % still shows in the snapshot).
     let at: Vec<f64> = (0..=50).map(|i| i as f64 * 5e-9).collect();
-    let mut curves = String::from("u_nm");
+    let mut curves = String::from(
+        "# after u_jump, `rel`: |P| < 0.05 P_max (the released spatula's ringing)\nu_nm",
+    );
     for r in &s.runs {
         write!(curves, ",p_n(v={})", r.v_m_s).unwrap();
     }
@@ -122,7 +128,11 @@ fn fig2_fig3_spatula_pulloff() {
     let sampled: Vec<Vec<f64>> = results.iter().map(|r| spatula::resample(r, &at)).collect();
     for (i, u) in at.iter().enumerate() {
         write!(curves, "{}", (u * 1e9).round()).unwrap();
-        for c in &sampled {
+        for (c, r) in sampled.iter().zip(&s.runs) {
+            if *u > r.u_jump_m && c[i].abs() < 0.05 * r.p_max_n {
+                curves.push_str(",rel");
+                continue;
+            }
             let p = if c[i].abs() < 1e-14 {
                 0.0
             } else {

@@ -24,7 +24,7 @@
 //! (`K_{ay,b theta} != 0 = K_{a theta,by}`).
 
 use super::section::{lowest_height, section_integrals};
-use crate::model::{dof, Effect, EnergyKind, MatrixSink, State};
+use crate::model::{dof, BlockPositions, Effect, EnergyKind, MatrixSink, State};
 use crate::potential::HamakerLaw;
 use crate::rod::shape::{gauss_legendre, lagrange, MAX_ORDER};
 use crate::{Error, Result};
@@ -265,6 +265,8 @@ pub struct AdhesionLineLoad {
     pub cutoff: f64,
     active: AtomicUsize,
     points: AtomicUsize,
+    /// Where each element's (y, theta) tangent block goes in the model's tangent values.
+    positions: BlockPositions,
 }
 
 impl Clone for AdhesionLineLoad {
@@ -278,6 +280,7 @@ impl Clone for AdhesionLineLoad {
             cutoff: self.cutoff,
             active: AtomicUsize::new(self.active.load(Ordering::Relaxed)),
             points: AtomicUsize::new(self.points.load(Ordering::Relaxed)),
+            positions: BlockPositions::default(),
         }
     }
 }
@@ -307,6 +310,7 @@ impl AdhesionLineLoad {
             quadrature: LineLoadQuadrature::default(),
             active: AtomicUsize::new(0),
             points: AtomicUsize::new(0),
+            positions: BlockPositions::default(),
         };
         s.validate()?;
         Ok(s)
@@ -531,7 +535,7 @@ impl AdhesionLineLoad {
         u: &[f64],
         time: f64,
         want_k: bool,
-        mut sink: impl FnMut(&LineLoadElement, &Local),
+        mut sink: impl FnMut(usize, &LineLoadElement, &Local),
     ) -> Result<(usize, usize)> {
         let (x, w) = gauss_rule(self.quadrature.points());
         let (mut active, mut points) = (0, 0);
@@ -546,7 +550,7 @@ impl AdhesionLineLoad {
             };
             points += self.element(e, (x, w), u, time, want_k, &mut loc)?;
             active += 1;
-            sink(&self.elements[e], &loc);
+            sink(e, &self.elements[e], &loc);
         }
         Ok((active, points))
     }
@@ -555,7 +559,7 @@ impl AdhesionLineLoad {
     /// attraction. Convenience for tests and reports; applies the cutoff.
     pub fn total_normal_force(&self, u: &[f64]) -> Result<f64> {
         let mut f = 0.0;
-        self.for_active(u, 0.0, false, |el, loc| {
+        self.for_active(u, 0.0, false, |_, el, loc| {
             for a in 0..el.nodes.len() {
                 f -= loc.r[3 * a + 1];
             }
@@ -593,6 +597,14 @@ impl AdhesionLineLoad {
         lowest
     }
 
+    /// The dofs an element's load acts on: `(y, theta)` of each node, node by node.
+    fn block_dofs(el: &LineLoadElement) -> Vec<usize> {
+        el.nodes
+            .iter()
+            .flat_map(|&n| [dof(n, 1), dof(n, 2)])
+            .collect()
+    }
+
     /// The law's zero-traction gap `g0 = 15^(-1/6) r0` [m] (module docs of `crate::potential`).
     pub fn zero_traction_gap(&self) -> f64 {
         15f64.powf(-1.0 / 6.0) * self.law.r0
@@ -601,7 +613,7 @@ impl AdhesionLineLoad {
     /// Adhesion energy at `u` [J] (same cutoff as the forces); `Err` if a section penetrates.
     pub fn energy_at(&self, u: &[f64]) -> Result<f64> {
         let mut w = 0.0;
-        self.for_active(u, 0.0, false, |_, loc| w += loc.energy)?;
+        self.for_active(u, 0.0, false, |_, _, loc| w += loc.energy)?;
         Ok(w)
     }
 }
@@ -612,27 +624,24 @@ impl Effect for AdhesionLineLoad {
     }
 
     fn connectivity(&self, groups: &mut Vec<Vec<usize>>) {
-        for el in &self.elements {
-            groups.push(
-                el.nodes
-                    .iter()
-                    .flat_map(|&n| [dof(n, 1), dof(n, 2)])
-                    .collect(),
-            );
-        }
+        groups.extend(self.elements.iter().map(Self::block_dofs));
     }
 
     fn assemble(&self, s: &State, r: &mut [f64], k: Option<&mut MatrixSink>) -> Result<()> {
         let want_k = k.is_some();
         let mut k = k;
-        let (active, points) = self.for_active(s.u, s.time, want_k, |el, loc| {
+        let positions = k.as_deref().and_then(|sink| {
+            self.positions
+                .get(sink, || self.elements.iter().map(Self::block_dofs))
+        });
+        let (active, points) = self.for_active(s.u, s.time, want_k, |e, el, loc| {
             for (a, &na) in el.nodes.iter().enumerate() {
                 for c in 1..3 {
                     r[dof(na, c)] += loc.r[3 * a + c];
                 }
             }
             if let Some(k) = k.as_deref_mut() {
-                // The (y, theta) block of the element, scattered in one merge per column.
+                // The (y, theta) block of the element, scattered at its cached positions.
                 let m = el.nodes.len();
                 let nb = 2 * m;
                 let mut dofs = [0usize; 2 * MAX_NODES];
@@ -640,6 +649,10 @@ impl Effect for AdhesionLineLoad {
                 for (a, &na) in el.nodes.iter().enumerate() {
                     for ca in 1..3 {
                         dofs[2 * a + ca - 1] = dof(na, ca);
+                    }
+                }
+                for a in 0..m {
+                    for ca in 1..3 {
                         for b in 0..m {
                             for cb in 1..3 {
                                 ke[(2 * a + ca - 1) * nb + 2 * b + cb - 1] =
@@ -648,7 +661,10 @@ impl Effect for AdhesionLineLoad {
                         }
                     }
                 }
-                k.add_block(&dofs[..nb], &ke[..nb * nb]);
+                match positions.and_then(|p| p.positions(e, &dofs[..nb])) {
+                    Some(p) => k.add_block_at(p, &ke[..nb * nb]),
+                    None => k.add_block(&dofs[..nb], &ke[..nb * nb]),
+                }
             }
         })?;
         self.active.store(active, Ordering::Relaxed);

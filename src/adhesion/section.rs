@@ -138,9 +138,8 @@ pub fn section_integrals(
     } else {
         let r1 = r_m - 0.5 * h * c;
         let r2 = r_m + 0.5 * h * c;
-        let (w1, w2) = (law.energy_per_area(r1), law.energy_per_area(r2));
-        let (t1, t2) = (law.traction(r1), law.traction(r2));
-        let (b1, b2) = (law.body_force(r1), law.body_force(r2));
+        let (w1, t1, b1) = law.energy_traction_body_force(r1);
+        let (w2, t2, b2) = law.energy_traction_body_force(r2);
         let g_w = (w1 - w2) / c;
         let g_t = (t1 - t2) / c;
         let g_b = (b1 - b2) / c;

@@ -14,7 +14,7 @@ mod sparse;
 pub use check::{check_effect_derivatives, check_model_derivatives, FdOptions, FdReport};
 pub use constraint::{Constraint, Motion};
 pub use effect::{Effect, EnergyKind, State};
-pub use sparse::{MatrixSink, Pattern};
+pub use sparse::{BlockPositions, CachedBlocks, MatrixSink, Pattern};
 
 use crate::{Error, Result};
 use nalgebra::Vector2;
@@ -192,6 +192,7 @@ impl Model {
             Some(m) => {
                 self.effects.push(Box::new(Inertia {
                     pattern: self.pattern.clone(),
+                    mass_t: self.pattern.transpose_values(&m),
                     mass: m,
                 }));
                 true
@@ -212,6 +213,7 @@ impl Model {
         }
         self.effects.push(Box::new(RayleighDamping {
             pattern: self.pattern.clone(),
+            damping_t: self.pattern.transpose_values(&c),
             damping: c,
             c_m,
             c_s,
@@ -254,6 +256,8 @@ impl Model {
 pub struct Inertia {
     pattern: Arc<Pattern>,
     mass: Vec<f64>,
+    /// The values of `M^T` (the residual's product, [`Pattern::add_mul_vec_transposed`]).
+    mass_t: Vec<f64>,
 }
 
 impl Inertia {
@@ -269,7 +273,7 @@ impl Effect for Inertia {
     }
     fn connectivity(&self, _groups: &mut Vec<Vec<usize>>) {}
     fn assemble(&self, s: &State, r: &mut [f64], k: Option<&mut MatrixSink>) -> Result<()> {
-        add_matrix_times(&self.pattern, &self.mass, s.a, r);
+        self.pattern.add_mul_vec_transposed(&self.mass_t, s.a, r);
         if let Some(k) = k {
             add_matrix_scaled(&self.pattern, &self.mass, s.c_a, k);
         }
@@ -288,6 +292,8 @@ impl Effect for Inertia {
 pub struct RayleighDamping {
     pattern: Arc<Pattern>,
     damping: Vec<f64>,
+    /// The values of `C^T` (the residual's product, [`Pattern::add_mul_vec_transposed`]).
+    damping_t: Vec<f64>,
     /// Mass-proportional coefficient c_m [1/s].
     pub c_m: f64,
     /// Stiffness-proportional coefficient c_s [s].
@@ -300,7 +306,7 @@ impl Effect for RayleighDamping {
     }
     fn connectivity(&self, _groups: &mut Vec<Vec<usize>>) {}
     fn assemble(&self, s: &State, r: &mut [f64], k: Option<&mut MatrixSink>) -> Result<()> {
-        add_matrix_times(&self.pattern, &self.damping, s.v, r);
+        self.pattern.add_mul_vec_transposed(&self.damping_t, s.v, r);
         if let Some(k) = k {
             add_matrix_scaled(&self.pattern, &self.damping, s.c_v, k);
         }
@@ -308,18 +314,6 @@ impl Effect for RayleighDamping {
     }
     fn dissipation_power(&self, s: &State) -> f64 {
         self.pattern.quadratic_form(&self.damping, s.v)
-    }
-}
-
-fn add_matrix_times(p: &Pattern, vals: &[f64], x: &[f64], r: &mut [f64]) {
-    let (cp, ri) = (p.col_ptr(), p.row_idx());
-    for j in 0..p.n() {
-        let xj = x[j];
-        if xj != 0.0 {
-            for k in cp[j]..cp[j + 1] {
-                r[ri[k]] += vals[k] * xj;
-            }
-        }
     }
 }
 

@@ -13,6 +13,9 @@ pub struct Pattern {
     n: usize,
     col_ptr: Vec<usize>,
     row_idx: Vec<usize>,
+    /// Identity of the pattern for [`BlockPositions`]: unique per [`Pattern::from_groups`] call
+    /// (a clone keeps it, having the same entries).
+    id: u64,
 }
 
 impl Pattern {
@@ -34,11 +37,28 @@ impl Pattern {
             row_idx.extend_from_slice(&c);
             col_ptr.push(row_idx.len());
         }
+        static NEXT_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
         Pattern {
             n,
             col_ptr,
             row_idx,
+            id: NEXT_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
         }
+    }
+
+    /// Positions in the value array of the dense block at `dofs`, row-major (`dofs.len()` squared
+    /// entries, entry `(a, b)` at `a * m + b`). Panics if an entry is not in the pattern.
+    pub fn block_positions(&self, dofs: &[usize]) -> Vec<usize> {
+        let m = dofs.len();
+        let mut pos = vec![0; m * m];
+        for (b, &j) in dofs.iter().enumerate() {
+            for (a, &i) in dofs.iter().enumerate() {
+                pos[a * m + b] = self
+                    .position(i, j)
+                    .unwrap_or_else(|| panic!("entry ({i}, {j}) is not in the sparsity pattern"));
+            }
+        }
+        pos
     }
 
     /// System size.
@@ -79,6 +99,37 @@ impl Pattern {
         )
     }
 
+    /// The values of the transpose `A^T` on this (structurally symmetric) pattern, for values
+    /// `vals` of `A`: entry `(i, j)` of the result is `A_ji`.
+    pub fn transpose_values(&self, vals: &[f64]) -> Vec<f64> {
+        let mut t = vec![0.0; vals.len()];
+        for j in 0..self.n {
+            for k in self.col_ptr[j]..self.col_ptr[j + 1] {
+                let i = self.row_idx[k];
+                let kt = self
+                    .position(j, i)
+                    .expect("the pattern is structurally symmetric");
+                t[kt] = vals[k];
+            }
+        }
+        t
+    }
+
+    /// Add `A x` to `y`, given the values `vals_t` of `A^T` on this pattern
+    /// ([`Self::transpose_values`]): each `y_i` is one dot product over column `i` of `A^T`, a
+    /// gather instead of the scatter of [`Self::mul_vec`].
+    pub fn add_mul_vec_transposed(&self, vals_t: &[f64], x: &[f64], y: &mut [f64]) {
+        for (i, yi) in y.iter_mut().enumerate().take(self.n) {
+            let (a, b) = (self.col_ptr[i], self.col_ptr[i + 1]);
+            let acc: f64 = vals_t[a..b]
+                .iter()
+                .zip(&self.row_idx[a..b])
+                .map(|(v, &j)| v * x[j])
+                .sum();
+            *yi += acc;
+        }
+    }
+
     /// Matrix-vector product `y = A x` for values `vals` on this pattern.
     pub fn mul_vec(&self, vals: &[f64], x: &[f64], y: &mut [f64]) {
         y.iter_mut().for_each(|v| *v = 0.0);
@@ -113,6 +164,71 @@ impl Pattern {
             }
         }
         d
+    }
+}
+
+/// The value positions of an effect's element blocks on the pattern it is assembled into,
+/// computed on the first assembly and reused, so that scattering a block is one indexed addition
+/// per entry ([`MatrixSink::add_block_at`]) instead of a merge with the pattern's columns.
+///
+/// The cache belongs to one pattern and one list of blocks: assembled into a sink of another
+/// pattern (an effect moved to a second model), [`Self::get`] returns `None`, and a block whose
+/// dofs differ from the cached ones (elements edited after the first assembly) has no cached
+/// positions ([`CachedBlocks::positions`]); the caller then scatters by [`MatrixSink::add_block`].
+/// A clone starts empty.
+#[derive(Debug, Default)]
+pub struct BlockPositions {
+    /// The pattern's id and, per block, its dofs and their value positions.
+    cache: std::sync::OnceLock<(u64, Vec<CachedBlock>)>,
+}
+
+/// One block of a [`BlockPositions`] cache: its dofs and their value positions (row-major).
+type CachedBlock = (Vec<usize>, Vec<usize>);
+
+impl Clone for BlockPositions {
+    fn clone(&self) -> Self {
+        BlockPositions::default()
+    }
+}
+
+impl BlockPositions {
+    /// The cached blocks on `sink`'s pattern, `blocks()` listing each block's dofs (called once,
+    /// on first use); `None` if the cache was filled for another pattern.
+    pub fn get<'a, I>(
+        &'a self,
+        sink: &MatrixSink,
+        blocks: impl FnOnce() -> I,
+    ) -> Option<CachedBlocks<'a>>
+    where
+        I: IntoIterator<Item = Vec<usize>>,
+    {
+        let (id, blocks) = self.cache.get_or_init(|| {
+            let p = sink.pattern;
+            let b = blocks()
+                .into_iter()
+                .map(|d| {
+                    let pos = p.block_positions(&d);
+                    (d, pos)
+                })
+                .collect();
+            (p.id, b)
+        });
+        (*id == sink.pattern.id).then_some(CachedBlocks(blocks))
+    }
+}
+
+/// The blocks of a [`BlockPositions`] cache on the sink's pattern.
+#[derive(Debug, Clone, Copy)]
+pub struct CachedBlocks<'a>(&'a [CachedBlock]);
+
+impl<'a> CachedBlocks<'a> {
+    /// The value positions of block `i` if its dofs are still `dofs`.
+    #[inline]
+    pub fn positions(&self, i: usize, dofs: &[usize]) -> Option<&'a [usize]> {
+        self.0
+            .get(i)
+            .filter(|(d, _)| d.as_slice() == dofs)
+            .map(|(_, p)| p.as_slice())
     }
 }
 
@@ -195,6 +311,20 @@ impl<'a> MatrixSink<'a> {
         }
     }
 
+    /// Add a dense element block `ke` (row-major) at value positions `positions` from
+    /// [`BlockPositions`] (or [`Pattern::block_positions`] of this sink's pattern). Every entry
+    /// receives the same single `+= scale * v` as in [`Self::add_block`], so the two give the same
+    /// result to the bit.
+    #[inline]
+    pub fn add_block_at(&mut self, positions: &[usize], ke: &[f64]) {
+        debug_assert_eq!(positions.len(), ke.len());
+        for (&k, &v) in positions.iter().zip(ke) {
+            if v != 0.0 {
+                self.values[k] += self.scale * v;
+            }
+        }
+    }
+
     /// [`Self::add_block`] by a binary search per entry (blocks larger than the merge buffer).
     fn add_block_searched(&mut self, dofs: &[usize], ke: &[f64]) {
         let m = dofs.len();
@@ -231,5 +361,90 @@ impl<'a> MatrixSink<'a> {
                 }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A small pattern of three overlapping blocks and blocks of awkward values.
+    fn setup() -> (Pattern, Vec<Vec<usize>>, Vec<Vec<f64>>) {
+        let blocks = vec![vec![0, 1, 2], vec![2, 5, 3], vec![7, 3, 6]];
+        let p = Pattern::from_groups(8, blocks.iter().map(Vec::as_slice));
+        let ke = (0..3)
+            .map(|b| {
+                (0..9)
+                    .map(|k| ((b * 9 + k) as f64 * 0.37).sin() / 3.0)
+                    .collect()
+            })
+            .collect();
+        (p, blocks, ke)
+    }
+
+    #[test]
+    fn cached_positions_scatter_as_the_merge_to_the_bit() {
+        let (p, blocks, ke) = setup();
+        let (mut a, mut b) = (vec![0.0; p.nnz()], vec![0.0; p.nnz()]);
+        let cache = BlockPositions::default();
+        for _ in 0..2 {
+            let mut sa = MatrixSink::new(&p, &mut a, 0.7);
+            for (d, k) in blocks.iter().zip(&ke) {
+                sa.add_block(d, k);
+            }
+            let mut sb = MatrixSink::new(&p, &mut b, 0.7);
+            let cached = cache.get(&sb, || blocks.clone()).expect("same pattern");
+            for (i, (d, k)) in blocks.iter().zip(&ke).enumerate() {
+                sb.add_block_at(cached.positions(i, d).expect("same dofs"), k);
+            }
+        }
+        assert!(a.iter().zip(&b).all(|(x, y)| x.to_bits() == y.to_bits()));
+        assert!(a.iter().any(|&x| x != 0.0));
+    }
+
+    #[test]
+    fn cache_refuses_another_pattern_and_edited_blocks() {
+        let (p, blocks, _) = setup();
+        let q = Pattern::from_groups(8, blocks.iter().map(Vec::as_slice));
+        let cache = BlockPositions::default();
+        let mut a = vec![0.0; p.nnz()];
+        let mut b = vec![0.0; q.nnz()];
+        let cached = cache
+            .get(&MatrixSink::new(&p, &mut a, 1.0), || blocks.clone())
+            .expect("first pattern fills the cache");
+        assert!(cached.positions(1, &[2, 5, 4]).is_none(), "edited dofs");
+        assert!(
+            cached.positions(3, &[0, 1, 2]).is_none(),
+            "a block beyond the list"
+        );
+        assert!(cache
+            .get(&MatrixSink::new(&q, &mut b, 1.0), || blocks.clone())
+            .is_none());
+        // A clone starts empty, so it serves the other pattern.
+        assert!(cache
+            .clone()
+            .get(&MatrixSink::new(&q, &mut b, 1.0), || blocks.clone())
+            .is_some());
+    }
+
+    #[test]
+    fn transposed_product_is_the_product() {
+        let (p, blocks, ke) = setup();
+        let mut vals = vec![0.0; p.nnz()];
+        let mut s = MatrixSink::new(&p, &mut vals, 1.0);
+        for (d, k) in blocks.iter().zip(&ke) {
+            s.add_block(d, k);
+        }
+        let x: Vec<f64> = (0..8).map(|i| (i as f64 * 1.3).cos()).collect();
+        let mut want = vec![0.0; 8];
+        p.mul_vec(&vals, &x, &mut want);
+        let t = p.transpose_values(&vals);
+        let mut got = vec![1.0; 8];
+        p.add_mul_vec_transposed(&t, &x, &mut got);
+        for (g, w) in got.iter().zip(&want) {
+            assert!((g - 1.0 - w).abs() < 1e-15, "{g} vs 1 + {w}");
+        }
+        // The transpose of the transpose is the matrix.
+        assert_eq!(p.transpose_values(&t), vals);
     }
 }

@@ -62,6 +62,23 @@ impl HamakerLaw {
         self.traction_scale() * (x3 * x3 * x3 / 45.0 - x3 / 3.0)
     }
 
+    /// `(W(r), T(r), B(r))` together, the same values as [`Self::energy_per_area`],
+    /// [`Self::traction`] and [`Self::body_force`] (same expressions, `r0 / r` and the scale
+    /// computed once).
+    #[inline]
+    pub fn energy_traction_body_force(&self, r: f64) -> (f64, f64, f64) {
+        let c = self.traction_scale();
+        let x = self.r0 / r;
+        let x2 = x * x;
+        let x3 = x * x * x;
+        let x4 = x2 * x2;
+        (
+            c * self.r0 * (x2.powi(4) / 360.0 - x2 / 6.0),
+            c * (x3 * x3 * x3 / 45.0 - x3 / 3.0),
+            c / self.r0 * (x4 * x4 * x2 / 5.0 - x4),
+        )
+    }
+
     /// `dT/dr` [Pa/m] `= -B(r)`.
     pub fn traction_derivative(&self, r: f64) -> f64 {
         -self.body_force(r)
@@ -142,5 +159,26 @@ impl HamakerLaw {
     pub fn work_of_adhesion(&self) -> f64 {
         let g0 = self.zero_traction_gap();
         self.hamaker / (16.0 * std::f64::consts::PI * g0 * g0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fused_evaluation_is_the_three_laws_to_the_bit() {
+        let law = HamakerLaw::PAPER;
+        for k in 0..200 {
+            let r = law.r0 * (0.5 + 0.1 * k as f64);
+            let (w, t, b) = law.energy_traction_body_force(r);
+            assert_eq!(
+                w.to_bits(),
+                law.energy_per_area(r).to_bits(),
+                "W at r = {r:e}"
+            );
+            assert_eq!(t.to_bits(), law.traction(r).to_bits(), "T at r = {r:e}");
+            assert_eq!(b.to_bits(), law.body_force(r).to_bits(), "B at r = {r:e}");
+        }
     }
 }

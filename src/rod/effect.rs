@@ -3,7 +3,7 @@
 //! (formulation in [`super::element`]).
 
 use super::element::{RodElement, MAX_DOFS};
-use crate::model::{Effect, EnergyKind, MatrixSink, State};
+use crate::model::{BlockPositions, Effect, EnergyKind, MatrixSink, State};
 use crate::Result;
 
 /// A set of geometrically exact rod elements acting as one elastic effect.
@@ -11,12 +11,17 @@ use crate::Result;
 pub struct ElasticRod {
     /// The elements.
     pub elements: Vec<RodElement>,
+    /// Where each element's tangent block goes in the model's tangent values.
+    positions: BlockPositions,
 }
 
 impl ElasticRod {
     /// An elastic rod from its elements.
     pub fn new(elements: Vec<RodElement>) -> Self {
-        ElasticRod { elements }
+        ElasticRod {
+            elements,
+            positions: BlockPositions::default(),
+        }
     }
 
     /// Total strain energy at the global displacements `u` [J].
@@ -46,13 +51,20 @@ impl Effect for ElasticRod {
         let mut ue = [0.0; MAX_DOFS];
         let mut fe = [0.0; MAX_DOFS];
         let mut ke = [0.0; MAX_DOFS * MAX_DOFS];
-        for e in &self.elements {
+        let positions = k.as_deref().and_then(|sink| {
+            self.positions
+                .get(sink, || self.elements.iter().map(|e| e.dofs().to_vec()))
+        });
+        for (i, e) in self.elements.iter().enumerate() {
             let nd = e.n_dofs();
             e.gather(s.u, &mut ue);
             match k.as_deref_mut() {
                 Some(sink) => {
                     e.internal_force(&ue[..nd], &mut fe[..nd], Some(&mut ke[..nd * nd]));
-                    sink.add_block(e.dofs(), &ke[..nd * nd]);
+                    match positions.and_then(|p| p.positions(i, e.dofs())) {
+                        Some(p) => sink.add_block_at(p, &ke[..nd * nd]),
+                        None => sink.add_block(e.dofs(), &ke[..nd * nd]),
+                    }
                 }
                 None => {
                     e.internal_force(&ue[..nd], &mut fe[..nd], None);

@@ -353,15 +353,17 @@ impl RodElement {
                 fe[a] += q.ds * (nn * b1[a] + qq * b2[a] + mm * b3[a]);
             }
             if let Some(kk) = ke.as_deref_mut() {
+                // The material part B^T D B ds is symmetric: its upper triangle here, mirrored
+                // below once all points are summed.
                 let (ea, gas, ei) = (pr.ea * q.ds, pr.gas * q.ds, pr.ei * q.ds);
                 for a in 0..nd {
                     let row = &mut kk[a * nd..(a + 1) * nd];
                     let (x1, x2, x3) = (ea * b1[a], gas * b2[a], ei * b3[a]);
-                    for b in 0..nd {
+                    for b in a..nd {
                         row[b] += x1 * b1[b] + x2 * b2[b] + x3 * b3[b];
                     }
                 }
-                // geometric stiffness
+                // geometric stiffness (symmetric too: the upper triangle)
                 let v = [nn * a2[0] - qq * a1[0], nn * a2[1] - qq * a1[1]];
                 let tt = -(nn * p1 + qq * p2);
                 for i in 0..m {
@@ -370,11 +372,21 @@ impl RodElement {
                         let tj = 3 * j + 2;
                         let w = q.ds * q.dn[i] * q.n[j];
                         for cc in 0..2 {
-                            kk[(3 * i + cc) * nd + tj] += w * v[cc];
-                            kk[tj * nd + 3 * i + cc] += w * v[cc];
+                            // the pair (3i + cc, tj) and (tj, 3i + cc): one is in the upper triangle
+                            let (r, c) = ((3 * i + cc).min(tj), (3 * i + cc).max(tj));
+                            kk[r * nd + c] += w * v[cc];
                         }
-                        kk[ti * nd + tj] += q.ds * q.n[i] * q.n[j] * tt;
+                        if ti <= tj {
+                            kk[ti * nd + tj] += q.ds * q.n[i] * q.n[j] * tt;
+                        }
                     }
+                }
+            }
+        }
+        if let Some(kk) = ke {
+            for a in 0..nd {
+                for b in 0..a {
+                    kk[a * nd + b] = kk[b * nd + a];
                 }
             }
         }

@@ -16,31 +16,40 @@ pub fn node_coordinates(order: usize) -> &'static [f64] {
     }
 }
 
-/// Values `n[i]` and parent derivatives `dn[i]` of the `order + 1` Lagrange functions at `xi`.
+/// Values `n[i]` and parent derivatives `dn[i]` of the `order + 1` Lagrange functions at `xi`,
+/// in closed form (the products of [`node_coordinates`]'s factors, expanded; the unit test
+/// `closed_forms_are_the_lagrange_products` checks them against the product formula).
+#[inline]
 pub fn lagrange(order: usize, xi: f64, n: &mut [f64], dn: &mut [f64]) {
-    let nodes = node_coordinates(order);
-    let m = nodes.len();
-    debug_assert!(n.len() >= m && dn.len() >= m);
-    for i in 0..m {
-        let mut val = 1.0;
-        let mut der = 0.0;
-        for j in 0..m {
-            if j == i {
-                continue;
-            }
-            let denom = nodes[i] - nodes[j];
-            // derivative of the product by the product rule
-            let mut term = 1.0 / denom;
-            for k in 0..m {
-                if k != i && k != j {
-                    term *= (xi - nodes[k]) / (nodes[i] - nodes[k]);
-                }
-            }
-            der += term;
-            val *= (xi - nodes[j]) / denom;
+    match order {
+        1 => {
+            n[0] = 0.5 * (1.0 - xi);
+            n[1] = 0.5 * (1.0 + xi);
+            dn[0] = -0.5;
+            dn[1] = 0.5;
         }
-        n[i] = val;
-        dn[i] = der;
+        2 => {
+            n[0] = 0.5 * xi * (xi - 1.0);
+            n[1] = 0.5 * xi * (xi + 1.0);
+            n[2] = 1.0 - xi * xi;
+            dn[0] = xi - 0.5;
+            dn[1] = xi + 0.5;
+            dn[2] = -2.0 * xi;
+        }
+        3 => {
+            let (a, b) = (9.0 / 16.0, 27.0 / 16.0);
+            let x2 = xi * xi;
+            let (p, q) = (x2 - 1.0 / 9.0, x2 - 1.0);
+            n[0] = -a * p * (xi - 1.0);
+            n[1] = a * p * (xi + 1.0);
+            n[2] = b * q * (xi - 1.0 / 3.0);
+            n[3] = -b * q * (xi + 1.0 / 3.0);
+            dn[0] = -a * (3.0 * x2 - 2.0 * xi - 1.0 / 9.0);
+            dn[1] = a * (3.0 * x2 + 2.0 * xi - 1.0 / 9.0);
+            dn[2] = b * (3.0 * x2 - 2.0 / 3.0 * xi - 1.0);
+            dn[3] = -b * (3.0 * x2 + 2.0 / 3.0 * xi - 1.0);
+        }
+        _ => panic!("element order {order} not supported (1..={MAX_ORDER})"),
     }
 }
 
@@ -175,6 +184,51 @@ mod tests {
                     (q - exact).abs() < 1e-13,
                     "n={count} deg={deg}: {q} vs {exact}"
                 );
+            }
+        }
+    }
+
+    /// The Lagrange functions by their defining product over the other nodes, and the derivative by
+    /// the product rule: the reference for the closed forms of [`lagrange`].
+    fn lagrange_product(order: usize, xi: f64, n: &mut [f64], dn: &mut [f64]) {
+        let nodes = node_coordinates(order);
+        let m = nodes.len();
+        debug_assert!(n.len() >= m && dn.len() >= m);
+        for i in 0..m {
+            let mut val = 1.0;
+            let mut der = 0.0;
+            for j in 0..m {
+                if j == i {
+                    continue;
+                }
+                let denom = nodes[i] - nodes[j];
+                // derivative of the product by the product rule
+                let mut term = 1.0 / denom;
+                for k in 0..m {
+                    if k != i && k != j {
+                        term *= (xi - nodes[k]) / (nodes[i] - nodes[k]);
+                    }
+                }
+                der += term;
+                val *= (xi - nodes[j]) / denom;
+            }
+            n[i] = val;
+            dn[i] = der;
+        }
+    }
+
+    #[test]
+    fn closed_forms_are_the_lagrange_products() {
+        for order in 1..=MAX_ORDER {
+            for k in 0..=40 {
+                let xi = -1.2 + 2.4 * k as f64 / 40.0;
+                let (mut n, mut dn, mut n0, mut dn0) = ([0.0; 4], [0.0; 4], [0.0; 4], [0.0; 4]);
+                lagrange(order, xi, &mut n, &mut dn);
+                lagrange_product(order, xi, &mut n0, &mut dn0);
+                for j in 0..=order {
+                    assert!((n[j] - n0[j]).abs() < 1e-14, "order {order} N{j}({xi})");
+                    assert!((dn[j] - dn0[j]).abs() < 1e-13, "order {order} dN{j}({xi})");
+                }
             }
         }
     }

@@ -392,6 +392,12 @@ pub struct RunStats {
     pub newton_iterations: usize,
     /// Newton iterations spent in rejected attempts.
     pub wasted_iterations: usize,
+    /// Assemblies repeated because a Newton iteration's predicted convergence did not come
+    /// ([`Workspace::tangent_misses`]: work only, results do not depend on it).
+    pub tangent_misses: usize,
+    /// Assemblies that skipped the tangent on a predicted convergence that came
+    /// ([`Workspace::tangents_skipped`]).
+    pub tangents_skipped: usize,
     /// Smallest and largest accepted step [s].
     pub dt_range: (f64, f64),
     /// Energies at the end.
@@ -537,6 +543,8 @@ impl<'m> Dynamics<'m> {
                 events: 0,
                 newton_iterations: 0,
                 wasted_iterations: 0,
+                tangent_misses: 0,
+                tangents_skipped: 0,
                 dt_range: (f64::INFINITY, 0.0),
                 energies: Energies::default(),
                 max_balance_error: 0.0,
@@ -884,6 +892,8 @@ impl<'m> Dynamics<'m> {
                     self.events.accepted(events, self.time, dt, self.dt);
                     self.stats.steps = step;
                     self.stats.newton_iterations += iterations;
+                    self.stats.tangent_misses = self.ws.tangent_misses;
+                    self.stats.tangents_skipped = self.ws.tangents_skipped;
                     self.stats.dt_range.0 = self.stats.dt_range.0.min(dt);
                     self.stats.dt_range.1 = self.stats.dt_range.1.max(dt);
                     // Only grow from a full-size step (not from a step clipped to an output time).

@@ -71,7 +71,9 @@ pub struct Kinematics<'a> {
 pub struct Workspace {
     /// Residual.
     pub r: Vec<f64>,
-    /// Tangent values on the pattern.
+    /// Tangent values on the pattern: after [`newton`], those of the last iterate whose
+    /// tangent was assembled (the converged state's own tangent is skipped when its convergence
+    /// was predicted).
     pub k: Vec<f64>,
     /// Velocity buffer.
     pub v: Vec<f64>,
@@ -80,6 +82,15 @@ pub struct Workspace {
     du: Vec<f64>,
     /// The linear solver (symbolic factorisation reused).
     pub linear: LinearSolver,
+    /// `r1 / r0` of the last converged solve (residual after the first correction over the
+    /// initial one): how the next solve's first correction is predicted to contract.
+    first_contraction: Option<f64>,
+    /// Assemblies that skipped the tangent on a predicted convergence that did not come, so that
+    /// the tangent was assembled again at the same state (a work counter: the results do not
+    /// depend on it).
+    pub tangent_misses: usize,
+    /// Assemblies that skipped the tangent on a predicted convergence that came (work counter).
+    pub tangents_skipped: usize,
 }
 
 impl Workspace {
@@ -102,6 +113,9 @@ impl Workspace {
             a: vec![0.0; n],
             du: vec![0.0; n],
             linear,
+            first_contraction: None,
+            tangent_misses: 0,
+            tangents_skipped: 0,
         })
     }
 
@@ -178,6 +192,23 @@ fn increment(ws: &mut Workspace, k: Option<&[f64]>, at: StepInfo, iteration: usi
         .fold(0.0f64, |m, (_, v)| m.max(v.abs())))
 }
 
+/// Whether the state after the increment about to be taken is predicted to meet `tol`, from the
+/// residuals so far: Newton's quadratic contraction `r_{k+1} ~ r_k^3 / r_{k-1}^2` once two are
+/// known, before that the last solve's first contraction; with a safety factor of 10. A correct
+/// prediction lets that state's assembly skip the tangent it would not use; the iterates and the
+/// converged state are the same either way.
+fn converges_next(residuals: &[f64], tol: f64, first_contraction: Option<f64>) -> bool {
+    let predicted = match residuals {
+        [.., r_prev, r] if *r_prev > 0.0 => r * (r / r_prev) * (r / r_prev),
+        [r] => match first_contraction {
+            Some(c) => r * c,
+            None => return false,
+        },
+        _ => return false,
+    };
+    predicted <= 0.1 * tol
+}
+
 /// Solve `R(u) = 0` for the free dofs of `u` (constrained dofs already hold their values). On
 /// success `ws.r` holds the converged residual (reactions on constrained dofs) and `ws.v`, `ws.a`
 /// the rates.
@@ -193,6 +224,9 @@ pub fn newton(
     let (c_v, c_a) = kin.map_or((0.0, 0.0), |k| (k.c_v, k.c_a));
     let length = model.length_scale();
     let mut report = NewtonReport::default();
+    // Whether this iteration's state is predicted to converge, so that its assembly skips the
+    // tangent (the residual is the same either way; a wrong prediction costs one more assembly).
+    let mut predicted = false;
     for it in 0..=settings.max_iterations {
         ws.update_rates(u, kin);
         let s = State {
@@ -204,7 +238,7 @@ pub fn newton(
             c_v,
             c_a,
         };
-        model.assemble(&s, &mut ws.r, Some(&mut ws.k))?;
+        model.assemble(&s, &mut ws.r, (!predicted).then_some(&mut ws.k))?;
         let r_free = norm_inf_masked(&ws.r, mask, false);
         if !r_free.is_finite() || ws.r.iter().any(|x| !x.is_finite()) {
             return Err(Error::NonFinite {
@@ -224,11 +258,24 @@ pub fn newton(
         report.residuals.push(r_free);
         let tol = settings.rel_tol * report.force_scale;
         if r_free <= tol {
+            if predicted {
+                ws.tangents_skipped += 1;
+            }
+            if let [r0, r1, ..] = report.residuals[..] {
+                ws.first_contraction = Some(r1 / r0);
+            }
             return Ok(report);
         }
         if it == settings.max_iterations {
             return Err(at.diverged(r_free, tol, it));
         }
+        if predicted {
+            // The prediction failed: the tangent at this state (the residual it recomputes is
+            // the one just checked, to the bit).
+            model.assemble(&s, &mut ws.r, Some(&mut ws.k))?;
+            ws.tangent_misses += 1;
+        }
+        predicted = converges_next(&report.residuals, tol, ws.first_contraction);
         let mut du_max = increment(ws, None, at, it)?;
         if let Some(max) = settings.max_increment {
             if du_max > max {
@@ -410,4 +457,22 @@ pub fn pseudo_transient(
         report.iterations = it + 1;
     }
     unreachable!("the loop returns")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::converges_next;
+
+    #[test]
+    fn convergence_prediction() {
+        let tol = 1e-9;
+        // Nothing known yet: no prediction.
+        assert!(!converges_next(&[1.0], tol, None));
+        // The last solve's first contraction, with the safety factor 10.
+        assert!(converges_next(&[1e-3], tol, Some(1e-8)));
+        assert!(!converges_next(&[1e-3], tol, Some(1e-6)));
+        // Quadratic contraction r^3 / r_prev^2: 1e-4^3 / 1e-2^2 = 1e-8 > 1e-10; 1e-5 -> 1e-11.
+        assert!(!converges_next(&[1.0, 1e-2, 1e-4], tol, None));
+        assert!(converges_next(&[1.0, 1e-2, 1e-5], tol, None));
+    }
 }
