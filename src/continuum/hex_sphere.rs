@@ -43,7 +43,7 @@ use super::mesh::two_zone;
 use super::scenario::{Formulation, SphereOnFlat};
 use super::solid::Analysis;
 use super::NeoHookean;
-use crate::model::{dof, Constraint, Effect, Model, Motion};
+use crate::model::{dof, Constraint, DofKind, Effect, Model, Motion};
 use crate::potential::HamakerLaw;
 use crate::Result;
 use nalgebra::{Vector2, Vector3};
@@ -374,7 +374,9 @@ impl SphereOnFlat3d {
             }
         }
         let planar: Vec<Vector2<f64>> = nodes.iter().map(|x| Vector2::new(x.x, x.y)).collect();
-        let model = Model::new(planar, vec![Box::new(solid), adhesion], cons)?;
+        // The nodes' three dofs are the displacements u_x, u_y, u_z.
+        let model = Model::new(planar, vec![Box::new(solid), adhesion], cons)?
+            .with_dof_kinds([DofKind::Translation; 3]);
         Ok(SphereModel3d {
             model,
             nodes,

@@ -202,7 +202,7 @@ pub fn relax(
         let dmax = du
             .iter()
             .enumerate()
-            .filter(|(i, _)| i % crate::model::DOFS_PER_NODE != 2)
+            .filter(|(i, _)| model.is_translation(*i))
             .fold(0.0f64, |m, (_, v)| m.max(v.abs()));
         let f = settings
             .newton

@@ -20,9 +20,13 @@ use super::pair_surface::SurfacePairAdhesion;
 use super::path::{follow_displacement, PathEnd, PathSettings};
 use super::solid::{Analysis, SolidBody};
 use super::NeoHookean;
-use crate::model::{dof, Constraint, Effect, Model, Motion};
+use crate::model::{dof, Constraint, DofKind, Effect, Model, Motion};
 use crate::potential::HamakerLaw;
 use crate::Result;
+
+/// The planar solid's dof layout: `u_x`, `u_y`, and the model's third slot unused (constrained).
+const PLANAR_SOLID_DOFS: [DofKind; 3] =
+    [DofKind::Translation, DofKind::Translation, DofKind::Unused];
 
 /// Which CGCM formulation carries the adhesion.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -152,7 +156,8 @@ impl SphereOnFlat {
             }
         }
         let surface = mesh.row(0);
-        let model = Model::new(mesh.nodes.clone(), vec![Box::new(solid), adhesion], cons)?;
+        let model = Model::new(mesh.nodes.clone(), vec![Box::new(solid), adhesion], cons)?
+            .with_dof_kinds(PLANAR_SOLID_DOFS);
         Ok(SphereModel {
             model,
             mesh,
@@ -376,7 +381,8 @@ impl SpherePair {
             nodes,
             vec![Box::new(solid_u), Box::new(solid_l), adhesion],
             cons,
-        )?;
+        )?
+        .with_dof_kinds(PLANAR_SOLID_DOFS);
         Ok(SphereModel {
             model,
             mesh: upper,

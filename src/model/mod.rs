@@ -21,8 +21,28 @@ use nalgebra::Vector2;
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
-/// Dofs per node of the planar rod model: `u_x`, `u_y`, `theta`.
+/// Dofs per node of the model: `u_x`, `u_y`, `theta` for planar rods (what each measures is the
+/// model's [`DofKind`] layout, [`Model::with_dof_kinds`]).
 pub const DOFS_PER_NODE: usize = 3;
+
+/// What a dof measures, so that the solvers' increment and error norms compare like with like
+/// (metres with metres) instead of guessing from the dof's index.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DofKind {
+    /// A displacement [m].
+    Translation,
+    /// A rotation [rad].
+    Rotation,
+    /// A slot the model does not use (constrained; the third dof of a planar solid's node).
+    Unused,
+}
+
+/// The planar rod's layout, the default: `u_x`, `u_y` translations, `theta` a rotation.
+pub const PLANAR_ROD_DOFS: [DofKind; DOFS_PER_NODE] = [
+    DofKind::Translation,
+    DofKind::Translation,
+    DofKind::Rotation,
+];
 
 /// Global dof of `component` (0 = x, 1 = y, 2 = rotation) at `node`.
 #[inline]
@@ -38,6 +58,7 @@ pub struct Model {
     constraints: Vec<Constraint>,
     constrained: Vec<bool>,
     pattern: Arc<Pattern>,
+    dof_kinds: [DofKind; DOFS_PER_NODE],
 }
 
 impl Model {
@@ -77,6 +98,7 @@ impl Model {
             constraints,
             constrained,
             pattern,
+            dof_kinds: PLANAR_ROD_DOFS,
         })
     }
 
@@ -126,6 +148,26 @@ impl Model {
             hi = hi.sup(x);
         }
         ((hi - lo).norm()).max(1e-12)
+    }
+
+    /// The model with the dof layout `kinds` (per node, component by component) instead of the
+    /// planar rod's [`PLANAR_ROD_DOFS`]: e.g. three translations for a solid's 3-D nodes.
+    pub fn with_dof_kinds(mut self, kinds: [DofKind; DOFS_PER_NODE]) -> Self {
+        self.dof_kinds = kinds;
+        self
+    }
+
+    /// What global dof `dof` measures.
+    #[inline]
+    pub fn dof_kind(&self, dof: usize) -> DofKind {
+        self.dof_kinds[dof % DOFS_PER_NODE]
+    }
+
+    /// Whether global dof `dof` is a displacement [m] (what the increment and error norms in
+    /// metres run over).
+    #[inline]
+    pub fn is_translation(&self, dof: usize) -> bool {
+        self.dof_kind(dof) == DofKind::Translation
     }
 
     /// Sum every effect's residual into `r` (zeroed first) and, if `k` is given, the tangent values

@@ -43,7 +43,7 @@
 use super::newton::NewtonSettings;
 use super::statics::impose_static;
 use super::LinearSolver;
-use crate::model::{Model, State, DOFS_PER_NODE};
+use crate::model::{Model, State};
 use crate::solve::Control;
 use crate::{Error, Result};
 
@@ -407,7 +407,7 @@ impl Tracer<'_> {
             let mut m = du
                 .iter()
                 .enumerate()
-                .filter(|(i, _)| i % DOFS_PER_NODE != 2)
+                .filter(|(i, _)| self.model.is_translation(*i))
                 .fold(0.0f64, |m, (_, v)| m.max(v.abs()));
             if let Some(max) = settings.max_increment {
                 if m > max {
@@ -464,7 +464,7 @@ pub fn continuation(
     let free: Vec<bool> = mask.iter().map(|c| !c).collect();
     let weight = (0..n)
         .map(|i| {
-            if free[i] && i % DOFS_PER_NODE != 2 {
+            if free[i] && model.is_translation(i) {
                 1.0
             } else {
                 0.0

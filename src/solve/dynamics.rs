@@ -839,7 +839,7 @@ impl<'m> Dynamics<'m> {
                         let mask = self.model.constrained_mask();
                         let a1 = &self.buf.a1;
                         let e = (0..a1.len())
-                            .filter(|&i| !mask[i] && i % 3 != 2)
+                            .filter(|&i| !mask[i] && self.model.is_translation(i))
                             .fold(0.0f64, |m, i| m.max(c * (a1[i] - self.a[i]).abs()));
                         let eta = e / tol;
                         if eta > 1.0 && dt > self.settings.dt_min * 2.0 {

@@ -171,7 +171,13 @@ fn norm_inf_masked(x: &[f64], mask: &[bool], want: bool) -> f64 {
 
 /// The Newton increment `ws.du = -K^-1 ws.r` with the tangent `k` (`None`: `ws.k`); returns its
 /// largest translation (rotation increments are in radians, not metres).
-fn increment(ws: &mut Workspace, k: Option<&[f64]>, at: StepInfo, iteration: usize) -> Result<f64> {
+fn increment(
+    model: &Model,
+    ws: &mut Workspace,
+    k: Option<&[f64]>,
+    at: StepInfo,
+    iteration: usize,
+) -> Result<f64> {
     for (d, r) in ws.du.iter_mut().zip(&ws.r) {
         *d = -r;
     }
@@ -188,7 +194,7 @@ fn increment(ws: &mut Workspace, k: Option<&[f64]>, at: StepInfo, iteration: usi
         .du
         .iter()
         .enumerate()
-        .filter(|(i, _)| i % crate::model::DOFS_PER_NODE != 2)
+        .filter(|(i, _)| model.is_translation(*i))
         .fold(0.0f64, |m, (_, v)| m.max(v.abs())))
 }
 
@@ -276,7 +282,7 @@ pub fn newton(
             ws.tangent_misses += 1;
         }
         predicted = converges_next(&report.residuals, tol, ws.first_contraction);
-        let mut du_max = increment(ws, None, at, it)?;
+        let mut du_max = increment(model, ws, None, at, it)?;
         if let Some(max) = settings.max_increment {
             if du_max > max {
                 let f = max / du_max;
@@ -441,7 +447,7 @@ pub fn pseudo_transient(
             for &(p, d) in &diag {
                 k_shift[p] += d / tau;
             }
-            let du_max = increment(ws, Some(&k_shift), at, it)?;
+            let du_max = increment(model, ws, Some(&k_shift), at, it)?;
             match newton.max_increment {
                 Some(max) if du_max > max && attempt < 60 => {
                     tau *= (0.5 * max / du_max).max(1e-3);
