@@ -137,7 +137,9 @@ impl Features {
 }
 
 /// Error-control tolerance of the study's runs [m]: the library's default when the committed
-/// identification ran, kept so that it re-runs bit for bit. The figures' default since (1e-11 m,
+/// identification ran, kept so that it re-runs its settings (to round-off: the assembly's
+/// summation order has changed since, which moves the adaptive steps and P_max at the 1e-6
+/// level). The figures' default since (1e-11 m,
 /// at most 0.25 nm a step, [`cgcm::pulloff::RESOLVED_DISPLACEMENT_TOL`]) gives P_max within
 /// 1.2e-4 of these settings at 0.01, 0.1 and 1 m/s (`reproduce/examples/step_probe.rs`).
 pub const STUDY_DISPLACEMENT_TOL: f64 = 1e-12;
