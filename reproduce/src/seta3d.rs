@@ -166,7 +166,7 @@ pub fn write_seta3d(
     let r01 = &results[i01];
     let mut shape_rows = Vec::new();
     for snap in &r01.snapshots {
-        for (b, pts) in snap.branches.iter().enumerate() {
+        for (b, pts) in snap.segments.iter().enumerate() {
             for p in pts {
                 shape_rows.push(vec![snap.u, b as f64, p[0], p[1], p[2]]);
             }
@@ -242,12 +242,12 @@ fn render_shapes(
     let mut panels = Vec::new();
     for snap in &r.snapshots {
         let side: Vec<Vec<[f64; 2]>> = snap
-            .branches
+            .segments
             .iter()
             .map(|b| b.iter().map(|p| [p[0], p[1]]).collect())
             .collect();
         let front: Vec<Vec<[f64; 2]>> = snap
-            .branches
+            .segments
             .iter()
             .map(|b| b.iter().map(|p| [p[2], p[1]]).collect())
             .collect();

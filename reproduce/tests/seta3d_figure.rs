@@ -57,7 +57,7 @@ fn seta3d_figure() {
     let mut shapes = String::from("u_um,branch,x_um,y_um,z_um,attached\n");
     for snap in &r01.snapshots {
         let attached = snap.attached.iter().filter(|&&a| a).count();
-        for (b, pts) in snap.branches.iter().enumerate() {
+        for (b, pts) in snap.segments.iter().enumerate() {
             let p = pts.last().unwrap();
             writeln!(
                 shapes,

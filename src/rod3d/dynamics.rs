@@ -1437,14 +1437,7 @@ pub fn modes(model: &Rod3Model, s: &Rod3State, lambda: f64, count: usize) -> Res
     if let Some(ck) = kf.clone().cholesky() {
         // L^-1 M L^-T z = mu z, mu = 1 / omega^2; phi = L^-T z / sqrt(mu)
         let l = ck.l();
-        let li_m = l
-            .solve_lower_triangular(&mf)
-            .ok_or_else(|| Error::Modal("triangular solve failed".into()))?;
-        let b = l
-            .solve_lower_triangular(&li_m.transpose())
-            .ok_or_else(|| Error::Modal("triangular solve failed".into()))?;
-        let b = 0.5 * (&b + b.transpose());
-        let eig = b.symmetric_eigen();
+        let eig = cholesky_reduced_eigen(&l, &mf)?;
         let mut idx: Vec<usize> = (0..nf).collect();
         idx.sort_by(|&i, &j| eig.eigenvalues[j].total_cmp(&eig.eigenvalues[i]));
         for &j in idx.iter().take(count) {
@@ -1455,40 +1448,48 @@ pub fn modes(model: &Rod3Model, s: &Rod3State, lambda: f64, count: usize) -> Res
                 )));
             }
             out.omega.push(1.0 / mu.sqrt());
-            let z = eig.eigenvectors.column(j).into_owned();
-            let phi = l
-                .transpose()
-                .solve_upper_triangular(&z)
-                .ok_or_else(|| Error::Modal("triangular solve failed".into()))?
-                / mu.sqrt();
+            let phi = cholesky_back(&l, eig.eigenvectors.column(j).into_owned())? / mu.sqrt();
             out.shapes.push(scatter(phi));
         }
     } else {
+        // L^-1 K L^-T z = omega^2 z with M = L L^T; phi = L^-T z
         let cm = mf
             .cholesky()
             .ok_or_else(|| Error::Modal("mass matrix is not positive definite".into()))?;
         let l = cm.l();
-        let li_k = l
-            .solve_lower_triangular(&kf)
-            .ok_or_else(|| Error::Modal("triangular solve failed".into()))?;
-        let a = l
-            .solve_lower_triangular(&li_k.transpose())
-            .ok_or_else(|| Error::Modal("triangular solve failed".into()))?;
-        let a = 0.5 * (&a + a.transpose());
-        let eig = a.symmetric_eigen();
+        let eig = cholesky_reduced_eigen(&l, &kf)?;
         let mut idx: Vec<usize> = (0..nf).collect();
         idx.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
         for &j in idx.iter().take(count) {
             out.omega.push(eig.eigenvalues[j].max(0.0).sqrt());
-            let z = eig.eigenvectors.column(j).into_owned();
-            let phi = l
-                .transpose()
-                .solve_upper_triangular(&z)
-                .ok_or_else(|| Error::Modal("triangular solve failed".into()))?;
+            let phi = cholesky_back(&l, eig.eigenvectors.column(j).into_owned())?;
             out.shapes.push(scatter(phi));
         }
     }
     Ok(out)
+}
+
+fn triangular_failed() -> Error {
+    Error::Modal("triangular solve failed".into())
+}
+
+/// The eigenpairs of `L^-1 X L^-T` (symmetrised against round-off), `L` a lower Cholesky factor.
+fn cholesky_reduced_eigen(
+    l: &DMatrix<f64>,
+    x: &DMatrix<f64>,
+) -> Result<nalgebra::SymmetricEigen<f64, nalgebra::Dyn>> {
+    let li_x = l.solve_lower_triangular(x).ok_or_else(triangular_failed)?;
+    let b = l
+        .solve_lower_triangular(&li_x.transpose())
+        .ok_or_else(triangular_failed)?;
+    Ok((0.5 * (&b + b.transpose())).symmetric_eigen())
+}
+
+/// `L^-T z`, `L` a lower Cholesky factor.
+fn cholesky_back(l: &DMatrix<f64>, z: DVector<f64>) -> Result<DVector<f64>> {
+    l.transpose()
+        .solve_upper_triangular(&z)
+        .ok_or_else(triangular_failed)
 }
 
 /// A rigid rotation `exp(hat(psi))` of every node of `s` about `centre` (for initial

@@ -446,11 +446,12 @@ pub fn first_frequency(seta: &Seta, support: TipSupport) -> Result<f64> {
 /// of the pull-off protocol.
 pub use crate::protocol::stiffness_damping_coefficient;
 
-/// Result of [`calibrate_stalk_diameter`].
+/// Result of [`calibrate_stalk_diameter`] (and, with `G` the 3-D geometry, of
+/// [`super::geometry3d::calibrate_stalk_diameter3`]).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct Calibration {
+pub struct Calibration<G = SetaGeometry> {
     /// The geometry with the calibrated stalk diameter.
-    pub geometry: SetaGeometry,
+    pub geometry: G,
     /// omega_1 of the calibrated geometry [rad/s].
     pub omega1: f64,
     /// The target omega_1 [rad/s].
@@ -470,17 +471,35 @@ pub fn calibrate_stalk_diameter(
     support: TipSupport,
     rel_tol: f64,
 ) -> Result<Calibration> {
-    let omega_at = |d: f64| -> Result<f64> {
+    calibrate_diameter(
+        geometry,
+        |g| &mut g.stalk_diameter,
+        |g| first_frequency(&g.build()?, support),
+        target,
+        rel_tol,
+    )
+}
+
+/// [`secant_calibration`] of the diameter that `diameter` selects in a copy of `geometry`, with
+/// `omega_1` computed by `omega`.
+pub(crate) fn calibrate_diameter<G: Clone>(
+    geometry: &G,
+    diameter: impl Fn(&mut G) -> &mut f64,
+    omega: impl Fn(&G) -> Result<f64>,
+    target: f64,
+    rel_tol: f64,
+) -> Result<Calibration<G>> {
+    let with = |d: f64| {
         let mut g = geometry.clone();
-        g.stalk_diameter = d;
-        first_frequency(&g.build()?, support)
+        *diameter(&mut g) = d;
+        g
     };
-    let (d1, w1, history) = secant_calibration(geometry.stalk_diameter, target, rel_tol, omega_at)?;
-    let mut g = geometry.clone();
-    g.stalk_diameter = d1;
+    let mut start = geometry.clone();
+    let d_start = *diameter(&mut start);
+    let (d, omega1, history) = secant_calibration(d_start, target, rel_tol, |d| omega(&with(d)))?;
     Ok(Calibration {
-        geometry: g,
-        omega1: w1,
+        geometry: with(d),
+        omega1,
         target,
         history,
     })

@@ -354,17 +354,7 @@ impl Seta3 {
 }
 
 /// Result of [`calibrate_stalk_diameter3`].
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct Calibration3 {
-    /// The geometry with the calibrated stalk diameter.
-    pub geometry: Seta3Geometry,
-    /// omega_1 of the calibrated geometry [rad/s].
-    pub omega1: f64,
-    /// The target [rad/s].
-    pub target: f64,
-    /// Every modal analysis: `(stalk diameter [m], omega_1 [rad/s])`.
-    pub history: Vec<(f64, f64)>,
-}
+pub type Calibration3 = super::geometry::Calibration<Seta3Geometry>;
 
 /// The stalk diameter for which the 3-D seta's first angular frequency (stalk top clamped, tips
 /// held as `support` says) equals `target` within `rel_tol`: the secant iteration of
@@ -375,23 +365,11 @@ pub fn calibrate_stalk_diameter3(
     support: TipSupport,
     rel_tol: f64,
 ) -> Result<Calibration3> {
-    let omega_at = |d: f64| -> Result<f64> {
-        let mut g = geometry.clone();
-        g.tree.stalk_diameter = d;
-        Ok(g.build()?.frequencies(support, 1)?[0])
-    };
-    let (d, omega1, history) = super::geometry::secant_calibration(
-        geometry.tree.stalk_diameter,
+    super::geometry::calibrate_diameter(
+        geometry,
+        |g| &mut g.tree.stalk_diameter,
+        |g| Ok(g.build()?.frequencies(support, 1)?[0]),
         target,
         rel_tol,
-        omega_at,
-    )?;
-    let mut g = geometry.clone();
-    g.tree.stalk_diameter = d;
-    Ok(Calibration3 {
-        geometry: g,
-        omega1,
-        target,
-        history,
-    })
+    )
 }

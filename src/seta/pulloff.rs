@@ -177,13 +177,14 @@ pub struct DetachEvent {
     pub tip_rate: f64,
 }
 
-/// The deformed seta at one pull displacement.
+/// The deformed seta at one pull displacement; `P` is a node position, `[x, y]` in the plane
+/// (the 3-D seta's `[x, y, z]` in [`super::pulloff3d::Seta3Snapshot`]).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct SetaSnapshot {
+pub struct SetaSnapshot<P = [f64; 2]> {
     /// Pull displacement [m].
     pub u: f64,
     /// Node positions [m] per branch (mesh segment), in order along it.
-    pub segments: Vec<Vec<[f64; 2]>>,
+    pub segments: Vec<Vec<P>>,
     /// Per tip: still attached?
     pub attached: Vec<bool>,
 }

@@ -259,15 +259,7 @@ pub struct ProtocolSample {
 }
 
 /// The deformed 3-D seta at one pull displacement.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct Seta3Snapshot {
-    /// Pull displacement [m].
-    pub u: f64,
-    /// Node positions [m] per branch, in order along it.
-    pub branches: Vec<Vec<[f64; 3]>>,
-    /// Per tip: still attached?
-    pub attached: Vec<bool>,
-}
+pub type Seta3Snapshot = super::pulloff::SetaSnapshot<[f64; 3]>;
 
 /// Everything a 3-D seta pull-off produces.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -300,7 +292,7 @@ pub struct Seta3PullOffResult {
 fn snapshot(seta: &Seta3, x: &[Vector3<f64>], u: f64, attached: &[bool]) -> Seta3Snapshot {
     Seta3Snapshot {
         u,
-        branches: seta
+        segments: seta
             .branch_nodes
             .iter()
             .map(|b| b.iter().map(|&i| [x[i].x, x[i].y, x[i].z]).collect())

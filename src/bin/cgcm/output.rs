@@ -77,6 +77,37 @@ impl Staging {
         Ok(Staging { dir })
     }
 
+    /// End a run whose solve failed with `error`, which left nothing of its path: stage
+    /// `failure` as `summary.partial.json`, commit, and return the error with the run's scene
+    /// `path` and where the report went (`what` says what is missing).
+    pub fn fail(
+        self,
+        out: &Path,
+        failure: &impl Serialize,
+        error: cgcm::Error,
+        path: &Path,
+        what: &str,
+    ) -> anyhow::Error {
+        let staged = (|| -> Result<()> {
+            let mut json = serde_json::to_string_pretty(failure)?;
+            json.push('\n');
+            write_atomic(&self.dir.join("summary.partial.json"), json.as_bytes())?;
+            self.commit(out)
+        })();
+        let report = out.join("summary.partial.json");
+        match staged {
+            Ok(()) => anyhow::Error::new(error).context(format!(
+                "run of {} failed ({what}; the error is in {})",
+                path.display(),
+                report.display()
+            )),
+            Err(e) => e.context(format!(
+                "run of {} failed ({error}), and its failure report could not be written",
+                path.display()
+            )),
+        }
+    }
+
     /// Replace the earlier outputs in `out` by the staged files: stale outputs are removed, the
     /// frames moved first, then the other files, the summary last (its presence says every other
     /// file is in place); the staging directory is removed.
@@ -633,4 +664,44 @@ pub fn write_frames(
     pvd.push_str("  </Collection>\n</VTKFile>\n");
     write_atomic(&dir.join(pvd_name), pvd.as_bytes())?;
     Ok(paths)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Goal: a failed solve's report lands in the output directory through the staging
+    /// directory, replacing the earlier run's summary, and the returned error names the scene,
+    /// the library's error and where the report is. Tolerance: exact (files and text).
+    #[test]
+    fn failed_run_commits_its_report_and_names_it() {
+        let out = tempfile::tempdir().unwrap();
+        write_atomic(&out.path().join("summary.json"), b"{}\n").unwrap();
+        let staging = Staging::new(out.path()).unwrap();
+        let staged = staging.dir.clone();
+        let failure = BTreeMap::from([("status", "failed")]);
+        let err = staging.fail(
+            out.path(),
+            &failure,
+            cgcm::Error::Modal("no modes".into()),
+            Path::new("scene.toml"),
+            "no path results",
+        );
+        let report = out.path().join("summary.partial.json");
+        let text = std::fs::read_to_string(&report).unwrap();
+        assert_eq!(text, "{\n  \"status\": \"failed\"\n}\n");
+        assert!(
+            !out.path().join("summary.json").exists(),
+            "stale summary left"
+        );
+        assert!(!staged.exists(), "staging directory left");
+        let message = format!("{err:#}");
+        assert!(
+            message.starts_with(&format!(
+                "run of scene.toml failed (no path results; the error is in {})",
+                report.display()
+            )) && message.contains("no modes"),
+            "{message}"
+        );
+    }
 }

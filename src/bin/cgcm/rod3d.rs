@@ -259,17 +259,7 @@ pub fn run(path: &Path, scene: &Rod3Scene, out: &Path) -> Result<()> {
                 status: "failed",
                 error: e.to_string(),
             };
-            let mut json = serde_json::to_string_pretty(&failure)?;
-            json.push('\n');
-            write_atomic(&stage.join("summary.partial.json"), json.as_bytes())?;
-            staging.commit(out)?;
-            return Err(anyhow::Error::new(e)).with_context(|| {
-                format!(
-                    "run of {} failed (no partial path; the error is in {})",
-                    path.display(),
-                    out.join("summary.partial.json").display()
-                )
-            });
+            return Err(staging.fail(out, &failure, e, path, "no partial path"));
         }
     };
     write_atomic(&stage.join("probes.csv"), &probes_csv(&h)?)?;
