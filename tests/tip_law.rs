@@ -635,3 +635,48 @@ fn tip_friction_history_release_and_validation() {
     let e = bad(good, vec![vec![0], vec![], vec![6]]);
     assert!(e.contains("`tip_law.friction.dofs[1]`"), "{e}");
 }
+
+/// Goal: the piecewise form checks its data as the polynomial form does (naming the field), needs
+/// two velocities and positive ones, and the law's JSON says which form it holds and reads back as
+/// the same law. Setup: the log-axis synthetic curves (they rise up to the jump-off, so the peak
+/// is looked for up to 40 nm before it, `release_window`), 4 rise and 2 decay intervals (the
+/// curves' ~10 points past that peak carry no more). Reference: the fitted law itself. Tolerance: exact (the JSON
+/// round trip of f64 is exact).
+#[test]
+fn piecewise_fit_validation_and_tagged_json() {
+    let good = curves(p_log, u_jump_log, 0.0);
+    let s = PiecewiseSettings {
+        release_window: 40e-9,
+        decay_intervals: 2,
+        ..PiecewiseSettings::default()
+    };
+    let e = SpatulaLaw::fit_piecewise(&good[..1], &s)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("`curves`") && e.contains("at least 2"), "{e}");
+    let mut c = good.clone();
+    c[0].velocity = 0.0;
+    let e = SpatulaLaw::fit_piecewise(&c, &s).unwrap_err().to_string();
+    assert!(
+        e.contains("`curves[0].velocity`") && e.contains("> 0"),
+        "{e}"
+    );
+    let mut c = good.clone();
+    c[2].points.swap(3, 4);
+    let e = SpatulaLaw::fit_piecewise(&c, &s).unwrap_err().to_string();
+    assert!(e.contains("`curves[2].points[4]`"), "{e}");
+
+    let (law, _) = SpatulaLaw::fit_piecewise(&good, &s).unwrap();
+    assert!(matches!(law, SpatulaLaw::Piecewise(_)));
+    assert!(law.peak_knots().is_some());
+    let json = serde_json::to_value(&law).unwrap();
+    assert!(json.get("piecewise").is_some(), "{json}");
+    let back: SpatulaLaw = serde_json::from_value(json).unwrap();
+    assert_eq!(back, law);
+
+    let poly = exact_linear_law();
+    assert!(poly.peak_knots().is_none());
+    let json = serde_json::to_value(&poly).unwrap();
+    assert!(json.get("polynomial").is_some(), "{json}");
+    assert_eq!(serde_json::from_value::<SpatulaLaw>(json).unwrap(), poly);
+}

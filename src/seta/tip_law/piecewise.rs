@@ -42,7 +42,8 @@
 //! spatula runs carry in their reaction force (an unresolved stiff mode of the trapezoidal rule),
 //! which would otherwise put the peak on a single spike; it only locates the knot, the fit uses the raw data.
 
-use super::{solve_least_squares, FitReport, PullOffCurve, SpatulaLaw};
+use super::fit::{solve_least_squares, validate_curves, PullOffCurve};
+use super::LawValue;
 use crate::{Error, Result};
 use nalgebra::{DMatrix, DVector};
 
@@ -76,9 +77,9 @@ impl Default for PiecewiseSettings {
 
 const DEGREE: usize = 3;
 
-/// The fitted piecewise law (inside [`SpatulaLaw`]).
+/// The piecewise form of the law (the [`super::SpatulaLaw::Piecewise`] form; module docs).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
-pub(super) struct PiecewiseLaw {
+pub struct PiecewiseLaw {
     /// Knot vector on `xi in [0, 2]`.
     knots: Vec<f64>,
     /// Data velocities [m/s], increasing.
@@ -232,12 +233,12 @@ impl PiecewiseLaw {
 
     /// The law at `(u, v)`; `cut` replaces the jump-off `u_jump(v)` (see
     /// [`SpatulaLaw::eval_with_jump_at`]).
-    pub(super) fn eval(&self, u: f64, v: f64, cut: Option<f64>) -> super::LawValue {
+    pub(super) fn eval(&self, u: f64, v: f64, cut: Option<f64>) -> LawValue {
         let (k, t, dt) = self.locate(v);
         let (uj_v, _) = Self::lerp(&self.u_jump, k, t, dt);
         let uj = cut.unwrap_or(uj_v);
         if u >= uj {
-            return super::LawValue {
+            return LawValue {
                 p: 0.0,
                 dp_du: 0.0,
                 dp_dv: 0.0,
@@ -262,7 +263,7 @@ impl PiecewiseLaw {
             let (_, ds1) = self.spline(&dc, 0.0);
             let k0 = s1 / up;
             let dk0 = ds1 / up - s1 * dup / (up * up);
-            return super::LawValue {
+            return LawValue {
                 p: k0 * u,
                 dp_du: k0,
                 dp_dv: u * dk0,
@@ -284,7 +285,7 @@ impl PiecewiseLaw {
         };
         let (s, ds) = self.spline(&c, xi);
         let (sv, _) = self.spline(&dc, xi);
-        super::LawValue {
+        LawValue {
             p: s,
             dp_du: ds * dxi_du,
             dp_dv: sv + ds * dxi_dv,
@@ -293,13 +294,10 @@ impl PiecewiseLaw {
     }
 }
 
-impl SpatulaLaw {
-    /// Fit the piecewise form of the law (module [`piecewise`](self)) to pull-off curves at two or
-    /// more positive velocities. Returns the law and its residuals, as [`SpatulaLaw::fit`].
-    pub fn fit_piecewise(
-        curves: &[PullOffCurve],
-        settings: &PiecewiseSettings,
-    ) -> Result<(Self, FitReport)> {
+impl PiecewiseLaw {
+    /// Fit the piecewise form (module docs) to pull-off curves at two or more positive
+    /// velocities.
+    pub(super) fn fit(curves: &[PullOffCurve], settings: &PiecewiseSettings) -> Result<Self> {
         if settings.rise_intervals == 0 || settings.decay_intervals == 0 {
             return Err(Error::invalid(
                 "fit.rise_intervals / fit.decay_intervals",
@@ -321,17 +319,16 @@ impl SpatulaLaw {
                 "must be finite and >= 0 [m]",
             ));
         }
-        // The polynomial form's checks of the curves (v >= 0 finite and distinct, points inside
-        // [0, u_jump], u increasing), with v > 0 for the log axis and at least 2 curves.
-        super::validate_curves(
-            curves,
-            &super::FitSettings {
-                degree_u: 1,
-                degree_v: 1,
-                jump_degree: 1,
-                velocity_axis: super::VelocityAxis::Log10,
-            },
-        )?;
+        // at least two curves, to interpolate between; then the checks of every form, with v > 0
+        // (the interpolation is in log10 v)
+        if curves.len() < 2 {
+            return Err(Error::invalid(
+                "curves",
+                format!("{} curves", curves.len()),
+                "needs at least 2 velocities for the piecewise form",
+            ));
+        }
+        validate_curves(curves, true)?;
         let mut sorted: Vec<&PullOffCurve> = curves.iter().collect();
         sorted.sort_by(|a, b| a.velocity.total_cmp(&b.velocity));
         let knots = knot_vector(settings);
@@ -384,35 +381,17 @@ impl SpatulaLaw {
             law.coef.push(coef);
             law.u_peak.push(up);
         }
-        let (v_lo, v_hi) = law.rate_range();
-        let result = SpatulaLaw {
-            axis: super::VelocityAxis::Log10,
-            degree_u: 0,
-            degree_v: 0,
-            u_ref: law.u_jump.iter().copied().fold(0.0, f64::max),
-            p_ref: curves.iter().map(|c| c.p_max).fold(0.0, f64::max),
-            v_lo,
-            v_hi,
-            z_c: 0.0,
-            z_h: 1.0,
-            coef: Vec::new(),
-            jump_coef: Vec::new(),
-            piecewise: Some(law),
-        };
-        let report = FitReport::new(&result, curves);
-        Ok((result, report))
+        Ok(law)
     }
 
-    /// The peak displacements u_p of the data curves of a piecewise law (None for the polynomial
-    /// form), in increasing velocity order with the velocities: `(v, u_p)`.
-    pub fn peak_knots(&self) -> Option<Vec<(f64, f64)>> {
-        self.piecewise.as_ref().map(|p| {
-            p.velocities
-                .iter()
-                .copied()
-                .zip(p.u_peak.iter().copied())
-                .collect()
-        })
+    /// The peak displacements u_p of the data curves, in increasing velocity order with the
+    /// velocities: `(v, u_p)`.
+    pub(super) fn peak_knots(&self) -> Vec<(f64, f64)> {
+        self.velocities
+            .iter()
+            .copied()
+            .zip(self.u_peak.iter().copied())
+            .collect()
     }
 }
 
