@@ -214,7 +214,7 @@ pub fn adhered_start(
 /// least `y - (h/2) |cos theta| - substrate` over the elements' nodal sections (their lowest
 /// material points). The [`crate::spatula::pulloff::PullOffSample::min_gap`] of a spatula pull-off (over the
 /// pad's elements) and of a scene's pull-off (over its adhesive segments), from which
-/// [`crate::spatula::pulloff::PullOffCurve::analyse`] finds the jump-off.
+/// [`crate::spatula::pulloff::SpatulaPullOffCurve::analyse`] finds the jump-off.
 pub fn lowest_gap(
     model: &Model,
     elements: &[crate::rod::RodElement],

@@ -25,7 +25,7 @@
 //! the fixed-step pull-off converges in the step (`figures/snap`), so the fixed-step ladder's
 //! reference is a reference for the controlled runs too.
 //!
-//! **P_max is the adhesive peak**: the library's [`PullOffCurve::analyse`](cgcm::pulloff::PullOffCurve::analyse)
+//! **P_max is the adhesive peak**: the library's [`SpatulaPullOffCurve::analyse`](cgcm::pulloff::SpatulaPullOffCurve::analyse)
 //! value, the largest reaction up to the release window before jump-off (the whole run if the pad
 //! never detached), see [`adhesive_peak`]. The released spatula's ringing after jump-off can swing
 //! the reaction above the adhesive peak (measured without the wall-clearance check of the dynamics,
@@ -292,7 +292,7 @@ fn family_label(family: &str, p: f64) -> String {
 }
 
 /// The adhesive peak of a run, `(P_max, u_at_P_max)`: the library's analysis
-/// ([`cgcm::pulloff::PullOffCurve::analyse`]: the largest reaction up to the release window before
+/// ([`cgcm::pulloff::SpatulaPullOffCurve::analyse`]: the largest reaction up to the release window before
 /// jump-off, the whole run if the pad never detached), so the study measures the figures' P_max.
 pub fn adhesive_peak(result: &PullOffResult) -> (f64, f64) {
     (result.analysis.p_max, result.analysis.u_at_p_max)
@@ -509,7 +509,7 @@ pub struct Row {
     pub p_max_n: f64,
     /// Pull displacement at the adhesive peak [m].
     pub u_at_p_max_m: f64,
-    /// P_max of the library's [`PullOffCurve::analyse`](cgcm::pulloff::PullOffCurve::analyse),
+    /// P_max of the library's [`SpatulaPullOffCurve::analyse`](cgcm::pulloff::SpatulaPullOffCurve::analyse),
     /// the same value as `p_max_n` [N].
     pub p_max_run_n: f64,
     /// Pull displacement at `p_max_run_n`, the same as `u_at_p_max_m` [m].

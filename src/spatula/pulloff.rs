@@ -15,7 +15,7 @@
 //! with `zeta = 5 %` of the first mode from a modal analysis (paper Sec. 5). The run continues past
 //! jump-off to the end displacement (Fig. 3a shows the curve to 250 nm).
 //!
-//! Jump-off is data: [`PullOffCurve::analyse`] finds `P_max`, the displacement where it occurs and
+//! Jump-off is data: [`SpatulaPullOffCurve::analyse`] finds `P_max`, the displacement where it occurs and
 //! the jump-off displacement `u_jump`, defined as the first pull displacement at which the lowest
 //! point of the pad is farther than [`DETACHED_GAP_R0`] `r0` from the substrate (the traction there
 //! is below 5 % of its maximum), i.e. the last adhering point has let go. `P_max` is the largest
@@ -271,7 +271,7 @@ pub struct Snapshot {
 
 /// A recorded pull-off curve and its analysis.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct PullOffCurve {
+pub struct SpatulaPullOffCurve {
     /// Samples, the initial equilibrium first.
     pub samples: Vec<PullOffSample>,
 }
@@ -290,7 +290,7 @@ pub struct PullOffAnalysis {
     pub u_jump: f64,
 }
 
-impl PullOffCurve {
+impl SpatulaPullOffCurve {
     /// P_max, where it is, and the jump-off displacement (see the module docs).
     pub fn analyse(&self, law: &HamakerLaw) -> PullOffAnalysis {
         let jump = self
@@ -334,7 +334,7 @@ pub struct PullOffResult {
     /// Stiffness-proportional damping coefficient c_s [s].
     pub c_s: f64,
     /// The recorded curve.
-    pub curve: PullOffCurve,
+    pub curve: SpatulaPullOffCurve,
     /// Its analysis.
     pub analysis: PullOffAnalysis,
     /// Deformed shapes at the requested displacements (and the initial state first).
@@ -591,7 +591,7 @@ pub fn run_pulloff(
         recorder,
         progress,
     )?;
-    let curve = PullOffCurve {
+    let curve = SpatulaPullOffCurve {
         samples: run.samples,
     };
     let analysis = curve.analyse(&settings.law);

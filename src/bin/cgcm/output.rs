@@ -485,7 +485,7 @@ pub struct Peak {
     /// the true peak (and a jump-off) may lie beyond the end.
     pub at_last_step: bool,
     /// With adhesion: the jump-off displacement u_jump of the motion [m or rad], as the library's
-    /// pull-off analysis defines it ([`cgcm::spatula::pulloff::PullOffCurve::analyse`]: the first recorded
+    /// pull-off analysis defines it ([`cgcm::spatula::pulloff::SpatulaPullOffCurve::analyse`]: the first recorded
     /// displacement at which the lowest point of the adhesive segments is farther than
     /// [`cgcm::spatula::pulloff::DETACHED_GAP_R0`] r0 from the substrate); `null` if it never got that far
     /// (still attached at the end) or there is no adhesion.
@@ -540,7 +540,7 @@ pub fn peaks(built: &BuiltScene, history: &History) -> BTreeMap<String, Peak> {
 }
 
 /// The jump-off displacement of the motion of reaction column `j` (see [`Peak::u_jump`]): the
-/// history as a [`cgcm::spatula::pulloff::PullOffCurve`] (displacement, reaction in the direction of the
+/// history as a [`cgcm::spatula::pulloff::SpatulaPullOffCurve`] (displacement, reaction in the direction of the
 /// motion, lowest adhesive gap per step), analysed by the library with the scene's r0.
 fn u_jump(
     built: &BuiltScene,
@@ -578,7 +578,7 @@ fn u_jump(
             })
         })
         .collect::<Option<Vec<_>>>()?;
-    let u = cgcm::spatula::pulloff::PullOffCurve { samples }
+    let u = cgcm::spatula::pulloff::SpatulaPullOffCurve { samples }
         .analyse(&law)
         .u_jump;
     u.is_finite().then_some(u)
