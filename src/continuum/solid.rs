@@ -51,24 +51,18 @@ impl Analysis {
     }
 }
 
-/// Lagrange values and derivatives on the equally spaced ascending nodes of order 1 or 2.
+/// Lagrange values and derivatives on the equally spaced ascending nodes of order 1 or 2: the
+/// rod's functions ([`crate::rod::shape::lagrange`], which numbers the end nodes first),
+/// reordered.
 pub fn lagrange_1d(order: usize, xi: f64, n: &mut [f64], dn: &mut [f64]) {
-    match order {
-        1 => {
-            n[0] = 0.5 * (1.0 - xi);
-            n[1] = 0.5 * (1.0 + xi);
-            dn[0] = -0.5;
-            dn[1] = 0.5;
-        }
-        2 => {
-            n[0] = 0.5 * xi * (xi - 1.0);
-            n[1] = 1.0 - xi * xi;
-            n[2] = 0.5 * xi * (xi + 1.0);
-            dn[0] = xi - 0.5;
-            dn[1] = -2.0 * xi;
-            dn[2] = xi + 0.5;
-        }
-        _ => panic!("quadrilateral order {order} not supported (1 or 2)"),
+    assert!(
+        order == 1 || order == 2,
+        "quadrilateral order {order} not supported (1 or 2)"
+    );
+    crate::rod::shape::lagrange(order, xi, n, dn);
+    if order == 2 {
+        n.swap(1, 2);
+        dn.swap(1, 2);
     }
 }
 
@@ -387,5 +381,29 @@ impl Effect for SolidBody {
 
     fn is_elastic(&self) -> bool {
         true
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::lagrange_1d;
+
+    /// The 1-D functions of the quads interpolate at their ascending nodes (N_i(xi_j) = delta_ij)
+    /// and their derivatives sum to zero (partition of unity). Tolerance: exact arithmetic at the
+    /// nodes, 1e-15 off them.
+    #[test]
+    fn lagrange_1d_is_nodal_on_ascending_nodes() {
+        for (order, nodes) in [(1, vec![-1.0, 1.0]), (2, vec![-1.0, 0.0, 1.0])] {
+            let (mut n, mut dn) = ([0.0; 3], [0.0; 3]);
+            for (j, &x) in nodes.iter().enumerate() {
+                lagrange_1d(order, x, &mut n, &mut dn);
+                for i in 0..=order {
+                    assert_eq!(n[i], if i == j { 1.0 } else { 0.0 }, "order {order}");
+                }
+            }
+            lagrange_1d(order, 0.3, &mut n, &mut dn);
+            assert!((n[..=order].iter().sum::<f64>() - 1.0).abs() < 1e-15);
+            assert!(dn[..=order].iter().sum::<f64>().abs() < 1e-15);
+        }
     }
 }
