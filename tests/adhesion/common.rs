@@ -11,20 +11,9 @@ pub const LAW: HamakerLaw = HamakerLaw::PAPER;
 /// One nanometre [m].
 pub const NM: f64 = 1e-9;
 
-/// xorshift64*: deterministic, dependency-free random numbers in [0, 1).
-pub struct Rng(pub u64);
-
-impl Rng {
-    pub fn uniform(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.uniform()
-    }
-}
+#[path = "../shared/rng.rs"]
+mod rng;
+pub use rng::Rng;
 
 /// A straight chain of `n_el` elements of `order` along the x axis from x = 0 to `length`, at
 /// reference height `y`, director `theta0 = 0`. Returns (model-wide node positions, elements).

@@ -3,19 +3,9 @@
 
 use cgcm::model::{check_effect_derivatives, Effect, FdOptions, MatrixSink, Model, Pattern, State};
 
-/// xorshift64*: deterministic, no dependency.
-pub struct Rng(pub u64);
-
-impl Rng {
-    /// Uniform in [-1, 1).
-    pub fn sym(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        let v = self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11;
-        2.0 * (v as f64 / (1u64 << 53) as f64) - 1.0
-    }
-}
+#[path = "../shared/rng.rs"]
+mod rng;
+pub use rng::Rng;
 
 pub fn state<'a>(u: &'a [f64], z: &'a [f64]) -> State<'a> {
     State {

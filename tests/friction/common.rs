@@ -36,20 +36,9 @@ pub fn t_min() -> f64 {
     traction_eq12(g_max())
 }
 
-/// xorshift64*: deterministic random numbers in [0, 1).
-pub struct Rng(pub u64);
-
-impl Rng {
-    pub fn uniform(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.uniform()
-    }
-}
+#[path = "../shared/rng.rs"]
+mod rng;
+pub use rng::Rng;
 
 /// A straight strip from `(0, y)` to `(length, y)` (centreline height `y`), `elements` elements of
 /// `order`, rectangular section `width` x `thickness`, the paper's material.

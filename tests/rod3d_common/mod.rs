@@ -11,20 +11,12 @@ use cgcm::rod3d::{Rod3Element, Rod3Model, Rod3State, SectionSource};
 use cgcm::solve::{solve_static, NewtonSettings, StaticSettings};
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 
-/// A small deterministic generator (xorshift64*), uniform in [-1, 1).
-pub struct Rng(u64);
+#[path = "../shared/rng.rs"]
+mod rng;
+pub use rng::Rng;
 
 impl Rng {
-    pub fn new(seed: u64) -> Self {
-        Rng(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1)
-    }
-    pub fn sym(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        let x = self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11;
-        2.0 * (x as f64 / (1u64 << 53) as f64) - 1.0
-    }
+    /// A vector with components uniform in [-a, a).
     pub fn vec(&mut self, a: f64) -> Vector3<f64> {
         Vector3::new(a * self.sym(), a * self.sym(), a * self.sym())
     }
