@@ -55,7 +55,7 @@
 //! reference integral for a rolled section.
 
 use super::element::{multiplicative_correction, Rod3Element, MAX_NODES, NODE_DOFS};
-use super::jet::{Jet, Scalar};
+use super::jet::{Dual, Jet, Scalar};
 use crate::adhesion::section::{lowest_height, section_integrals};
 use crate::adhesion::MomentTreatment;
 use crate::potential::HamakerLaw;
@@ -215,30 +215,38 @@ impl LineLoad3 {
         ke: Option<&mut [f64]>,
     ) -> Result<f64> {
         let m = element.nodes().len();
-        let (xs, qs) = element.seeded::<N>(x, q);
-        let e: Jet<N> = self.energy_generic(element, section, &xs, &qs)?;
         let consistent = self.moment == MomentTreatment::Consistent;
         let is_rotation = |a: usize| a % NODE_DOFS >= 3;
-        for a in 0..N {
-            fe[a] = if consistent || !is_rotation(a) {
-                e.g[a]
-            } else {
-                0.0
-            };
-        }
-        if let Some(k) = ke {
+        let force = |g: &[f64; N], fe: &mut [f64]| {
             for a in 0..N {
-                for b in 0..N {
-                    k[a * N + b] = if consistent || !is_rotation(a) {
-                        e.hessian(a, b)
-                    } else {
-                        0.0
-                    };
-                }
+                fe[a] = if consistent || !is_rotation(a) {
+                    g[a]
+                } else {
+                    0.0
+                };
             }
-            if consistent {
-                multiplicative_correction(&e.g, m, k);
+        };
+        let Some(k) = ke else {
+            // the force only: the same gradient without the Hessian's work (module `jet`)
+            let (xs, qs) = element.seeded::<Dual<N>, N>(x, q);
+            let e = self.energy_generic(element, section, &xs, &qs)?;
+            force(&e.g, fe);
+            return Ok(e.v);
+        };
+        let (xs, qs) = element.seeded::<Jet<N>, N>(x, q);
+        let e: Jet<N> = self.energy_generic(element, section, &xs, &qs)?;
+        force(&e.g, fe);
+        for a in 0..N {
+            for b in 0..N {
+                k[a * N + b] = if consistent || !is_rotation(a) {
+                    e.hessian(a, b)
+                } else {
+                    0.0
+                };
             }
+        }
+        if consistent {
+            multiplicative_correction(&e.g, m, k);
         }
         Ok(e.v)
     }

@@ -120,6 +120,12 @@
 //! revolution: the accelerations of the axial modes that such a step does not resolve alternate in
 //! sign under the trapezoidal rule, and extrapolating with them put Newton 1e3 times the converged
 //! force scale away, where it wandered into a spurious root and the energy jumped by 3e3).
+//! The residual-only evaluations (the state that converged by its increment) use the force-only
+//! numbers of [`super::jet`], whose gradient is the full jet's to the bit. Skipping the tangent
+//! of a state that Newton's contraction predicts to converge, as the planar integrator does, does
+//! not pay here: measured on the 3-D seta at 1 m/s, 1656 of 1857 predictions missed (the 3-D
+//! iteration contracts more slowly than quadratically, 2.8 iterations a step), each miss
+//! assembling the tangent once more.
 //! Fixed steps (a step whose Newton iteration fails is halved, and the step doubles back to the
 //! set size after each success), or adaptive: a failure halves the step (down to `dt_min`); with
 //! [`Dyn3Settings::error_tol`] the local error estimate of Zienkiewicz and Xie (1991), `e = h^2

@@ -83,7 +83,7 @@
 //! Units: SI. The kernels allocate only the element-sized outputs the caller provides
 //! (`6 (p + 1)` entries, `(6 (p + 1))^2` for the tangent).
 
-use super::jet::{Jet, Scalar};
+use super::jet::{Dual, Jet, Scalar, Seeded};
 use super::rotation::{axpy, exp_quat, log_quat, tangent_apply, Quat};
 use super::section::Section3;
 use crate::rod::element::{check_profile_span, check_reference_nodes};
@@ -379,18 +379,18 @@ impl Rod3Element {
     /// Nodal positions and rotations as jets seeded with the element's dofs (module docs): node
     /// `i`'s `du` are variables `6 i .. 6 i + 3`, its spatial `dpsi` variables `6 i + 3 .. 6 i + 6`,
     /// applied as `x + du`, `exp(dpsi) Lambda`, all at zero.
-    pub(crate) fn seeded<const N: usize>(
+    pub(crate) fn seeded<S: Seeded<N>, const N: usize>(
         &self,
         x: &[Vector3<f64>],
         q: &[UnitQuaternion<f64>],
-    ) -> ([[Jet<N>; 3]; MAX_NODES], [Quat<Jet<N>>; MAX_NODES]) {
+    ) -> ([[S; 3]; MAX_NODES], [Quat<S>; MAX_NODES]) {
         debug_assert_eq!(N, NODE_DOFS * self.nodes.len());
-        let (mut xs, mut qs) = self.nodal::<Jet<N>>(x, q);
+        let (mut xs, mut qs) = self.nodal::<S>(x, q);
         for i in 0..self.nodes.len() {
             for c in 0..3 {
-                xs[i][c] = xs[i][c] + Jet::var(0.0, NODE_DOFS * i + c);
+                xs[i][c] = xs[i][c] + S::var(0.0, NODE_DOFS * i + c);
             }
-            let dpsi: [Jet<N>; 3] = std::array::from_fn(|c| Jet::var(0.0, NODE_DOFS * i + 3 + c));
+            let dpsi: [S; 3] = std::array::from_fn(|c| S::var(0.0, NODE_DOFS * i + 3 + c));
             qs[i] = exp_quat(&dpsi).mul(&qs[i]);
         }
         (xs, qs)
@@ -482,17 +482,22 @@ impl Rod3Element {
         ke: Option<&mut [f64]>,
     ) -> f64 {
         let m = self.nodes.len();
-        let (xs, qs) = self.seeded::<N>(x, q);
+        let Some(k) = ke else {
+            // the force only: the same gradient without the Hessian's work (module `jet`)
+            let (xs, qs) = self.seeded::<Dual<N>, N>(x, q);
+            let e = self.energy_generic(&xs, &qs);
+            fe[..N].copy_from_slice(&e.g);
+            return e.v;
+        };
+        let (xs, qs) = self.seeded::<Jet<N>, N>(x, q);
         let e = self.energy_generic(&xs, &qs);
         fe[..N].copy_from_slice(&e.g);
-        if let Some(k) = ke {
-            for a in 0..N {
-                for b in 0..N {
-                    k[a * N + b] = e.hessian(a, b);
-                }
+        for a in 0..N {
+            for b in 0..N {
+                k[a * N + b] = e.hessian(a, b);
             }
-            multiplicative_correction(&e.g, m, k);
         }
+        multiplicative_correction(&e.g, m, k);
         e.v
     }
 

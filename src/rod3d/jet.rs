@@ -13,7 +13,10 @@
 //! ```
 //!
 //! [`Scalar`] is the small interface the energy is written against; it is implemented for `f64`
-//! (plain evaluation) and for [`Jet`].
+//! (plain evaluation), for [`Jet`], and for [`Dual`], the same numbers without the Hessian, for
+//! the evaluations that need the internal force only. A `Dual`'s gradient is computed by the
+//! very operations of a `Jet`'s, in the same order, so the two gradients agree bit for bit
+//! (tested); a residual-only evaluation is therefore the same residual, for ~N/2 less work.
 
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
@@ -271,6 +274,161 @@ impl<const N: usize> Scalar for Jet<N> {
     }
 }
 
+/// A number seeded with `N` independent variables (module docs): [`Jet`] or [`Dual`].
+pub trait Seeded<const N: usize>: Scalar {
+    /// The independent variable `i` with value `v`.
+    fn var(v: f64, i: usize) -> Self;
+    /// The gradient.
+    fn grad(&self) -> &[f64; N];
+}
+
+impl<const N: usize> Seeded<N> for Jet<N> {
+    #[inline]
+    fn var(v: f64, i: usize) -> Self {
+        Jet::var(v, i)
+    }
+    #[inline]
+    fn grad(&self) -> &[f64; N] {
+        &self.g
+    }
+}
+
+/// Value and gradient with respect to `N` variables: a [`Jet`] without its Hessian, the same
+/// gradient to the bit (module docs).
+#[derive(Debug, Clone, Copy)]
+pub struct Dual<const N: usize> {
+    /// Value.
+    pub v: f64,
+    /// Gradient.
+    pub g: [f64; N],
+}
+
+impl<const N: usize> Dual<N> {
+    /// `f(self)` from `f0 = f(a)`, `f1 = f'(a)` (as [`Jet`]'s chain rule, first order).
+    #[inline]
+    fn chain(&self, f0: f64, f1: f64) -> Self {
+        let mut r = Self::cst(f0);
+        for i in 0..N {
+            r.g[i] = f1 * self.g[i];
+        }
+        r
+    }
+}
+
+impl<const N: usize> Seeded<N> for Dual<N> {
+    #[inline]
+    fn var(v: f64, i: usize) -> Self {
+        let mut d = Self::cst(v);
+        d.g[i] = 1.0;
+        d
+    }
+    #[inline]
+    fn grad(&self) -> &[f64; N] {
+        &self.g
+    }
+}
+
+impl<const N: usize> Add for Dual<N> {
+    type Output = Self;
+    #[inline]
+    fn add(mut self, o: Self) -> Self {
+        self.v += o.v;
+        for i in 0..N {
+            self.g[i] += o.g[i];
+        }
+        self
+    }
+}
+
+impl<const N: usize> Sub for Dual<N> {
+    type Output = Self;
+    #[inline]
+    fn sub(mut self, o: Self) -> Self {
+        self.v -= o.v;
+        for i in 0..N {
+            self.g[i] -= o.g[i];
+        }
+        self
+    }
+}
+
+impl<const N: usize> Neg for Dual<N> {
+    type Output = Self;
+    #[inline]
+    fn neg(self) -> Self {
+        self.scale(-1.0)
+    }
+}
+
+impl<const N: usize> Mul for Dual<N> {
+    type Output = Self;
+    #[inline]
+    fn mul(self, o: Self) -> Self {
+        let mut r = Self::cst(self.v * o.v);
+        for i in 0..N {
+            r.g[i] = self.v * o.g[i] + o.v * self.g[i];
+        }
+        r
+    }
+}
+
+impl<const N: usize> Div for Dual<N> {
+    type Output = Self;
+    #[inline]
+    fn div(self, o: Self) -> Self {
+        // as Jet: a product with the reciprocal, so the gradient is the same to the bit
+        let inv = 1.0 / o.v;
+        self * o.chain(inv, -inv * inv)
+    }
+}
+
+impl<const N: usize> Scalar for Dual<N> {
+    #[inline]
+    fn cst(c: f64) -> Self {
+        Dual { v: c, g: [0.0; N] }
+    }
+    #[inline]
+    fn val(&self) -> f64 {
+        self.v
+    }
+    #[inline]
+    fn sqrt(self) -> Self {
+        let s = self.v.sqrt();
+        self.chain(s, 0.5 / s)
+    }
+    #[inline]
+    fn sin(self) -> Self {
+        let (s, c) = self.v.sin_cos();
+        self.chain(s, c)
+    }
+    #[inline]
+    fn cos(self) -> Self {
+        let (s, c) = self.v.sin_cos();
+        self.chain(c, -s)
+    }
+    #[inline]
+    fn atan(self) -> Self {
+        let d = 1.0 / (1.0 + self.v * self.v);
+        self.chain(self.v.atan(), d)
+    }
+    #[inline]
+    fn scale(mut self, c: f64) -> Self {
+        self.v *= c;
+        for i in 0..N {
+            self.g[i] *= c;
+        }
+        self
+    }
+    #[inline]
+    fn chain2(a: &Self, b: &Self, f0: f64, [fa, fb]: [f64; 2], _: [f64; 3]) -> Self {
+        let mut r = Self::cst(f0);
+        for i in 0..N {
+            r.g[i] = fa * a.g[i] + fb * b.g[i];
+        }
+        r
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -305,6 +463,27 @@ mod tests {
                     "h[{a}][{b}]: {fd} vs {}",
                     j.hessian(a, b)
                 );
+            }
+        }
+    }
+
+    /// A [`Dual`]'s value and gradient are a [`Jet`]'s to the bit, on a function using every
+    /// operation (the residual-only path relies on it). Tolerance: exact.
+    #[test]
+    fn dual_gradient_is_the_jets_bit_for_bit() {
+        fn f<S: Scalar>(x: [S; 3]) -> S {
+            let r2 = x[0] * x[0] + x[1] * x[1] + x[2] * x[2] + S::cst(0.3);
+            let two = S::chain2(&x[0], &x[1], 0.7, [1.3, -0.4], [0.2, 0.1, -0.3]);
+            (r2.sqrt() * x[0].sin() - x[1].cos() * x[2]) / (x[2] * x[2] + S::cst(1.0))
+                + (x[0] - x[1]).atan().scale(1.7)
+                - two * (-x[2])
+        }
+        for x0 in [[0.4, -0.7, 1.1], [-2.3, 0.05, 0.6], [1e-3, 3.0, -1.9]] {
+            let j = f::<Jet<3>>(std::array::from_fn(|i| Jet::var(x0[i], i)));
+            let d = f::<Dual<3>>(std::array::from_fn(|i| Dual::var(x0[i], i)));
+            assert_eq!(j.v.to_bits(), d.v.to_bits());
+            for i in 0..3 {
+                assert_eq!(j.g[i].to_bits(), d.g[i].to_bits(), "g[{i}] at {x0:?}");
             }
         }
     }
