@@ -199,11 +199,7 @@ pub fn relax(
                 iteration: it,
                 detail,
             })?;
-        let dmax = du
-            .iter()
-            .enumerate()
-            .filter(|(i, _)| model.is_translation(*i))
-            .fold(0.0f64, |m, (_, v)| m.max(v.abs()));
+        let dmax = model.max_translation(&du);
         let f = settings
             .newton
             .max_increment

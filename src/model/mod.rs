@@ -170,6 +170,15 @@ impl Model {
         self.dof_kind(dof) == DofKind::Translation
     }
 
+    /// The largest magnitude over the translation dofs of `v` (a vector over all dofs): the
+    /// increment norm in metres that Newton, the continuation and the continuum path test.
+    pub fn max_translation(&self, v: &[f64]) -> f64 {
+        v.iter()
+            .enumerate()
+            .filter(|(i, _)| self.is_translation(*i))
+            .fold(0.0f64, |m, (_, v)| m.max(v.abs()))
+    }
+
     /// Sum every effect's residual into `r` (zeroed first) and, if `k` is given, the tangent values
     /// on [`Self::pattern`] (zeroed first).
     pub fn assemble(&self, s: &State, r: &mut [f64], k: Option<&mut [f64]>) -> Result<()> {

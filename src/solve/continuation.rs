@@ -404,11 +404,7 @@ impl Tracer<'_> {
                     iteration: it,
                 });
             }
-            let mut m = du
-                .iter()
-                .enumerate()
-                .filter(|(i, _)| self.model.is_translation(*i))
-                .fold(0.0f64, |m, (_, v)| m.max(v.abs()));
+            let mut m = self.model.max_translation(&du);
             if let Some(max) = settings.max_increment {
                 if m > max {
                     du.iter_mut().for_each(|v| *v *= max / m);

@@ -190,12 +190,7 @@ fn increment(
             iteration,
             detail,
         })?;
-    Ok(ws
-        .du
-        .iter()
-        .enumerate()
-        .filter(|(i, _)| model.is_translation(*i))
-        .fold(0.0f64, |m, (_, v)| m.max(v.abs())))
+    Ok(model.max_translation(&ws.du))
 }
 
 /// Whether the state after the increment about to be taken is predicted to meet `tol`, from the

@@ -11,7 +11,7 @@ pub const LAW: HamakerLaw = HamakerLaw::PAPER;
 /// One nanometre [m].
 pub const NM: f64 = 1e-9;
 
-#[path = "../shared/rng.rs"]
+#[path = "../support/rng.rs"]
 mod rng;
 pub use rng::Rng;
 

@@ -3,7 +3,7 @@
 
 use cgcm::model::{check_effect_derivatives, Effect, FdOptions, MatrixSink, Model, Pattern, State};
 
-#[path = "../shared/rng.rs"]
+#[path = "../support/rng.rs"]
 mod rng;
 pub use rng::Rng;
 

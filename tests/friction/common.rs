@@ -36,7 +36,7 @@ pub fn t_min() -> f64 {
     traction_eq12(g_max())
 }
 
-#[path = "../shared/rng.rs"]
+#[path = "../support/rng.rs"]
 mod rng;
 pub use rng::Rng;
 

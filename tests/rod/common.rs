@@ -2,7 +2,7 @@
 
 use cgcm::rod::SectionShape;
 
-#[path = "../shared/rng.rs"]
+#[path = "../support/rng.rs"]
 mod rng;
 pub use rng::Rng;
 

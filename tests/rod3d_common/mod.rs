@@ -11,7 +11,7 @@ use cgcm::rod3d::{Rod3Element, Rod3Model, Rod3State, SectionSource};
 use cgcm::solve::{solve_static, NewtonSettings, StaticSettings};
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 
-#[path = "../shared/rng.rs"]
+#[path = "../support/rng.rs"]
 mod rng;
 pub use rng::Rng;
 

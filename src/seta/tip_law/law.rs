@@ -163,10 +163,10 @@ impl FitReport {
             .iter()
             .map(|c| {
                 let (mut c2, mut cm) = (0.0, 0.0f64);
+                // the data's own last point may sit at the fitted u_jump: evaluate the law's
+                // branch there, just below the jump
+                let uj = law.u_jump(c.velocity).0;
                 for &(u, p) in &c.points {
-                    // the data's own last point may sit at the fitted u_jump: evaluate the polynomial
-                    // branch there, just below the jump
-                    let uj = law.u_jump(c.velocity).0;
                     let e = law.eval(u.min(uj * (1.0 - 1e-12)), c.velocity).p - p;
                     c2 += e * e;
                     cm = cm.max(e.abs());
@@ -178,7 +178,7 @@ impl FitReport {
                 np += c.points.len();
                 let rms = (c2 / c.points.len() as f64).sqrt();
                 let p_max_fit = law.peak(c.velocity, 4001).0;
-                let u_jump_fit = law.u_jump(c.velocity).0;
+                let u_jump_fit = uj;
                 pmr = pmr.max((p_max_fit / c.p_max - 1.0).abs());
                 ujr = ujr.max((u_jump_fit / c.u_jump - 1.0).abs());
                 CurveResidual {

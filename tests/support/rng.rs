@@ -1,5 +1,6 @@
 //! xorshift64*: deterministic, dependency-free random numbers for the tests' random states, the
-//! same on every machine. Shared by the test binaries, each including this file with `#[path]`.
+//! same on every machine. Shared by the test binaries, each including this file with `#[path]`
+//! (it is not part of the scene-support module beside it).
 #![allow(dead_code)]
 
 /// The generator's state (any nonzero value; [`Rng::new`] spreads a small seed).
