@@ -20,7 +20,8 @@
 
 use criterion::{criterion_group, Criterion};
 use reproduce::output::figures_dir;
-use reproduce::{accuracy, seta, spatula};
+use reproduce::studies::accuracy;
+use reproduce::{seta, spatula};
 use std::time::{Duration, Instant};
 
 /// CPU time of the whole process (all threads, user + system) [s], from `/proc/self/stat` (clock

@@ -3,8 +3,8 @@
 //! `cargo run --release -p reproduce --example seta_probe -- V STEP_NM...`
 use cgcm::geometry::seta::{calibrate_stalk_diameter, SetaGeometry, TipSupport, OMEGA1_PAPER};
 use cgcm::seta_pulloff::{run_seta_pulloff, SetaPullOffSettings};
-use reproduce::accuracy::{seta_adhesive_peak, seta_law};
 use reproduce::output::figures_dir;
+use reproduce::studies::accuracy::{seta_adhesive_peak, seta_law};
 
 fn main() -> anyhow::Result<()> {
     let a: Vec<f64> = std::env::args()

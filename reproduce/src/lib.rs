@@ -1,7 +1,6 @@
 //! Figure commands of the cgcm reproduction: compute with the library, then write the figure
 //! folders (data, plots, resolved settings, captions). This crate is the only code that writes figures.
 
-pub mod accuracy;
 pub mod continuum;
 pub mod friction;
 pub mod identify;
@@ -13,4 +12,5 @@ pub mod seta;
 pub mod seta3d;
 pub mod seta_friction;
 pub mod spatula;
+pub mod studies;
 pub mod svg;

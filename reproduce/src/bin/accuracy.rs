@@ -4,8 +4,8 @@
 //! smaller ladder (three levels per knob); `--render` redraws the plots and README from the
 //! committed `runs.csv` and `references.json` without running anything.
 use clap::Parser;
-use reproduce::accuracy;
 use reproduce::output::figures_dir;
+use reproduce::studies::accuracy::{self, Family};
 
 #[derive(Parser)]
 #[command(about = "Work-precision study of the spatula pull-off")]
@@ -24,7 +24,7 @@ struct Args {
     velocities: Vec<f64>,
     /// Only run the cases of these families (exploration; the `together` ladder is always run).
     #[arg(long, value_delimiter = ',')]
-    families: Vec<String>,
+    families: Vec<Family>,
     /// Output folder (default: figures/accuracy).
     #[arg(long)]
     out: Option<std::path::PathBuf>,
@@ -64,8 +64,9 @@ fn main() -> anyhow::Result<()> {
         if !args.families.is_empty() {
             cases.retain(|c| {
                 c.families
+                    .0
                     .iter()
-                    .any(|(f, _)| f == "together" || args.families.contains(f))
+                    .any(|(f, _)| *f == Family::Together || args.families.contains(f))
             });
         }
         // The most expensive first, so that the pool is not left waiting on one long run.

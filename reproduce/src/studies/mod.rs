@@ -1,0 +1,3 @@
+//! Studies beyond the paper's figures: what accuracy costs (`accuracy`).
+
+pub mod accuracy;
