@@ -138,7 +138,7 @@ pub fn run_all(
 }
 
 /// One velocity's numbers of Fig. 5.
-#[derive(Debug, Clone, serde::Serialize)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct SetaRunRow {
     /// v [m/s]
     pub v_m_s: f64,

@@ -1,14 +1,52 @@
-//! Snapshot test of the 3-D seta figure (`figures/seta3d`): it recomputes the figure through the
-//! same code path as `cargo run --release -p reproduce --bin seta3d`, asserts the headline numbers,
-//! checks that the committed `figures/seta3d/pmax.csv` is the regenerated one, and holds the data
-//! in insta snapshots rounded to significant digits. About 10 min on 2 cores in release, so it is
-//! ignored in `cargo test --workspace` and run by `.ci/run` with `--release -- --ignored`.
+//! Snapshot tests of the 3-D seta figure (`figures/seta3d`), through the same code path as
+//! `cargo run --release -p reproduce --bin seta3d`.
+//!
+//! - `seta3d_figure` (about 5 min on 2 cores in release, run by `.ci/run` with
+//!   `--release -- --ignored`): recomputes the calibration and two of the seven velocities
+//!   (0.1 m/s, the Fig. 4 frames' run, and 1 m/s, where inertia and damping weigh most), asserts
+//!   that they equal the committed `figures/seta3d/summary.json` rows, and holds the committed
+//!   table of all seven velocities, the 0.1 m/s release sequence and the Fig. 4 frames in insta
+//!   snapshots rounded to significant digits. Regenerating the figure rewrites `summary.json`, so
+//!   `cargo insta review` shows any change in any velocity's row.
+//! - `seta3d_figure_every_velocity` (about 17 min on 2 cores; not in `.ci/run`, whose 90 min it
+//!   would strain): recomputes all seven velocities and asserts that each equals the committed row.
+//!   Run it after changing the 3-D seta or its figure's settings:
+//!   `cargo test --release -p reproduce --test seta3d_figure -- --ignored every_velocity`.
 
+use reproduce::output::figures_dir;
 use reproduce::output::sig;
+use reproduce::seta::SetaRunRow;
 use reproduce::{seta, seta3d};
 use std::fmt::Write;
 
-// Goal: the 3-D seta's Fig. 5 (seven velocities) and Fig. 4 frames.
+/// The committed figure's rows (`figures/seta3d/summary.json`), one per velocity.
+fn committed_runs() -> Vec<SetaRunRow> {
+    let path = figures_dir().join("seta3d/summary.json");
+    let text = std::fs::read_to_string(&path).expect("figures/seta3d/summary.json");
+    let json: serde_json::Value = serde_json::from_str(&text).unwrap();
+    serde_json::from_value(json["runs"].clone()).expect("summary.json runs")
+}
+
+/// Assert that each recomputed row equals the committed row of its velocity to the snapshot's
+/// digits (4 significant digits, 2 for the ramp excess).
+fn assert_committed(runs: &[SetaRunRow]) {
+    let committed = committed_runs();
+    for r in runs {
+        let c = committed
+            .iter()
+            .find(|c| c.v_m_s == r.v_m_s)
+            .unwrap_or_else(|| panic!("v = {}: no committed row", r.v_m_s));
+        assert_eq!(
+            seta::pmax_snapshot_rows(std::slice::from_ref(c)),
+            seta::pmax_snapshot_rows(std::slice::from_ref(r)),
+            "figures/seta3d/summary.json is stale at v = {} m/s: rerun `reproduce --bin seta3d`",
+            r.v_m_s
+        );
+        assert_eq!(c.detached, r.detached, "v = {}", r.v_m_s);
+    }
+}
+
+// Goal: the 3-D seta's Fig. 5 (two velocities recomputed, seven held) and Fig. 4 frames.
 // Setup: the law fitted to the committed Fig. 3 curves (reproduce::seta3d::figure_law), the 3-D
 // reference tree calibrated to omega_1 (reproduce::seta3d::calibrated_geometry3), the figure
 // settings (reproduce::seta3d::settings3).
@@ -16,25 +54,31 @@ use std::fmt::Write;
 // (derived); P_max grows with v (Fig. 5b) and stays below 40 uN (Sec. 5, Autumn et al. 2000);
 // every tip lets go before the run ends (the paper's jump-off).
 // Tolerances: 1 % on omega_1 and c_s (the reproduction's acceptance band); 4 significant digits
-// between the committed and the regenerated P_max table; the energy ledger closes to 1e-2 of the
-// support's work at every velocity (the trapezoid of the tip forces is first order across each of
+// between the committed and the regenerated rows; the energy ledger closes to 1e-2 of the
+// support's work at both velocities (the trapezoid of the tip forces is first order across each of
 // the 16 releases, where a tip's force drops to zero within a step: tests/seta3d.rs measures 6.3e-4
 // for 6 releases on the planar tree).
 #[test]
-#[ignore = "about 10 min in release: run by .ci/run (cargo test --release -p reproduce --test seta3d_figure -- --ignored)"]
+#[ignore = "about 5 min in release: run by .ci/run (cargo test --release -p reproduce --test seta3d_figure -- --ignored --exact seta3d_figure)"]
 fn seta3d_figure() {
     let law = seta3d::figure_law().unwrap();
     let calibration = seta3d::calibrated_geometry3().unwrap();
-    let results =
-        seta3d::run_all3(&calibration.geometry, &law, &seta::VELOCITIES, &|_, _| {}).unwrap();
-    let s = seta3d::summarize3(&calibration, &seta::VELOCITIES, &results).unwrap();
+    let velocities = [0.1, 1.0];
+    let results = seta3d::run_all3(&calibration.geometry, &law, &velocities, &|_, _| {}).unwrap();
+    let s = seta3d::summarize3(&calibration, &velocities, &results).unwrap();
     seta::check_seta_calibration(s.omega1_rad_s, s.c_s_s);
-    seta::check_seta_runs(&s.runs, s.tips);
     for (r, c) in s.runs.iter().zip(&s.ledger_closure) {
         assert!(*c < 1e-2, "v = {}: ledger closure {c:e}", r.v_m_s);
     }
-    seta::check_committed_pmax("seta3d", &s.runs);
-    let mut table = seta::pmax_snapshot_rows(&s.runs);
+    assert_committed(&s.runs);
+
+    // the committed table of all seven velocities: the figure's claims, and the snapshot
+    let committed = committed_runs();
+    let vs: Vec<f64> = committed.iter().map(|r| r.v_m_s).collect();
+    assert_eq!(vs, seta::VELOCITIES);
+    seta::check_seta_runs(&committed, s.tips);
+    seta::check_committed_pmax("seta3d", &committed);
+    let mut table = seta::pmax_snapshot_rows(&committed);
     writeln!(
         table,
         "omega1_rad_s={:e} c_s_s={:e} stalk_diameter_m={:e} tips={}",
@@ -46,14 +90,23 @@ fn seta3d_figure() {
     .unwrap();
     insta::assert_snapshot!("seta3d_pmax", table);
 
-    let i01 = seta::VELOCITIES.iter().position(|&v| v == 0.1).unwrap();
-    let r01 = &results[i01];
+    let r01 = &results[0];
     insta::assert_snapshot!(
         "seta3d_detachments_v0.1",
         seta::detachments_snapshot(&r01.curve)
     );
 
     assert_eq!(r01.snapshots.len(), seta::FIG4_DISPLACEMENTS.len());
+    // Tip positions in um to 3 significant digits, and below 0.5 nm as 0: a coordinate that is
+    // zero by symmetry (the in-plane branches' z) is round-off of 1e-16 m whose sign and digits
+    // move with any change in the order of floating-point operations.
+    let um = |x: f64| {
+        if x.abs() < 0.5e-9 {
+            0.0
+        } else {
+            sig(x * 1e6, 3)
+        }
+    };
     let mut shapes = String::from("u_um,branch,x_um,y_um,z_um,attached\n");
     for snap in &r01.snapshots {
         let attached = snap.attached.iter().filter(|&&a| a).count();
@@ -63,12 +116,29 @@ fn seta3d_figure() {
                 shapes,
                 "{},{b},{:e},{:e},{:e},{attached}",
                 (snap.u * 1e6).round(),
-                sig(p[0] * 1e6, 3),
-                sig(p[1] * 1e6, 3),
-                sig(p[2] * 1e6, 3)
+                um(p[0]),
+                um(p[1]),
+                um(p[2])
             )
             .unwrap();
         }
     }
     insta::assert_snapshot!("seta3d_shapes", shapes);
+}
+
+// Goal: every velocity of the committed 3-D figure is what the code computes now.
+// Setup and references as above; the same 4 significant digits per row.
+#[test]
+#[ignore = "about 17 min in release, not in .ci/run: cargo test --release -p reproduce --test seta3d_figure -- --ignored every_velocity"]
+fn seta3d_figure_every_velocity() {
+    let law = seta3d::figure_law().unwrap();
+    let calibration = seta3d::calibrated_geometry3().unwrap();
+    let results =
+        seta3d::run_all3(&calibration.geometry, &law, &seta::VELOCITIES, &|_, _| {}).unwrap();
+    let s = seta3d::summarize3(&calibration, &seta::VELOCITIES, &results).unwrap();
+    for (r, c) in s.runs.iter().zip(&s.ledger_closure) {
+        assert!(*c < 1e-2, "v = {}: ledger closure {c:e}", r.v_m_s);
+    }
+    assert_committed(&s.runs);
+    seta::check_committed_pmax("seta3d", &s.runs);
 }
