@@ -611,9 +611,15 @@ pub fn write_study(dir: &std::path::Path, r: &StudyResults) -> anyhow::Result<()
     }
     sens_csv.push('\n');
     for (k, row) in r.knobs.iter().zip(&r.sensitivity) {
-        sens_csv.push_str(&format!("{},{},{:e}", k.name, k.identified, k.value));
-        for v in row {
-            sens_csv.push_str(&format!(",{v:e}"));
+        sens_csv.push_str(&format!(
+            "{},{},{}",
+            k.name,
+            k.identified,
+            crate::output::number(k.value)
+        ));
+        for &v in row {
+            sens_csv.push(',');
+            sens_csv.push_str(&crate::output::number(v));
         }
         sens_csv.push('\n');
     }

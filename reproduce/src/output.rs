@@ -25,12 +25,23 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// A CSV table as text: a header line then rows, numbers in shortest round-trip form.
+/// A number as a CSV field: a whole number below 2^53 (a count, an index, an integral value) as
+/// an integer (`702`, not `7.02e2`; `-0` as `0`), every other value in shortest round-trip exponent
+/// form (`2.5e-10`, `NaN`, `inf`).
+pub fn number(v: f64) -> String {
+    if v.fract() == 0.0 && v.abs() < 9_007_199_254_740_992.0 {
+        format!("{}", v as i64)
+    } else {
+        format!("{v:e}")
+    }
+}
+
+/// A CSV table as text: a header line then rows, numbers as [`number`] writes them.
 pub fn csv_text(header: &[&str], rows: &[Vec<f64>]) -> String {
     let mut s = header.join(",");
     s.push('\n');
     for r in rows {
-        let line: Vec<String> = r.iter().map(|v| format!("{v:e}")).collect();
+        let line: Vec<String> = r.iter().map(|&v| number(v)).collect();
         s.push_str(&line.join(","));
         s.push('\n');
     }
@@ -78,4 +89,33 @@ pub fn read_numeric_csv(path: &Path) -> Vec<Vec<f64>> {
                 .collect()
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_write_counts_as_integers_and_the_rest_round_trip() {
+        for (v, text) in [
+            (702.0, "702"),
+            (1.0, "1"),
+            (0.0, "0"),
+            (-0.0, "0"),
+            (-16.0, "-16"),
+            (2.5e-10, "2.5e-10"),
+            (0.5, "5e-1"),
+            (1e20, "1e20"),
+            (f64::NAN, "NaN"),
+        ] {
+            assert_eq!(number(v), text, "{v:e}");
+        }
+        for v in [1.0 / 3.0, 1.826523016391054e-7, 9.285870789538265e-5, 1e300] {
+            assert_eq!(number(v).parse::<f64>().unwrap(), v);
+        }
+        assert_eq!(
+            csv_text(&["tip", "u_m"], &[vec![7.0, 5.17e-6]]),
+            "tip,u_m\n7,5.17e-6\n"
+        );
+    }
 }

@@ -369,8 +369,8 @@ pub fn panels(path: &Path, charts: &[Chart], columns: usize, panel_size: (u32, u
         .with_context(|| format!("writing {}", path.display()))
 }
 
-/// Write a CSV file with `#` comment lines, a header and numeric rows (figure data next to its plot),
-/// atomically.
+/// Write a CSV file atomically: `#` comment lines, a header and numeric rows (figure data next to
+/// its plot; 10 significant digits, whole numbers as integers).
 pub fn write_csv(
     path: &Path,
     comments: &[&str],
@@ -384,7 +384,16 @@ pub fn write_csv(
     }
     writeln!(s, "{}", columns.join(","))?;
     for r in rows {
-        let line: Vec<String> = r.iter().map(|v| format!("{v:.9e}")).collect();
+        let line: Vec<String> = r
+            .iter()
+            .map(|&v| {
+                if v.fract() == 0.0 && v.abs() < 9_007_199_254_740_992.0 {
+                    crate::output::number(v)
+                } else {
+                    format!("{v:.9e}")
+                }
+            })
+            .collect();
         writeln!(s, "{}", line.join(","))?;
     }
     crate::output::write_atomic(path, s.as_bytes())
