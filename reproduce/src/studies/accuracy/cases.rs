@@ -1,29 +1,18 @@
 //! The spatula study's cases: every knob refined on its own from the figures' fidelity, and the
 //! `together` ladder.
 
-use super::family::{Families, Family};
+use super::family::{add_member, Config, Family, StudyCase};
 use super::TOLERANCES;
 use cgcm::adhesion::LineLoadQuadrature;
 use cgcm::geometry::spatula::SpatulaGeometry;
 use cgcm::pulloff::{PullOffResult, PullOffSettings};
 use cgcm::solve::Integrator;
 
-/// One configuration to run.
-#[derive(Debug, Clone)]
-pub struct Case {
-    /// Velocity [m/s].
-    pub velocity: f64,
-    /// The families (knobs) it belongs to; a configuration can belong to several.
-    pub families: Families,
-    /// Geometry (mesh).
-    pub geometry: SpatulaGeometry,
-    /// Settings.
-    pub settings: PullOffSettings,
-}
+/// One configuration of the spatula study.
+pub type Case = StudyCase<SpatulaGeometry, PullOffSettings>;
 
-impl Case {
-    /// A short description of the knobs, the same at every velocity.
-    pub fn config(&self) -> String {
+impl Config for Case {
+    fn config(&self) -> String {
         let g = &self.geometry;
         let s = &self.settings;
         let quad = match s.quadrature {
@@ -112,20 +101,9 @@ pub fn cases(v: f64, quick: bool) -> Vec<Case> {
     let g0 = SpatulaGeometry::default();
     let pick = |full: &[f64], q: &[f64]| if quick { q.to_vec() } else { full.to_vec() };
     let mut out: Vec<Case> = Vec::new();
-    let mut add =
-        |family: Family, param: f64, geometry: SpatulaGeometry, settings: PullOffSettings| {
-            let c = Case {
-                velocity: v,
-                families: Families::one(family, param),
-                geometry,
-                settings,
-            };
-            let key = c.config();
-            match out.iter_mut().find(|o| o.config() == key) {
-                Some(o) => o.families.0.push((family, param)),
-                None => out.push(c),
-            }
-        };
+    let mut add = |family: Family, param: f64, g: SpatulaGeometry, s: PullOffSettings| {
+        add_member(&mut out, v, (family, param), g, s)
+    };
     add(Family::Default, 1.0, g0, base.clone());
     for f in pick(&[0.25, 0.5, 1.0, 2.0, 4.0], &[0.5, 1.0, 2.0]) {
         add(Family::Mesh, f, mesh(f, g0.order), base.clone());

@@ -111,11 +111,6 @@ impl FromStr for Family {
 pub struct Families(pub Vec<(Family, f64)>);
 
 impl Families {
-    /// One membership.
-    pub fn one(family: Family, value: f64) -> Self {
-        Families(vec![(family, value)])
-    }
-
     /// The knob's value if the run belongs to `family`.
     pub fn value(&self, family: Family) -> Option<f64> {
         self.0.iter().find(|(f, _)| *f == family).map(|&(_, v)| v)
@@ -124,6 +119,51 @@ impl Families {
     /// Whether the run belongs to `family`.
     pub fn contains(&self, family: Family) -> bool {
         self.value(family).is_some()
+    }
+}
+
+/// One configuration of a study, spatula or seta: the geometry `G` and settings `S` it runs, at a
+/// velocity, with the families it belongs to.
+#[derive(Debug, Clone)]
+pub struct StudyCase<G, S> {
+    /// Velocity [m/s].
+    pub velocity: f64,
+    /// The families (knobs) it belongs to; a configuration can belong to several.
+    pub families: Families,
+    /// Geometry (mesh).
+    pub geometry: G,
+    /// Settings.
+    pub settings: S,
+}
+
+/// A configuration's knob summary, the same at every velocity (equal summaries are the same run).
+pub trait Config {
+    /// The summary (`runs.csv`'s `config`).
+    fn config(&self) -> String;
+}
+
+/// Add the case of `geometry` and `settings` at `velocity` to `cases` as a member of `family` at
+/// `value`; if a case of the same configuration is already there, the membership goes to that
+/// one instead (a configuration is run once, whichever families select it).
+pub fn add_member<G, S>(
+    cases: &mut Vec<StudyCase<G, S>>,
+    velocity: f64,
+    (family, value): (Family, f64),
+    geometry: G,
+    settings: S,
+) where
+    StudyCase<G, S>: Config,
+{
+    let case = StudyCase {
+        velocity,
+        families: Families(vec![(family, value)]),
+        geometry,
+        settings,
+    };
+    let key = case.config();
+    match cases.iter_mut().find(|o| o.config() == key) {
+        Some(o) => o.families.0.push((family, value)),
+        None => cases.push(case),
     }
 }
 

@@ -66,7 +66,7 @@ pub mod spatula;
 pub mod timing;
 
 pub use cases::{adhesive_peak, cases, mesh, Case, LADDER_STEP};
-pub use family::{Families, Family};
+pub use family::{Config, Families, Family, StudyCase};
 pub use reference::{richardson, Extrapolated, Reference, CURVE_GRID};
 pub use report::{readme, recommendation, render, BENCHMARKS_FILE};
 pub use seta::{

@@ -2,7 +2,7 @@
 //! as for the spatula.
 
 use super::cases::scaled;
-use super::family::{Families, Family};
+use super::family::{add_member, Config, Families, Family, StudyCase};
 use super::reference::{ladder_top, richardson, Reference};
 use super::report::pct;
 use super::timing::{timed, Timed};
@@ -27,22 +27,11 @@ pub fn seta_law(fig3_dir: &Path) -> anyhow::Result<SpatulaLaw> {
     Ok(crate::seta::fit_law(&crate::seta::read_spatula_curves(fig3_dir)?)?.0)
 }
 
-/// One seta run of the study.
-#[derive(Debug, Clone)]
-pub struct SetaCase {
-    /// Velocity [m/s].
-    pub velocity: f64,
-    /// Families with their parameter.
-    pub families: Families,
-    /// Geometry (the calibrated seta with a scaled mesh).
-    pub geometry: SetaGeometry,
-    /// Settings.
-    pub settings: SetaPullOffSettings,
-}
+/// One configuration of the seta study (the calibrated seta with a scaled mesh).
+pub type SetaCase = StudyCase<SetaGeometry, SetaPullOffSettings>;
 
-impl SetaCase {
-    /// Knob summary.
-    pub fn config(&self) -> String {
+impl Config for SetaCase {
+    fn config(&self) -> String {
         format!(
             "stalk{} branch{} o{} step{}nm",
             self.geometry.stalk_elements,
@@ -71,19 +60,9 @@ pub fn seta_cases(base: &SetaGeometry, v: f64, quick: bool) -> Vec<SetaCase> {
         ..s0.clone()
     };
     let mut out: Vec<SetaCase> = Vec::new();
-    let mut add =
-        |family: Family, p: f64, geometry: SetaGeometry, settings: SetaPullOffSettings| {
-            let c = SetaCase {
-                velocity: v,
-                families: Families::one(family, p),
-                geometry,
-                settings,
-            };
-            match out.iter_mut().find(|o| o.config() == c.config()) {
-                Some(o) => o.families.0.push((family, p)),
-                None => out.push(c),
-            }
-        };
+    let mut add = |family: Family, p: f64, g: SetaGeometry, s: SetaPullOffSettings| {
+        add_member(&mut out, v, (family, p), g, s)
+    };
     add(Family::Default, 1.0, base.clone(), s0.clone());
     let mesh_levels: &[f64] = if quick {
         &[0.5, 1.0, 2.0]

@@ -2,7 +2,7 @@
 //! `together` reference, and store them (`runs.csv`, `references.json`).
 
 use super::cases::{adhesive_peak, Case};
-use super::family::Families;
+use super::family::{Config, Families};
 use super::reference::{curve_grid, ladder_top, richardson, rms_diff, Reference};
 use super::timing::{timed, Timed};
 use crate::output::write_atomic;
