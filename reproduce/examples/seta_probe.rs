@@ -1,7 +1,6 @@
 //! Diagnostic for the seta part of the work-precision study: P_max, where it is, the
 //! tips attached there and the first detachment, per largest pull step, at one velocity.
 //! `cargo run --release -p reproduce --example seta_probe -- V STEP_NM...`
-use cgcm::geometry::seta::{calibrate_stalk_diameter, SetaGeometry, TipSupport, OMEGA1_PAPER};
 use cgcm::seta_pulloff::{run_seta_pulloff, SetaPullOffSettings};
 use reproduce::output::figures_dir;
 use reproduce::studies::accuracy::{seta_adhesive_peak, seta_law};
@@ -12,13 +11,7 @@ fn main() -> anyhow::Result<()> {
         .map(|x| x.parse())
         .collect::<Result<_, _>>()?;
     let law = seta_law(&figures_dir().join("fig3"))?;
-    let g = calibrate_stalk_diameter(
-        &SetaGeometry::reference(),
-        OMEGA1_PAPER,
-        TipSupport::Free,
-        1e-4,
-    )?
-    .geometry;
+    let g = reproduce::seta::calibrated_geometry()?.geometry;
     for &step in &a[1..] {
         let s = SetaPullOffSettings {
             velocity: a[0],

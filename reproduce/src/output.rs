@@ -29,11 +29,13 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
 /// an integer (`702`, not `7.02e2`; `-0` as `0`), every other value in shortest round-trip exponent
 /// form (`2.5e-10`, `NaN`, `inf`).
 pub fn number(v: f64) -> String {
-    if v.fract() == 0.0 && v.abs() < 9_007_199_254_740_992.0 {
-        format!("{}", v as i64)
-    } else {
-        format!("{v:e}")
-    }
+    whole(v).map_or_else(|| format!("{v:e}"), |n| n.to_string())
+}
+
+/// `v` as an integer if it is a whole number below 2^53 (where every integer is exact), the rule
+/// by which the CSV writers print counts as integers.
+pub fn whole(v: f64) -> Option<i64> {
+    (v.fract() == 0.0 && v.abs() < 9_007_199_254_740_992.0).then_some(v as i64)
 }
 
 /// A CSV table as text: a header line then rows, numbers as [`number`] writes them.

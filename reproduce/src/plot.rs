@@ -386,13 +386,7 @@ pub fn write_csv(
     for r in rows {
         let line: Vec<String> = r
             .iter()
-            .map(|&v| {
-                if v.fract() == 0.0 && v.abs() < 9_007_199_254_740_992.0 {
-                    crate::output::number(v)
-                } else {
-                    format!("{v:.9e}")
-                }
-            })
+            .map(|&v| crate::output::whole(v).map_or_else(|| format!("{v:.9e}"), |n| n.to_string()))
             .collect();
         writeln!(s, "{}", line.join(","))?;
     }

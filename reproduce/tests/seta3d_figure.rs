@@ -29,8 +29,7 @@ fn committed_runs() -> Vec<SetaRunRow> {
 
 /// Assert that each recomputed row equals the committed row of its velocity to the snapshot's
 /// digits (4 significant digits, 2 for the ramp excess).
-fn assert_committed(runs: &[SetaRunRow]) {
-    let committed = committed_runs();
+fn assert_committed(committed: &[SetaRunRow], runs: &[SetaRunRow]) {
     for r in runs {
         let c = committed
             .iter()
@@ -70,10 +69,10 @@ fn seta3d_figure() {
     for (r, c) in s.runs.iter().zip(&s.ledger_closure) {
         assert!(*c < 1e-2, "v = {}: ledger closure {c:e}", r.v_m_s);
     }
-    assert_committed(&s.runs);
+    let committed = committed_runs();
+    assert_committed(&committed, &s.runs);
 
     // the committed table of all seven velocities: the figure's claims, and the snapshot
-    let committed = committed_runs();
     let vs: Vec<f64> = committed.iter().map(|r| r.v_m_s).collect();
     assert_eq!(vs, seta::VELOCITIES);
     seta::check_seta_runs(&committed, s.tips);
@@ -139,6 +138,6 @@ fn seta3d_figure_every_velocity() {
     for (r, c) in s.runs.iter().zip(&s.ledger_closure) {
         assert!(*c < 1e-2, "v = {}: ledger closure {c:e}", r.v_m_s);
     }
-    assert_committed(&s.runs);
+    assert_committed(&committed_runs(), &s.runs);
     seta::check_committed_pmax("seta3d", &s.runs);
 }

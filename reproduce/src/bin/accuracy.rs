@@ -42,12 +42,7 @@ fn main() -> anyhow::Result<()> {
     let t = std::time::Instant::now();
     if !args.render && !args.no_seta {
         let law = accuracy::seta_law(&figures_dir().join("fig3"))?;
-        let calibrated = cgcm::geometry::seta::calibrate_stalk_diameter(
-            &cgcm::geometry::seta::SetaGeometry::reference(),
-            cgcm::geometry::seta::OMEGA1_PAPER,
-            cgcm::geometry::seta::TipSupport::Free,
-            1e-4,
-        )?;
+        let calibrated = reproduce::seta::calibrated_geometry()?;
         let mut cases = Vec::new();
         for &v in &accuracy::SETA_VELOCITIES {
             cases.extend(accuracy::seta_cases(&calibrated.geometry, v, args.quick));

@@ -133,13 +133,7 @@ mod tests {
         }
         assert_eq!(sorted(now), sorted(committed("runs.csv")));
 
-        let calibrated = cgcm::geometry::seta::calibrate_stalk_diameter(
-            &cgcm::geometry::seta::SetaGeometry::reference(),
-            cgcm::geometry::seta::OMEGA1_PAPER,
-            cgcm::geometry::seta::TipSupport::Free,
-            1e-4,
-        )
-        .unwrap();
+        let calibrated = crate::seta::calibrated_geometry().unwrap();
         let mut now = Vec::new();
         for v in SETA_VELOCITIES {
             now.extend(
