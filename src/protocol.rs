@@ -224,7 +224,7 @@ pub fn lowest_gap(
     let mut g = f64::INFINITY;
     for e in elements {
         for (k, &n) in e.nodes().iter().enumerate() {
-            let y = model.nodes()[n].y + u[dof(n, 1)];
+            let y = model.nodes().planar(n).y + u[dof(n, 1)];
             let theta = e.reference_angles()[k] + u[dof(n, 2)];
             let xi = crate::rod::shape::node_coordinates(e.order())[k];
             let h = e.thickness_at(xi);
@@ -247,7 +247,7 @@ pub fn deformed_segments(
             nodes
                 .iter()
                 .map(|&n| {
-                    let x = model.nodes()[n];
+                    let x = model.nodes().planar(n);
                     [x.x + u[dof(n, 0)], x.y + u[dof(n, 1)]]
                 })
                 .collect()

@@ -64,7 +64,7 @@ impl Effect for SpringChain {
 
 /// A chain of `n` nodes, node 0 clamped, all y/rotation dofs fixed.
 fn chain(n: usize, k3: f64) -> Model {
-    let nodes = (0..n).map(|i| Vector2::new(i as f64, 0.0)).collect();
+    let nodes: Vec<_> = (0..n).map(|i| Vector2::new(i as f64, 0.0)).collect();
     let mut cons = vec![Constraint {
         dof: dof(0, 0),
         motion: Motion::Fixed,

@@ -43,10 +43,10 @@ use super::mesh::two_zone;
 use super::scenario::{Formulation, SphereOnFlat};
 use super::solid::Analysis;
 use super::NeoHookean;
-use crate::model::{dof, Constraint, DofKind, Effect, Model, Motion};
+use crate::model::{dof, Constraint, DofLayout, Effect, Model, Motion};
 use crate::potential::HamakerLaw;
 use crate::Result;
-use nalgebra::{Vector2, Vector3};
+use nalgebra::Vector3;
 use std::collections::HashMap;
 use std::f64::consts::{FRAC_1_SQRT_2, FRAC_PI_4};
 
@@ -373,10 +373,12 @@ impl SphereOnFlat3d {
                 cons.push(fixed(dof(n, 2)));
             }
         }
-        let planar: Vec<Vector2<f64>> = nodes.iter().map(|x| Vector2::new(x.x, x.y)).collect();
-        // The nodes' three dofs are the displacements u_x, u_y, u_z.
-        let model = Model::new(planar, vec![Box::new(solid), adhesion], cons)?
-            .with_dof_kinds([DofKind::Translation; 3]);
+        let model = Model::with_layout(
+            DofLayout::solid(),
+            nodes.clone(),
+            vec![Box::new(solid), adhesion],
+            cons,
+        )?;
         Ok(SphereModel3d {
             model,
             nodes,

@@ -20,13 +20,9 @@ use super::pair_surface::SurfacePairAdhesion;
 use super::path::{follow_displacement, PathEnd, PathSettings};
 use super::solid::{Analysis, SolidBody};
 use super::NeoHookean;
-use crate::model::{dof, Constraint, DofKind, Effect, Model, Motion};
+use crate::model::{dof, Constraint, DofLayout, Effect, Model, Motion};
 use crate::potential::HamakerLaw;
 use crate::Result;
-
-/// The planar solid's dof layout: `u_x`, `u_y`, and the model's third slot unused (constrained).
-const PLANAR_SOLID_DOFS: [DofKind; 3] =
-    [DofKind::Translation, DofKind::Translation, DofKind::Unused];
 
 /// Which CGCM formulation carries the adhesion.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -156,8 +152,12 @@ impl SphereOnFlat {
             }
         }
         let surface = mesh.row(0);
-        let model = Model::new(mesh.nodes.clone(), vec![Box::new(solid), adhesion], cons)?
-            .with_dof_kinds(PLANAR_SOLID_DOFS);
+        let model = Model::with_layout(
+            DofLayout::planar_solid(),
+            mesh.nodes.clone(),
+            vec![Box::new(solid), adhesion],
+            cons,
+        )?;
         Ok(SphereModel {
             model,
             mesh,
@@ -218,7 +218,10 @@ impl SphereModel {
         let cur: Vec<(f64, f64)> = self
             .surface
             .iter()
-            .map(|&a| (nodes[a].x + u[dof(a, 0)], nodes[a].y + u[dof(a, 1)]))
+            .map(|&a| {
+                let x = nodes.planar(a);
+                (x.x + u[dof(a, 0)], x.y + u[dof(a, 1)])
+            })
             .collect();
         let mut a = 0.0;
         for w in cur.windows(2) {
@@ -235,7 +238,7 @@ impl SphereModel {
         let nodes = self.model.nodes();
         self.surface
             .iter()
-            .map(|&a| nodes[a].y + u[dof(a, 1)])
+            .map(|&a| nodes.planar(a).y + u[dof(a, 1)])
             .fold(f64::INFINITY, f64::min)
     }
 }
@@ -377,12 +380,12 @@ impl SpherePair {
             }
         }
         let surface = upper.row(0);
-        let model = Model::new(
+        let model = Model::with_layout(
+            DofLayout::planar_solid(),
             nodes,
             vec![Box::new(solid_u), Box::new(solid_l), adhesion],
             cons,
-        )?
-        .with_dof_kinds(PLANAR_SOLID_DOFS);
+        )?;
         Ok(SphereModel {
             model,
             mesh: upper,

@@ -224,7 +224,8 @@ impl Motion {
 /// A constrained global dof and its motion.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Constraint {
-    /// Global dof index (`3 * node + component`, component 0 = x, 1 = y, 2 = rotation).
+    /// Global dof index (`dofs_per_node * node + component`; for planar rods `3 * node +
+    /// component`, component 0 = x, 1 = y, 2 = rotation).
     pub dof: usize,
     /// How it moves.
     pub motion: Motion,

@@ -29,10 +29,12 @@ pub enum EnergyKind {
     LoadPotential,
 }
 
-/// The state at which effects are evaluated. Slices are global, `3 * n_nodes` long.
+/// The state at which effects are evaluated. Slices are global, one entry per dof of the model
+/// (`dofs_per_node * n_nodes`, [`super::DofLayout`]).
 #[derive(Debug, Clone, Copy)]
 pub struct State<'a> {
-    /// Displacements and rotation increments `(u_x, u_y, theta)` per node [m, m, rad].
+    /// Displacements and rotation increments, per node in the model's layout (`(u_x, u_y, theta)`
+    /// [m, m, rad] for planar rods).
     pub u: &'a [f64],
     /// Velocities [m/s, m/s, rad/s] (zero in statics).
     pub v: &'a [f64],

@@ -1,8 +1,18 @@
 //! The discrete model: nodes, effects and constraints, assembled into a residual and tangent.
 //!
-//! Planar rod structures carry three dofs per node, `(u_x, u_y, theta)`: the displacement of the
-//! centreline node and the rotation increment of its cross-section (global dof `3 node + c`). The
-//! model is built from the effects the scene asks for; nothing else is assembled or evaluated.
+//! A model is generic in its nodes and their dofs: its [`Nodes`] are planar or spatial reference
+//! coordinates, and its [`DofLayout`] says how many dofs each node carries and what each measures
+//! (global dof `dofs_per_node * node + c`). Planar rod structures carry three dofs per node,
+//! `(u_x, u_y, theta)`: the displacement of the centreline node and the rotation increment of its
+//! cross-section ([`DofLayout::planar_rod`], the default); planar solids `(u_x, u_y)` in the same
+//! three-slot numbering with the third slot unused and constrained ([`DofLayout::planar_solid`]);
+//! 3-D solids `(u_x, u_y, u_z)` on spatial nodes ([`DofLayout::solid`]). The solvers ask the
+//! layout which dofs are translations (their increment and error norms in metres) instead of
+//! guessing from a dof's index. 3-D rods have their own model ([`crate::rod3d::Rod3Model`]):
+//! their nodal rotations live on the rotation group and are updated multiplicatively, which a
+//! vector of dofs added to does not describe.
+//!
+//! The model is built from the effects the scene asks for; nothing else is assembled or evaluated.
 //! Inertia ([`Inertia`]) and Rayleigh damping ([`RayleighDamping`]) are effects too, built from the
 //! mass and reference stiffness of the other effects only when asked for.
 
@@ -17,12 +27,14 @@ pub use effect::{Effect, EnergyKind, State};
 pub use sparse::{BlockPositions, CachedBlocks, MatrixSink, Pattern};
 
 use crate::{Error, Result};
-use nalgebra::Vector2;
+use nalgebra::{Vector2, Vector3};
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
-/// Dofs per node of the model: `u_x`, `u_y`, `theta` for planar rods (what each measures is the
-/// model's [`DofKind`] layout, [`Model::with_dof_kinds`]).
+/// Dofs per node of the three-slot layouts, the ones every effect of this crate numbers with
+/// [`dof`]: `u_x`, `u_y`, `theta` for planar rods, `u_x`, `u_y` and an unused slot for planar
+/// solids, `u_x`, `u_y`, `u_z` for 3-D solids. A model of another layout numbers its dofs with
+/// [`Model::dof`].
 pub const DOFS_PER_NODE: usize = 3;
 
 /// What a dof measures, so that the solvers' increment and error norms compare like with like
@@ -37,14 +49,124 @@ pub enum DofKind {
     Unused,
 }
 
-/// The planar rod's layout, the default: `u_x`, `u_y` translations, `theta` a rotation.
-pub const PLANAR_ROD_DOFS: [DofKind; DOFS_PER_NODE] = [
-    DofKind::Translation,
-    DofKind::Translation,
-    DofKind::Rotation,
-];
+/// The dofs of one node, component by component: how many a node carries and what each measures.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct DofLayout {
+    kinds: Vec<DofKind>,
+}
 
-/// Global dof of `component` (0 = x, 1 = y, 2 = rotation) at `node`.
+impl DofLayout {
+    /// A layout of `kinds.len()` dofs per node. Fails if `kinds` is empty.
+    pub fn new(kinds: Vec<DofKind>) -> Result<Self> {
+        if kinds.is_empty() {
+            return Err(Error::invalid(
+                "layout.kinds",
+                "[]",
+                "a node carries at least one dof",
+            ));
+        }
+        Ok(DofLayout { kinds })
+    }
+
+    /// The planar rod's layout, the default: `u_x`, `u_y` translations, `theta` a rotation.
+    pub fn planar_rod() -> Self {
+        use DofKind::*;
+        DofLayout {
+            kinds: vec![Translation, Translation, Rotation],
+        }
+    }
+
+    /// A planar solid's layout in the three-slot numbering of [`dof`]: `u_x`, `u_y`, and an
+    /// unused third slot (which the model requires constrained).
+    pub fn planar_solid() -> Self {
+        use DofKind::*;
+        DofLayout {
+            kinds: vec![Translation, Translation, Unused],
+        }
+    }
+
+    /// A 3-D solid's layout: `u_x`, `u_y`, `u_z`.
+    pub fn solid() -> Self {
+        DofLayout {
+            kinds: vec![DofKind::Translation; 3],
+        }
+    }
+
+    /// Dofs per node.
+    pub fn dofs_per_node(&self) -> usize {
+        self.kinds.len()
+    }
+
+    /// What a node's dof `component` measures.
+    pub fn kind(&self, component: usize) -> DofKind {
+        self.kinds[component]
+    }
+}
+
+/// Reference coordinates of a model's nodes [m], planar or spatial.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Nodes {
+    /// Nodes in the x-y plane.
+    Planar(Vec<Vector2<f64>>),
+    /// Nodes in space.
+    Spatial(Vec<Vector3<f64>>),
+}
+
+impl Nodes {
+    /// Number of nodes.
+    pub fn len(&self) -> usize {
+        match self {
+            Nodes::Planar(x) => x.len(),
+            Nodes::Spatial(x) => x.len(),
+        }
+    }
+
+    /// Whether there are no nodes.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// 2 or 3.
+    pub fn dimension(&self) -> usize {
+        match self {
+            Nodes::Planar(_) => 2,
+            Nodes::Spatial(_) => 3,
+        }
+    }
+
+    /// Position of node `i` in space (`z = 0` for planar nodes).
+    #[inline]
+    pub fn position(&self, i: usize) -> Vector3<f64> {
+        match self {
+            Nodes::Planar(x) => Vector3::new(x[i].x, x[i].y, 0.0),
+            Nodes::Spatial(x) => x[i],
+        }
+    }
+
+    /// The in-plane coordinates `(x, y)` of node `i` (the whole position of a planar node).
+    #[inline]
+    pub fn planar(&self, i: usize) -> Vector2<f64> {
+        match self {
+            Nodes::Planar(x) => x[i],
+            Nodes::Spatial(x) => x[i].xy(),
+        }
+    }
+}
+
+impl From<Vec<Vector2<f64>>> for Nodes {
+    fn from(x: Vec<Vector2<f64>>) -> Self {
+        Nodes::Planar(x)
+    }
+}
+
+impl From<Vec<Vector3<f64>>> for Nodes {
+    fn from(x: Vec<Vector3<f64>>) -> Self {
+        Nodes::Spatial(x)
+    }
+}
+
+/// Global dof of `component` at `node` in the three-slot layouts ([`DOFS_PER_NODE`]; for the
+/// planar rod 0 = x, 1 = y, 2 = rotation).
 #[inline]
 pub fn dof(node: usize, component: usize) -> usize {
     DOFS_PER_NODE * node + component
@@ -53,22 +175,35 @@ pub fn dof(node: usize, component: usize) -> usize {
 /// A discrete model: reference nodes, effects, constraints, and the fixed sparsity pattern.
 #[derive(Debug)]
 pub struct Model {
-    nodes: Vec<Vector2<f64>>,
+    nodes: Nodes,
+    layout: DofLayout,
     effects: Vec<Box<dyn Effect>>,
     constraints: Vec<Constraint>,
     constrained: Vec<bool>,
     pattern: Arc<Pattern>,
-    dof_kinds: [DofKind; DOFS_PER_NODE],
 }
 
 impl Model {
-    /// Build a model. Fails if a constraint names a dof outside the model or a dof twice.
+    /// Build a model of planar rod nodes ([`DofLayout::planar_rod`]); see [`Self::with_layout`].
     pub fn new(
-        nodes: Vec<Vector2<f64>>,
+        nodes: impl Into<Nodes>,
         effects: Vec<Box<dyn Effect>>,
         constraints: Vec<Constraint>,
     ) -> Result<Self> {
-        let n = DOFS_PER_NODE * nodes.len();
+        Self::with_layout(DofLayout::planar_rod(), nodes, effects, constraints)
+    }
+
+    /// Build a model whose nodes carry the dofs of `layout`. Fails if a constraint names a dof
+    /// outside the model or a dof twice, if an effect couples a dof outside the model, or if an
+    /// unused dof of the layout is left free (its row of the tangent would be empty).
+    pub fn with_layout(
+        layout: DofLayout,
+        nodes: impl Into<Nodes>,
+        effects: Vec<Box<dyn Effect>>,
+        constraints: Vec<Constraint>,
+    ) -> Result<Self> {
+        let nodes = nodes.into();
+        let n = layout.dofs_per_node() * nodes.len();
         let mut constrained = vec![false; n];
         for (i, c) in constraints.iter().enumerate() {
             if c.dof >= n {
@@ -87,29 +222,61 @@ impl Model {
             }
             constrained[c.dof] = true;
         }
+        let dpn = layout.dofs_per_node();
+        if let Some(d) =
+            (0..n).find(|&d| layout.kind(d % dpn) == DofKind::Unused && !constrained[d])
+        {
+            return Err(Error::invalid(
+                format!("dof {d} (node {}, component {})", d / dpn, d % dpn),
+                "free",
+                "an unused dof of the layout must be constrained",
+            ));
+        }
         let mut groups = Vec::new();
         for e in &effects {
+            let first = groups.len();
             e.connectivity(&mut groups);
+            if let Some(&d) = groups[first..].iter().flatten().find(|&&d| d >= n) {
+                return Err(Error::invalid(
+                    format!("effect `{}`: coupled dof", e.name()),
+                    d,
+                    format!(
+                        "must be below the number of dofs {n} ({} nodes, {dpn} dofs each)",
+                        nodes.len()
+                    ),
+                ));
+            }
         }
         let pattern = Arc::new(Pattern::from_groups(n, groups.iter().map(Vec::as_slice)));
         Ok(Model {
             nodes,
+            layout,
             effects,
             constraints,
             constrained,
             pattern,
-            dof_kinds: PLANAR_ROD_DOFS,
         })
     }
 
-    /// Reference node positions [m].
-    pub fn nodes(&self) -> &[Vector2<f64>] {
+    /// Reference node coordinates [m].
+    pub fn nodes(&self) -> &Nodes {
         &self.nodes
+    }
+
+    /// The dofs each node carries.
+    pub fn layout(&self) -> &DofLayout {
+        &self.layout
+    }
+
+    /// Global dof of `component` at `node` in this model's layout.
+    #[inline]
+    pub fn dof(&self, node: usize, component: usize) -> usize {
+        self.layout.dofs_per_node() * node + component
     }
 
     /// Number of global dofs.
     pub fn n_dofs(&self) -> usize {
-        DOFS_PER_NODE * self.nodes.len()
+        self.layout.dofs_per_node() * self.nodes.len()
     }
 
     /// The effects, in assembly order.
@@ -140,27 +307,21 @@ impl Model {
     /// A characteristic length: the diagonal of the nodes' bounding box (at least 1e-12 m).
     pub fn length_scale(&self) -> f64 {
         let (mut lo, mut hi) = (
-            Vector2::repeat(f64::INFINITY),
-            Vector2::repeat(f64::NEG_INFINITY),
+            Vector3::repeat(f64::INFINITY),
+            Vector3::repeat(f64::NEG_INFINITY),
         );
-        for x in &self.nodes {
-            lo = lo.inf(x);
-            hi = hi.sup(x);
+        for i in 0..self.nodes.len() {
+            let x = self.nodes.position(i);
+            lo = lo.inf(&x);
+            hi = hi.sup(&x);
         }
         ((hi - lo).norm()).max(1e-12)
-    }
-
-    /// The model with the dof layout `kinds` (per node, component by component) instead of the
-    /// planar rod's [`PLANAR_ROD_DOFS`]: e.g. three translations for a solid's 3-D nodes.
-    pub fn with_dof_kinds(mut self, kinds: [DofKind; DOFS_PER_NODE]) -> Self {
-        self.dof_kinds = kinds;
-        self
     }
 
     /// What global dof `dof` measures.
     #[inline]
     pub fn dof_kind(&self, dof: usize) -> DofKind {
-        self.dof_kinds[dof % DOFS_PER_NODE]
+        self.layout.kind(dof % self.layout.dofs_per_node())
     }
 
     /// Whether global dof `dof` is a displacement [m] (what the increment and error norms in
@@ -400,5 +561,79 @@ impl Effect for DeadLoad {
             .map(|&(d, f)| -s.load_factor * f * s.u[d])
             .sum();
         Some((EnergyKind::LoadPotential, w))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An effect coupling the given dofs, with no force: enough for the model's checks.
+    #[derive(Debug)]
+    struct Couples(Vec<usize>);
+
+    impl Effect for Couples {
+        fn name(&self) -> &str {
+            "couples"
+        }
+        fn connectivity(&self, groups: &mut Vec<Vec<usize>>) {
+            groups.push(self.0.clone());
+        }
+        fn assemble(&self, _s: &State, _r: &mut [f64], _k: Option<&mut MatrixSink>) -> Result<()> {
+            Ok(())
+        }
+    }
+
+    fn fixed(dof: usize) -> Constraint {
+        Constraint {
+            dof,
+            motion: Motion::Fixed,
+        }
+    }
+
+    #[test]
+    fn the_layout_sets_the_dof_count_and_kinds() {
+        // two spatial nodes of a 3-D solid: six translations, the z extent in the length scale
+        let nodes = vec![Vector3::new(0.0, 0.0, 0.0), Vector3::new(3.0, 0.0, 4.0)];
+        let m = Model::with_layout(DofLayout::solid(), nodes, vec![], vec![]).unwrap();
+        assert_eq!(m.n_dofs(), 6);
+        assert_eq!(m.nodes().dimension(), 3);
+        assert!((0..6).all(|d| m.is_translation(d)));
+        assert_eq!(m.length_scale(), 5.0);
+        // a layout of two dofs per node numbers node 1's y as dof 3
+        let two = DofLayout::new(vec![DofKind::Translation; 2]).unwrap();
+        let planar = vec![Vector2::new(0.0, 0.0), Vector2::new(1.0, 0.0)];
+        let m = Model::with_layout(two, planar.clone(), vec![], vec![]).unwrap();
+        assert_eq!((m.n_dofs(), m.dof(1, 1)), (4, 3));
+        assert_eq!(m.max_translation(&[1.0, -2.0, 0.5, 0.0]), 2.0);
+        // the planar rod's rotations are left out of the increment norm in metres
+        let m = Model::new(planar, vec![], vec![]).unwrap();
+        assert_eq!(m.max_translation(&[1.0, 0.0, 9.0, 0.0, 0.5, 7.0]), 1.0);
+    }
+
+    #[test]
+    fn bad_layouts_and_couplings_are_named() {
+        assert!(DofLayout::new(vec![]).is_err());
+        let planar = || vec![Vector2::new(0.0, 0.0), Vector2::new(1.0, 0.0)];
+        // an unused slot left free
+        let err = Model::with_layout(DofLayout::planar_solid(), planar(), vec![], vec![fixed(2)])
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("dof 5 (node 1, component 2)"), "{err}");
+        assert!(Model::with_layout(
+            DofLayout::planar_solid(),
+            planar(),
+            vec![],
+            vec![fixed(2), fixed(5)]
+        )
+        .is_ok());
+        // an effect coupling a dof beyond the model
+        let err = Model::new(planar(), vec![Box::new(Couples(vec![0, 6]))], vec![])
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("effect `couples`") && err.contains('6'),
+            "{err}"
+        );
     }
 }

@@ -417,7 +417,8 @@ impl Recorder<'_> {
             .map(|e| lowest_gap(model, std::slice::from_ref(e), u, self.substrate))
             .collect();
         let min_gap = gaps.iter().copied().fold(f64::INFINITY, f64::min);
-        let position = |n: usize| model.nodes()[n] + Vector2::new(u[dof(n, 0)], u[dof(n, 1)]);
+        let position =
+            |n: usize| model.nodes().planar(n) + Vector2::new(u[dof(n, 0)], u[dof(n, 1)]);
         let angle = match gaps.iter().position(|&g| g <= self.detached_gap) {
             Some(k) if k > 0 => {
                 let heel = position(self.mesh.pad_nodes[0]);

@@ -4,7 +4,7 @@ use super::common::{residual_fd_error, tangent_fd_error, Rng};
 use cgcm::continuum::mesh::{graded, QuadMesh};
 use cgcm::continuum::solid::{Analysis, SolidBody};
 use cgcm::continuum::NeoHookean;
-use cgcm::model::{dof, Constraint, Model, Motion};
+use cgcm::model::{dof, Constraint, DofLayout, Model, Motion};
 use cgcm::solve::{newton, NewtonSettings, StepInfo, Workspace};
 use nalgebra::{Matrix3, Vector2};
 
@@ -193,7 +193,13 @@ fn patch_test_homogeneous_deformation_is_exact() {
                     }
                 }
             }
-            let model = Model::new(mesh.nodes.clone(), vec![Box::new(body)], cons).unwrap();
+            let model = Model::with_layout(
+                DofLayout::planar_solid(),
+                mesh.nodes.clone(),
+                vec![Box::new(body)],
+                cons,
+            )
+            .unwrap();
             solve_at_full_load(&model, &mut u);
             let mut err = 0.0f64;
             for (a, x) in mesh.nodes.iter().enumerate() {
@@ -251,7 +257,13 @@ fn plane_strain_compression_matches_linear_elasticity() {
         });
         u[dof(a, 1)] = d;
     }
-    let model = Model::new(mesh.nodes.clone(), vec![Box::new(body)], cons).unwrap();
+    let model = Model::with_layout(
+        DofLayout::planar_solid(),
+        mesh.nodes.clone(),
+        vec![Box::new(body)],
+        cons,
+    )
+    .unwrap();
     let ws = solve_at_full_load(&model, &mut u);
     let force: f64 = top.iter().map(|&a| ws.r[dof(a, 1)]).sum();
     let expect = e / (1.0 - nu * nu) * (d / 1e-8) * 1e-8;

@@ -9,10 +9,12 @@ use cgcm::continuum::hex_adhesion::{
 };
 use cgcm::continuum::NeoHookean;
 use cgcm::continuum::SurfaceDensity;
-use cgcm::model::{check_effect_derivatives, dof, Constraint, Effect, FdOptions, Model, Motion};
+use cgcm::model::{
+    check_effect_derivatives, dof, Constraint, DofLayout, Effect, FdOptions, Model, Motion,
+};
 use cgcm::potential::HamakerLaw;
 use cgcm::solve::{newton, NewtonSettings, StepInfo, Workspace};
-use nalgebra::{Matrix3, Vector2, Vector3};
+use nalgebra::{Matrix3, Vector3};
 
 /// Tangent against central differences of the residual over every dof (dof 2 is `u_z` here),
 /// relative to the largest tangent entry.
@@ -243,10 +245,6 @@ fn block(
     (nodes, elements)
 }
 
-fn planar(nodes: &[Vector3<f64>]) -> Vec<Vector2<f64>> {
-    nodes.iter().map(|x| Vector2::new(x.x, x.y)).collect()
-}
-
 fn solve(model: &Model, u: &mut [f64]) -> Vec<f64> {
     let mut ws = Workspace::new(model).unwrap();
     let settings = NewtonSettings {
@@ -296,7 +294,13 @@ fn patch_test_reproduces_homogeneous_finite_deformation() {
                 }
             }
         }
-        let model = Model::new(planar(&nodes), vec![Box::new(body)], cons).unwrap();
+        let model = Model::with_layout(
+            DofLayout::solid(),
+            nodes.clone(),
+            vec![Box::new(body)],
+            cons,
+        )
+        .unwrap();
         let r = solve(&model, &mut u);
         let mut err = 0.0f64;
         for (a, x) in nodes.iter().enumerate() {
@@ -384,7 +388,13 @@ fn uniaxial(order: usize, ne: usize, lam: f64, mat: NeoHookean) -> (f64, f64) {
             pulled.push(dof(a, 0));
         }
     }
-    let model = Model::new(planar(&nodes), vec![Box::new(body)], cons).unwrap();
+    let model = Model::with_layout(
+        DofLayout::solid(),
+        nodes.clone(),
+        vec![Box::new(body)],
+        cons,
+    )
+    .unwrap();
     let r = solve(&model, &mut u);
     let force: f64 = pulled.iter().map(|&d| r[d]).sum();
     // the corner X = (L, L, L) moved laterally to s L
