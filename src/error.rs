@@ -13,7 +13,7 @@ pub enum Error {
         field: String,
         /// The offending value, as written.
         value: String,
-        /// The rule it broke, e.g. "must be positive [m]".
+        /// The rule it broke, e.g. "must be positive \[m\]".
         rule: String,
     },
     /// Newton's method did not reach the tolerance.
@@ -25,13 +25,13 @@ pub enum Error {
     NewtonDiverged {
         /// Step number (1-based) of the failing step.
         step: usize,
-        /// Time at the end of the attempted step [s] (0 in statics).
+        /// Time at the end of the attempted step \[s\] (0 in statics).
         time: f64,
         /// Load factor of the attempted step (1 in dynamics).
         load_factor: f64,
-        /// Last residual norm [N].
+        /// Last residual norm \[N\].
         residual: f64,
-        /// The tolerance it had to reach [N].
+        /// The tolerance it had to reach \[N\].
         tolerance: f64,
         /// Iterations done.
         iterations: usize,
@@ -45,7 +45,7 @@ pub enum Error {
     StepTooSmall {
         /// Step number (1-based) of the failing step.
         step: usize,
-        /// Time at the start of the failing step [s].
+        /// Time at the start of the failing step \[s\].
         time: f64,
         /// Load factor at the start of the failing step.
         load_factor: f64,
@@ -53,7 +53,7 @@ pub enum Error {
         dt: f64,
         /// The minimum step size allowed.
         dt_min: f64,
-        /// Last residual norm [N].
+        /// Last residual norm \[N\].
         residual: f64,
         /// Why the last attempt failed (the Newton error, or the rule that refused its state).
         reason: String,
@@ -63,7 +63,7 @@ pub enum Error {
     SingularTangent {
         /// Step number.
         step: usize,
-        /// Time [s].
+        /// Time \[s\].
         time: f64,
         /// Newton iteration.
         iteration: usize,
@@ -77,7 +77,7 @@ pub enum Error {
         what: String,
         /// Step number.
         step: usize,
-        /// Time [s].
+        /// Time \[s\].
         time: f64,
         /// Newton iteration.
         iteration: usize,

@@ -36,23 +36,23 @@ use nalgebra::Vector2;
 pub struct Ramp<'a> {
     /// Pull-off velocity v [m/s].
     pub velocity: f64,
-    /// Distance over which the velocity ramps up, T_ramp = ramp_distance / v [m].
+    /// Distance over which the velocity ramps up, T_ramp = ramp_distance / v \[m\].
     pub ramp_distance: f64,
-    /// Pull displacement at which the run ends [m].
+    /// Pull displacement at which the run ends \[m\].
     pub end_displacement: f64,
     /// Damping ratio of mode 1.
     pub damping_ratio: f64,
-    /// Largest pull displacement per time step [m] (sets dt_max = this / v if smaller).
+    /// Largest pull displacement per time step \[m\] (sets dt_max = this / v if smaller).
     pub max_displacement_step: f64,
-    /// Largest Newton increment of a translation in the time steps [m] (`None`: that of
+    /// Largest Newton increment of a translation in the time steps \[m\] (`None`: that of
     /// `dynamics`).
     pub max_newton_increment: Option<f64>,
-    /// Event location as a pull displacement [m]: sets `dynamics.event_time_tol` to this / v
+    /// Event location as a pull displacement \[m\]: sets `dynamics.event_time_tol` to this / v
     /// (`None`: that of `dynamics`).
     pub event_displacement_tol: Option<f64>,
     /// Time stepping.
     pub dynamics: &'a DynamicSettings,
-    /// Pull displacements at which the deformed shape is recorded [m].
+    /// Pull displacements at which the deformed shape is recorded \[m\].
     pub snapshots: &'a [f64],
     /// Unit direction `(x, y)` of the pull ([`pull_direction`]); `[0, 1]`: normal to the
     /// substrate (the paper's).
@@ -62,7 +62,7 @@ pub struct Ramp<'a> {
 /// The direction of the pull-off [`NORMAL_PULL`] by default: normal to the substrate.
 pub const NORMAL_PULL: [f64; 2] = [0.0, 1.0];
 
-/// The unit pull direction `(-cos theta, sin theta)` for the pull angle `theta` [rad] to the
+/// The unit pull direction `(-cos theta, sin theta)` for the pull angle `theta` \[rad\] to the
 /// substrate, measured on the side of `-x`: for a spatula or seta whose shaft rises from the heel
 /// towards `-x` and whose pad lies along `+x`, `theta < pi/2` drags the pad behind the pull (the
 /// peel angle of a tape is `theta`: 0 is lap shear) and `theta > pi/2` pulls over the pad.
@@ -144,7 +144,7 @@ impl Ramp<'_> {
     }
 }
 
-/// The stiffness-proportional Rayleigh coefficient `c_s = 2 zeta / omega_1` [s] that gives mode 1
+/// The stiffness-proportional Rayleigh coefficient `c_s = 2 zeta / omega_1` \[s\] that gives mode 1
 /// (angular frequency `omega1` [rad/s]) the damping ratio `zeta` (with `c_m = 0`).
 pub fn stiffness_damping_coefficient(omega1: f64, zeta: f64) -> f64 {
     2.0 * zeta / omega1
@@ -210,7 +210,7 @@ pub fn adhered_start(
     })
 }
 
-/// Lowest gap [m] between `elements` and the flat substrate `y = substrate` in the state `u`: the
+/// Lowest gap \[m\] between `elements` and the flat substrate `y = substrate` in the state `u`: the
 /// least `y - (h/2) |cos theta| - substrate` over the elements' nodal sections (their lowest
 /// material points). The [`crate::spatula::pulloff::PullOffSample::min_gap`] of a spatula pull-off (over the
 /// pad's elements) and of a scene's pull-off (over its adhesive segments), from which
@@ -234,7 +234,7 @@ pub fn lowest_gap(
     g
 }
 
-/// The deformed node positions `x + u` [m] of each segment's nodes (a rod mesh's
+/// The deformed node positions `x + u` \[m\] of each segment's nodes (a rod mesh's
 /// `segment_nodes`), in order along it: the shape a pull-off's snapshot records.
 pub fn deformed_segments(
     model: &Model,
@@ -259,11 +259,11 @@ pub fn deformed_segments(
 pub struct RampState<'a> {
     /// The accepted step (`None` at the start).
     pub step: Option<&'a StepRecord>,
-    /// Pull displacement of the pulled node along the pull direction [m].
+    /// Pull displacement of the pulled node along the pull direction \[m\].
     pub u_pull: f64,
-    /// Pull-off force: the reaction at the pulled node along the pull direction [N].
+    /// Pull-off force: the reaction at the pulled node along the pull direction \[N\].
     pub p: f64,
-    /// The reaction at the pulled node, `(x, y)` [N].
+    /// The reaction at the pulled node, `(x, y)` \[N\].
     pub reaction: [f64; 2],
     /// The model.
     pub model: &'a Model,
@@ -298,7 +298,7 @@ pub trait RampRecord {
 pub struct RampRun<R: RampRecord> {
     /// First angular frequency of the modal analysis [rad/s].
     pub omega1: f64,
-    /// Stiffness-proportional damping coefficient c_s [s].
+    /// Stiffness-proportional damping coefficient c_s \[s\].
     pub c_s: f64,
     /// Samples, the initial equilibrium first.
     pub samples: Vec<R::Sample>,

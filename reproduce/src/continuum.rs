@@ -13,9 +13,9 @@ use cgcm::solve::NewtonSettings;
 /// One validation case.
 #[derive(Debug, Clone, Copy, serde::Serialize, serde::Deserialize)]
 pub struct Case {
-    /// Radius [m].
+    /// Radius \[m\].
     pub radius: f64,
-    /// Young's modulus [Pa].
+    /// Young's modulus \[Pa\].
     pub young: f64,
     /// Poisson's ratio.
     pub poisson: f64,
@@ -34,12 +34,12 @@ pub struct Case {
 /// One point of a load-approach curve.
 #[derive(Debug, Clone, Copy, serde::Serialize, serde::Deserialize)]
 pub struct CurvePoint {
-    /// Grip displacement (positive = away from the flat) [m].
+    /// Grip displacement (positive = away from the flat) \[m\].
     pub delta: f64,
-    /// Pull force on the grip (positive = tensile, pulling off) [N, or N/m for the cylinder: the
-    /// whole cylinder, twice the reaction of the half model on `x >= 0`].
+    /// Pull force on the grip (positive = tensile, pulling off) \[N, or N/m for the cylinder: the
+    /// whole cylinder, twice the reaction of the half model on `x >= 0`\].
     pub pull: f64,
-    /// Contact radius [m].
+    /// Contact radius \[m\].
     pub contact_radius: f64,
 }
 
@@ -56,7 +56,7 @@ pub struct CaseResult {
     pub scene: SphereOnFlat,
     /// Loading then unloading path.
     pub curve: Vec<CurvePoint>,
-    /// Largest pull force on the path [N] (or [N/m]).
+    /// Largest pull force on the path \[N\] (or [N/m]).
     pub pulloff: f64,
     /// Whether the path ended at a limit point (jump-off) rather than separating smoothly.
     pub limit_point: bool,
@@ -66,7 +66,7 @@ pub struct CaseResult {
     pub iterations: usize,
     /// Rejected steps.
     pub rejected: usize,
-    /// Wall time [s].
+    /// Wall time \[s\].
     pub seconds: f64,
 }
 
@@ -80,12 +80,12 @@ pub const CONTINUATION: [f64; 12] = [
 pub const LAW: HamakerLaw = HamakerLaw::PAPER;
 
 impl Case {
-    /// Contact modulus E* [Pa].
+    /// Contact modulus E* \[Pa\].
     pub fn contact_modulus(&self) -> f64 {
         self.young / (1.0 - self.poisson * self.poisson)
     }
 
-    /// Cohesive-zone length scale `l_c = E* dgamma / sigma0^2` [m] (`sigma0` the law's maximum
+    /// Cohesive-zone length scale `l_c = E* dgamma / sigma0^2` \[m\] (`sigma0` the law's maximum
     /// adhesive traction): the scale of the zone at the contact edge where the adhesive traction
     /// acts, in the JKR regime. A Dugdale zone at a crack tip with stress intensity `K` is
     /// `d = pi K^2 / (8 sigma0^2)` long (small-scale yielding); with the elastic-on-rigid energy
@@ -132,7 +132,7 @@ impl Case {
         }
     }
 
-    /// JKR zero-load contact radius (half-width for the cylinder) [m].
+    /// JKR zero-load contact radius (half-width for the cylinder) \[m\].
     pub fn jkr_contact_radius(&self) -> f64 {
         let w = LAW.work_of_adhesion();
         let (r, es) = (self.radius, self.contact_modulus());

@@ -31,7 +31,7 @@ use std::path::Path;
 /// Pull-off velocity of the study [m/s] (Fig. 2's; the rate effect is Fig. 3's subject).
 pub const VELOCITY: f64 = 0.1;
 
-/// Pull angles of the sweep [deg].
+/// Pull angles of the sweep \[deg\].
 pub const PULL_ANGLES_DEG: [f64; 10] = [
     15.0, 30.0, 45.0, 60.0, 75.0, 90.0, 105.0, 120.0, 135.0, 150.0,
 ];
@@ -44,10 +44,10 @@ pub const FRICTION_COEFFICIENTS: [f64; 2] = [0.1, 0.3];
 /// The coefficient of the variants and the penalty check.
 pub const VARIANT_MU: f64 = 0.3;
 
-/// Pull angles of the shaft-angle and thickness variants [deg].
+/// Pull angles of the shaft-angle and thickness variants \[deg\].
 pub const VARIANT_PULL_ANGLES_DEG: [f64; 4] = [30.0, 60.0, 90.0, 120.0];
 
-/// Shaft angles of the variants [deg] (the identified spatula's is 33 deg; at 20 deg the neck's
+/// Shaft angles of the variants \[deg\] (the identified spatula's is 33 deg; at 20 deg the neck's
 /// lower corner starts inside the substrate, so the initial equilibrium cannot be solved).
 pub const SHAFT_ANGLES_DEG: [f64; 2] = [45.0, 60.0];
 
@@ -115,11 +115,11 @@ pub const PENALTY: f64 = 1e19;
 /// The penalty check: `(pull angle [deg], penalty [Pa/m])` with [`VARIANT_MU`].
 pub const PENALTY_CHECK: [(f64, f64); 4] = [(45.0, 1e18), (45.0, 1e20), (90.0, 1e18), (90.0, 1e20)];
 
-/// Pull angles of the energy-ledger check [deg] (frictionless and [`VARIANT_MU`], the line load
+/// Pull angles of the energy-ledger check \[deg\] (frictionless and [`VARIANT_MU`], the line load
 /// with its consistent moment).
 pub const LEDGER_PULL_ANGLES_DEG: [f64; 2] = [30.0, 90.0];
 
-/// Pull angles of the refinement check [deg] (with [`VARIANT_MU`]: the pad, pad-end and neck
+/// Pull angles of the refinement check \[deg\] (with [`VARIANT_MU`]: the pad, pad-end and neck
 /// meshes twice as fine, and the largest pull per step halved).
 pub const REFINEMENT_PULL_ANGLES_DEG: [f64; 2] = [45.0, 90.0];
 
@@ -129,11 +129,11 @@ pub struct Case {
     /// Which part of the study: `sweep`, `shaft`, `thickness`, `penalty`, `ledger` or
     /// `refinement`.
     pub family: &'static str,
-    /// Pull angle to the substrate [deg].
+    /// Pull angle to the substrate \[deg\].
     pub pull_angle_deg: f64,
     /// Friction coefficient (0: frictionless, no friction effect built).
     pub friction_coefficient: f64,
-    /// Shaft angle [deg].
+    /// Shaft angle \[deg\].
     pub shaft_angle_deg: f64,
     /// Scale of the tape thickness.
     pub thickness_scale: f64,
@@ -270,24 +270,24 @@ pub struct Row {
     /// The case.
     #[serde(flatten)]
     pub case: Case,
-    /// P_max: the largest force along the pull before jump-off [N].
+    /// P_max: the largest force along the pull before jump-off \[N\].
     pub p_max_n: f64,
-    /// The reaction's component normal to the substrate at P_max [N].
+    /// The reaction's component normal to the substrate at P_max \[N\].
     pub p_normal_n: f64,
     /// The reaction's component along the substrate at P_max, positive towards `-x` (the side
-    /// the pull angle is measured from) [N].
+    /// the pull angle is measured from) \[N\].
     pub p_tangential_n: f64,
-    /// Angle of the reaction to the substrate at P_max, measured as the pull angle [deg].
+    /// Angle of the reaction to the substrate at P_max, measured as the pull angle \[deg\].
     pub force_angle_at_p_max_deg: f64,
-    /// Pull displacement at P_max [m].
+    /// Pull displacement at P_max \[m\].
     pub u_at_p_max_m: f64,
-    /// Jump-off displacement (the pad's lowest gap beyond 2.5 r0) [m].
+    /// Jump-off displacement (the pad's lowest gap beyond 2.5 r0) \[m\].
     pub u_jump_m: f64,
-    /// The pad's angle at P_max [deg] (NaN while the heel is attached).
+    /// The pad's angle at P_max \[deg\] (NaN while the heel is attached).
     pub pad_angle_at_p_max_deg: f64,
-    /// The pad's angle in the last attached sample [deg].
+    /// The pad's angle in the last attached sample \[deg\].
     pub pad_angle_at_release_deg: f64,
-    /// Work dissipated by friction up to the end of the run [J].
+    /// Work dissipated by friction up to the end of the run \[J\].
     pub friction_dissipated_j: f64,
     /// Energy ledger closure: the largest change of `kinetic + strain + adhesion + dissipated
     /// (damping and friction) - external work` over the run (the integrator's
@@ -295,7 +295,7 @@ pub struct Row {
     pub ledger_closure: f64,
     /// The same up to P_max, from the state after the first step.
     pub ledger_closure_to_p_max: f64,
-    /// The largest external work of the run [J].
+    /// The largest external work of the run \[J\].
     pub external_work_j: f64,
     /// Accepted time steps.
     pub steps: usize,
@@ -443,7 +443,7 @@ pub fn table(rows: &[Row]) -> Vec<Vec<f64>> {
         .collect()
 }
 
-/// Pull angles whose P(u) the figure's curves panel and `curves.csv` hold [deg].
+/// Pull angles whose P(u) the figure's curves panel and `curves.csv` hold \[deg\].
 pub const CURVE_ANGLES_DEG: [f64; 3] = [30.0, 90.0, 120.0];
 
 /// Write `figures/friction/`: the table, the curves, the plot, the settings and the caption.

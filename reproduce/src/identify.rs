@@ -49,15 +49,15 @@ use std::sync::Mutex;
 
 /// Paper Sec. 5: the first angular frequency of the spatula [rad/s].
 pub const OMEGA1_TARGET: f64 = 1.61e8;
-/// Paper Fig. 2: jump-off between 191 and 195 nm at 0.1 m/s; the target is the middle [m].
+/// Paper Fig. 2: jump-off between 191 and 195 nm at 0.1 m/s; the target is the middle \[m\].
 pub const U_JUMP_TARGET: f64 = 193e-9;
 /// Paper Sec. 5: P_max between 8 and 17 nN over 0.01 ... 1 m/s; the lower end is the target at
-/// 0.01 m/s [N].
+/// 0.01 m/s \[N\].
 pub const P_MAX_SLOW_TARGET: f64 = 8e-9;
-/// Paper Sec. 5: the upper end of the range, the target at 1 m/s [N].
+/// Paper Sec. 5: the upper end of the range, the target at 1 m/s \[N\].
 pub const P_MAX_FAST_TARGET: f64 = 17e-9;
-/// Tolerances of the targets in the objective (module docs): omega_1 relative, u_jump [m],
-/// P_max [N].
+/// Tolerances of the targets in the objective (module docs): omega_1 relative, u_jump \[m\],
+/// P_max \[N\].
 pub const TOL_OMEGA1: f64 = 0.0025;
 /// See [`TOL_OMEGA1`].
 pub const TOL_U_JUMP: f64 = 0.5e-9;
@@ -73,11 +73,11 @@ pub const VELOCITIES: [f64; 3] = [0.01, 0.1, 1.0];
 pub struct Features {
     /// omega_1 under the declared modal support [rad/s].
     pub omega1: f64,
-    /// P_max at [`VELOCITIES`] [N].
+    /// P_max at [`VELOCITIES`] \[N\].
     pub p_max: [f64; 3],
-    /// u at P_max [m].
+    /// u at P_max \[m\].
     pub u_at_p_max: [f64; 3],
-    /// u_jump [m] (NaN: never detached by the end of the run; JSON writes it as null).
+    /// u_jump \[m\] (NaN: never detached by the end of the run; JSON writes it as null).
     #[serde(deserialize_with = "three_with_nan")]
     pub u_jump: [f64; 3],
 }
@@ -136,7 +136,7 @@ impl Features {
     }
 }
 
-/// Error-control tolerance of the study's runs [m]: the library's default when the committed
+/// Error-control tolerance of the study's runs \[m\]: the library's default when the committed
 /// identification ran, kept so that it re-runs its settings (to round-off: the assembly's
 /// summation order has changed since, which moves the adaptive steps and P_max at the 1e-6
 /// level). The figures' default since (1e-11 m,
@@ -144,7 +144,7 @@ impl Features {
 /// 1.2e-4 of these settings at 0.01, 0.1 and 1 m/s (`reproduce/examples/step_probe.rs`).
 pub const STUDY_DISPLACEMENT_TOL: f64 = 1e-12;
 
-/// Largest pull displacement per step of the study's runs [m] (see [`STUDY_DISPLACEMENT_TOL`]).
+/// Largest pull displacement per step of the study's runs \[m\] (see [`STUDY_DISPLACEMENT_TOL`]).
 pub const STUDY_MAX_DISPLACEMENT_STEP: f64 = 0.125e-9;
 
 /// The settings of the study's runs at velocity `v`: the figures' settings with the study's error
@@ -494,7 +494,7 @@ pub struct StudyResults {
     pub sensitivity: Vec<Vec<f64>>,
     /// The identified geometry with c_s from the adhered modal analysis instead.
     pub adhered: Features,
-    /// Wall time of the study [s].
+    /// Wall time of the study \[s\].
     pub wall_seconds: f64,
 }
 

@@ -43,7 +43,7 @@ pub fn continuation_settings() -> ContinuationSettings {
     }
 }
 
-/// Lowest gap between the pad's lower surface and the substrate at `u` [m] (nodal sections).
+/// Lowest gap between the pad's lower surface and the substrate at `u` \[m\] (nodal sections).
 pub fn pad_min_gap(mesh: &SpatulaMesh, model: &Model, u: &[f64]) -> f64 {
     let pad = &mesh.mesh.elements[mesh.pad_elements.clone()];
     lowest_gap(model, pad, u, 0.0)
@@ -53,7 +53,7 @@ pub fn pad_min_gap(mesh: &SpatulaMesh, model: &Model, u: &[f64]) -> f64 {
 pub struct StaticPath {
     /// The continuation result.
     pub path: ContinuationPath,
-    /// Lowest pad gap at each point [m].
+    /// Lowest pad gap at each point \[m\].
     pub min_gap: Vec<f64>,
 }
 
@@ -95,16 +95,16 @@ pub fn trace_static(geometry: &SpatulaGeometry) -> anyhow::Result<StaticPath> {
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct QuasistaticSummary {
     /// Largest static pull-off force (the first interpolated reaction maximum that is the global
-    /// one) [N].
+    /// one) \[N\].
     pub static_p_max_n: f64,
-    /// Pull displacement at it [m].
+    /// Pull displacement at it \[m\].
     pub static_u_at_p_max_m: f64,
     /// Largest pull displacement reached on the static path before the final snap-back: the
-    /// quasi-static jump-off displacement [m].
+    /// quasi-static jump-off displacement \[m\].
     pub static_u_jump_m: f64,
-    /// Reaction there [N].
+    /// Reaction there \[N\].
     pub static_p_at_jump_n: f64,
-    /// Smallest control on the unstable branch after the final turning point [m].
+    /// Smallest control on the unstable branch after the final turning point \[m\].
     pub unstable_branch_min_u_m: f64,
     /// Number of turning points of the control (snap-backs) on the path.
     pub turning_points: usize,

@@ -21,7 +21,7 @@ use std::path::Path;
 pub struct Section {
     /// Centreline point.
     pub x: [f64; 2],
-    /// Rotation of the section [rad]: its thickness direction is (-sin theta, cos theta).
+    /// Rotation of the section \[rad\]: its thickness direction is (-sin theta, cos theta).
     pub theta: f64,
     /// Thickness (same unit as `x`).
     pub thickness: f64,

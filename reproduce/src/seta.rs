@@ -21,7 +21,7 @@ use std::path::Path;
 /// The paper's pull-off velocities [m/s] (Sec. 5), the same for the seta as for the spatula.
 pub const VELOCITIES: [f64; 7] = crate::spatula::VELOCITIES;
 
-/// The paper's Fig. 4 pull displacements [m] (v = 0.1 m/s).
+/// The paper's Fig. 4 pull displacements \[m\] (v = 0.1 m/s).
 pub const FIG4_DISPLACEMENTS: [f64; 6] = [0.0, 16e-6, 22e-6, 25e-6, 27e-6, 30e-6];
 
 /// Relative tolerance of the omega_1 calibration (well inside the 1 % to which the figures hold omega_1).
@@ -142,19 +142,19 @@ pub fn run_all(
 pub struct SetaRunRow {
     /// v [m/s]
     pub v_m_s: f64,
-    /// P_max [N]
+    /// P_max \[N\]
     pub p_max_n: f64,
-    /// u at P_max [m]
+    /// u at P_max \[m\]
     pub u_at_p_max_m: f64,
-    /// u when the last tip detached [m]
+    /// u when the last tip detached \[m\]
     pub u_jump_m: f64,
-    /// u when the first tip detached [m]
+    /// u when the first tip detached \[m\]
     pub u_first_detach_m: f64,
     /// tips detached by the end
     pub detached: usize,
     /// Largest inertia and damping part of P, `P - sum N P_tip`, while the velocity ramps up
     /// (u <= ramp_distance / 2 = 5 um) and before half the first detachment's u (so no tip has
-    /// passed its peak and snapped yet): the ramp hump [N]
+    /// passed its peak and snapped yet): the ramp hump \[N\]
     pub ramp_excess_n: f64,
     /// accepted steps
     pub steps: usize,
@@ -171,19 +171,19 @@ pub struct FitRow {
     pub v_m_s: f64,
     /// points in the fit
     pub points: usize,
-    /// RMS residual [N]
+    /// RMS residual \[N\]
     pub rms_n: f64,
-    /// max |residual| [N]
+    /// max |residual| \[N\]
     pub max_abs_n: f64,
     /// RMS / P_max of the data
     pub rms_rel: f64,
-    /// P_max of the data [N]
+    /// P_max of the data \[N\]
     pub p_max_data_n: f64,
-    /// P_max of the law [N]
+    /// P_max of the law \[N\]
     pub p_max_law_n: f64,
-    /// u_jump of the data and of the law [m]
+    /// u_jump of the data and of the law \[m\]
     pub u_jump_data_m: f64,
-    /// u_jump of the law [m]
+    /// u_jump of the law \[m\]
     pub u_jump_law_m: f64,
 }
 
@@ -209,9 +209,9 @@ fn fit_rows(rep: &FitReport) -> Vec<FitRow> {
 pub struct Fig5Summary {
     /// First angular frequency of the seta (stalk top clamped, tips free) [rad/s] (paper: 2.29e5).
     pub omega1_rad_s: f64,
-    /// Stiffness-proportional damping coefficient [s] (paper: 0.437 us, derived).
+    /// Stiffness-proportional damping coefficient \[s\] (paper: 0.437 us, derived).
     pub c_s_s: f64,
-    /// Calibrated stalk diameter [m].
+    /// Calibrated stalk diameter \[m\].
     pub stalk_diameter_m: f64,
     /// Model tips.
     pub tips: usize,

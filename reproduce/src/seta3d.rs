@@ -71,15 +71,15 @@ pub fn run_all3(
 pub struct Seta3Summary {
     /// omega_1 (stalk top clamped, tips free) [rad/s] (calibration target 2.29e5).
     pub omega1_rad_s: f64,
-    /// c_s = 2 zeta / omega_1 [s].
+    /// c_s = 2 zeta / omega_1 \[s\].
     pub c_s_s: f64,
-    /// Calibrated stalk diameter [m].
+    /// Calibrated stalk diameter \[m\].
     pub stalk_diameter_m: f64,
     /// Model tips and spatulae per tip.
     pub tips: usize,
     /// Spatulae per tip.
     pub group_size: f64,
-    /// Lateral and in-plane extent of the tip patch [m].
+    /// Lateral and in-plane extent of the tip patch \[m\].
     pub patch_m: [f64; 2],
     /// Quadratic least-squares fit of P_max(v) [N, N s/m, N s^2/m^2].
     pub p_max_quadratic: Vec<f64>,
@@ -442,22 +442,22 @@ pub fn regenerate(
     )
 }
 
-/// Pull displacement at which the step study's runs end [m]: past the last release at 0.1 m/s
+/// Pull displacement at which the step study's runs end \[m\]: past the last release at 0.1 m/s
 /// (11.7 um), short of the figure's 32 um of ringing, which does not enter P_max or u_jump.
 pub const STEP_STUDY_END: f64 = 16e-6;
 
 /// One run of the step study.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct StepStudyRow {
-    /// Pull displacement per step [nm].
+    /// Pull displacement per step \[nm\].
     pub step_nm: f64,
-    /// P_max [N].
+    /// P_max \[N\].
     pub p_max_n: f64,
-    /// Pull displacement at P_max [m].
+    /// Pull displacement at P_max \[m\].
     pub u_at_p_max_m: f64,
-    /// First tip off [m].
+    /// First tip off \[m\].
     pub u_first_detach_m: f64,
-    /// Last tip off [m].
+    /// Last tip off \[m\].
     pub u_jump_m: f64,
     /// Accepted steps.
     pub steps: usize,
@@ -465,7 +465,7 @@ pub struct StepStudyRow {
     pub event_rejected: usize,
     /// Newton iterations.
     pub newton_iterations: usize,
-    /// Wall time of the run [s] (the runs share the cores).
+    /// Wall time of the run \[s\] (the runs share the cores).
     pub wall_s: f64,
 }
 

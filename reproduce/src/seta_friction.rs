@@ -38,7 +38,7 @@ use cgcm::seta::tip_law::TipFrictionLaw;
 use rayon::prelude::*;
 use std::path::Path;
 
-/// Pull angle of the spatula's drag [deg] (the spatula protocol needs a pull away from the
+/// Pull angle of the spatula's drag \[deg\] (the spatula protocol needs a pull away from the
 /// substrate, 0 < theta < 180 deg).
 pub const DRAG_ANGLE_DEG: f64 = 5.0;
 
@@ -46,7 +46,7 @@ pub const DRAG_ANGLE_DEG: f64 = 5.0;
 pub const VELOCITY: f64 = 0.1;
 
 /// Autumn's single-seta numbers (Nature 405, 2000, 681), as quoted by the issue and the paper
-/// (Sec. 5: 40 uN): adhesion [N] and shear [N].
+/// (Sec. 5: 40 uN): adhesion \[N\] and shear \[N\].
 pub const AUTUMN_ADHESION: f64 = 40e-6;
 /// See [`AUTUMN_ADHESION`].
 pub const AUTUMN_SHEAR: f64 = 200e-6;
@@ -63,7 +63,7 @@ pub fn protocol(drag: f64) -> SetaProtocol {
     }
 }
 
-/// The drags of the protocol runs [m] (chosen; positive along `-x`, the gripping direction,
+/// The drags of the protocol runs \[m\] (chosen; positive along `-x`, the gripping direction,
 /// [`SetaProtocol::drag`]): 5 um, the order of the drag in Autumn's experiments, and 0.5 um, short
 /// of where the 5 um drag loses its last tip (0.85 um). (A drag the other way, over the tips, was
 /// tried: its steps collapsed after about 0.8 um of drag and the run did not finish in 15 min; not
@@ -121,9 +121,9 @@ pub struct TipLaws {
     pub tail_work: Vec<(f64, f64)>,
     /// The tangential law.
     pub tangential: TipFrictionLaw,
-    /// The drag's normal reaction at its largest tangential one [N].
+    /// The drag's normal reaction at its largest tangential one \[N\].
     pub drag_normal_at_capacity: f64,
-    /// The drag's pull displacement at its largest tangential reaction [m].
+    /// The drag's pull displacement at its largest tangential reaction \[m\].
     pub drag_u_at_capacity: f64,
 }
 
@@ -317,27 +317,27 @@ pub fn seta_settings() -> Seta3PullOffSettings {
 pub struct SetaRow {
     /// The variant.
     pub variant: Variant,
-    /// The largest push on the stalk top in the preload (the most negative normal force) [N].
+    /// The largest push on the stalk top in the preload (the most negative normal force) \[N\].
     pub preload_force_n: f64,
-    /// The largest shear force against the drag's direction in the drag [N] (0 without a drag).
+    /// The largest shear force against the drag's direction in the drag \[N\] (0 without a drag).
     pub drag_shear_max_n: f64,
-    /// The normal force there [N].
+    /// The normal force there \[N\].
     pub drag_normal_at_shear_max_n: f64,
     /// Tips attached at the end of the drag.
     pub attached_end_of_drag: usize,
     /// Attached tips slipping at the end of the drag.
     pub slipping_end_of_drag: usize,
-    /// The largest normal force of the pull leg [N] (NaN if no tip was attached in it).
+    /// The largest normal force of the pull leg \[N\] (NaN if no tip was attached in it).
     pub pull_normal_max_n: f64,
-    /// The pull displacement (height of the top above its start) there [m].
+    /// The pull displacement (height of the top above its start) there \[m\].
     pub pull_u_at_normal_max_m: f64,
-    /// The shear force there [N].
+    /// The shear force there \[N\].
     pub pull_shear_at_normal_max_n: f64,
-    /// The height of the top when the last tip let go [m] (NaN if one stayed).
+    /// The height of the top when the last tip let go \[m\] (NaN if one stayed).
     pub u_last_release_m: f64,
-    /// The time the last tip let go [s] (NaN if one stayed).
+    /// The time the last tip let go \[s\] (NaN if one stayed).
     pub t_last_release_s: f64,
-    /// Work dissipated by the tips' slip [J].
+    /// Work dissipated by the tips' slip \[J\].
     pub slip_dissipated_j: f64,
     /// Energy ledger closure |T + U + D + W_eff - W_sup| / |W_sup| at the end.
     pub ledger_closure: f64,
@@ -345,7 +345,7 @@ pub struct SetaRow {
     pub steps: usize,
     /// Newton iterations.
     pub newton_iterations: usize,
-    /// Wall time of the run [s] (one thread).
+    /// Wall time of the run \[s\] (one thread).
     pub wall_s: f64,
 }
 

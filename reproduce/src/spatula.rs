@@ -11,7 +11,7 @@ use std::path::Path;
 /// The paper's pull-off velocities [m/s] (Sec. 5).
 pub const VELOCITIES: [f64; 7] = [0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0];
 
-/// The paper's Fig. 2 pull displacements [m].
+/// The paper's Fig. 2 pull displacements \[m\].
 pub const FIG2_DISPLACEMENTS: [f64; 6] = [0.0, 75e-9, 152e-9, 191e-9, 195e-9, 250e-9];
 
 /// The settings the figures use at velocity `v` (the library defaults: paper parameters and the
@@ -57,11 +57,11 @@ pub fn polyfit(x: &[f64], y: &[f64], degree: usize) -> Vec<f64> {
 pub struct Fig3Summary {
     /// First angular frequency [rad/s] (paper: 1.61e8).
     pub omega1_rad_s: f64,
-    /// Stiffness-proportional damping coefficient [s] (paper: 0.621 ns).
+    /// Stiffness-proportional damping coefficient \[s\] (paper: 0.621 ns).
     pub c_s_s: f64,
     /// Quadratic fit P_max = c0 + c1 v + c2 v^2 [N, N s/m, N s^2/m^2].
     pub fit_coefficients: Vec<f64>,
-    /// RMS residual of the fit [N].
+    /// RMS residual of the fit \[N\].
     pub fit_rms_n: f64,
     /// Per velocity: v, P_max, u at P_max, u_jump, steps, rejected steps, Newton iterations.
     pub runs: Vec<RunRow>,
@@ -72,11 +72,11 @@ pub struct Fig3Summary {
 pub struct RunRow {
     /// v [m/s]
     pub v_m_s: f64,
-    /// P_max [N]
+    /// P_max \[N\]
     pub p_max_n: f64,
-    /// u at P_max [m]
+    /// u at P_max \[m\]
     pub u_at_p_max_m: f64,
-    /// u_jump [m]
+    /// u_jump \[m\]
     pub u_jump_m: f64,
     /// accepted steps
     pub steps: usize,
@@ -84,7 +84,7 @@ pub struct RunRow {
     pub rejected: usize,
     /// Newton iterations
     pub newton_iterations: usize,
-    /// P midway (in u) between P_max and jump-off: the peeling plateau at slow pulls [N]
+    /// P midway (in u) between P_max and jump-off: the peeling plateau at slow pulls \[N\]
     pub p_midway_n: f64,
 }
 
@@ -445,7 +445,7 @@ fn fig3_caption(s: &Fig3Summary) -> String {
 }
 
 /// The Fig. 2 frame of a snapshot, in nm: segments as filled outlines, the peel front where the
-/// heel-most pad node within `attached_gap` [m] of the substrate is.
+/// heel-most pad node within `attached_gap` \[m\] of the substrate is.
 pub fn fig2_frame(s: &Snapshot, attached_gap: f64) -> Frame {
     let segments: Vec<Vec<Section>> = s
         .segments

@@ -172,18 +172,18 @@ pub const DEFAULT_FRICTION_POINTS: usize = 8;
 /// Largest number of Gauss points per element accepted.
 pub const MAX_FRICTION_POINTS: usize = 64;
 
-/// The sliding threshold per contact area `tau(g)` [Pa] (see the module docs).
+/// The sliding threshold per contact area `tau(g)` \[Pa\] (see the module docs).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum SlidingThreshold {
     /// `tau = tau_0 phi(g)`: constant shear strength inside the contact, weight `phi` from 1 at
     /// `full_gap` to 0 at `cutoff_gap` (quintic smoothstep).
     ConstantShear {
-        /// Shear strength `tau_0` [Pa] (>= 0).
+        /// Shear strength `tau_0` \[Pa\] (>= 0).
         shear_strength: f64,
-        /// Gap up to which the full strength acts [m] (>= 0).
+        /// Gap up to which the full strength acts \[m\] (>= 0).
         full_gap: f64,
-        /// Gap beyond which there is no friction [m] (> `full_gap`).
+        /// Gap beyond which there is no friction \[m\] (> `full_gap`).
         cutoff_gap: f64,
     },
     /// `tau = mu (T(g) - T_min)` for `g < g_max = 5^(-1/6) r0`, 0 beyond: Amontons' law on the
@@ -195,7 +195,7 @@ pub enum SlidingThreshold {
 }
 
 impl SlidingThreshold {
-    /// The threshold per contact area `tau` [Pa] and `dtau/dg` [Pa/m] at the face gap `g` [m] with
+    /// The threshold per contact area `tau` \[Pa\] and `dtau/dg` [Pa/m] at the face gap `g` \[m\] with
     /// the half-space law `law`. `None` where the law is undefined (`ShiftedAmontons` at `g <= 0`).
     pub fn at_gap(&self, law: &HamakerLaw, g: f64) -> Option<(f64, f64)> {
         match *self {
@@ -303,23 +303,23 @@ pub enum SlipState {
 pub struct FrictionPoint {
     /// Element index.
     pub element: usize,
-    /// Reference position `X` of the centreline point [m] (its x coordinate).
+    /// Reference position `X` of the centreline point \[m\] (its x coordinate).
     pub x_ref: f64,
-    /// Tangential position of the face point `x_f` [m].
+    /// Tangential position of the face point `x_f` \[m\].
     pub x_face: f64,
-    /// Gap of the face point `g` [m].
+    /// Gap of the face point `g` \[m\].
     pub gap: f64,
     /// Sliding threshold per reference length `t_slide = w tau(g)` [N/m].
     pub threshold: f64,
     /// Friction force per reference length `s` (the traction on the rod is `-s e_x`) [N/m].
     pub force: f64,
-    /// The committed anchor `a_n` [m].
+    /// The committed anchor `a_n` \[m\].
     pub anchor: f64,
-    /// The anchor after the return mapping [m] (committed by `commit`).
+    /// The anchor after the return mapping \[m\] (committed by `commit`).
     pub new_anchor: f64,
     /// Stick, slip or free.
     pub state: SlipState,
-    /// Reference length weight `dS` of the point (`|dX/dxi|` times the Gauss weight) [m].
+    /// Reference length weight `dS` of the point (`|dX/dxi|` times the Gauss weight) \[m\].
     pub weight: f64,
 }
 
@@ -327,12 +327,12 @@ pub struct FrictionPoint {
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
 pub struct FrictionRecord {
     /// Work dissipated by slip over all committed steps, `sum int (s_n + s) / 2 (a - a_n) dS`
-    /// (trapezoidal rule for `int s da`) [J].
+    /// (trapezoidal rule for `int s da`) \[J\].
     pub dissipated: f64,
-    /// The same in the last committed step [J].
+    /// The same in the last committed step \[J\].
     pub last_step: f64,
     /// The backward-Euler dissipation `sum int s (a - a_n) dS` over all committed steps (the
-    /// return mapping's own, `>= 0` step by step) [J].
+    /// return mapping's own, `>= 0` step by step) \[J\].
     pub dissipated_backward_euler: f64,
     /// Points sticking, slipping and free at the last commit.
     pub stick: usize,
@@ -493,12 +493,12 @@ impl FrictionLineLoad {
         self.points
     }
 
-    /// The committed anchors, `points()` per element, element by element [m].
+    /// The committed anchors, `points()` per element, element by element \[m\].
     pub fn anchors(&self) -> &[f64] {
         &self.anchors
     }
 
-    /// Work dissipated by slip over all committed steps [J].
+    /// Work dissipated by slip over all committed steps \[J\].
     pub fn dissipated_work(&self) -> f64 {
         self.meter.read().dissipated
     }
@@ -526,7 +526,7 @@ impl FrictionLineLoad {
         Ok(out)
     }
 
-    /// Stored energy of the tangential springs at `u`, `sum int s^2 / (2 kappa) dS` [J].
+    /// Stored energy of the tangential springs at `u`, `sum int s^2 / (2 kappa) dS` \[J\].
     pub fn stored_energy(&self, u: &[f64]) -> Result<f64> {
         let mut w = 0.0;
         for e in 0..self.elements.len() {
@@ -538,7 +538,7 @@ impl FrictionLineLoad {
         Ok(w)
     }
 
-    /// Total tangential force of the substrate on the rod along `+e_x` at `u`, `-sum int s dS` [N].
+    /// Total tangential force of the substrate on the rod along `+e_x` at `u`, `-sum int s dS` \[N\].
     pub fn total_tangential_force(&self, u: &[f64]) -> Result<f64> {
         Ok(-self
             .point_states(u)?

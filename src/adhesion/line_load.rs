@@ -59,7 +59,7 @@ pub const MAX_GAUSS_POINTS: usize = 64;
 /// A rigid flat substrate: the plane `y = height` with outward normal `n_s = +e_y`.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct FlatSubstrate {
-    /// Height `y_s` of the substrate surface [m].
+    /// Height `y_s` of the substrate surface \[m\].
     pub height: f64,
 }
 
@@ -122,16 +122,16 @@ impl LineLoadQuadrature {
 pub struct LineLoadElement {
     /// The `order + 1` global node ids, ordered end, end, interior (as [`crate::rod::shape`]).
     pub nodes: Vec<usize>,
-    /// Reference positions of those nodes [m].
+    /// Reference positions of those nodes \[m\].
     pub x_ref: Vec<Vector2<f64>>,
-    /// Reference director angle `theta_0` at those nodes [rad]; the current angle is
+    /// Reference director angle `theta_0` at those nodes \[rad\]; the current angle is
     /// `theta_0 + u_theta`.
     pub theta0: Vec<f64>,
     /// Lagrange order of the interpolation (1..=3).
     pub order: usize,
-    /// Out-of-plane width `w` at the two element ends (parent `xi = -1, +1`), linear between [m].
+    /// Out-of-plane width `w` at the two element ends (parent `xi = -1, +1`), linear between \[m\].
     pub width: [f64; 2],
-    /// Thickness `h` at the two element ends, linear between [m].
+    /// Thickness `h` at the two element ends, linear between \[m\].
     pub thickness: [f64; 2],
 }
 
@@ -261,7 +261,7 @@ pub struct AdhesionLineLoad {
     pub moment: MomentTreatment,
     /// Quadrature along the elements.
     pub quadrature: LineLoadQuadrature,
-    /// Elements whose lowest point is farther than this from the substrate are skipped [m].
+    /// Elements whose lowest point is farther than this from the substrate are skipped \[m\].
     pub cutoff: f64,
     active: AtomicUsize,
     points: AtomicUsize,
@@ -333,7 +333,7 @@ impl AdhesionLineLoad {
         Ok(self)
     }
 
-    /// Replace the cutoff [m] (validated; `f64::INFINITY` disables it).
+    /// Replace the cutoff \[m\] (validated; `f64::INFINITY` disables it).
     pub fn with_cutoff(mut self, cutoff: f64) -> Result<Self> {
         self.cutoff = cutoff;
         self.validate()?;
@@ -394,7 +394,7 @@ impl AdhesionLineLoad {
 
     /// Lower bound of the distance of element `e`'s material from the substrate at displacement
     /// `u`: lowest nodal centreline height minus the interpolation undershoot bound minus half the
-    /// largest thickness [m]. The cutoff test uses it.
+    /// largest thickness \[m\]. The cutoff test uses it.
     pub fn element_gap_bound(&self, e: usize, u: &[f64]) -> f64 {
         let el = &self.elements[e];
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
@@ -555,7 +555,7 @@ impl AdhesionLineLoad {
         Ok((active, points))
     }
 
-    /// Total force on the rod along `+n_s` (sum of `-R_y` over all nodes) at `u` [N]; negative =
+    /// Total force on the rod along `+n_s` (sum of `-R_y` over all nodes) at `u` \[N\]; negative =
     /// attraction. Convenience for tests and reports; applies the cutoff.
     pub fn total_normal_force(&self, u: &[f64]) -> Result<f64> {
         let mut f = 0.0;
@@ -568,7 +568,7 @@ impl AdhesionLineLoad {
     }
 
     /// Lowest height of the pad's material above the substrate at the quadrature points (the same
-    /// sub-intervals and Gauss points as `assemble`) of the elements within the cutoff, at `u` [m];
+    /// sub-intervals and Gauss points as `assemble`) of the elements within the cutoff, at `u` \[m\];
     /// `+infinity` if no element is within the cutoff, negative if a section penetrates.
     pub fn lowest_gap(&self, u: &[f64]) -> f64 {
         let (xg, _) = gauss_rule(self.quadrature.points());
@@ -605,12 +605,12 @@ impl AdhesionLineLoad {
             .collect()
     }
 
-    /// The law's zero-traction gap `g0 = 15^(-1/6) r0` [m] (module docs of `crate::potential`).
+    /// The law's zero-traction gap `g0 = 15^(-1/6) r0` \[m\] (module docs of `crate::potential`).
     pub fn zero_traction_gap(&self) -> f64 {
         15f64.powf(-1.0 / 6.0) * self.law.r0
     }
 
-    /// Adhesion energy at `u` [J] (same cutoff as the forces); `Err` if a section penetrates.
+    /// Adhesion energy at `u` \[J\] (same cutoff as the forces); `Err` if a section penetrates.
     pub fn energy_at(&self, u: &[f64]) -> Result<f64> {
         let mut w = 0.0;
         self.for_active(u, 0.0, false, |_, _, loc| w += loc.energy)?;
@@ -672,7 +672,7 @@ impl Effect for AdhesionLineLoad {
         Ok(())
     }
 
-    /// The adhesion energy `sum_e int w [W(r1) - W(r2)] / cos theta dS` [J] over the elements within
+    /// The adhesion energy `sum_e int w [W(r1) - W(r2)] / cos theta dS` \[J\] over the elements within
     /// the cutoff. A penetrating section (where `assemble` returns `Err`) gives `+infinity`: the
     /// repulsion diverges there.
     fn energy(&self, s: &State) -> Option<(EnergyKind, f64)> {

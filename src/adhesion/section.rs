@@ -75,7 +75,7 @@ impl SectionIntegrals {
     }
 }
 
-/// Lowest height of the cross-section above the substrate, `r_M - (h/2) |cos theta|` [m].
+/// Lowest height of the cross-section above the substrate, `r_M - (h/2) |cos theta|` \[m\].
 #[inline]
 pub fn lowest_height(r_m: f64, cos_theta: f64, thickness: f64) -> f64 {
     r_m - 0.5 * thickness * cos_theta.abs()
@@ -98,7 +98,7 @@ pub(crate) fn energy_derivatives(law: &HamakerLaw, r: f64) -> [f64; 10] {
     d
 }
 
-/// The section integrals at centre height `r_m` [m], `cos_theta` [-] and thickness `h` [m]; `None`
+/// The section integrals at centre height `r_m` \[m\], `cos_theta` [-] and thickness `h` \[m\]; `None`
 /// if the cross-section touches or crosses the substrate plane (lowest height <= 0), where the law is
 /// singular.
 pub fn section_integrals(

@@ -87,7 +87,7 @@ pub struct AdhesionSettings {
     pub neighbour: RigidNeighbour,
     /// Gauss points per direction.
     pub gauss: usize,
-    /// Cutoff distance [m].
+    /// Cutoff distance \[m\].
     pub cutoff: f64,
     /// Use the curvature factors f1, f2 of a spherical neighbour (eq. 4).
     pub curvature_factors: bool,
@@ -208,7 +208,7 @@ pub(crate) fn element_buffers(nd: usize, with_tangent: bool) -> (Vec<f64>, Vec<f
 pub trait RigidAdhesion<const D: usize>: std::fmt::Debug + Send + Sync {
     /// The effect name of the body force with these settings.
     const BODY_FORCE_NAME: &'static str;
-    /// The coarse-grained law, the cutoff distance [m] and whether the curvature factors f1, f2
+    /// The coarse-grained law, the cutoff distance \[m\] and whether the curvature factors f1, f2
     /// of a spherical neighbour are used.
     fn law_cutoff_curvature(&self) -> (&HamakerLaw, f64, bool);
     /// The least distance of the points `xc` to the neighbour (`-inf` if one is at the sphere's

@@ -36,14 +36,14 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 pub enum RigidNeighbour3 {
     /// The half-space `y < height` (outward normal `+y`).
     Flat {
-        /// Height y_s of the surface [m].
+        /// Height y_s of the surface \[m\].
         height: f64,
     },
     /// A ball of centre `centre` and `radius`.
     Sphere {
-        /// Centre [m].
+        /// Centre \[m\].
         centre: [f64; 3],
-        /// Radius [m].
+        /// Radius \[m\].
         radius: f64,
     },
 }
@@ -118,7 +118,7 @@ pub struct HexAdhesionSettings {
     pub gauss_plane: usize,
     /// Gauss points along the third parent axis (across the contact layer).
     pub gauss_depth: usize,
-    /// Cutoff distance [m].
+    /// Cutoff distance \[m\].
     pub cutoff: f64,
     /// Use the curvature factors f1, f2 of a spherical neighbour (paper eq. 4).
     pub curvature_factors: bool,

@@ -16,12 +16,12 @@
 
 use nalgebra::Matrix3;
 
-/// Compressible neo-Hookean law with Lame constants `mu`, `lambda` [Pa].
+/// Compressible neo-Hookean law with Lame constants `mu`, `lambda` \[Pa\].
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct NeoHookean {
-    /// Shear modulus mu [Pa].
+    /// Shear modulus mu \[Pa\].
     pub mu: f64,
-    /// First Lame constant lambda [Pa].
+    /// First Lame constant lambda \[Pa\].
     pub lambda: f64,
 }
 
@@ -30,14 +30,14 @@ pub struct NeoHookean {
 pub struct StressState {
     /// Strain energy per reference volume W [J/m^3].
     pub energy: f64,
-    /// First Piola-Kirchhoff stress P [Pa].
+    /// First Piola-Kirchhoff stress P \[Pa\].
     pub stress: Matrix3<f64>,
-    /// `A[3 i + J][3 k + L] = dP_iJ / dF_kL` [Pa].
+    /// `A[3 i + J][3 k + L] = dP_iJ / dF_kL` \[Pa\].
     pub tangent: [[f64; 9]; 9],
 }
 
 impl NeoHookean {
-    /// From Young's modulus `E` [Pa] and Poisson's ratio `nu` (small-strain equivalence).
+    /// From Young's modulus `E` \[Pa\] and Poisson's ratio `nu` (small-strain equivalence).
     pub fn from_young_poisson(young: f64, poisson: f64) -> Self {
         NeoHookean {
             mu: young / (2.0 * (1.0 + poisson)),
@@ -45,7 +45,7 @@ impl NeoHookean {
         }
     }
 
-    /// Young's modulus E [Pa] of the small-strain limit.
+    /// Young's modulus E \[Pa\] of the small-strain limit.
     pub fn young(&self) -> f64 {
         self.mu * (3.0 * self.lambda + 2.0 * self.mu) / (self.lambda + self.mu)
     }
@@ -55,7 +55,7 @@ impl NeoHookean {
         self.lambda / (2.0 * (self.lambda + self.mu))
     }
 
-    /// Plane-strain (contact) modulus `E* = E / (1 - nu^2)` [Pa] of the small-strain limit.
+    /// Plane-strain (contact) modulus `E* = E / (1 - nu^2)` \[Pa\] of the small-strain limit.
     pub fn contact_modulus(&self) -> f64 {
         let nu = self.poisson();
         self.young() / (1.0 - nu * nu)

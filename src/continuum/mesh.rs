@@ -65,7 +65,7 @@ fn node_params(breaks: &[f64], order: usize) -> Vec<f64> {
 /// A structured quad mesh (see module docs for the node numbering and orientation).
 #[derive(Debug, Clone)]
 pub struct QuadMesh {
-    /// Reference node positions [m].
+    /// Reference node positions \[m\].
     pub nodes: Vec<Vector2<f64>>,
     /// Element connectivities (lexicographic local order, see [`super::solid`]).
     pub elements: Vec<Vec<usize>>,
@@ -121,8 +121,8 @@ impl QuadMesh {
         Self::build(xs, ys, order, |s, d| Vector2::new(x0 + s, y0 + d))
     }
 
-    /// Cap of a ball of `radius` with lowest point `(0, y0)`: polar-angle breakpoints `psis` [rad]
-    /// from 0 and depth breakpoints `depths` [m] from 0 (see module docs).
+    /// Cap of a ball of `radius` with lowest point `(0, y0)`: polar-angle breakpoints `psis` \[rad\]
+    /// from 0 and depth breakpoints `depths` \[m\] from 0 (see module docs).
     pub fn sphere_cap(radius: f64, y0: f64, psis: &[f64], depths: &[f64], order: usize) -> Self {
         Self::build(psis, depths, order, |psi, d| {
             let rho = radius - d;

@@ -27,14 +27,14 @@ use nalgebra::{Matrix2, SMatrix, SVector, Vector2};
 pub enum RigidNeighbour {
     /// The half-space `y < height` (outward normal `+y`).
     Flat {
-        /// Height y_s of the surface [m].
+        /// Height y_s of the surface \[m\].
         height: f64,
     },
     /// A ball (axisymmetry: centre on the axis) or, in plane strain, a circular cylinder.
     Sphere {
-        /// Centre [m].
+        /// Centre \[m\].
         centre: [f64; 2],
-        /// Radius [m].
+        /// Radius \[m\].
         radius: f64,
     },
 }
@@ -43,13 +43,13 @@ pub enum RigidNeighbour {
 /// [`super::hex_adhesion::Projection3`] in 3-D).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ProjectionIn<const D: usize> {
-    /// Distance `r` to the surface (negative inside) [m].
+    /// Distance `r` to the surface (negative inside) \[m\].
     pub r: f64,
     /// Outward normal of the neighbour at the closest point, `n_p = grad r`.
     pub normal: SVector<f64, D>,
     /// `grad grad r` [1/m]: zero (flat), `(I - n_p n_p^T) / |x - c|` (sphere).
     pub hessian: SMatrix<f64, D, D>,
-    /// Curvature radius of the neighbour at the closest point (infinite for a flat) [m].
+    /// Curvature radius of the neighbour at the closest point (infinite for a flat) \[m\].
     pub radius: f64,
 }
 

@@ -51,7 +51,7 @@ type M6 = SMatrix<f64, 6, 6>;
 pub struct SegmentProjection {
     /// Index of the closest segment.
     pub segment: usize,
-    /// Signed distance `r` (positive outside body l) [m].
+    /// Signed distance `r` (positive outside body l) \[m\].
     pub r: f64,
     /// `dr/dz`.
     pub grad: V6,
@@ -207,9 +207,9 @@ pub struct PairSettings {
     pub law: HamakerLaw,
     /// Gauss points per direction over body k's elements.
     pub gauss: usize,
-    /// Cutoff distance [m].
+    /// Cutoff distance \[m\].
     pub cutoff: f64,
-    /// Reference distance within which an element of k is paired with a segment of l [m]
+    /// Reference distance within which an element of k is paired with a segment of l \[m\]
     /// (at least `cutoff` plus the largest relative tangential slip expected).
     pub pairing_radius: f64,
 }

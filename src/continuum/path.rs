@@ -17,16 +17,16 @@ use crate::Result;
 pub struct PathSettings {
     /// Newton settings (use a `max_increment` of a fraction of r0 near contact).
     pub newton: NewtonSettings,
-    /// Smallest displacement increment before the path is declared at a limit point [m].
+    /// Smallest displacement increment before the path is declared at a limit point \[m\].
     pub min_step: f64,
 }
 
 /// One converged state.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct PathPoint {
-    /// Prescribed displacement [m].
+    /// Prescribed displacement \[m\].
     pub delta: f64,
-    /// Reaction on the driven dofs [N].
+    /// Reaction on the driven dofs \[N\].
     pub reaction: f64,
     /// Newton iterations.
     pub iterations: usize,
@@ -42,7 +42,7 @@ pub enum PathEnd {
     Completed,
     /// No equilibrium near the last one beyond `delta` (within `min_step`): a limit point.
     LimitPoint {
-        /// Last converged displacement [m].
+        /// Last converged displacement \[m\].
         delta: f64,
     },
 }

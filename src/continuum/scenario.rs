@@ -37,7 +37,7 @@ pub enum Formulation {
 /// Parameters of the sphere (cylinder) on a flat.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SphereOnFlat {
-    /// Radius R [m].
+    /// Radius R \[m\].
     pub radius: f64,
     /// Material.
     pub material: NeoHookean,
@@ -49,17 +49,17 @@ pub struct SphereOnFlat {
     pub formulation: Formulation,
     /// Element order (1 = Q4, 2 = Q9).
     pub order: usize,
-    /// Arc length of the fine contact zone [m].
+    /// Arc length of the fine contact zone \[m\].
     pub fine_extent: f64,
-    /// Element size in the fine zone [m].
+    /// Element size in the fine zone \[m\].
     pub fine_size: f64,
-    /// Cap thickness D [m].
+    /// Cap thickness D \[m\].
     pub depth: f64,
-    /// Polar extent of the cap [rad].
+    /// Polar extent of the cap \[rad\].
     pub psi_max: f64,
     /// Growth ratio of element sizes outside the fine zone.
     pub growth: f64,
-    /// Adhesion cutoff [m].
+    /// Adhesion cutoff \[m\].
     pub cutoff: f64,
     /// Gauss points per direction of the adhesion quadrature.
     pub gauss: usize,
@@ -233,7 +233,7 @@ impl SphereModel {
         a
     }
 
-    /// Smallest gap over the surface nodes at `u` [m].
+    /// Smallest gap over the surface nodes at `u` \[m\].
     pub fn min_gap(&self, u: &[f64]) -> f64 {
         let nodes = self.model.nodes();
         self.surface
@@ -257,7 +257,7 @@ impl SphereModel {
 pub struct SpherePair {
     /// Each body's parameters (the radius, material, mesh, law, cutoff and Gauss points).
     pub sphere: SphereOnFlat,
-    /// Reference pairing distance of the projection search [m] (at least the cutoff).
+    /// Reference pairing distance of the projection search \[m\] (at least the cutoff).
     pub pairing_radius: f64,
 }
 
@@ -395,7 +395,7 @@ impl SpherePair {
     }
 }
 
-/// The formulation study at the finite-element level: total adhesion force [N] on a rigid
+/// The formulation study at the finite-element level: total adhesion force \[N\] on a rigid
 /// flat-ended disc (radius 24 nm, 6 nm thick, axisymmetric Q9, the paper's law, cutoff 5 nm,
 /// 8 x 8 Gauss points) whose face is `gap` above the top of a rigid sphere of `radius`:
 /// `[body force (flat law, eq. 3), surface (eq. 4 + 7 with f1, f2), body force with f1, f2 (the

@@ -22,9 +22,9 @@ use nalgebra::{Matrix3, Vector2};
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum Analysis {
-    /// Plane strain with out-of-plane `thickness` [m] (forces in N for that thickness).
+    /// Plane strain with out-of-plane `thickness` \[m\] (forces in N for that thickness).
     PlaneStrain {
-        /// Out-of-plane thickness [m].
+        /// Out-of-plane thickness \[m\].
         thickness: f64,
     },
     /// Axisymmetry about the y axis (x = radius >= 0); forces are totals over 2 pi.

@@ -47,23 +47,23 @@ pub fn maugis_lambda(radius: f64, work: f64, contact_modulus: f64, sigma0: f64) 
     sigma0 * (9.0 * radius / (2.0 * PI * work * contact_modulus * contact_modulus)).cbrt()
 }
 
-/// JKR pull-off force of a sphere, `1.5 pi w R` [N].
+/// JKR pull-off force of a sphere, `1.5 pi w R` \[N\].
 pub fn jkr_pulloff(radius: f64, work: f64) -> f64 {
     1.5 * PI * work * radius
 }
 
-/// DMT pull-off force of a sphere, `2 pi w R` [N].
+/// DMT pull-off force of a sphere, `2 pi w R` \[N\].
 pub fn dmt_pulloff(radius: f64, work: f64) -> f64 {
     2.0 * PI * work * radius
 }
 
-/// JKR load at contact radius `a` (positive compressive) [N].
+/// JKR load at contact radius `a` (positive compressive) \[N\].
 pub fn jkr_load(a: f64, radius: f64, work: f64, contact_modulus: f64) -> f64 {
     let k = 4.0 * contact_modulus / 3.0;
     k * a.powi(3) / radius - (6.0 * PI * work * k * a.powi(3)).sqrt()
 }
 
-/// DMT load at contact radius `a` [N].
+/// DMT load at contact radius `a` \[N\].
 pub fn dmt_load(a: f64, radius: f64, work: f64, contact_modulus: f64) -> f64 {
     4.0 * contact_modulus / 3.0 * a.powi(3) / radius - 2.0 * PI * work * radius
 }

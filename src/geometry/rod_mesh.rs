@@ -36,13 +36,13 @@ pub const MAX_ROD_ELEMENTS: usize = 200_000;
 /// counter-clockwise if `end_angle > start_angle`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CircularArc {
-    /// Centre [m].
+    /// Centre \[m\].
     pub center: Vector2<f64>,
-    /// Radius [m].
+    /// Radius \[m\].
     pub radius: f64,
-    /// Polar angle of the start point [rad].
+    /// Polar angle of the start point \[rad\].
     pub start_angle: f64,
-    /// Polar angle of the end point [rad].
+    /// Polar angle of the end point \[rad\].
     pub end_angle: f64,
 }
 
@@ -52,7 +52,7 @@ impl CircularArc {
         self.center + self.radius * Vector2::new(a.cos(), a.sin())
     }
 
-    /// Arc length [m].
+    /// Arc length \[m\].
     pub fn length(&self) -> f64 {
         self.radius * (self.end_angle - self.start_angle).abs()
     }
@@ -61,7 +61,7 @@ impl CircularArc {
 /// One segment of a rod structure.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Segment {
-    /// The polyline's vertices, in order along the segment [m]. For an arc: its two end points
+    /// The polyline's vertices, in order along the segment \[m\]. For an arc: its two end points
     /// (as filled in by [`Segment::arc`]).
     pub points: Vec<Vector2<f64>>,
     /// If set, the segment is this arc (and `points` holds its end points).
@@ -113,7 +113,7 @@ impl Segment {
         }
     }
 
-    /// Arc length of the segment [m].
+    /// Arc length of the segment \[m\].
     pub fn length(&self) -> f64 {
         match &self.arc {
             Some(a) => a.length(),
@@ -379,7 +379,7 @@ impl NodeGrid {
 /// A meshed rod structure.
 #[derive(Debug, Clone)]
 pub struct RodMesh {
-    /// Reference node positions [m]; node `i` carries dofs `3 i + (0, 1, 2)`.
+    /// Reference node positions \[m\]; node `i` carries dofs `3 i + (0, 1, 2)`.
     pub nodes: Vec<Vector2<f64>>,
     /// All elements, segment by segment, in order along each segment.
     pub elements: Vec<RodElement>,
@@ -427,7 +427,7 @@ pub struct Cantilever {
 }
 
 impl Cantilever {
-    /// A cantilever of `length` [m] meshed into `elements` elements of `order`.
+    /// A cantilever of `length` \[m\] meshed into `elements` elements of `order`.
     pub fn new(
         length: f64,
         elements: usize,

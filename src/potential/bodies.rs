@@ -1,7 +1,7 @@
 //! Closed-form interactions of whole rigid bodies: the references for the surface formulation.
 //!
-//! All functions take the half-space law (`A_H`, `r0`) of [`HamakerLaw`], radii `R` [m] and the
-//! surface-to-surface gap `D` [m]; energies `U` are in J, forces `F = -dU/dD` in N, positive =
+//! All functions take the half-space law (`A_H`, `r0`) of [`HamakerLaw`], radii `R` \[m\] and the
+//! surface-to-surface gap `D` \[m\]; energies `U` are in J, forces `F = -dU/dD` in N, positive =
 //! repulsive. The pair potential is paper eq. (2), `eps (r0/r)^12 - 2 eps (r0/r)^6`, so the attractive
 //! coefficient is `C6 = 2 eps r0^6` (`A_H = pi^2 beta1 beta2 C6`) and the repulsive one
 //! `C12 = eps r0^12` (`pi^2 beta1 beta2 C12 = A_H r0^6 / 2`).
@@ -42,39 +42,39 @@
 
 use super::HamakerLaw;
 
-/// Effective radius `R_eff = R1 R2 / (R1 + R2)` [m] of two spheres (use `R` for a sphere against a
+/// Effective radius `R_eff = R1 R2 / (R1 + R2)` \[m\] of two spheres (use `R` for a sphere against a
 /// half-space).
 pub fn effective_radius(radius1: f64, radius2: f64) -> f64 {
     radius1 * radius2 / (radius1 + radius2)
 }
 
-/// Attractive sphere - half-space energy `U_A` [J] (Hamaker 1937) at gap `D` [m], radius `R` [m].
+/// Attractive sphere - half-space energy `U_A` \[J\] (Hamaker 1937) at gap `D` \[m\], radius `R` \[m\].
 pub fn sphere_halfspace_attraction_energy(law: &HamakerLaw, radius: f64, gap: f64) -> f64 {
     let (r, d) = (radius, gap);
     -law.hamaker / 6.0 * (r / d + r / (d + 2.0 * r) + (d / (d + 2.0 * r)).ln())
 }
 
-/// Repulsive sphere - half-space energy `U_R` [J] from the `r^-12` term, at gap `D` [m], radius `R` [m].
+/// Repulsive sphere - half-space energy `U_R` \[J\] from the `r^-12` term, at gap `D` \[m\], radius `R` \[m\].
 pub fn sphere_halfspace_repulsion_energy(law: &HamakerLaw, radius: f64, gap: f64) -> f64 {
     let (r, d) = (radius, gap);
     law.hamaker * law.r0.powi(6) / 15120.0
         * ((6.0 * r - d) / d.powi(7) + (d + 8.0 * r) / (d + 2.0 * r).powi(7))
 }
 
-/// Sphere - half-space LJ energy `U = U_A + U_R` [J] at gap `D` [m] for radius `R` [m].
+/// Sphere - half-space LJ energy `U = U_A + U_R` \[J\] at gap `D` \[m\] for radius `R` \[m\].
 pub fn sphere_halfspace_energy(law: &HamakerLaw, radius: f64, gap: f64) -> f64 {
     sphere_halfspace_attraction_energy(law, radius, gap)
         + sphere_halfspace_repulsion_energy(law, radius, gap)
 }
 
-/// Attractive sphere - half-space force `F_A = -dU_A/dD = -(2/3) A_H R^3 / (D^2 (D+2R)^2)` [N].
+/// Attractive sphere - half-space force `F_A = -dU_A/dD = -(2/3) A_H R^3 / (D^2 (D+2R)^2)` \[N\].
 pub fn sphere_halfspace_attraction_force(law: &HamakerLaw, radius: f64, gap: f64) -> f64 {
     let (r, d) = (radius, gap);
     let q = d * (d + 2.0 * r);
     -2.0 / 3.0 * law.hamaker * r.powi(3) / (q * q)
 }
 
-/// Repulsive sphere - half-space force `F_R = -dU_R/dD` [N].
+/// Repulsive sphere - half-space force `F_R = -dU_R/dD` \[N\].
 pub fn sphere_halfspace_repulsion_force(law: &HamakerLaw, radius: f64, gap: f64) -> f64 {
     let (r, d) = (radius, gap);
     let e = d + 2.0 * r;
@@ -83,13 +83,13 @@ pub fn sphere_halfspace_repulsion_force(law: &HamakerLaw, radius: f64, gap: f64)
     -law.hamaker * law.r0.powi(6) / 15120.0 * du
 }
 
-/// Sphere - half-space LJ force `F = -dU/dD` [N] (positive = repulsive) at gap `D` [m], radius `R` [m].
+/// Sphere - half-space LJ force `F = -dU/dD` \[N\] (positive = repulsive) at gap `D` \[m\], radius `R` \[m\].
 pub fn sphere_halfspace_force(law: &HamakerLaw, radius: f64, gap: f64) -> f64 {
     sphere_halfspace_attraction_force(law, radius, gap)
         + sphere_halfspace_repulsion_force(law, radius, gap)
 }
 
-/// Attractive sphere - sphere energy `U_A` [J] (Hamaker 1937) at surface gap `D` [m].
+/// Attractive sphere - sphere energy `U_A` \[J\] (Hamaker 1937) at surface gap `D` \[m\].
 pub fn sphere_sphere_attraction_energy(
     law: &HamakerLaw,
     radius1: f64,
@@ -103,7 +103,7 @@ pub fn sphere_sphere_attraction_energy(
     -law.hamaker / 6.0 * (2.0 * r1 * r2 / q1 + 2.0 * r1 * r2 / q2 + (q1 / q2).ln())
 }
 
-/// Attractive sphere - sphere force `F_A = -dU_A/dD` [N].
+/// Attractive sphere - sphere force `F_A = -dU_A/dD` \[N\].
 pub fn sphere_sphere_attraction_force(
     law: &HamakerLaw,
     radius1: f64,
@@ -154,7 +154,7 @@ fn repulsion_terms(r1: f64, r2: f64, d: f64) -> [(f64, f64, f64, f64); 4] {
     ]
 }
 
-/// Repulsive sphere - sphere energy `U_R` [J] (Everaers and Ejtehadi 2003) at surface gap `D` [m].
+/// Repulsive sphere - sphere energy `U_R` \[J\] (Everaers and Ejtehadi 2003) at surface gap `D` \[m\].
 pub fn sphere_sphere_repulsion_energy(
     law: &HamakerLaw,
     radius1: f64,
@@ -170,7 +170,7 @@ pub fn sphere_sphere_repulsion_energy(
     k * sum / dc
 }
 
-/// Repulsive sphere - sphere force `F_R = -dU_R/dD` [N].
+/// Repulsive sphere - sphere force `F_R = -dU_R/dD` \[N\].
 pub fn sphere_sphere_repulsion_force(
     law: &HamakerLaw,
     radius1: f64,
@@ -188,24 +188,24 @@ pub fn sphere_sphere_repulsion_force(
     -k * (dsum / dc - sum / (dc * dc))
 }
 
-/// Sphere - sphere LJ energy `U = U_A + U_R` [J] at surface gap `D` [m].
+/// Sphere - sphere LJ energy `U = U_A + U_R` \[J\] at surface gap `D` \[m\].
 pub fn sphere_sphere_energy(law: &HamakerLaw, radius1: f64, radius2: f64, gap: f64) -> f64 {
     sphere_sphere_attraction_energy(law, radius1, radius2, gap)
         + sphere_sphere_repulsion_energy(law, radius1, radius2, gap)
 }
 
-/// Sphere - sphere LJ force `F = -dU/dD` [N] (positive = repulsive) at surface gap `D` [m].
+/// Sphere - sphere LJ force `F = -dU/dD` \[N\] (positive = repulsive) at surface gap `D` \[m\].
 pub fn sphere_sphere_force(law: &HamakerLaw, radius1: f64, radius2: f64, gap: f64) -> f64 {
     sphere_sphere_attraction_force(law, radius1, radius2, gap)
         + sphere_sphere_repulsion_force(law, radius1, radius2, gap)
 }
 
-/// Derjaguin force `F = 2 pi R_eff W(D)` [N] for effective radius `R_eff` [m] at gap `D` [m].
+/// Derjaguin force `F = 2 pi R_eff W(D)` \[N\] for effective radius `R_eff` \[m\] at gap `D` \[m\].
 pub fn derjaguin_force(law: &HamakerLaw, effective_radius: f64, gap: f64) -> f64 {
     2.0 * std::f64::consts::PI * effective_radius * law.energy_per_area(gap)
 }
 
-/// Derjaguin energy `U = 2 pi R_eff int_D^inf W(D') dD'` [J]; `F = -dU/dD` is [`derjaguin_force`].
+/// Derjaguin energy `U = 2 pi R_eff int_D^inf W(D') dD'` \[J\]; `F = -dU/dD` is [`derjaguin_force`].
 pub fn derjaguin_energy(law: &HamakerLaw, effective_radius: f64, gap: f64) -> f64 {
     let x = law.r0 / gap;
     2.0 * std::f64::consts::PI

@@ -64,7 +64,7 @@
 use super::HamakerLaw;
 
 /// `f2(r, R) = 8 R^3 / (2R + r)^3` [-]: curvature factor of the attractive `r^-3` term of paper eq. (4)
-/// for a point at distance `r` [m] from a sphere of radius `R` [m].
+/// for a point at distance `r` \[m\] from a sphere of radius `R` \[m\].
 pub fn attractive_curvature_factor(r: f64, radius: f64) -> f64 {
     let u = 2.0 + r / radius;
     8.0 / (u * u * u)
@@ -84,7 +84,7 @@ fn f1_polynomial(t: f64) -> (f64, f64) {
 }
 
 /// `f1(r, R) = 4 R^3 P / (2R + r)^9` [-]: curvature factor of the repulsive `r^-9` term of paper eq. (4)
-/// for a point at distance `r` [m] from a sphere of radius `R` [m] (`P` in the module docs).
+/// for a point at distance `r` \[m\] from a sphere of radius `R` \[m\] (`P` in the module docs).
 pub fn repulsive_curvature_factor(r: f64, radius: f64) -> f64 {
     let t = r / radius;
     let (p, _) = f1_polynomial(t);
@@ -100,7 +100,7 @@ pub fn repulsive_curvature_factor_derivative(r: f64, radius: f64) -> f64 {
 }
 
 /// `int_ball d^-6 dV = 4 pi R^3 / (3 (s^2 - R^2)^3)` [m^-3]: the inverse sixth power integrated over a
-/// ball of radius `R` [m] for a point at centre distance `s > R` [m] (unit density).
+/// ball of radius `R` \[m\] for a point at centre distance `s > R` \[m\] (unit density).
 pub fn ball_integral_inverse_sixth(center_distance: f64, radius: f64) -> f64 {
     let (s, r) = (center_distance, radius);
     let q = (s - r) * (s + r);
@@ -108,7 +108,7 @@ pub fn ball_integral_inverse_sixth(center_distance: f64, radius: f64) -> f64 {
 }
 
 /// `int_ball d^-12 dV = 4 pi R^3 (5R^6 + 45R^4 s^2 + 63R^2 s^4 + 15 s^6) / (45 (s^2 - R^2)^9)` [m^-9]
-/// for a point at centre distance `s > R` [m] from a ball of radius `R` [m] (unit density).
+/// for a point at centre distance `s > R` \[m\] from a ball of radius `R` \[m\] (unit density).
 pub fn ball_integral_inverse_twelfth(center_distance: f64, radius: f64) -> f64 {
     let (s, r) = (center_distance, radius);
     let (s2, r2) = (s * s, r * r);
@@ -127,8 +127,8 @@ pub fn angle_factor(normal_k: [f64; 3], normal_p: [f64; 3], area_stretch: f64) -
 }
 
 impl HamakerLaw {
-    /// Traction `T(r)` [Pa] of paper eq. (4) at distance `r` [m] from a spherical neighbour of radius
-    /// `R` [m] (`J_l = 1`), with `f1(r, R)`, `f2(r, R)`; exact for a sphere, `-> T(r)` as `R -> inf`.
+    /// Traction `T(r)` \[Pa\] of paper eq. (4) at distance `r` \[m\] from a spherical neighbour of radius
+    /// `R` \[m\] (`J_l = 1`), with `f1(r, R)`, `f2(r, R)`; exact for a sphere, `-> T(r)` as `R -> inf`.
     pub fn traction_near_sphere(&self, r: f64, radius: f64) -> f64 {
         self.traction_with_factors(
             r,

@@ -2,7 +2,7 @@
 //!
 //! Two bodies interact through `Pi_c = int_B1 int_B2 beta1 beta2 phi(r) dv2 dv1` (paper eq. 1) with the LJ
 //! potential `phi` of [`super::lj`]. Integrating over a flat half-space (density `beta_l`) gives, with
-//! `c = A_H / (2 pi r0^3)` [Pa], `x = r0 / r` and `A_H = 2 pi^2 eps beta_k beta_l r0^6`:
+//! `c = A_H / (2 pi r0^3)` \[Pa\], `x = r0 / r` and `A_H = 2 pi^2 eps beta_k beta_l r0^6`:
 //!
 //! | quantity | formula | unit | paper |
 //! |---|---|---|---|
@@ -27,12 +27,12 @@
 //! `Delta gamma = -W(g0) = A_H / (16 pi g0^2)`.
 
 /// The coarse-grained Lennard-Jones law between two half-spaces, parameterised by Hamaker's constant
-/// `A_H` [J] and the LJ equilibrium distance `r0` [m].
+/// `A_H` \[J\] and the LJ equilibrium distance `r0` \[m\].
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct HamakerLaw {
-    /// Hamaker's constant A_H [J].
+    /// Hamaker's constant A_H \[J\].
     pub hamaker: f64,
-    /// LJ equilibrium distance r0 [m].
+    /// LJ equilibrium distance r0 \[m\].
     pub r0: f64,
 }
 
@@ -43,7 +43,7 @@ impl HamakerLaw {
         r0: 0.4e-9,
     };
 
-    /// Traction scale `A_H / (2 pi r0^3)` [Pa].
+    /// Traction scale `A_H / (2 pi r0^3)` \[Pa\].
     pub fn traction_scale(&self) -> f64 {
         self.hamaker / (2.0 * std::f64::consts::PI * self.r0.powi(3))
     }
@@ -55,7 +55,7 @@ impl HamakerLaw {
         self.traction_scale() * self.r0 * (x2.powi(4) / 360.0 - x2 / 6.0)
     }
 
-    /// Surface traction `T(r)` [Pa] (paper eq. 12), `T = -dW/dr`.
+    /// Surface traction `T(r)` \[Pa\] (paper eq. 12), `T = -dW/dr`.
     pub fn traction(&self, r: f64) -> f64 {
         let x = self.r0 / r;
         let x3 = x * x * x;
@@ -105,7 +105,7 @@ impl HamakerLaw {
         self.traction_scale() / self.r0
     }
 
-    /// `dW/dr` [Pa] `= -T(r)`.
+    /// `dW/dr` \[Pa\] `= -T(r)`.
     pub fn energy_per_area_derivative(&self, r: f64) -> f64 {
         -self.traction(r)
     }
@@ -121,35 +121,35 @@ impl HamakerLaw {
         self.body_force(r) / jacobian
     }
 
-    /// Surface traction of paper eq. (4), `T = c / J_l [f1 (r0/r)^9/45 - f2 (r0/r)^3/3]` [Pa], with the
+    /// Surface traction of paper eq. (4), `T = c / J_l [f1 (r0/r)^9/45 - f2 (r0/r)^3/3]` \[Pa\], with the
     /// curvature factors `f1` (repulsive term), `f2` (attractive term) and the Jacobian `J_l`.
     pub fn traction_with_factors(&self, r: f64, f1: f64, f2: f64, jacobian: f64) -> f64 {
         let x3 = (self.r0 / r).powi(3);
         self.traction_scale() / jacobian * (f1 * x3 * x3 * x3 / 45.0 - f2 * x3 / 3.0)
     }
 
-    /// Energy `Phi(r) = T(r) / beta_k` [J] of one molecule of a body of density `beta_k` [1/m^3] (the
-    /// `probe_density` that entered `A_H`) at distance `r` [m] from the flat neighbour.
+    /// Energy `Phi(r) = T(r) / beta_k` \[J\] of one molecule of a body of density `beta_k` [1/m^3] (the
+    /// `probe_density` that entered `A_H`) at distance `r` \[m\] from the flat neighbour.
     pub fn point_energy(&self, r: f64, probe_density: f64) -> f64 {
         self.traction(r) / probe_density
     }
 
-    /// `dPhi/dr = -B(r) / beta_k` [J/m]; the normal force on the molecule is `B(r) / beta_k` [N].
+    /// `dPhi/dr = -B(r) / beta_k` [J/m]; the normal force on the molecule is `B(r) / beta_k` \[N\].
     pub fn point_energy_derivative(&self, r: f64, probe_density: f64) -> f64 {
         -self.body_force(r) / probe_density
     }
 
-    /// Zero-traction gap `g0 = 15^(-1/6) r0` [m]: `T(g0) = 0`, the equilibrium of two flat half-spaces.
+    /// Zero-traction gap `g0 = 15^(-1/6) r0` \[m\]: `T(g0) = 0`, the equilibrium of two flat half-spaces.
     pub fn zero_traction_gap(&self) -> f64 {
         self.r0 * 15f64.powf(-1.0 / 6.0)
     }
 
-    /// Gap `5^(-1/6) r0` [m] of the maximum adhesive traction (where `B = -dT/dr = 0`).
+    /// Gap `5^(-1/6) r0` \[m\] of the maximum adhesive traction (where `B = -dT/dr = 0`).
     pub fn max_adhesive_traction_gap(&self) -> f64 {
         self.r0 * 5f64.powf(-1.0 / 6.0)
     }
 
-    /// The maximum adhesive traction `T(5^(-1/6) r0) = -(2 sqrt 5 / 9) A_H / (2 pi r0^3)` [Pa] (negative:
+    /// The maximum adhesive traction `T(5^(-1/6) r0) = -(2 sqrt 5 / 9) A_H / (2 pi r0^3)` \[Pa\] (negative:
     /// adhesive).
     pub fn max_adhesive_traction(&self) -> f64 {
         -2.0 * 5f64.sqrt() / 9.0 * self.traction_scale()

@@ -27,23 +27,23 @@ use std::f64::consts::PI;
 
 use super::HamakerLaw;
 
-/// `sigma = 2^(-1/6) r0` [m]: the zero crossing of the LJ potential, the length in the 4 eps form.
+/// `sigma = 2^(-1/6) r0` \[m\]: the zero crossing of the LJ potential, the length in the 4 eps form.
 pub fn sigma_from_r0(r0: f64) -> f64 {
     r0 * 2f64.powf(-1.0 / 6.0)
 }
 
-/// `r0 = 2^(1/6) sigma` [m]: the equilibrium distance from the 4 eps form's `sigma`.
+/// `r0 = 2^(1/6) sigma` \[m\]: the equilibrium distance from the 4 eps form's `sigma`.
 pub fn r0_from_sigma(sigma: f64) -> f64 {
     sigma * 2f64.powf(1.0 / 6.0)
 }
 
-/// Hamaker's constant `A_H = 2 pi^2 eps beta1 beta2 r0^6` [J] from the LJ well depth `eps` [J], the
-/// equilibrium distance `r0` [m] and the molecular densities `beta1`, `beta2` [1/m^3].
+/// Hamaker's constant `A_H = 2 pi^2 eps beta1 beta2 r0^6` \[J\] from the LJ well depth `eps` \[J\], the
+/// equilibrium distance `r0` \[m\] and the molecular densities `beta1`, `beta2` [1/m^3].
 pub fn hamaker_constant(epsilon: f64, r0: f64, density1: f64, density2: f64) -> f64 {
     2.0 * PI * PI * epsilon * density1 * density2 * r0.powi(6)
 }
 
-/// LJ well depth `eps = A_H / (2 pi^2 beta1 beta2 r0^6)` [J] that gives Hamaker's constant `A_H` [J].
+/// LJ well depth `eps = A_H / (2 pi^2 beta1 beta2 r0^6)` \[J\] that gives Hamaker's constant `A_H` \[J\].
 pub fn epsilon_from_hamaker(hamaker: f64, r0: f64, density1: f64, density2: f64) -> f64 {
     hamaker / (2.0 * PI * PI * density1 * density2 * r0.powi(6))
 }
@@ -51,9 +51,9 @@ pub fn epsilon_from_hamaker(hamaker: f64, r0: f64, density1: f64, density2: f64)
 /// The Lennard-Jones pair potential `phi(r) = eps [(r0/r)^12 - 2 (r0/r)^6]` (paper eq. 2).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct LennardJones {
-    /// Well depth `eps` [J] (`phi(r0) = -eps`).
+    /// Well depth `eps` \[J\] (`phi(r0) = -eps`).
     pub epsilon: f64,
-    /// Equilibrium distance `r0` [m].
+    /// Equilibrium distance `r0` \[m\].
     pub r0: f64,
 }
 
@@ -75,12 +75,12 @@ impl LennardJones {
         }
     }
 
-    /// `sigma = 2^(-1/6) r0` [m] of the 4 eps form.
+    /// `sigma = 2^(-1/6) r0` \[m\] of the 4 eps form.
     pub fn sigma(&self) -> f64 {
         sigma_from_r0(self.r0)
     }
 
-    /// Hamaker's constant `A_H = 2 pi^2 eps beta1 beta2 r0^6` [J] for densities `beta1`, `beta2` [1/m^3].
+    /// Hamaker's constant `A_H = 2 pi^2 eps beta1 beta2 r0^6` \[J\] for densities `beta1`, `beta2` [1/m^3].
     pub fn hamaker_constant(&self, density1: f64, density2: f64) -> f64 {
         hamaker_constant(self.epsilon, self.r0, density1, density2)
     }
@@ -93,7 +93,7 @@ impl LennardJones {
         }
     }
 
-    /// Pair energy `phi(r)` [J] (paper eq. 2).
+    /// Pair energy `phi(r)` \[J\] (paper eq. 2).
     pub fn energy(&self, r: f64) -> f64 {
         let x6 = (self.r0 / r).powi(6);
         self.epsilon * (x6 * x6 - 2.0 * x6)
@@ -111,7 +111,7 @@ impl LennardJones {
         12.0 * self.epsilon / (r * r) * (13.0 * x6 * x6 - 7.0 * x6)
     }
 
-    /// Energy `Phi(z)` [J] of one molecule at distance `z` [m] from a flat half-space of molecular
+    /// Energy `Phi(z)` \[J\] of one molecule at distance `z` \[m\] from a flat half-space of molecular
     /// density `beta` [1/m^3]: `pi beta eps r0^3 [(1/45)(r0/z)^9 - (1/3)(r0/z)^3]`.
     pub fn halfspace_point_energy(&self, z: f64, density: f64) -> f64 {
         let x3 = (self.r0 / z).powi(3);

@@ -24,7 +24,7 @@ impl ElasticRod {
         }
     }
 
-    /// Total strain energy at the global displacements `u` [J].
+    /// Total strain energy at the global displacements `u` \[J\].
     pub fn strain_energy(&self, u: &[f64]) -> f64 {
         let mut ue = [0.0; MAX_DOFS];
         let mut fe = [0.0; MAX_DOFS];

@@ -19,7 +19,7 @@
 //!
 //! # Resultants, energy, internal force, tangent
 //! `N = EA Gamma1`, `Q = kappa G A Gamma2`, `M = EI K` (section at the point, [`super::section`]);
-//! strain energy `Pi = 1/2 int (N Gamma1 + Q Gamma2 + M K) dS` [J]. With `p1 = phi'.a1`,
+//! strain energy `Pi = 1/2 int (N Gamma1 + Q Gamma2 + M K) dS` \[J\]. With `p1 = phi'.a1`,
 //! `p2 = phi'.a2` the first variation gives
 //!
 //! ```text
@@ -160,8 +160,8 @@ pub(crate) fn check_profile_span(
 
 impl RodElement {
     /// An element through the global `nodes` (order = `nodes.len() - 1`, ordered end, end,
-    /// interior as in [`super::shape`]) with reference positions `x_ref` [m], reference director
-    /// angles `theta0` [rad] per node, covering the fraction range `t_range` of `profile`.
+    /// interior as in [`super::shape`]) with reference positions `x_ref` \[m\], reference director
+    /// angles `theta0` \[rad\] per node, covering the fraction range `t_range` of `profile`.
     pub fn new(
         nodes: Vec<usize>,
         x_ref: Vec<Vector2<f64>>,
@@ -243,12 +243,12 @@ impl RodElement {
         self.dofs.len()
     }
 
-    /// Reference node positions X_I [m].
+    /// Reference node positions X_I \[m\].
     pub fn reference_positions(&self) -> &[Vector2<f64>] {
         &self.x_ref
     }
 
-    /// Reference director angles theta0_I [rad].
+    /// Reference director angles theta0_I \[rad\].
     pub fn reference_angles(&self) -> &[f64] {
         &self.theta0
     }
@@ -274,12 +274,12 @@ impl RodElement {
         t0 + (t1 - t0) * 0.5 * (1.0 + xi)
     }
 
-    /// In-plane thickness h [m] at `xi` (the height of the adhesion law).
+    /// In-plane thickness h \[m\] at `xi` (the height of the adhesion law).
     pub fn thickness_at(&self, xi: f64) -> f64 {
         self.profile.thickness_at(self.fraction_at(xi))
     }
 
-    /// Out-of-plane width w [m] at `xi`.
+    /// Out-of-plane width w \[m\] at `xi`.
     pub fn width_at(&self, xi: f64) -> f64 {
         self.profile.width_at(self.fraction_at(xi))
     }
@@ -289,7 +289,7 @@ impl RodElement {
         self.profile.props_at(self.fraction_at(xi), &self.material)
     }
 
-    /// `dS/dxi` of the reference curve at `xi` [m].
+    /// `dS/dxi` of the reference curve at `xi` \[m\].
     pub fn reference_jacobian(&self, xi: f64) -> f64 {
         let mut n = [0.0; MAX_NODES];
         let mut dn = [0.0; MAX_NODES];
@@ -298,7 +298,7 @@ impl RodElement {
         dx.norm()
     }
 
-    /// Reference length of the element (Gauss integral of `dS/dxi`, 8 points) [m].
+    /// Reference length of the element (Gauss integral of `dS/dxi`, 8 points) \[m\].
     pub fn reference_length(&self) -> f64 {
         let (x, w) = gauss_legendre(8);
         x.iter()
@@ -309,7 +309,7 @@ impl RodElement {
 
     /// Internal force `fe` (overwritten, length `3 (p + 1)`) and, if given, the consistent tangent
     /// `ke` (overwritten, row-major `(3 (p + 1))^2`) at the element dofs `ue`; returns the strain
-    /// energy [J].
+    /// energy \[J\].
     pub fn internal_force(&self, ue: &[f64], fe: &mut [f64], mut ke: Option<&mut [f64]>) -> f64 {
         let m = self.nodes.len();
         let nd = 3 * m;
@@ -452,7 +452,7 @@ impl RodElement {
         gauss_legendre(self.order()).0
     }
 
-    /// Current centreline position [m] and total section angle `theta0 + dtheta` [rad] at `xi`.
+    /// Current centreline position \[m\] and total section angle `theta0 + dtheta` \[rad\] at `xi`.
     pub fn position(&self, ue: &[f64], xi: f64) -> (Vector2<f64>, f64) {
         let mut n = [0.0; MAX_NODES];
         let mut dn = [0.0; MAX_NODES];

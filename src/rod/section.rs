@@ -27,7 +27,7 @@ use crate::{Error, Result};
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Material {
-    /// Young's modulus E [Pa] (paper Sec. 4: 2 GPa).
+    /// Young's modulus E \[Pa\] (paper Sec. 4: 2 GPa).
     pub youngs_modulus: f64,
     /// Poisson's ratio nu [-] (paper Sec. 4: 0.2).
     pub poisson_ratio: f64,
@@ -43,7 +43,7 @@ impl Material {
         density: 1000.0,
     };
 
-    /// Shear modulus G = E / (2 (1 + nu)) [Pa].
+    /// Shear modulus G = E / (2 (1 + nu)) \[Pa\].
     pub fn shear_modulus(&self) -> f64 {
         self.youngs_modulus / (2.0 * (1.0 + self.poisson_ratio))
     }
@@ -73,20 +73,20 @@ impl Material {
 pub enum SectionShape {
     /// Rectangle: `width` out of plane, `thickness` in plane (the height h of the adhesion law).
     Rectangle {
-        /// Out-of-plane width w [m].
+        /// Out-of-plane width w \[m\].
         width: f64,
-        /// In-plane thickness h [m].
+        /// In-plane thickness h \[m\].
         thickness: f64,
     },
     /// Solid circle.
     Circle {
-        /// Diameter d [m].
+        /// Diameter d \[m\].
         diameter: f64,
     },
 }
 
 impl SectionShape {
-    /// Out-of-plane width w [m] (the diameter of a circle).
+    /// Out-of-plane width w \[m\] (the diameter of a circle).
     pub fn width(&self) -> f64 {
         match *self {
             SectionShape::Rectangle { width, .. } => width,
@@ -94,7 +94,7 @@ impl SectionShape {
         }
     }
 
-    /// In-plane thickness h [m] (the diameter of a circle).
+    /// In-plane thickness h \[m\] (the diameter of a circle).
     pub fn thickness(&self) -> f64 {
         match *self {
             SectionShape::Rectangle { thickness, .. } => thickness,
@@ -176,9 +176,9 @@ impl SectionShape {
 /// Resultant stiffnesses and inertias of a section, per unit reference length.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SectionProps {
-    /// Axial stiffness EA [N].
+    /// Axial stiffness EA \[N\].
     pub ea: f64,
-    /// Shear stiffness kappa G A [N].
+    /// Shear stiffness kappa G A \[N\].
     pub gas: f64,
     /// Bending stiffness EI [N m^2].
     pub ei: f64,
@@ -229,12 +229,12 @@ impl SectionProfile {
         self.start.lerp(&self.end, t)
     }
 
-    /// In-plane thickness h(t) [m].
+    /// In-plane thickness h(t) \[m\].
     pub fn thickness_at(&self, t: f64) -> f64 {
         self.shape_at(t).thickness()
     }
 
-    /// Out-of-plane width w(t) [m].
+    /// Out-of-plane width w(t) \[m\].
     pub fn width_at(&self, t: f64) -> f64 {
         self.shape_at(t).width()
     }

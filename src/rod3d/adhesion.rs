@@ -69,17 +69,17 @@ use nalgebra::{UnitQuaternion, Vector3};
 pub struct Plane {
     /// Unit outward normal `n_s`.
     pub normal: Vector3<f64>,
-    /// `n_s . x` on the plane [m].
+    /// `n_s . x` on the plane \[m\].
     pub height: f64,
 }
 
 /// The width and thickness of an adhesive element's sections, each linear in the parent
-/// coordinate between the element ends (`xi = -1, +1`) [m].
+/// coordinate between the element ends (`xi = -1, +1`) \[m\].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AdhesiveSection {
-    /// Width `w` (along `a3`) at the two ends [m].
+    /// Width `w` (along `a3`) at the two ends \[m\].
     pub width: [f64; 2],
-    /// Thickness `h` (along `a2`) at the two ends [m].
+    /// Thickness `h` (along `a2`) at the two ends \[m\].
     pub thickness: [f64; 2],
 }
 
@@ -172,7 +172,7 @@ impl LineLoad3 {
         &self.plane
     }
 
-    /// Adhesion energy [J] of `element` with sections `section` at node positions `x` and
+    /// Adhesion energy \[J\] of `element` with sections `section` at node positions `x` and
     /// rotations `q` (element order).
     pub fn energy(
         &self,
@@ -187,7 +187,7 @@ impl LineLoad3 {
 
     /// Force `fe` (overwritten, `6 (p + 1)` entries; module docs for its sign and the moment
     /// treatment) and, if given, the tangent `ke` (overwritten, row-major) of `element` at node
-    /// positions `x` and rotations `q`; returns the adhesion energy [J]. Fails, naming the element
+    /// positions `x` and rotations `q`; returns the adhesion energy \[J\]. Fails, naming the element
     /// point, where a section touches or crosses the substrate.
     pub fn element(
         &self,

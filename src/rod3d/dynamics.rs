@@ -197,18 +197,18 @@ pub struct Dyn3Settings {
     pub beta: f64,
     /// Newmark gamma (1/2: no numerical dissipation).
     pub gamma: f64,
-    /// First (or fixed) step [s].
+    /// First (or fixed) step \[s\].
     pub dt: f64,
-    /// Smallest step before giving up [s].
+    /// Smallest step before giving up \[s\].
     pub dt_min: f64,
-    /// Largest step [s].
+    /// Largest step \[s\].
     pub dt_max: f64,
     /// Local error tolerances `(translation [m], rotation [rad])`; `None`: fixed steps (halved
     /// only when Newton fails).
     pub error_tol: Option<(f64, f64)>,
     /// Mass-proportional damping `alpha_m` [1/s].
     pub alpha_m: f64,
-    /// Stiffness-proportional damping `beta_k` [s].
+    /// Stiffness-proportional damping `beta_k` \[s\].
     pub beta_k: f64,
     /// The form of the stiffness-proportional damping.
     pub stiffness_damping: StiffnessDamping,
@@ -217,13 +217,13 @@ pub struct Dyn3Settings {
     /// Relative residual tolerance (of the largest of the internal, inertial and external forces
     /// and [`Self::force_floor`]).
     pub rel_tol: f64,
-    /// A force scale below which the residual's scale is not taken [N] (default 0): a model
+    /// A force scale below which the residual's scale is not taken \[N\] (default 0): a model
     /// whose forces all but vanish (a released seta ringing down) would otherwise ask Newton for
     /// a residual below its round-off.
     pub force_floor: f64,
     /// Increment tolerance (times the model size for translations; radians).
     pub increment_tol: f64,
-    /// Optional event location in time [s], as
+    /// Optional event location in time \[s\], as
     /// [`DynamicSettings::event_time_tol`](crate::solve::DynamicSettings::event_time_tol) of the
     /// planar integrator (same bisection, same restart; there the module docs): events are those
     /// of the extra effects ([`Extras3::effects`]). With it, prescribed dofs take their motion's
@@ -265,7 +265,7 @@ pub enum StiffnessDamping {
     ReferenceTangent,
 }
 
-/// The energy ledger [J] (module docs).
+/// The energy ledger \[J\] (module docs).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Ledger3 {
     /// Kinetic energy (translational + rotational).
@@ -389,7 +389,7 @@ pub struct DynamicForces {
     pub damping: Vec<f64>,
     /// All damping forces (mass- and stiffness-proportional), for the ledger.
     pub dissipative: Vec<f64>,
-    /// Dissipated power at the state [W].
+    /// Dissipated power at the state \[W\].
     pub power: f64,
     /// Tangent of inertia + damping (if asked).
     pub tangent: Option<DMatrix<f64>>,
@@ -512,7 +512,7 @@ pub fn dynamic_forces_into(
     out
 }
 
-/// Kinetic energy `(total, rotational)` [J] of the model at `s` with rates `r`.
+/// Kinetic energy `(total, rotational)` \[J\] of the model at `s` with rates `r`.
 pub fn kinetic_energy(model: &Rod3Model, s: &Rod3State, r: &Rates3) -> (f64, f64) {
     let z = vec![Vector3::zeros(); model.n_nodes()];
     let (mut t, mut tr) = (0.0, 0.0);
@@ -574,7 +574,7 @@ pub struct Dyn3Stats {
     pub rejected: usize,
     /// Newton iterations in accepted steps.
     pub iterations: usize,
-    /// Smallest and largest accepted step [s].
+    /// Smallest and largest accepted step \[s\].
     pub dt_range: (f64, f64),
     /// Of the rejected attempts, those that would have triggered an event in a step longer
     /// than [`Dyn3Settings::event_time_tol`].
@@ -594,7 +594,7 @@ pub struct Rod3Dynamics<'m> {
     pub state: Rod3State,
     /// Rates at the current time.
     pub rates: Rates3,
-    /// Current time [s].
+    /// Current time \[s\].
     pub time: f64,
     dt: f64,
     ledger: Ledger3,
@@ -961,7 +961,7 @@ impl<'m> Rod3Dynamics<'m> {
         self.ledger
     }
 
-    /// The step the next attempt will try [s].
+    /// The step the next attempt will try \[s\].
     pub fn next_dt(&self) -> f64 {
         self.dt
     }
@@ -1160,7 +1160,7 @@ impl<'m> Rod3Dynamics<'m> {
         })
     }
 
-    /// Advance by one accepted step, not beyond `t_limit`; returns the step taken [s].
+    /// Advance by one accepted step, not beyond `t_limit`; returns the step taken \[s\].
     pub fn step(&mut self, t_limit: f64) -> Result<f64> {
         let step = self.stats.steps + 1;
         loop {

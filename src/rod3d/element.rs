@@ -187,7 +187,7 @@ fn reference_pair(order: usize) -> (usize, usize) {
 
 impl Rod3Element {
     /// An element through the global `nodes` (order `nodes.len() - 1`, ordered end, end,
-    /// interior) with reference positions `x_ref` [m] and reference rotations `q_ref` (columns:
+    /// interior) with reference positions `x_ref` \[m\] and reference rotations `q_ref` (columns:
     /// tangent-ish `a1`, thickness direction `a2`, width direction `a3`).
     pub fn new(
         nodes: Vec<usize>,
@@ -266,7 +266,7 @@ impl Rod3Element {
     }
 
     /// The element's section rotations at its nodes for the nodal rotations `q_nodes` of the
-    /// model's state: `Lambda_I R_I` with the offsets of [`Self::fit_node_rotations`] (the nodal
+    /// model's state: `Lambda_I R_I` with the offsets of `Self::fit_node_rotations` (the nodal
     /// rotations themselves where there are none).
     pub fn node_rotations(&self, q_nodes: &[UnitQuaternion<f64>]) -> Vec<UnitQuaternion<f64>> {
         match &self.offsets {
@@ -290,7 +290,7 @@ impl Rod3Element {
         NODE_DOFS * self.nodes.len()
     }
 
-    /// Reference node positions [m].
+    /// Reference node positions \[m\].
     pub fn reference_positions(&self) -> &[Vector3<f64>] {
         &self.x_ref
     }
@@ -431,7 +431,7 @@ impl Rod3Element {
         e
     }
 
-    /// Strain energy [J] at node positions `x` [m] and rotations `q` (element order).
+    /// Strain energy \[J\] at node positions `x` \[m\] and rotations `q` (element order).
     pub fn energy(&self, x: &[Vector3<f64>], q: &[UnitQuaternion<f64>]) -> f64 {
         let (xs, qs) = self.nodal::<f64>(x, q);
         self.energy_generic(&xs, &qs)
@@ -459,7 +459,7 @@ impl Rod3Element {
 
     /// Internal force `fe` (overwritten, `6 (p + 1)` entries) and, if given, the consistent
     /// tangent `ke` (overwritten, row-major `(6 (p + 1))^2`) at node positions `x` and rotations
-    /// `q`; returns the strain energy [J].
+    /// `q`; returns the strain energy \[J\].
     pub fn internal_force(
         &self,
         x: &[Vector3<f64>],
@@ -567,7 +567,7 @@ impl Rod3Element {
             .collect()
     }
 
-    /// Kinetic energy [J] at nodal rotations `q` with nodal velocities `v` [m/s] and spatial
+    /// Kinetic energy \[J\] at nodal rotations `q` with nodal velocities `v` [m/s] and spatial
     /// angular velocities `w` [rad/s] ([`super::dynamics`]: `1/2 int (rho A |v_h|^2 + w_h . j
     /// w_h) dS` with `v_h`, `w_h` interpolated from the nodes and `j = Lambda J_rho Lambda^T` at
     /// the interpolated rotation).
@@ -736,7 +736,7 @@ impl Rod3Element {
     /// Stiffness-proportional (Kelvin-Voigt) damping: the force `beta_k int B^T C B qdot dS`
     /// (overwritten in `fe`) of the strain rates `B qdot` at the stiffness points, and, if `lin`
     /// is given, its tangent (overwritten in `ke`); returns the dissipated power `beta_k int
-    /// eps_dot . C eps_dot dS` [W]. `qdot` are the nodal velocities `v` and spatial angular
+    /// eps_dot . C eps_dot dS` \[W\]. `qdot` are the nodal velocities `v` and spatial angular
     /// velocities `w` ([`super::dynamics`]).
     #[allow(clippy::too_many_arguments)]
     pub fn strain_rate_damping(

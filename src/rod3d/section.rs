@@ -38,11 +38,11 @@ use crate::rod::{Material, SectionProfile, SectionShape};
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Section3 {
-    /// Axial stiffness EA [N].
+    /// Axial stiffness EA \[N\].
     pub ea: f64,
-    /// Shear stiffness along `a2`, k G A [N].
+    /// Shear stiffness along `a2`, k G A \[N\].
     pub ga2: f64,
-    /// Shear stiffness along `a3`, k G A [N].
+    /// Shear stiffness along `a3`, k G A \[N\].
     pub ga3: f64,
     /// Torsional stiffness G J [N m^2].
     pub gj: f64,

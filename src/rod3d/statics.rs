@@ -8,7 +8,7 @@
 //!
 //! # Loads and supports
 //! Nodal loads scale with the load factor `lambda`:
-//! - [`Load3::Force`]: a dead force (fixed spatial vector) [N];
+//! - [`Load3::Force`]: a dead force (fixed spatial vector) \[N\];
 //! - [`Load3::Moment`]: a dead moment (fixed spatial vector) [N m]; its virtual work is
 //!   `dpsi . M`, so it adds nothing to the tangent (it is not conservative in 3-D, which shows as
 //!   the skew part of the tangent at the loaded node);
@@ -81,11 +81,11 @@ pub(crate) fn element_dofs(e: &Rod3Element) -> Vec<usize> {
 /// A nodal load, proportional to the load factor.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Load3 {
-    /// Dead force [N] at `node`.
+    /// Dead force \[N\] at `node`.
     Force {
         /// Node id.
         node: usize,
-        /// Spatial force vector [N].
+        /// Spatial force vector \[N\].
         force: Vector3<f64>,
     },
     /// Dead moment [N m] at `node`.
@@ -107,7 +107,7 @@ pub enum Load3 {
 /// Nodal positions and rotations of a 3-D rod model.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Rod3State {
-    /// Positions [m].
+    /// Positions \[m\].
     pub x: Vec<Vector3<f64>>,
     /// Rotations (columns of the rotation matrix: the directors `a1, a2, a3`).
     pub q: Vec<UnitQuaternion<f64>>,
@@ -203,7 +203,7 @@ impl Rod3Model {
     /// A model with no supports and no loads. Each element keeps its own reference rotations: at
     /// a node whose rotation in `reference` differs (a joint of branches with different
     /// directions), the element is fitted with a constant offset
-    /// ([`Rod3Element::fit_node_rotations`]), so one node rotation serves every element there.
+    /// (`Rod3Element::fit_node_rotations`), so one node rotation serves every element there.
     pub fn new(reference: Rod3State, mut elements: Vec<Rod3Element>) -> Result<Self> {
         let n = reference.x.len();
         if reference.q.len() != n {
@@ -309,7 +309,7 @@ impl Rod3Model {
         Ok(self)
     }
 
-    /// Total adhesion energy [J] (0 without adhesion).
+    /// Total adhesion energy \[J\] (0 without adhesion).
     pub fn adhesion_energy(&self, s: &Rod3State) -> Result<f64> {
         let Some(a) = &self.adhesion else {
             return Ok(0.0);
@@ -379,7 +379,7 @@ impl Rod3Model {
         }
     }
 
-    /// Total strain energy [J].
+    /// Total strain energy \[J\].
     pub fn strain_energy(&self, s: &Rod3State) -> f64 {
         self.elements
             .iter()

@@ -20,7 +20,7 @@ use std::collections::BTreeMap;
 pub struct Locator {
     /// The node id.
     pub node: usize,
-    /// Distance from the requested point to the node [m].
+    /// Distance from the requested point to the node \[m\].
     pub distance: f64,
 }
 
@@ -37,7 +37,7 @@ pub struct ReactionColumn {
 }
 
 impl ReactionColumn {
-    /// CSV column name: `<name>.R_x`, `<name>.R_y` [N] or `<name>.M` [N m].
+    /// CSV column name: `<name>.R_x`, `<name>.R_y` \[N\] or `<name>.M` [N m].
     pub fn column(&self) -> String {
         match self.component {
             Component::X => format!("{}.R_x", self.name),
@@ -454,7 +454,7 @@ pub struct ReleasedLoad {
 }
 
 impl ReleasedLoad {
-    /// `(global dof, value)` pairs [N or N m] acting while `time <= until` [s].
+    /// `(global dof, value)` pairs [N or N m] acting while `time <= until` \[s\].
     pub fn new(loads: Vec<(usize, f64)>, until: f64) -> Self {
         ReleasedLoad {
             loads,

@@ -188,22 +188,22 @@ pub enum FormulationKind {
 pub struct ContinuumSpec {
     /// `sphere` (axisymmetric) or `cylinder` (plane strain, per metre).
     pub shape: Shape,
-    /// Radius R [m] > 0.
+    /// Radius R \[m\] > 0.
     pub radius: f64,
-    /// Young's modulus [Pa] > 0 (neo-Hookean with the small-strain E, nu).
+    /// Young's modulus \[Pa\] > 0 (neo-Hookean with the small-strain E, nu).
     pub young: f64,
     /// Poisson's ratio in (-1, 0.5).
     pub poisson: f64,
     /// Element order: 1 (Q4, default) or 2 (Q9).
     pub order: Option<usize>,
-    /// Element size h in the fine contact zone [m] > 0.
+    /// Element size h in the fine contact zone \[m\] > 0.
     pub mesh_size: f64,
-    /// Arc length of the fine zone [m], >= mesh_size, below `psi_max R` (default: the jkr
+    /// Arc length of the fine zone \[m\], >= mesh_size, below `psi_max R` (default: the jkr
     /// command's `max(1.5 a0, sqrt(4 R nm))`, `a0` the JKR zero-load contact radius).
     pub fine_extent: Option<f64>,
-    /// Cap thickness D [m]: > 4 mesh_size (four fine layers), < R.
+    /// Cap thickness D \[m\]: > 4 mesh_size (four fine layers), < R.
     pub depth: f64,
-    /// Polar extent of the cap [rad] in (0, pi/2] (default 1).
+    /// Polar extent of the cap \[rad\] in (0, pi/2] (default 1).
     pub psi_max: Option<f64>,
     /// Growth ratio of the element sizes outside the fine zone, in [1, 3] (default 1.2).
     pub growth: Option<f64>,
@@ -213,15 +213,15 @@ pub struct ContinuumSpec {
     pub formulation: Option<FormulationKind>,
     /// Surface density `projected` (default) or `full`; only with `surface`.
     pub density: Option<SurfaceDensity>,
-    /// Hamaker's constant A_H [J] > 0 (default 1e-19 J, paper Sec. 4).
+    /// Hamaker's constant A_H \[J\] > 0 (default 1e-19 J, paper Sec. 4).
     pub hamaker: Option<f64>,
-    /// LJ equilibrium distance r0 [m] > 0 (default 0.4 nm, paper Sec. 4).
+    /// LJ equilibrium distance r0 \[m\] > 0 (default 0.4 nm, paper Sec. 4).
     pub r0: Option<f64>,
-    /// Adhesion cutoff [m], above the zero-traction gap (default 12.5 r0).
+    /// Adhesion cutoff \[m\], above the zero-traction gap (default 12.5 r0).
     pub cutoff: Option<f64>,
     /// Gauss points per direction of the adhesion quadrature, 1..=64 (default 8).
     pub gauss: Option<usize>,
-    /// Reference pairing distance of the pair's projection search [m] >= cutoff; only with
+    /// Reference pairing distance of the pair's projection search \[m\] >= cutoff; only with
     /// `equal_body` (default: the cutoff).
     pub pairing_radius: Option<f64>,
     /// Fractions of A_H of the initial-contact continuation: positive, ascending, ending at 1
@@ -235,31 +235,31 @@ pub struct ContinuumSpec {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PathSpec {
-    /// How far the grip is pushed toward the neighbour first [m] >= 0.
+    /// How far the grip is pushed toward the neighbour first \[m\] >= 0.
     pub push: f64,
-    /// Where the pull ends (grip displacement away from the neighbour) [m] > 0.
+    /// Where the pull ends (grip displacement away from the neighbour) \[m\] > 0.
     pub pull: f64,
-    /// Displacement step [m] > 0, at most push + pull.
+    /// Displacement step \[m\] > 0, at most push + pull.
     pub step: f64,
 }
 
 /// One converged point of the path.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ContinuumPoint {
-    /// Grip displacement, positive away from the neighbour [m].
+    /// Grip displacement, positive away from the neighbour \[m\].
     pub delta: f64,
-    /// Pull force P on the grip, positive tensile [N] (sphere) or [N/m] (cylinder).
+    /// Pull force P on the grip, positive tensile \[N\] (sphere) or [N/m] (cylinder).
     pub pull: f64,
-    /// Contact radius (half-width for the cylinder) [m].
+    /// Contact radius (half-width for the cylinder) \[m\].
     pub contact_radius: f64,
 }
 
 /// The theory the pull-off is compared with.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct TheoryComparison {
-    /// Radius of the equivalent body on a rigid flat [m] (R, or R/2 for the pair).
+    /// Radius of the equivalent body on a rigid flat \[m\] (R, or R/2 for the pair).
     pub effective_radius: f64,
-    /// Its contact modulus [Pa] (E*, or E*/2 for the pair).
+    /// Its contact modulus \[Pa\] (E*, or E*/2 for the pair).
     pub effective_modulus: f64,
     /// Work of adhesion w of the law [J/m^2].
     pub work_of_adhesion: f64,
@@ -285,7 +285,7 @@ pub struct TheoryComparison {
 pub struct ContinuumRun {
     /// The path, loading then unloading.
     pub points: Vec<ContinuumPoint>,
-    /// Largest pull force on the path [N] or [N/m].
+    /// Largest pull force on the path \[N\] or [N/m].
     pub pulloff: f64,
     /// Whether the path ended at a limit point (jump-off) rather than at `path.pull`.
     pub limit_point: bool,

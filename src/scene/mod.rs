@@ -100,14 +100,14 @@ pub struct Scene {
 pub struct SegmentSpec {
     /// Unique, non-empty name (letters, digits, `_`, `-`).
     pub name: String,
-    /// Polyline vertices `[x, y]` [m], at least 2, finite, consecutive ones distinct. Segments
+    /// Polyline vertices `[x, y]` \[m\], at least 2, finite, consecutive ones distinct. Segments
     /// whose end points coincide are joined rigidly.
     pub points: Vec<[f64; 2]>,
     /// Number of elements along the whole polyline, at least one per straight piece.
     pub elements: usize,
     /// Element order: 1, 2 or 3 (default 2).
     pub order: Option<usize>,
-    /// Isotropic linear-elastic material: `youngs_modulus` [Pa] > 0, `poisson_ratio` in (-1, 0.5),
+    /// Isotropic linear-elastic material: `youngs_modulus` \[Pa\] > 0, `poisson_ratio` in (-1, 0.5),
     /// `density` [kg/m^3] > 0.
     pub material: Material,
     /// The cross-section, varying linearly with arc length from `start` to `end`.
@@ -119,7 +119,7 @@ pub struct SegmentSpec {
 #[serde(deny_unknown_fields)]
 pub struct SectionSpec {
     /// Section at the first point: `{ shape = "rectangle", width, thickness }` or
-    /// `{ shape = "circle", diameter }`, dimensions [m] > 0 (thickness is in the plane).
+    /// `{ shape = "circle", diameter }`, dimensions \[m\] > 0 (thickness is in the plane).
     pub start: SectionShape,
     /// Section at the last point, of the same shape kind; default: `start` (uniform).
     pub end: Option<SectionShape>,
@@ -141,9 +141,9 @@ impl SectionSpec {
 pub struct ProbeSpec {
     /// Unique, non-empty name (letters, digits, `_`, `-`); CSV columns are `<name>.u_x` etc.
     pub name: String,
-    /// The point `[x, y]` [m]; it is snapped to the nearest node.
+    /// The point `[x, y]` \[m\]; it is snapped to the nearest node.
     pub point: [f64; 2],
-    /// Largest allowed distance to the nearest node [m] > 0; default
+    /// Largest allowed distance to the nearest node \[m\] > 0; default
     /// [`DEFAULT_SNAP_TOLERANCE`] times the structure's length scale.
     pub tolerance: Option<f64>,
 }
@@ -152,11 +152,11 @@ pub struct ProbeSpec {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Component {
-    /// Displacement along x [m].
+    /// Displacement along x \[m\].
     X,
-    /// Displacement along y [m].
+    /// Displacement along y \[m\].
     Y,
-    /// Rotation of the cross-section [rad].
+    /// Rotation of the cross-section \[rad\].
     Rotation,
 }
 
@@ -200,7 +200,7 @@ pub struct SupportSpec {
     pub name: Option<String>,
     /// The probe it sits at (give exactly one of `at` and `point`).
     pub at: Option<String>,
-    /// The point `[x, y]` [m] it sits at, snapped to a node within the default tolerance.
+    /// The point `[x, y]` \[m\] it sits at, snapped to a node within the default tolerance.
     pub point: Option<[f64; 2]>,
     /// `clamped`, `pinned` or `roller` (give exactly one of `kind` and `fix`).
     pub kind: Option<SupportKind>,
@@ -218,7 +218,7 @@ pub struct PrescribedSpec {
     pub name: Option<String>,
     /// The probe it acts at (give exactly one of `at` and `point`).
     pub at: Option<String>,
-    /// The point `[x, y]` [m] it acts at, snapped to a node within the default tolerance.
+    /// The point `[x, y]` \[m\] it acts at, snapped to a node within the default tolerance.
     pub point: Option<[f64; 2]>,
     /// Which dof: `x`, `y` or `rotation`.
     pub component: Component,
@@ -228,9 +228,9 @@ pub struct PrescribedSpec {
     /// The pull-off protocol (paper Sec. 5): the velocity [m/s, or rad/s], finite and non-zero,
     /// reached by a linear ramp; dynamic analyses only.
     pub velocity: Option<f64>,
-    /// Ramp duration T_ramp [s] >= 0 (with `velocity`; exactly one of `ramp_time`, `ramp_distance`).
+    /// Ramp duration T_ramp \[s\] >= 0 (with `velocity`; exactly one of `ramp_time`, `ramp_distance`).
     pub ramp_time: Option<f64>,
-    /// Ramp distance d [m] > 0 giving T_ramp = d / |v| (paper Sec. 5: d = 10 nm for the spatula).
+    /// Ramp distance d \[m\] > 0 giving T_ramp = d / |v| (paper Sec. 5: d = 10 nm for the spatula).
     pub ramp_distance: Option<f64>,
 }
 
@@ -240,13 +240,13 @@ pub struct PrescribedSpec {
 pub struct LoadSpec {
     /// The probe it acts at (give exactly one of `at` and `point`).
     pub at: Option<String>,
-    /// The point `[x, y]` [m] it acts at, snapped to a node within the default tolerance.
+    /// The point `[x, y]` \[m\] it acts at, snapped to a node within the default tolerance.
     pub point: Option<[f64; 2]>,
-    /// Force `[F_x, F_y]` [N], finite (default zero). Statics scale it with the load factor.
+    /// Force `[F_x, F_y]` \[N\], finite (default zero). Statics scale it with the load factor.
     pub force: Option<[f64; 2]>,
     /// Moment [N m], finite (default zero). Force and moment must not both be zero.
     pub moment: Option<f64>,
-    /// Dynamic analyses only: the load acts up to this time [s] >= 0 and is removed after it
+    /// Dynamic analyses only: the load acts up to this time \[s\] >= 0 and is removed after it
     /// (`until = 0` with a static initial equilibrium releases a pre-loaded structure).
     pub until: Option<f64>,
 }
@@ -291,16 +291,16 @@ pub struct FrictionSpec {
 pub struct AdhesionSpec {
     /// Names of the adhesive segments, non-empty, without repeats (default: every segment).
     pub segments: Option<Vec<String>>,
-    /// Height y_s of the substrate surface [m], finite, below every adhesive section.
+    /// Height y_s of the substrate surface \[m\], finite, below every adhesive section.
     pub substrate_height: f64,
-    /// Hamaker's constant A_H [J] > 0 (default 1e-19 J, paper Sec. 4).
+    /// Hamaker's constant A_H \[J\] > 0 (default 1e-19 J, paper Sec. 4).
     pub hamaker: Option<f64>,
-    /// LJ equilibrium distance r0 [m] > 0 (default 0.4 nm, paper Sec. 4).
+    /// LJ equilibrium distance r0 \[m\] > 0 (default 0.4 nm, paper Sec. 4).
     pub r0: Option<f64>,
     /// `neglected` (the paper's force-only load, Sec. 4; default) or `consistent` (with the moment
     /// of the energy gradient).
     pub moment: Option<MomentTreatment>,
-    /// Elements farther than this from the substrate are skipped [m] > 0 (default
+    /// Elements farther than this from the substrate are skipped \[m\] > 0 (default
     /// [`crate::adhesion::DEFAULT_CUTOFF_R0`] r0).
     pub cutoff: Option<f64>,
     /// `{ gauss = { points } }` or `{ adaptive = { points, gap_ratio, max_subintervals } }`
@@ -312,7 +312,7 @@ pub struct AdhesionSpec {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DampingSpec {
-    /// Stiffness-proportional coefficient c_s [s] >= 0 (with or without `c_m`).
+    /// Stiffness-proportional coefficient c_s \[s\] >= 0 (with or without `c_m`).
     pub c_s: Option<f64>,
     /// Mass-proportional coefficient c_m [1/s] >= 0 (with or without `c_s`).
     pub c_m: Option<f64>,
@@ -450,7 +450,7 @@ pub struct ModalSpec {
 pub struct EndDisplacement {
     /// A probe at which a `velocity` motion is prescribed (exactly one such motion at its node).
     pub probe: String,
-    /// The prescribed displacement at which the run ends [m], non-zero, of the velocity's sign.
+    /// The prescribed displacement at which the run ends \[m\], non-zero, of the velocity's sign.
     pub value: f64,
 }
 
@@ -461,18 +461,18 @@ pub struct DynamicSpec {
     /// `{ kind = "newmark", beta, gamma }` (beta > 0, gamma >= 1/2; default 1/4, 1/2) or
     /// `{ kind = "generalized_alpha", rho_inf }` (rho_inf in [0, 1]).
     pub integrator: Option<Integrator>,
-    /// First step size [s] > 0.
+    /// First step size \[s\] > 0.
     pub dt: f64,
-    /// Largest step size [s] >= `dt` (default `dt`).
+    /// Largest step size \[s\] >= `dt` (default `dt`).
     pub dt_max: Option<f64>,
-    /// Smallest step size before giving up [s], in (0, `dt`] (default `1e-6 dt`).
+    /// Smallest step size before giving up \[s\], in (0, `dt`] (default `1e-6 dt`).
     pub dt_min: Option<f64>,
     /// Factor >= 1 by which the step grows after a step converged in at most `easy_iterations`
     /// Newton iterations (default 1.5; 1 = constant steps).
     pub growth: Option<f64>,
     /// See `growth` (default 4).
     pub easy_iterations: Option<usize>,
-    /// Local error tolerance on displacements [m] > 0 (Zienkiewicz-Xie estimate); default none.
+    /// Local error tolerance on displacements \[m\] > 0 (Zienkiewicz-Xie estimate); default none.
     pub displacement_tol: Option<f64>,
     /// Smallest wall clearance (lowest gap / zero-traction gap g0) an accepted step may end at,
     /// in [0, 1) (default 0.5; 0 = only penetration rejects): module docs of
@@ -485,17 +485,17 @@ pub struct DynamicSpec {
     /// Budget of accepted time steps >= 1: the run stops after this many with termination
     /// `step_budget` in the summary (default [`DEFAULT_MAX_STEPS`]).
     pub max_steps: Option<usize>,
-    /// End time [s] > 0. Give exactly one of `end_time` and `end_displacement`.
+    /// End time \[s\] > 0. Give exactly one of `end_time` and `end_displacement`.
     pub end_time: Option<f64>,
     /// End when a driven probe's prescribed displacement reaches a value.
     pub end_displacement: Option<EndDisplacement>,
     /// Number of equally spaced output frames >= 1 (default [`DEFAULT_OUTPUT_COUNT`]); not with
     /// `output_interval`. Steps land exactly on output times.
     pub output_count: Option<usize>,
-    /// Time between output frames [s] > 0; not with `output_count`.
+    /// Time between output frames \[s\] > 0; not with `output_count`.
     pub output_interval: Option<f64>,
     /// Output frames where the `end_displacement` probe's prescribed displacement reaches these
-    /// values [m] (each finite, non-zero, of the velocity's sign, growing in size, none beyond the
+    /// values \[m\] (each finite, non-zero, of the velocity's sign, growing in size, none beyond the
     /// end value); not with `output_count` or `output_interval`. The end is always a frame. The
     /// shipped spatula scene lands on the paper's Fig. 2 displacements, as `figures/fig3` does.
     pub output_displacements: Option<Vec<f64>>,
@@ -585,7 +585,7 @@ impl Scene {
             .map_err(|e| Error::invalid("(scene)", "(resolved)", format!("cannot serialise: {e}")))
     }
 
-    /// Bounding-box diagonal of all segment points [m] (at least 1e-300 so tolerances stay
+    /// Bounding-box diagonal of all segment points \[m\] (at least 1e-300 so tolerances stay
     /// positive); non-finite points are skipped (validation reports them).
     pub fn length_scale(&self) -> f64 {
         let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);

@@ -42,7 +42,7 @@
 //!
 //! # Results
 //! [`Rod3History`]: per recorded step the state, each probe's displacement and rotation vector
-//! (`log(Lambda Lambda_0^T)`, spatial, [rad]), the reactions at the supports' fixed dofs and the
+//! (`log(Lambda Lambda_0^T)`, spatial, \[rad\]), the reactions at the supports' fixed dofs and the
 //! strain energy; for a modal analysis the angular frequencies and the mass-normalised shapes.
 //! [`section_surface`] gives the deformed rod as a surface made of the cross-sections (a tube for
 //! circles, a box for rectangles), which `cgcm run` writes as VTK frames.
@@ -104,14 +104,14 @@ pub struct Rod3Scene {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Arc3Spec {
-    /// A point of the arc's axis [m], finite.
+    /// A point of the arc's axis \[m\], finite.
     pub center: [f64; 3],
-    /// The arc's first point [m], finite, at a distance > 0 from the axis.
+    /// The arc's first point \[m\], finite, at a distance > 0 from the axis.
     pub start: [f64; 3],
     /// The axis direction, finite and non-zero, perpendicular to `start - center` (within 1e-9
     /// of the radius).
     pub axis: [f64; 3],
-    /// The angle swept [rad], finite, non-zero, at most 2 pi in size.
+    /// The angle swept \[rad\], finite, non-zero, at most 2 pi in size.
     pub angle: f64,
 }
 
@@ -121,7 +121,7 @@ pub struct Arc3Spec {
 pub struct Segment3Spec {
     /// Unique, non-empty name (letters, digits, `_`, `-`).
     pub name: String,
-    /// Polyline vertices `[x, y, z]` [m], at least 2, finite, consecutive ones distinct. Give
+    /// Polyline vertices `[x, y, z]` \[m\], at least 2, finite, consecutive ones distinct. Give
     /// exactly one of `points` and `arc`.
     pub points: Option<Vec<[f64; 3]>>,
     /// A circular arc (give exactly one of `points` and `arc`).
@@ -146,7 +146,7 @@ pub struct Segment3Spec {
 #[serde(deny_unknown_fields)]
 pub struct Section3Spec {
     /// Section at the first point: `{ shape = "rectangle", width, thickness }` (width along
-    /// `a3`, thickness along `a2`) or `{ shape = "circle", diameter }`, dimensions [m] > 0.
+    /// `a3`, thickness along `a2`) or `{ shape = "circle", diameter }`, dimensions \[m\] > 0.
     pub start: Option<SectionShape>,
     /// Section at the last point, of the same shape kind; default: `start` (uniform).
     pub end: Option<SectionShape>,
@@ -181,9 +181,9 @@ fn resultant_fields(r: &Resultants) -> [(&'static str, f64, &'static str); 9] {
 pub struct Probe3Spec {
     /// Unique, non-empty name (letters, digits, `_`, `-`); CSV columns `<name>.u_x` etc.
     pub name: String,
-    /// The point `[x, y, z]` [m], snapped to the nearest node.
+    /// The point `[x, y, z]` \[m\], snapped to the nearest node.
     pub point: [f64; 3],
-    /// Largest allowed distance to the nearest node [m] > 0; default
+    /// Largest allowed distance to the nearest node \[m\] > 0; default
     /// [`super::DEFAULT_SNAP_TOLERANCE`] times the structure's length scale.
     pub tolerance: Option<f64>,
 }
@@ -192,17 +192,17 @@ pub struct Probe3Spec {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Dof3 {
-    /// Displacement along x [m].
+    /// Displacement along x \[m\].
     X,
-    /// Displacement along y [m].
+    /// Displacement along y \[m\].
     Y,
-    /// Displacement along z [m].
+    /// Displacement along z \[m\].
     Z,
-    /// Rotation about the spatial x axis [rad].
+    /// Rotation about the spatial x axis \[rad\].
     Rx,
-    /// Rotation about the spatial y axis [rad].
+    /// Rotation about the spatial y axis \[rad\].
     Ry,
-    /// Rotation about the spatial z axis [rad].
+    /// Rotation about the spatial z axis \[rad\].
     Rz,
 }
 
@@ -231,7 +231,7 @@ pub struct Support3Spec {
     pub name: Option<String>,
     /// The probe it sits at (give exactly one of `at` and `point`).
     pub at: Option<String>,
-    /// The point `[x, y, z]` [m] it sits at, snapped to a node within the default tolerance.
+    /// The point `[x, y, z]` \[m\] it sits at, snapped to a node within the default tolerance.
     pub point: Option<[f64; 3]>,
     /// `clamped` or `pinned` (give exactly one of `kind` and `fix`).
     pub kind: Option<Support3Kind>,
@@ -245,9 +245,9 @@ pub struct Support3Spec {
 pub struct Load3Spec {
     /// The probe it acts at (give exactly one of `at` and `point`).
     pub at: Option<String>,
-    /// The point `[x, y, z]` [m] it acts at, snapped to a node within the default tolerance.
+    /// The point `[x, y, z]` \[m\] it acts at, snapped to a node within the default tolerance.
     pub point: Option<[f64; 3]>,
-    /// Dead force `[F_x, F_y, F_z]` [N], finite.
+    /// Dead force `[F_x, F_y, F_z]` \[N\], finite.
     pub force: Option<[f64; 3]>,
     /// Dead moment `[M_x, M_y, M_z]` [N m] (fixed spatial vector), finite.
     pub moment: Option<[f64; 3]>,
@@ -502,12 +502,12 @@ pub struct Rod3Step {
     pub iterations: usize,
     /// Final `||R_free||_inf` [N or N m].
     pub residual: f64,
-    /// Per probe: `[u_x, u_y, u_z, r_x, r_y, r_z]`, displacement [m] and spatial rotation vector
-    /// `log(Lambda Lambda_0^T)` [rad].
+    /// Per probe: `[u_x, u_y, u_z, r_x, r_y, r_z]`, displacement \[m\] and spatial rotation vector
+    /// `log(Lambda Lambda_0^T)` \[rad\].
     pub probes: Vec<[f64; 6]>,
     /// Reactions at the reaction columns' dofs [N or N m].
     pub reactions: Vec<f64>,
-    /// Strain energy [J].
+    /// Strain energy \[J\].
     pub strain_energy: f64,
     /// The state.
     pub state: Rod3State,
@@ -574,7 +574,7 @@ impl Rod3Scene {
             .map_err(|e| Error::invalid("(scene)", "(resolved)", format!("cannot serialise: {e}")))
     }
 
-    /// Bounding-box diagonal of all segment points (polyline vertices, arc ends) [m], at least
+    /// Bounding-box diagonal of all segment points (polyline vertices, arc ends) \[m\], at least
     /// 1e-300.
     pub fn length_scale(&self) -> f64 {
         let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
@@ -1241,7 +1241,7 @@ impl BuiltRod3 {
 /// (circle, [`CIRCLE_VERTICES`] vertices) or box (rectangle) per element.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SectionSurface {
-    /// Surface vertices [m].
+    /// Surface vertices \[m\].
     pub points: Vec<Vector3<f64>>,
     /// Per vertex: the node it belongs to.
     pub node: Vec<usize>,

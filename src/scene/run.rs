@@ -47,7 +47,7 @@ impl AnalysisKind {
 pub struct HistoryStep {
     /// Step number; 0 is the starting state.
     pub step: usize,
-    /// Time [s] (0 in statics).
+    /// Time \[s\] (0 in statics).
     pub time: f64,
     /// Load factor (1 in dynamics).
     pub load_factor: f64,
@@ -59,9 +59,9 @@ pub struct HistoryStep {
     pub probes: Vec<[f64; 3]>,
     /// Per reaction column (in [`History::reaction_columns`] order) [N or N m].
     pub reactions: Vec<f64>,
-    /// Energies [J]; `dissipated` and `external_work` are accumulated in dynamics only.
+    /// Energies \[J\]; `dissipated` and `external_work` are accumulated in dynamics only.
     pub energies: Energies,
-    /// With adhesion: the lowest gap [m] between the adhesive segments and the substrate
+    /// With adhesion: the lowest gap \[m\] between the adhesive segments and the substrate
     /// ([`crate::protocol::lowest_gap`]), from which a pull-off's jump-off is found.
     pub lowest_gap: Option<f64>,
 }
@@ -69,7 +69,7 @@ pub struct HistoryStep {
 /// The displacement field at one output time (dynamics) or the final state.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Frame {
-    /// Time [s].
+    /// Time \[s\].
     pub time: f64,
     /// Global displacements `(u_x, u_y, theta)` per node.
     pub u: Vec<f64>,
@@ -97,14 +97,14 @@ pub struct History {
     /// Load steps of the static equilibrium a modal or dynamic analysis started from (0 if none).
     pub equilibrium_steps: usize,
     /// Iterations of the pseudo-transient continuation that gave that equilibrium, if the load
-    /// steps stalled ([`equilibrium_fallback`]); `None` if it was not needed.
+    /// steps stalled (`equilibrium_fallback`); `None` if it was not needed.
     pub equilibrium_pseudo_transient: Option<usize>,
-    /// Planned end time [s] of a dynamic run.
+    /// Planned end time \[s\] of a dynamic run.
     pub end_time: Option<f64>,
     /// Why a dynamic run ended; for a static or modal run stopped by the [`run_until`] callback,
     /// [`Termination::Observer`] (`None` if it ran to its end).
     pub termination: Option<Termination>,
-    /// Dynamics: the largest |energy balance - initial balance| seen [J].
+    /// Dynamics: the largest |energy balance - initial balance| seen \[J\].
     pub max_balance_error: Option<f64>,
     /// Dynamics: the budget of accepted steps in effect ([`step_budget`]).
     pub step_budget: Option<StepBudget>,
@@ -214,9 +214,9 @@ pub struct Progress {
     pub kind: AnalysisKind,
     /// Steps accepted so far.
     pub step: usize,
-    /// Time reached [s].
+    /// Time reached \[s\].
     pub time: f64,
-    /// Planned end time [s] (dynamics; 0 otherwise).
+    /// Planned end time \[s\] (dynamics; 0 otherwise).
     pub end_time: f64,
     /// Load factor reached.
     pub load_factor: f64,

@@ -85,11 +85,11 @@ pub const DAMPING_RATIO_PAPER: f64 = 0.05;
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SetaGeometry {
-    /// Stalk length L_0 [m].
+    /// Stalk length L_0 \[m\].
     pub stalk_length: f64,
-    /// Stalk diameter d_0 [m] (circular section).
+    /// Stalk diameter d_0 \[m\] (circular section).
     pub stalk_diameter: f64,
-    /// Angle phi between the stalk and the substrate [rad], in (0, pi/2].
+    /// Angle phi between the stalk and the substrate \[rad\], in (0, pi/2].
     pub inclination: f64,
     /// Branching factor of each level below the stalk; `levels = branching.len() >= 1`.
     pub branching: Vec<usize>,
@@ -97,7 +97,7 @@ pub struct SetaGeometry {
     pub length_ratio: f64,
     /// Diameter ratio delta between consecutive levels, `d_k = d_0 delta^k`, in (0, 1].
     pub diameter_ratio: f64,
-    /// Fan half-angle alpha_k of each level [rad] (one per level), in [0, pi/2).
+    /// Fan half-angle alpha_k of each level \[rad\] (one per level), in [0, pi/2).
     pub half_angles: Vec<f64>,
     /// Number N of spatulae one model tip stands for (> 0; the tip law is scaled by N).
     pub group_size: f64,
@@ -149,12 +149,12 @@ impl SetaGeometry {
         self.group_size * self.tip_count() as f64
     }
 
-    /// Nominal length of a level-k branch, `L_0 lambda^k` [m].
+    /// Nominal length of a level-k branch, `L_0 lambda^k` \[m\].
     pub fn nominal_length(&self, level: usize) -> f64 {
         self.stalk_length * self.length_ratio.powi(level as i32)
     }
 
-    /// Diameter of a level-k branch, `d_0 delta^k` [m].
+    /// Diameter of a level-k branch, `d_0 delta^k` \[m\].
     pub fn diameter(&self, level: usize) -> f64 {
         self.stalk_diameter * self.diameter_ratio.powi(level as i32)
     }
@@ -350,15 +350,15 @@ pub struct Branch {
     pub level: usize,
     /// Index of the parent branch (None for the stalk).
     pub parent: Option<usize>,
-    /// Start point [m].
+    /// Start point \[m\].
     pub start: Vector2<f64>,
-    /// End point [m] (on `y = 0` for a terminal branch).
+    /// End point \[m\] (on `y = 0` for a terminal branch).
     pub end: Vector2<f64>,
-    /// Length [m].
+    /// Length \[m\].
     pub length: f64,
-    /// Diameter [m].
+    /// Diameter \[m\].
     pub diameter: f64,
-    /// Direction angle from +x [rad] (negative: descending).
+    /// Direction angle from +x \[rad\] (negative: descending).
     pub angle: f64,
 }
 
@@ -373,7 +373,7 @@ pub struct Seta {
     pub tip_nodes: Vec<usize>,
     /// Every branch, stalk first, level by level (index = mesh segment).
     pub branches: Vec<Branch>,
-    /// Height H of the stalk top above the substrate [m].
+    /// Height H of the stalk top above the substrate \[m\].
     pub height: f64,
     /// Spatulae per tip N.
     pub group_size: f64,

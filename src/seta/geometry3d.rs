@@ -73,13 +73,13 @@ pub struct Branch3 {
     pub level: usize,
     /// Parent branch (None for the stalk).
     pub parent: Option<usize>,
-    /// Start point [m].
+    /// Start point \[m\].
     pub start: Vector3<f64>,
-    /// End point [m] (on `y = 0` for a terminal branch).
+    /// End point \[m\] (on `y = 0` for a terminal branch).
     pub end: Vector3<f64>,
-    /// Length [m].
+    /// Length \[m\].
     pub length: f64,
-    /// Diameter [m].
+    /// Diameter \[m\].
     pub diameter: f64,
     /// Unit direction.
     pub direction: Vector3<f64>,
@@ -98,7 +98,7 @@ pub struct Seta3 {
     pub branches: Vec<Branch3>,
     /// The nodes of each branch along it, start to end (for drawing).
     pub branch_nodes: Vec<Vec<usize>>,
-    /// Height H of the stalk top [m].
+    /// Height H of the stalk top \[m\].
     pub height: f64,
     /// Spatulae per tip N.
     pub group_size: f64,

@@ -41,7 +41,7 @@ use crate::protocol::{adhered_start, deformed_segments, run_ramp, Ramp, RampReco
 use crate::solve::{DynamicSettings, Integrator, NewtonSettings, RunStats, StaticSettings};
 use crate::{Error, Result};
 
-/// Default location of a tip release in time, as a pull displacement [m]: 0.01 nm, 1/2000 of the
+/// Default location of a tip release in time, as a pull displacement \[m\]: 0.01 nm, 1/2000 of the
 /// default 20 nm step (about 11 bisections per release). A release located to `tol` lets the
 /// tip's force act for at most `tol / v` beyond it, an impulse `N P_jump tol / v`: at this value
 /// 5e-4 of what a delay of one default step gives, so the release sequence no longer moves with
@@ -54,23 +54,23 @@ pub const EVENT_DISPLACEMENT_TOL: f64 = 1e-11;
 pub struct SetaPullOffSettings {
     /// Pull-off velocity v [m/s] (paper Sec. 5: 0.01 ... 1 m/s).
     pub velocity: f64,
-    /// Distance over which the velocity ramps up, T_ramp = ramp_distance / v [m] (paper Sec. 5:
+    /// Distance over which the velocity ramps up, T_ramp = ramp_distance / v \[m\] (paper Sec. 5:
     /// 10 um for the seta).
     pub ramp_distance: f64,
-    /// Pull displacement at which the run ends [m] (paper Fig. 4: 30 um).
+    /// Pull displacement at which the run ends \[m\] (paper Fig. 4: 30 um).
     pub end_displacement: f64,
     /// Damping ratio of mode 1 (paper Sec. 5: 5 %).
     pub damping_ratio: f64,
-    /// Largest pull displacement per time step [m] (sets dt_max = this / v).
+    /// Largest pull displacement per time step \[m\] (sets dt_max = this / v).
     pub max_displacement_step: f64,
-    /// Tip releases are located in time to this pull displacement [m]
+    /// Tip releases are located in time to this pull displacement \[m\]
     /// (`dynamics.event_time_tol = this / v`; default [`EVENT_DISPLACEMENT_TOL`]; `None`: a tip
     /// lets go at the end of the step in which it passes its jump-off).
     #[serde(default)]
     pub event_displacement_tol: Option<f64>,
     /// Time stepping (dt_max is overridden by `max_displacement_step / v` if smaller).
     pub dynamics: DynamicSettings,
-    /// Pull displacements at which the deformed shape is recorded [m] (paper Fig. 4).
+    /// Pull displacements at which the deformed shape is recorded \[m\] (paper Fig. 4).
     pub snapshots: Vec<f64>,
 }
 
@@ -142,21 +142,21 @@ impl SetaPullOffSettings {
 /// One recorded instant of a seta pull-off.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct SetaSample {
-    /// Time [s].
+    /// Time \[s\].
     pub time: f64,
-    /// Pull displacement of the stalk top [m].
+    /// Pull displacement of the stalk top \[m\].
     pub u: f64,
-    /// Pull-off force P: the vertical reaction at the stalk top [N].
+    /// Pull-off force P: the vertical reaction at the stalk top \[N\].
     pub p: f64,
-    /// Sum of the tip adhesion forces `sum N P_tip` [N] (P less inertia and damping).
+    /// Sum of the tip adhesion forces `sum N P_tip` \[N\] (P less inertia and damping).
     pub tip_force: f64,
     /// Tips still attached.
     pub attached: usize,
-    /// Largest normal displacement of an attached tip [m] (0 when none is attached).
+    /// Largest normal displacement of an attached tip \[m\] (0 when none is attached).
     pub max_tip_u: f64,
     /// Newton iterations of the step.
     pub iterations: usize,
-    /// Step size [s].
+    /// Step size \[s\].
     pub dt: f64,
 }
 
@@ -167,11 +167,11 @@ pub struct DetachEvent {
     pub tip: usize,
     /// Its mesh node.
     pub node: usize,
-    /// Time of the accepted step at which it detached [s].
+    /// Time of the accepted step at which it detached \[s\].
     pub time: f64,
-    /// Pull displacement of the stalk top then [m].
+    /// Pull displacement of the stalk top then \[m\].
     pub u: f64,
-    /// The tip's normal displacement then [m].
+    /// The tip's normal displacement then \[m\].
     pub tip_u: f64,
     /// The tip's normal rate then [m/s].
     pub tip_rate: f64,
@@ -181,9 +181,9 @@ pub struct DetachEvent {
 /// (the 3-D seta's `[x, y, z]` in [`super::pulloff3d::Seta3Snapshot`]).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct SetaSnapshot<P = [f64; 2]> {
-    /// Pull displacement [m].
+    /// Pull displacement \[m\].
     pub u: f64,
-    /// Node positions [m] per branch (mesh segment), in order along it.
+    /// Node positions \[m\] per branch (mesh segment), in order along it.
     pub segments: Vec<Vec<P>>,
     /// Per tip: still attached?
     pub attached: Vec<bool>,
@@ -203,13 +203,13 @@ pub struct SetaPullOffCurve {
 /// Headline numbers of a seta pull-off curve.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct SetaPullOffAnalysis {
-    /// Maximum pull-off force [N].
+    /// Maximum pull-off force \[N\].
     pub p_max: f64,
-    /// Pull displacement at P_max [m].
+    /// Pull displacement at P_max \[m\].
     pub u_at_p_max: f64,
-    /// Pull displacement at which the first tip detached [m] (NaN if none did).
+    /// Pull displacement at which the first tip detached \[m\] (NaN if none did).
     pub u_first_detach: f64,
-    /// Pull displacement at which the last tip detached [m] (NaN if some never did).
+    /// Pull displacement at which the last tip detached \[m\] (NaN if some never did).
     pub u_jump: f64,
     /// Tips detached by the end of the run.
     pub detached: usize,
@@ -245,7 +245,7 @@ impl SetaPullOffCurve {
 pub struct SetaPullOffResult {
     /// First angular frequency (stalk top clamped, tips free) [rad/s].
     pub omega1: f64,
-    /// Stiffness-proportional damping coefficient c_s [s].
+    /// Stiffness-proportional damping coefficient c_s \[s\].
     pub c_s: f64,
     /// Number of tips and of spatulae the seta stands for.
     pub tips: usize,

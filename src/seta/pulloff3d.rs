@@ -50,29 +50,29 @@ use nalgebra::Vector3;
 pub struct Seta3PullOffSettings {
     /// Pull-off velocity v [m/s] (paper Sec. 5: 0.01 ... 1 m/s).
     pub velocity: f64,
-    /// Distance over which the velocity ramps up, T_ramp = ramp_distance / v [m] (paper: 10 um).
+    /// Distance over which the velocity ramps up, T_ramp = ramp_distance / v \[m\] (paper: 10 um).
     pub ramp_distance: f64,
-    /// Pull displacement at which the run ends [m].
+    /// Pull displacement at which the run ends \[m\].
     pub end_displacement: f64,
     /// Damping ratio of mode 1 (paper Sec. 5: 5 %).
     pub damping_ratio: f64,
-    /// Pull displacement per time step [m] (the step is this / v).
+    /// Pull displacement per time step \[m\] (the step is this / v).
     pub max_displacement_step: f64,
     /// Newmark gamma (beta = (gamma + 1/2)^2 / 4), in [1/2, 1].
     pub gamma: f64,
-    /// Smallest step before the run fails [s].
+    /// Smallest step before the run fails \[s\].
     pub dt_min: f64,
     /// Newton iterations per attempt.
     pub max_iterations: usize,
     /// Relative residual tolerance of Newton.
     pub rel_tol: f64,
-    /// Tip releases are located in time to this pull displacement [m], as in the planar seta
+    /// Tip releases are located in time to this pull displacement \[m\], as in the planar seta
     /// ([`super::pulloff::SetaPullOffSettings::event_displacement_tol`]; default
     /// [`super::pulloff::EVENT_DISPLACEMENT_TOL`]); `None`: a tip lets go at the end of the step in
     /// which it passes its jump-off (lagged by the committed rate).
     #[serde(default)]
     pub event_displacement_tol: Option<f64>,
-    /// Pull displacements at which the deformed seta is recorded [m] (paper Fig. 4).
+    /// Pull displacements at which the deformed seta is recorded \[m\] (paper Fig. 4).
     pub snapshots: Vec<f64>,
 }
 
@@ -152,13 +152,13 @@ impl Seta3PullOffSettings {
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SetaProtocol {
-    /// Normal displacement of the stalk top towards the substrate before the drag [m] (>= 0).
+    /// Normal displacement of the stalk top towards the substrate before the drag \[m\] (>= 0).
     pub preload: f64,
-    /// Displacement of the stalk top along `-x` before the pull [m] (negative: along `+x`).
+    /// Displacement of the stalk top along `-x` before the pull \[m\] (negative: along `+x`).
     pub drag: f64,
     /// Speed of the preload and drag legs [m/s].
     pub leg_velocity: f64,
-    /// Distance over which each leg's speed ramps up, and again down [m].
+    /// Distance over which each leg's speed ramps up, and again down \[m\].
     pub leg_ramp: f64,
 }
 
@@ -238,23 +238,23 @@ impl SetaProtocol {
 /// One accepted state of a 3-D seta run under a [`SetaProtocol`] (or the plain pull).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct ProtocolSample {
-    /// Time [s].
+    /// Time \[s\].
     pub time: f64,
-    /// Stalk top's displacement along `x` [m] (negative in the drag).
+    /// Stalk top's displacement along `x` \[m\] (negative in the drag).
     pub u_x: f64,
-    /// Stalk top's displacement along `y` [m] (negative in the preload).
+    /// Stalk top's displacement along `y` \[m\] (negative in the preload).
     pub u_y: f64,
-    /// Shear force: the support's force on the stalk top along `+x`, negated [N]; positive when
+    /// Shear force: the support's force on the stalk top along `+x`, negated \[N\]; positive when
     /// the seta resists a drag along `-x`.
     pub shear: f64,
-    /// Normal force: the support's force along `+y` [N]; positive when pulling away, negative
+    /// Normal force: the support's force along `+y` \[N\]; positive when pulling away, negative
     /// under the preload.
     pub normal: f64,
     /// Tips attached.
     pub attached: usize,
     /// Attached tips slipping along the substrate.
     pub slipping: usize,
-    /// Work dissipated by the tips' slip so far [J].
+    /// Work dissipated by the tips' slip so far \[J\].
     pub slip_dissipated: f64,
 }
 
@@ -266,7 +266,7 @@ pub type Seta3Snapshot = super::pulloff::SetaSnapshot<[f64; 3]>;
 pub struct Seta3PullOffResult {
     /// First angular frequency (stalk top clamped, tips free) [rad/s].
     pub omega1: f64,
-    /// Stiffness-proportional damping coefficient c_s [s].
+    /// Stiffness-proportional damping coefficient c_s \[s\].
     pub c_s: f64,
     /// Number of tips.
     pub tips: usize,

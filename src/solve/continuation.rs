@@ -1,7 +1,7 @@
 //! Arc-length continuation of a displacement-controlled static path through its limit points.
 //!
 //! **Problem.** One constrained dof `c` (the *control*, e.g. the prescribed vertical displacement of
-//! a spatula's shaft end) is treated as an unknown `lambda` [m]; the free dofs `u_f` and `lambda`
+//! a spatula's shaft end) is treated as an unknown `lambda` \[m\]; the free dofs `u_f` and `lambda`
 //! must satisfy the `n_f` equilibrium equations `R_f(u_f, lambda) = 0`. The reaction on the control
 //! dof, `P = R_c`, is the force the actuator applies (the pull-off force of a spatula). Plain
 //! displacement control (stepping `lambda`) follows `P(lambda)` through load maxima but fails where
@@ -24,13 +24,13 @@
 //!    tangent, by the bordered solve `du = a + d lambda b`, `K_ff a = -R_f`, `K_ff b = -K_fc`,
 //!    `d lambda = -(t_f . W a) / (t_f . W b + psi^2 t_lambda)`. The constraint is linear and holds at
 //!    the predictor, so every corrector increment keeps it; a translational trust region (as in
-//!    [`super::newton`], [`crate::solve::NewtonSettings::max_increment`]) scales the whole increment,
+//!    [`fn@super::newton`], [`crate::solve::NewtonSettings::max_increment`]) scales the whole increment,
 //!    which also keeps it;
 //! 4. step control: a step that converged in at most `easy_iterations` lets `Delta s` grow by
 //!    `growth` (up to `max_arc_length`); a failed corrector halves `Delta s`, and below
 //!    `min_arc_length` the run ends with [`Error::StepTooSmall`] (its `dt` fields hold arc lengths).
 //!
-//! Convergence of the corrector is Newton's test of [`super::newton`]:
+//! Convergence of the corrector is Newton's test of [`mod@super::newton`]:
 //! `||R_f||_inf <= rel_tol * max(|P|, ||R_f||_inf at iteration 0, force_floor)`, or a translational
 //! increment below `increment_tol` times the model's length scale (round-off level: near `P = 0`
 //! the residual of the adhesive spatula stalls at ~3e-19 N, above `rel_tol` times its scale).
@@ -51,11 +51,11 @@ use crate::{Error, Result};
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ContinuationSettings {
-    /// First arc-length increment [m].
+    /// First arc-length increment \[m\].
     pub initial_arc_length: f64,
-    /// Smallest arc-length increment before giving up [m].
+    /// Smallest arc-length increment before giving up \[m\].
     pub min_arc_length: f64,
-    /// Largest arc-length increment [m].
+    /// Largest arc-length increment \[m\].
     pub max_arc_length: f64,
     /// Weight `psi` of the control displacement in the arc length (1: like any node's translation).
     pub control_weight: f64,
@@ -69,7 +69,7 @@ pub struct ContinuationSettings {
     pub initial_direction: f64,
     /// Corrector settings (`max_iterations`, `rel_tol`, `force_floor`, `max_increment`, and
     /// `increment_tol`: an increment below `increment_tol` times the model's length scale also
-    /// counts as converged, as in [`super::newton`]).
+    /// counts as converged, as in [`fn@super::newton`]).
     pub newton: NewtonSettings,
 }
 
@@ -140,11 +140,11 @@ impl ContinuationSettings {
 /// One converged point of the path.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct ContinuationPoint {
-    /// The control displacement `lambda` [m].
+    /// The control displacement `lambda` \[m\].
     pub control: f64,
-    /// The reaction on the control dof, `P = R_c` [N].
+    /// The reaction on the control dof, `P = R_c` \[N\].
     pub reaction: f64,
-    /// Arc length from the start [m].
+    /// Arc length from the start \[m\].
     pub arc_length: f64,
     /// Control component of the unit tangent, `d lambda / ds` (negative on a snap-back branch).
     pub tangent_control: f64,
@@ -172,13 +172,13 @@ pub struct LimitPoint {
     pub kind: LimitKind,
     /// Index of the first bracketing path point.
     pub before: usize,
-    /// Arc length at the limit point (interpolated) [m].
+    /// Arc length at the limit point (interpolated) \[m\].
     pub arc_length: f64,
-    /// The control there [m]: for a turning point the extremum of the cubic Hermite interpolant of
+    /// The control there \[m\]: for a turning point the extremum of the cubic Hermite interpolant of
     /// `lambda(s)` through the two bracketing points and their tangents (error `O(ds^4)`); for a
     /// reaction extremum linear in `s`.
     pub control: f64,
-    /// The reaction there [N]: for a reaction extremum the vertex of the parabola through three
+    /// The reaction there \[N\]: for a reaction extremum the vertex of the parabola through three
     /// consecutive points (error `O(ds^3)`); for a turning point linear in `s`.
     pub reaction: f64,
 }

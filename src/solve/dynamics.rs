@@ -1,7 +1,7 @@
 //! Implicit time integration: Newmark and generalized-alpha, with Newton, adaptive steps and energy
 //! bookkeeping. One driver loops; an [`Observer`] listens to every accepted step.
 //!
-//! **Newmark** (paper Sec. 5, [23]): `u1 = u0 + dt v0 + dt^2 [(1/2 - beta) a0 + beta a1]`,
+//! **Newmark** (paper Sec. 5, \[23\]): `u1 = u0 + dt v0 + dt^2 [(1/2 - beta) a0 + beta a1]`,
 //! `v1 = v0 + dt [(1 - gamma) a0 + gamma a1]`; `beta = 1/4, gamma = 1/2` (average acceleration) is
 //! second order and conserves energy exactly for linear undamped systems.
 //!
@@ -228,17 +228,17 @@ impl EventLocator {
 pub struct DynamicSettings {
     /// The integrator.
     pub integrator: Integrator,
-    /// First step size [s].
+    /// First step size \[s\].
     pub dt_initial: f64,
-    /// Largest step size [s].
+    /// Largest step size \[s\].
     pub dt_max: f64,
-    /// Smallest step size before giving up [s].
+    /// Smallest step size before giving up \[s\].
     pub dt_min: f64,
     /// A step that converged in at most this many iterations lets the next one grow.
     pub easy_iterations: usize,
     /// Growth factor of the step size after an easy step.
     pub growth: f64,
-    /// Optional local error tolerance on displacements [m] (Zienkiewicz-Xie estimate).
+    /// Optional local error tolerance on displacements \[m\] (Zienkiewicz-Xie estimate).
     pub displacement_tol: Option<f64>,
     /// Smallest wall clearance an accepted step may end at (lowest gap over the zero-traction gap
     /// g0, [`Effect::wall_clearance`](crate::model::Effect::wall_clearance)); a step starting
@@ -249,7 +249,7 @@ pub struct DynamicSettings {
     /// every effect is conservative or accounted (not with the neglected moment or a rate-dependent
     /// tip law), so off by default.
     pub max_energy_gain: Option<f64>,
-    /// Optional event location in time [s]: a step whose end state would trigger a discrete event
+    /// Optional event location in time \[s\]: a step whose end state would trigger a discrete event
     /// ([`Effect::pending_events`](crate::model::Effect::pending_events), e.g. a seta tip letting
     /// go) is retried, bisecting the interval between the step's start and the earliest end known
     /// to trigger it, until the step that triggers it is at most this long; the state committed
@@ -284,7 +284,7 @@ impl Default for DynamicSettings {
     }
 }
 
-/// Energies at one instant [J].
+/// Energies at one instant \[J\].
 #[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
 pub struct Energies {
     /// Kinetic energy.
@@ -320,9 +320,9 @@ impl Energies {
 pub struct StepRecord {
     /// Step number (1-based).
     pub step: usize,
-    /// Time at the end of the step [s].
+    /// Time at the end of the step \[s\].
     pub time: f64,
-    /// Step size [s].
+    /// Step size \[s\].
     pub dt: f64,
     /// Newton iterations of the accepted attempt.
     pub iterations: usize,
@@ -398,13 +398,13 @@ pub struct RunStats {
     /// Assemblies that skipped the tangent on a predicted convergence that came
     /// ([`Workspace::tangents_skipped`]).
     pub tangents_skipped: usize,
-    /// Smallest and largest accepted step [s].
+    /// Smallest and largest accepted step \[s\].
     pub dt_range: (f64, f64),
     /// Energies at the end.
     pub energies: Energies,
-    /// Largest |balance - initial balance| seen [J].
+    /// Largest |balance - initial balance| seen \[J\].
     pub max_balance_error: f64,
-    /// Final time [s].
+    /// Final time \[s\].
     pub time: f64,
 }
 
@@ -464,7 +464,7 @@ pub struct Dynamics<'m> {
     pub a: Vec<f64>,
     /// Reactions (residual) at the current time.
     pub reactions: Vec<f64>,
-    /// Current time [s].
+    /// Current time \[s\].
     pub time: f64,
     dt: f64,
     /// Wall clearance of the current state (`+infinity` without a wall).

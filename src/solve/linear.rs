@@ -22,7 +22,7 @@
 //! the last bits of a factorisation or eigensolve, and so of a whole pull-off, depended on the
 //! thread count (53 of 56 output files of the spatula scene differed between 1 and 2 threads).
 //! The library calls faer's lower-level kernels instead, with the fixed parallelism
-//! [`fixed_par`]: the same degree whatever the pool (and a library never reads or changes a
+//! `fixed_par`: the same degree whatever the pool (and a library never reads or changes a
 //! process-wide setting). Callers parallelise across independent runs instead (the figure sweeps).
 
 use crate::model::Pattern;

@@ -17,11 +17,11 @@ pub struct NewtonSettings {
     pub max_iterations: usize,
     /// Relative residual tolerance (see module docs).
     pub rel_tol: f64,
-    /// Absolute force floor of the residual scale [N].
+    /// Absolute force floor of the residual scale \[N\].
     pub force_floor: f64,
     /// Increment tolerance relative to the model's length scale.
     pub increment_tol: f64,
-    /// Largest allowed `||du||_inf` over the translational dofs in one iteration [m]; longer
+    /// Largest allowed `||du||_inf` over the translational dofs in one iteration \[m\]; longer
     /// increments are scaled down (a trust region against overshooting into the steep LJ
     /// repulsion). `None`: no limit.
     pub max_increment: Option<f64>,
@@ -44,9 +44,9 @@ impl Default for NewtonSettings {
 pub struct NewtonReport {
     /// Iterations (tangent solves) done.
     pub iterations: usize,
-    /// `||R_free||_inf` before each iteration and at the end [N].
+    /// `||R_free||_inf` before each iteration and at the end \[N\].
     pub residuals: Vec<f64>,
-    /// The residual scale `f_scale` used [N].
+    /// The residual scale `f_scale` used \[N\].
     pub force_scale: f64,
 }
 
@@ -142,7 +142,7 @@ impl Workspace {
 pub struct StepInfo {
     /// Step number.
     pub step: usize,
-    /// Time [s].
+    /// Time \[s\].
     pub time: f64,
     /// Load factor.
     pub load_factor: f64,
@@ -341,7 +341,7 @@ pub struct PseudoTransientReport {
     /// the state (a section inside the substrate), or the increment was longer than the trust
     /// region `max_increment`.
     pub refused: usize,
-    /// `||R_free||_inf` at the end [N].
+    /// `||R_free||_inf` at the end \[N\].
     pub residual: f64,
     /// The pseudo-time step at the end.
     pub tau: f64,

@@ -1,6 +1,6 @@
 //! Quasi-static load stepping: the load factor `lambda` goes from 0 to 1, scaling dead loads and
 //! prescribed values, with Newton at each step, cut-back on failure and growth back to the asked
-//! step after two easy accepted steps ([`grown_increment`]). [`load_steps`] reports each accepted
+//! step after two easy accepted steps (`grown_increment`). [`load_steps`] reports each accepted
 //! step to a [`StaticObserver`], which may stop it; [`solve_static`] keeps them all.
 
 use super::dynamics::Control;

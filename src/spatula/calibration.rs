@@ -44,7 +44,7 @@ pub fn first_frequency_with(geometry: &SpatulaGeometry, settings: &PullOffSettin
     }
 }
 
-/// The shaft thickness [m] that gives the spatula the first angular frequency `target` [rad/s]
+/// The shaft thickness \[m\] that gives the spatula the first angular frequency `target` [rad/s]
 /// (paper Sec. 5: 1.61e8 rad/s) under the modal boundary conditions of `settings`, everything else
 /// as in `geometry`: a secant iteration on [`first_frequency_with`], which is close to linear in
 /// the thickness. Stops at a relative frequency error of 1e-6.

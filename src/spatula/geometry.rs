@@ -75,42 +75,42 @@ use nalgebra::Vector2;
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SpatulaGeometry {
-    /// Pad length along the substrate [m].
+    /// Pad length along the substrate \[m\].
     pub pad_length: f64,
-    /// Pad thickness at the heel (junction with the neck) [m].
+    /// Pad thickness at the heel (junction with the neck) \[m\].
     pub pad_thickness_heel: f64,
-    /// Pad thickness at the tip [m].
+    /// Pad thickness at the tip \[m\].
     pub pad_thickness_tip: f64,
-    /// Pad out-of-plane width at the heel [m].
+    /// Pad out-of-plane width at the heel \[m\].
     pub pad_width_heel: f64,
-    /// Pad out-of-plane width at the tip [m].
+    /// Pad out-of-plane width at the tip \[m\].
     pub pad_width_tip: f64,
-    /// Neck length (the part between the shaft and the pad's heel) [m].
+    /// Neck length (the part between the shaft and the pad's heel) \[m\].
     pub neck_length: f64,
-    /// Neck thickness where it meets the shaft [m]; it varies linearly to the pad's heel
+    /// Neck thickness where it meets the shaft \[m\]; it varies linearly to the pad's heel
     /// thickness (the neck ends in the pad's heel section, so no corner of it starts inside the
     /// substrate).
     pub neck_thickness_top: f64,
-    /// Neck out-of-plane width where it meets the shaft [m]; it varies linearly to the pad's heel
+    /// Neck out-of-plane width where it meets the shaft \[m\]; it varies linearly to the pad's heel
     /// width.
     pub neck_width_top: f64,
-    /// Shaft length [m].
+    /// Shaft length \[m\].
     pub shaft_length: f64,
-    /// Shaft thickness (in plane) [m].
+    /// Shaft thickness (in plane) \[m\].
     pub shaft_thickness: f64,
-    /// Shaft out-of-plane width [m].
+    /// Shaft out-of-plane width \[m\].
     pub shaft_width: f64,
-    /// Angle of shaft and neck to the substrate [rad].
+    /// Angle of shaft and neck to the substrate \[rad\].
     pub shaft_angle: f64,
-    /// Initial gap of the pad's lower surface [m] (the equilibrium gap is solved from here).
+    /// Initial gap of the pad's lower surface \[m\] (the equilibrium gap is solved from here).
     pub initial_gap: f64,
-    /// Length of the pad's rounded end [m]: a part beyond the pad's tip, of the tip's thickness
+    /// Length of the pad's rounded end \[m\]: a part beyond the pad's tip, of the tip's thickness
     /// (its lower surface flat), whose width narrows linearly from the tip's to
     /// [`pad_end_width`](Self::pad_end_width), as a spatula's pad rounds off in plan view; 0 (the
     /// default): none, the pad ends in a square end face. Module docs: why it matters.
     #[serde(default)]
     pub pad_end_length: f64,
-    /// Width of the rounded end at its last section [m] (only with `pad_end_length > 0`).
+    /// Width of the rounded end at its last section \[m\] (only with `pad_end_length > 0`).
     #[serde(default)]
     pub pad_end_width: f64,
     /// Elements along the rounded end (only with `pad_end_length > 0`).
@@ -128,7 +128,7 @@ pub struct SpatulaGeometry {
     pub order: usize,
 }
 
-/// Shaft angle to the substrate [deg] of the thick-neck variant, calibrated on the jump-off
+/// Shaft angle to the substrate \[deg\] of the thick-neck variant, calibrated on the jump-off
 /// displacement at v = 0.1 m/s, 191-195 nm (paper Fig. 2). Runs at 30, 33, 36 and 45 deg gave
 /// u_jump = 197.7, 193.9, 189.9 and 177.6 nm; 33 deg lies in the paper's interval.
 pub const CALIBRATED_SHAFT_ANGLE_DEG: f64 = 33.0;
@@ -230,9 +230,9 @@ impl SpatulaGeometry {
 /// table).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct IdentifiedSpatula {
-    /// Thickness of the tape-like neck and of the pad at its heel [m] (identified on omega_1).
+    /// Thickness of the tape-like neck and of the pad at its heel \[m\] (identified on omega_1).
     pub thickness: f64,
-    /// Pad length [m] (identified on u_jump at 0.1 m/s).
+    /// Pad length \[m\] (identified on u_jump at 0.1 m/s).
     pub pad_length: f64,
     /// Pad width scale: the heel is `width_scale` x 50 nm wide (identified on P_max at 0.01 m/s).
     pub width_scale: f64,
@@ -242,16 +242,16 @@ pub struct IdentifiedSpatula {
     pub pad_taper: f64,
 }
 
-/// Length of the tape-neck spatula's rounded pad end [m] (chosen: about a sixth of the pad, the
+/// Length of the tape-neck spatula's rounded pad end \[m\] (chosen: about a sixth of the pad, the
 /// part over which a spatula's pad rounds off in plan view; 5 and 20 nm both release the pad,
 /// `figures/snap`).
 pub const TAPE_PAD_END_LENGTH: f64 = 20e-9;
 
-/// Width of the tape-neck spatula's pad at the last section of its rounded end [m] (chosen: nearly
+/// Width of the tape-neck spatula's pad at the last section of its rounded end \[m\] (chosen: nearly
 /// a point; 5 and 20 nm both release the pad, `figures/snap`).
 pub const TAPE_PAD_END_WIDTH: f64 = 5e-9;
 
-/// Pad width at the heel of the tape-neck spatula at `width_scale` = 1 [m] (chosen).
+/// Pad width at the heel of the tape-neck spatula at `width_scale` = 1 \[m\] (chosen).
 pub const TAPE_PAD_WIDTH_HEEL: f64 = 50e-9;
 
 /// Ratio of the pad's width at its tip to that at its heel in the tape-neck spatula (chosen: the
@@ -479,7 +479,7 @@ impl SpatulaGeometry {
         Vector2::new(0.0, self.initial_gap + 0.5 * self.pad_thickness_heel)
     }
 
-    /// Reference position of the pulled shaft end [m].
+    /// Reference position of the pulled shaft end \[m\].
     pub fn top_point(&self) -> Vector2<f64> {
         let (c, s) = (self.shaft_angle.cos(), self.shaft_angle.sin());
         self.heel_point() + (self.neck_length + self.shaft_length) * Vector2::new(-c, s)

@@ -70,9 +70,9 @@ pub const RELEASE_WINDOW_R0: f64 = 2.5;
 pub struct PullOffSettings {
     /// Pull-off velocity v [m/s] (paper Sec. 5: 0.01 ... 1 m/s).
     pub velocity: f64,
-    /// Distance over which the velocity ramps up, T_ramp = ramp_distance / v [m] (paper: 10 nm).
+    /// Distance over which the velocity ramps up, T_ramp = ramp_distance / v \[m\] (paper: 10 nm).
     pub ramp_distance: f64,
-    /// Pull displacement at which the run ends [m] (paper Fig. 3a: 250 nm).
+    /// Pull displacement at which the run ends \[m\] (paper Fig. 3a: 250 nm).
     pub end_displacement: f64,
     /// Damping ratio of mode 1 (paper Sec. 5: 5 %).
     pub damping_ratio: f64,
@@ -82,18 +82,18 @@ pub struct PullOffSettings {
     pub moment: MomentTreatment,
     /// Quadrature of the line load.
     pub quadrature: LineLoadQuadrature,
-    /// Largest pull displacement per time step [m] (sets dt_max = this / v; the error control
+    /// Largest pull displacement per time step \[m\] (sets dt_max = this / v; the error control
     /// takes smaller steps where it must). Default 0.25 nm: under the default error control the
     /// caps 0.125, 0.25 and 0.5 nm give P_max within 4.2e-4 of each other at 0.01, 0.1 and
     /// 1 m/s, and 0.25 nm needs 0.62x (0.1 m/s) and 0.71x (1 m/s) the Newton iterations of
     /// 0.125 nm; at 0.01 m/s the error control, not the cap, sets the steps
     /// (`reproduce/examples/step_probe.rs`; `figures/accuracy`).
     pub max_displacement_step: f64,
-    /// Largest Newton increment of a translation [m] (trust region near the LJ wall).
+    /// Largest Newton increment of a translation \[m\] (trust region near the LJ wall).
     pub max_newton_increment: f64,
     /// Time stepping (dt_max is overridden by `max_displacement_step / v` if smaller).
     pub dynamics: DynamicSettings,
-    /// Pull displacements at which the deformed shape is recorded [m] (paper Fig. 2).
+    /// Pull displacements at which the deformed shape is recorded \[m\] (paper Fig. 2).
     pub snapshots: Vec<f64>,
     /// Boundary conditions of the modal analysis whose first mode sets `c_s = 2 zeta / omega_1`.
     #[serde(default)]
@@ -102,7 +102,7 @@ pub struct PullOffSettings {
     /// (for studies that need only P_max and u_jump; the figures run to `end_displacement`).
     #[serde(default)]
     pub stop_at_jump_off: bool,
-    /// Angle of the pull to the substrate [rad], measured on the shaft's side
+    /// Angle of the pull to the substrate \[rad\], measured on the shaft's side
     /// ([`crate::protocol::pull_direction`]): `pi/2` (the default, the paper's) pulls normal to
     /// the substrate with the shaft end's horizontal displacement held; below `pi/2` the pull
     /// drags the pad behind it, above it pulls over the pad.
@@ -133,7 +133,7 @@ pub enum ModalSupport {
     Adhered,
 }
 
-/// The default local error tolerance of a pull-off's time steps [m] (Zienkiewicz-Xie estimate on
+/// The default local error tolerance of a pull-off's time steps \[m\] (Zienkiewicz-Xie estimate on
 /// the displacements): 1e-11 m. The accuracy study's error-controlled runs at 3e-11 ... 3e-13 m
 /// agree in P_max (`figures/accuracy`, the `tol` family); 1e-11 m still resolves the pad's final
 /// snap (with the square pad end the spatula stays attached at 0.01 and 0.1 m/s, as under every
@@ -229,43 +229,43 @@ impl PullOffSettings {
 /// One recorded instant of a pull-off.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct PullOffSample {
-    /// Time [s].
+    /// Time \[s\].
     pub time: f64,
-    /// Pull displacement of the shaft end along the pull direction [m].
+    /// Pull displacement of the shaft end along the pull direction \[m\].
     pub u: f64,
     /// Pull-off force P: the reaction at the shaft end along the pull direction (the vertical
-    /// reaction for the paper's normal pull) [N].
+    /// reaction for the paper's normal pull) \[N\].
     pub p: f64,
-    /// The reaction at the shaft end, `(x, y)` [N].
+    /// The reaction at the shaft end, `(x, y)` \[N\].
     pub reaction: [f64; 2],
-    /// Lowest gap between the pad and the substrate [m].
+    /// Lowest gap between the pad and the substrate \[m\].
     pub min_gap: f64,
-    /// Angle of the peeled pad to the substrate [rad]: that of the chord from the pad's heel node
+    /// Angle of the peeled pad to the substrate \[rad\]: that of the chord from the pad's heel node
     /// to its contact front, the first node of the first pad element (from the heel) whose lowest
     /// gap is at most [`DETACHED_GAP_R0`] r0 (NaN while the first pad element is attached and
     /// once the whole pad has let go).
     pub pad_angle: f64,
-    /// Work dissipated by friction so far [J] (0 without friction).
+    /// Work dissipated by friction so far \[J\] (0 without friction).
     pub friction_dissipated: f64,
-    /// Energies [J].
+    /// Energies \[J\].
     pub energies: Energies,
     /// Newton iterations of the step.
     pub iterations: usize,
-    /// Step size [s].
+    /// Step size \[s\].
     pub dt: f64,
 }
 
 /// The deformed centreline at one pull displacement.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Snapshot {
-    /// Pull displacement [m].
+    /// Pull displacement \[m\].
     pub u: f64,
-    /// Node positions [m], per segment in order along it (shaft, neck, pad).
+    /// Node positions \[m\], per segment in order along it (shaft, neck, pad).
     pub segments: Vec<Vec<[f64; 2]>>,
-    /// Section rotation theta [rad] at each node of `segments` (reference angle plus the rotation
+    /// Section rotation theta \[rad\] at each node of `segments` (reference angle plus the rotation
     /// dof): the thickness direction is a2 = (-sin theta, cos theta).
     pub rotations: Vec<Vec<f64>>,
-    /// Section thickness h [m] at each node of `segments` (the section edges are x +- h/2 a2).
+    /// Section thickness h \[m\] at each node of `segments` (the section edges are x +- h/2 a2).
     pub thicknesses: Vec<Vec<f64>>,
 }
 
@@ -279,14 +279,14 @@ pub struct SpatulaPullOffCurve {
 /// Headline numbers of a pull-off curve.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct PullOffAnalysis {
-    /// Maximum pull-off force [N]: the largest reaction up to [`RELEASE_WINDOW_R0`] r0 of pull
+    /// Maximum pull-off force \[N\]: the largest reaction up to [`RELEASE_WINDOW_R0`] r0 of pull
     /// before jump-off (over the whole run if the pad never detached; module docs). The free spatula's ringing after release can swing the reaction higher
     /// (measured: 37.2 nN 0.16 nm after release against an adhesive peak of 20.8 nN with a finer
     /// pad mesh), which is not adhesion.
     pub p_max: f64,
-    /// Pull displacement at P_max [m].
+    /// Pull displacement at P_max \[m\].
     pub u_at_p_max: f64,
-    /// Jump-off displacement [m] (NaN if the pad never detached).
+    /// Jump-off displacement \[m\] (NaN if the pad never detached).
     pub u_jump: f64,
 }
 
@@ -331,7 +331,7 @@ impl SpatulaPullOffCurve {
 pub struct PullOffResult {
     /// First angular frequency of the spatula (shaft end clamped, no adhesion) [rad/s].
     pub omega1: f64,
-    /// Stiffness-proportional damping coefficient c_s [s].
+    /// Stiffness-proportional damping coefficient c_s \[s\].
     pub c_s: f64,
     /// The recorded curve.
     pub curve: SpatulaPullOffCurve,
@@ -390,7 +390,7 @@ pub fn line_load_for(mesh: &SpatulaMesh, settings: &PullOffSettings) -> Result<A
     .with_quadrature(settings.quadrature)
 }
 
-/// Lowest gap [m] between rod elements and a flat substrate (that of the protocol).
+/// Lowest gap \[m\] between rod elements and a flat substrate (that of the protocol).
 pub use crate::protocol::lowest_gap;
 
 /// What a spatula pull-off records ([`crate::protocol::RampRecord`]): the curve with the pad's

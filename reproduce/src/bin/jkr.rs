@@ -38,10 +38,10 @@ struct Args {
     /// Cap thickness D / R for the selected cases.
     #[arg(long, default_value_t = 0.5)]
     depth: f64,
-    /// Override the radius [m] of the selected cases.
+    /// Override the radius \[m\] of the selected cases.
     #[arg(long)]
     radius: Option<f64>,
-    /// Override Young's modulus [Pa] of the selected cases.
+    /// Override Young's modulus \[Pa\] of the selected cases.
     #[arg(long)]
     young: Option<f64>,
 }

@@ -12,7 +12,7 @@ use reproduce::spatula::VELOCITIES;
 use reproduce::svg::{write_svg, Chart, Series};
 use std::fmt::Write as _;
 
-/// The largest time step that resolves the snap [s]: at 0.1 m/s the outcome stops changing below
+/// The largest time step that resolves the snap \[s\]: at 0.1 m/s the outcome stops changing below
 /// 0.25 ns (steps of 0.025 nm of pull), see the step ladder this binary writes.
 const RESOLVED_DT: f64 = 0.2e-9;
 
@@ -72,7 +72,7 @@ impl Case {
 }
 
 /// Largest pull displacement per step of the fixed-step square-end runs (`resolved`, `long pull`)
-/// [nm]: the library's default when the study was designed, kept so that the rows compare with
+/// \[nm\]: the library's default when the study was designed, kept so that the rows compare with
 /// the step ladder (the `error control` and `figures` rows use the library's current defaults).
 const FIXED_CAP_NM: f64 = 0.125;
 
@@ -169,7 +169,7 @@ fn main() -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The peel peak: the largest P [N] (and its u [m]) before P first falls below 90 % of its
+/// The peel peak: the largest P \[N\] (and its u \[m\]) before P first falls below 90 % of its
 /// running maximum (the snap at the end of peeling, whether the pad then lets go or not), after
 /// twice the velocity ramp (P rings while the pull starts).
 fn peel_peak(r: &PullOffResult) -> (f64, f64) {
@@ -185,7 +185,7 @@ fn peel_peak(r: &PullOffResult) -> (f64, f64) {
     best
 }
 
-/// The pad's last node: its lowest point's gap [m] and the section angle [deg] in a snapshot.
+/// The pad's last node: its lowest point's gap \[m\] and the section angle \[deg\] in a snapshot.
 fn tip_state(r: &PullOffResult) -> (f64, f64) {
     let s = r.snapshots.last().expect("the end snapshot");
     let pad = s.segments.len() - 1;

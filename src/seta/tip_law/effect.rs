@@ -15,7 +15,7 @@ pub struct TipNode {
     /// Global dof along the substrate normal n_s (its positive direction points away from the
     /// substrate), e.g. `dof(node, 1)` for a substrate `y = const` below the seta.
     pub normal_dof: usize,
-    /// Value of the normal dof at which the spatulae are unloaded (`u = 0` of the law) [m]; 0 for a
+    /// Value of the normal dof at which the spatulae are unloaded (`u = 0` of the law) \[m\]; 0 for a
     /// seta that starts undeformed on the substrate.
     pub u0: f64,
 }
@@ -125,7 +125,7 @@ impl SpatulaTipLaw {
         self.friction.as_ref().map(|f| f.law)
     }
 
-    /// Per tip: the tangential force `N f` [N] at `s` (zero for a detached tip, or without
+    /// Per tip: the tangential force `N f` \[N\] at `s` (zero for a detached tip, or without
     /// friction); the structure feels its negative.
     pub fn tangential_forces(&self, s: &State) -> Vec<[f64; 2]> {
         (0..self.tips.len())
@@ -155,7 +155,7 @@ impl SpatulaTipLaw {
         self.friction.as_ref().map(|f| f.meter.clone())
     }
 
-    /// Work dissipated by the tips' slip over the committed steps [J] (0 without friction).
+    /// Work dissipated by the tips' slip over the committed steps \[J\] (0 without friction).
     pub fn friction_dissipated(&self) -> f64 {
         self.friction.as_ref().map_or(0.0, |f| f.dissipated)
     }
@@ -225,12 +225,12 @@ impl SpatulaTipLaw {
         self.attached.iter().filter(|&&a| a).count()
     }
 
-    /// Per tip: the time of the committed state at which it detached [s].
+    /// Per tip: the time of the committed state at which it detached \[s\].
     pub fn detached_at(&self) -> &[Option<f64>] {
         &self.detached_at
     }
 
-    /// The adhesion force magnitude `N P` [N] of every tip at `s` (0 for a detached tip); the force
+    /// The adhesion force magnitude `N P` \[N\] of every tip at `s` (0 for a detached tip); the force
     /// on the structure is `-N P n_s`.
     pub fn tip_forces(&self, s: &State) -> Vec<f64> {
         self.tips

@@ -12,9 +12,9 @@ pub struct PullOffCurve {
     pub velocity: f64,
     /// `(u [m], P [N])` samples, u strictly increasing, `0 <= u <= u_jump`.
     pub points: Vec<(f64, f64)>,
-    /// Maximum pull-off force P_max(v) [N].
+    /// Maximum pull-off force P_max(v) \[N\].
     pub p_max: f64,
-    /// Jump-off displacement u_jump(v) [m].
+    /// Jump-off displacement u_jump(v) \[m\].
     pub u_jump: f64,
 }
 

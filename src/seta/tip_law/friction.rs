@@ -4,7 +4,7 @@
 //!
 //! # The law
 //! Each spatula of a tip's group holds the tip to an anchor `a` on the substrate by a tangential
-//! spring of stiffness `k` [N/m] until its force reaches the shear capacity `T` [N], then slides
+//! spring of stiffness `k` [N/m] until its force reaches the shear capacity `T` \[N\], then slides
 //! at `T` (a constant-shear-strength law: the capacity does not depend on the tip's normal force,
 //! because the spatula's own adhesive traction, not the tip's load, presses its pad on the
 //! substrate). With the tip's tangential displacement `x` (one component for a planar seta, two
@@ -52,7 +52,7 @@ use std::sync::{Arc, Mutex};
 pub struct TipFrictionRecord {
     /// Attached tips slipping at the last commit.
     pub slipping: usize,
-    /// Slip dissipation over the committed steps, `sum N T |a - a_n|` [J].
+    /// Slip dissipation over the committed steps, `sum N T |a - a_n|` \[J\].
     pub dissipated: f64,
     /// Committed steps.
     pub commits: usize,
@@ -77,7 +77,7 @@ impl TipFrictionMeter {
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TipFrictionLaw {
-    /// Shear capacity T of one spatula [N].
+    /// Shear capacity T of one spatula \[N\].
     pub capacity: f64,
     /// Tangential stick stiffness k of one spatula [N/m].
     pub stiffness: f64,
@@ -137,11 +137,11 @@ impl TipFrictionLaw {
 /// One spatula's return-mapped tangential state.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TipFrictionValue {
-    /// Force f [N] (the structure feels -f).
+    /// Force f \[N\] (the structure feels -f).
     pub force: [f64; 2],
     /// df/dx [N/m].
     pub tangent: [[f64; 2]; 2],
-    /// The anchor after the mapping [m].
+    /// The anchor after the mapping \[m\].
     pub anchor: [f64; 2],
     /// Beyond the capacity?
     pub slipping: bool,

@@ -20,13 +20,13 @@ pub enum SpatulaLaw {
 /// The law and its derivatives at one point.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LawValue {
-    /// P [N] (0 past jump-off).
+    /// P \[N\] (0 past jump-off).
     pub p: f64,
     /// dP/du [N/m].
     pub dp_du: f64,
     /// dP/du_dot [N s/m].
     pub dp_dv: f64,
-    /// u_jump at this rate [m].
+    /// u_jump at this rate \[m\].
     pub u_jump: f64,
 }
 
@@ -49,7 +49,7 @@ impl SpatulaLaw {
         Ok((law, report))
     }
 
-    /// The jump-off displacement u_jump(u_dot) [m] and its rate derivative.
+    /// The jump-off displacement u_jump(u_dot) \[m\] and its rate derivative.
     pub fn u_jump(&self, v: f64) -> (f64, f64) {
         match self {
             SpatulaLaw::Polynomial(p) => p.u_jump(v),
@@ -57,12 +57,12 @@ impl SpatulaLaw {
         }
     }
 
-    /// The law of one spatula at displacement `u` [m] and rate `v` [m/s], with its derivatives.
+    /// The law of one spatula at displacement `u` \[m\] and rate `v` [m/s], with its derivatives.
     pub fn eval(&self, u: f64, v: f64) -> LawValue {
         self.eval_cut(u, v, None)
     }
 
-    /// The law at `(u, v)` with its jump-off at `u_jump` [m] instead of `u_jump(v)`: `P = 0` for
+    /// The law at `(u, v)` with its jump-off at `u_jump` \[m\] instead of `u_jump(v)`: `P = 0` for
     /// `u >= u_jump`; below, the law at `(u, v)`, held at its value at `u_jump(v)` where
     /// `u_jump(v) <= u < u_jump` (piecewise form; the polynomial form is continued).
     pub fn eval_with_jump_at(&self, u: f64, v: f64, u_jump: f64) -> LawValue {
@@ -118,21 +118,21 @@ pub struct CurveResidual {
     pub velocity: f64,
     /// Number of points.
     pub points: usize,
-    /// RMS of `P_fit - P_data` over the points [N].
+    /// RMS of `P_fit - P_data` over the points \[N\].
     pub rms: f64,
-    /// Max of `|P_fit - P_data|` [N].
+    /// Max of `|P_fit - P_data|` \[N\].
     pub max_abs: f64,
     /// `rms / P_max` [-].
     pub rms_rel: f64,
     /// `max_abs / P_max` [-].
     pub max_rel: f64,
-    /// P_max of the data [N].
+    /// P_max of the data \[N\].
     pub p_max_data: f64,
-    /// P_max of the fitted law [N] (sampled, [`SpatulaLaw::peak`]).
+    /// P_max of the fitted law \[N\] (sampled, [`SpatulaLaw::peak`]).
     pub p_max_fit: f64,
-    /// u_jump of the data [m].
+    /// u_jump of the data \[m\].
     pub u_jump_data: f64,
-    /// u_jump of the fitted law [m].
+    /// u_jump of the fitted law \[m\].
     pub u_jump_fit: f64,
 }
 
@@ -141,9 +141,9 @@ pub struct CurveResidual {
 pub struct FitReport {
     /// Per curve.
     pub curves: Vec<CurveResidual>,
-    /// RMS over all points [N].
+    /// RMS over all points \[N\].
     pub rms: f64,
-    /// Max over all points [N].
+    /// Max over all points \[N\].
     pub max_abs: f64,
     /// RMS over all points of `(P_fit - P_data) / P_max(curve)` [-].
     pub rms_rel: f64,

@@ -3,7 +3,7 @@
 //!
 //! # The law
 //! A seta tip carries a group of N spatulae. Each pulls the tip back toward the substrate with the
-//! force `P(u, u_dot)` [N] that the spatula model needs to be pulled off at displacement `u` and
+//! force `P(u, u_dot)` \[N\] that the spatula model needs to be pulled off at displacement `u` and
 //! velocity `u_dot` (paper Sec. 4-5): `f_c = P(u, u_dot) n_s` (paper eq. 15) with `u` the tip's
 //! displacement along the substrate normal `n_s` measured from the unloaded state, and `u_dot` its
 //! rate. The N spatulae of a group act in parallel and share the tip's motion, so the tip force is

@@ -57,7 +57,7 @@ pub struct PiecewiseSettings {
     pub decay_intervals: usize,
     /// Grading exponent of the decay knots (1 = uniform; 2 = quadratic towards the peak).
     pub decay_grading: f64,
-    /// The peak `u_p` is looked for only up to `u_J - release_window` [m] (module docs; 0: up to
+    /// The peak `u_p` is looked for only up to `u_J - release_window` \[m\] (module docs; 0: up to
     /// `u_J`). The spatula pull-off's own P_max leaves out the last 2.5 r0 before jump-off, where
     /// the pad's final snap rings (`cgcm::spatula::pulloff::RELEASE_WINDOW_R0`); the fit should put its
     /// peak knot where that P_max is.

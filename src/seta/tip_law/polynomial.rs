@@ -41,7 +41,8 @@ impl Default for FitSettings {
     }
 }
 
-/// The polynomial form of the law (the [`SpatulaLaw::Polynomial`] form; module docs).
+/// The polynomial form of the law (the [`SpatulaLaw::Polynomial`](super::SpatulaLaw::Polynomial)
+/// form; module docs).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PolynomialLaw {
     axis: VelocityAxis,

@@ -67,7 +67,7 @@ fn adaptive(points: usize, gap_ratio: f64) -> LineLoadQuadrature {
     }
 }
 
-/// Fixed step of the `together` ladder's level 1 [m].
+/// Fixed step of the `together` ladder's level 1 \[m\].
 pub const LADDER_STEP: f64 = 0.125e-9;
 
 /// Level `k` of the `together` ladder (level 1 is the default mesh and quadrature with fixed

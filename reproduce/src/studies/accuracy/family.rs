@@ -28,15 +28,15 @@ pub enum Family {
     AdaptivePoints,
     /// Gap ratio of the adaptive rule (`gap_ratio`).
     GapRatio,
-    /// Fixed pull per step under Newmark's average acceleration (`newmark_dt`, value [nm]).
+    /// Fixed pull per step under Newmark's average acceleration (`newmark_dt`, value \[nm\]).
     NewmarkDt,
-    /// Fixed pull per step under generalized-alpha with rho_inf = 0.9 (`ga0.9_dt`, value [nm]).
+    /// Fixed pull per step under generalized-alpha with rho_inf = 0.9 (`ga0.9_dt`, value \[nm\]).
     Ga09Dt,
-    /// Fixed pull per step under generalized-alpha with rho_inf = 0.5 (`ga0.5_dt`, value [nm]).
+    /// Fixed pull per step under generalized-alpha with rho_inf = 0.5 (`ga0.5_dt`, value \[nm\]).
     Ga05Dt,
-    /// Zienkiewicz-Xie displacement tolerance (`tol`, value [m]).
+    /// Zienkiewicz-Xie displacement tolerance (`tol`, value \[m\]).
     Tol,
-    /// The seta's largest pull per step (`step`, value [nm]).
+    /// The seta's largest pull per step (`step`, value \[nm\]).
     Step,
     /// Level of the ladder that refines everything together (`together`, value: the level).
     Together,

@@ -52,8 +52,8 @@
 //! the cores), the median of several repetitions for runs below [`REPEAT_BELOW_S`]; the wall time is
 //! recorded next to it. Every run is single-threaded; the study runs `jobs` of them at a time.
 //!
-//! The module's parts: [`family`] (the knobs as typed values), [`cases`] (the spatula's cases),
-//! [`timing`] (the repeated, CPU-timed run both studies share), [`reference`] (Richardson
+//! The module's parts: [`family`] (the knobs as typed values), [`mod@cases`] (the spatula's cases),
+//! [`timing`] (the repeated, CPU-timed run both studies share), [`mod@reference`] (Richardson
 //! references), [`spatula`] (the spatula study's rows), [`report`] (its diagrams and README) and
 //! [`seta`] (the seta study).
 
@@ -79,13 +79,13 @@ pub use timing::thread_cpu_seconds;
 /// Velocities of the full study [m/s].
 pub const VELOCITIES: [f64; 2] = [0.1, 1.0];
 
-/// Runs cheaper than this [s] are repeated (up to [`MAX_REPEATS`] times) and the median is kept.
+/// Runs cheaper than this \[s\] are repeated (up to [`MAX_REPEATS`] times) and the median is kept.
 pub const REPEAT_BELOW_S: f64 = 2.0;
 
 /// Largest number of timing repetitions of a cheap run.
 pub const MAX_REPEATS: usize = 5;
 
-/// Displacement tolerances of the `tol` family [m].
+/// Displacement tolerances of the `tol` family \[m\].
 pub const TOLERANCES: [f64; 5] = [3e-11, 1e-11, 3e-12, 1e-12, 3e-13];
 
 /// Error targets of the fidelity table (relative error of P_max).

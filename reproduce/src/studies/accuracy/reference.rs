@@ -60,9 +60,9 @@ pub struct Reference {
     pub velocity: f64,
     /// The finest configuration.
     pub config: String,
-    /// P_max [N].
+    /// P_max \[N\].
     pub p_max: Extrapolated,
-    /// u_jump [m].
+    /// u_jump \[m\].
     pub u_jump: Extrapolated,
     /// Estimated RMS error of the finest curve relative to P_max.
     #[serde(deserialize_with = "nan_from_null")]
@@ -72,7 +72,7 @@ pub struct Reference {
     pub curve_order: f64,
 }
 
-/// Spacing of the curve-error grid [m].
+/// Spacing of the curve-error grid \[m\].
 pub const CURVE_GRID: f64 = 0.25e-9;
 
 pub(crate) fn curve_grid(u_end: f64) -> Vec<f64> {

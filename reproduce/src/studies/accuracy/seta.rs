@@ -94,7 +94,8 @@ pub fn seta_cases(base: &SetaGeometry, v: f64, quick: bool) -> Vec<SetaCase> {
 }
 
 /// The seta's adhesive peak `(P_max, u_at_P_max)`: the largest reaction before the last tip
-/// detached (the whole run if some tip never did), as [`adhesive_peak`] for the spatula.
+/// detached (the whole run if some tip never did), as
+/// [`adhesive_peak`](super::cases::adhesive_peak) for the spatula.
 pub fn seta_adhesive_peak(result: &SetaPullOffResult) -> (f64, f64) {
     let u_jump = result.analysis.u_jump;
     let (mut p, mut u) = (f64::NEG_INFINITY, f64::NAN);
@@ -142,19 +143,19 @@ pub struct SetaRow {
     pub families: Families,
     /// Knob summary.
     pub config: String,
-    /// Median CPU time [s].
+    /// Median CPU time \[s\].
     pub cpu_s: f64,
-    /// Median wall time [s].
+    /// Median wall time \[s\].
     pub wall_s: f64,
     /// Repetitions.
     pub repeats: usize,
-    /// P_max, the adhesive peak (before the last tip detached) [N].
+    /// P_max, the adhesive peak (before the last tip detached) \[N\].
     pub p_max_n: f64,
-    /// Pull displacement at the adhesive peak [m].
+    /// Pull displacement at the adhesive peak \[m\].
     pub u_at_p_max_m: f64,
-    /// The largest reaction of the whole run [N].
+    /// The largest reaction of the whole run \[N\].
     pub p_max_run_n: f64,
-    /// u_jump (last tip detached) [m].
+    /// u_jump (last tip detached) \[m\].
     pub u_jump_m: f64,
     /// Accepted steps.
     pub steps: usize,

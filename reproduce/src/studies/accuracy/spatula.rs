@@ -17,9 +17,9 @@ pub struct Outcome {
     pub case: Case,
     /// The run (the same in every repetition).
     pub result: PullOffResult,
-    /// Median CPU time [s].
+    /// Median CPU time \[s\].
     pub cpu_s: f64,
-    /// Median wall time [s].
+    /// Median wall time \[s\].
     pub wall_s: f64,
     /// Repetitions timed.
     pub repeats: usize,
@@ -99,22 +99,22 @@ pub struct Row {
     pub order: usize,
     /// Degrees of freedom.
     pub dofs: usize,
-    /// Median CPU time [s].
+    /// Median CPU time \[s\].
     pub cpu_s: f64,
-    /// Median wall time [s].
+    /// Median wall time \[s\].
     pub wall_s: f64,
     /// Repetitions.
     pub repeats: usize,
-    /// P_max, the adhesive peak (before jump-off) [N].
+    /// P_max, the adhesive peak (before jump-off) \[N\].
     pub p_max_n: f64,
-    /// Pull displacement at the adhesive peak [m].
+    /// Pull displacement at the adhesive peak \[m\].
     pub u_at_p_max_m: f64,
     /// P_max of the library's [`SpatulaPullOffCurve::analyse`](cgcm::pulloff::SpatulaPullOffCurve::analyse),
-    /// the same value as `p_max_n` [N].
+    /// the same value as `p_max_n` \[N\].
     pub p_max_run_n: f64,
-    /// Pull displacement at `p_max_run_n`, the same as `u_at_p_max_m` [m].
+    /// Pull displacement at `p_max_run_n`, the same as `u_at_p_max_m` \[m\].
     pub u_at_p_max_run_m: f64,
-    /// u_jump [m].
+    /// u_jump \[m\].
     pub u_jump_m: f64,
     /// Accepted steps.
     pub steps: usize,

@@ -4,7 +4,7 @@
 use super::{MAX_REPEATS, REPEAT_BELOW_S};
 use std::time::Instant;
 
-/// CPU time of the calling thread [s], if the platform tells it.
+/// CPU time of the calling thread \[s\], if the platform tells it.
 pub fn thread_cpu_seconds() -> Option<f64> {
     let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
     let ns: f64 = text.split_whitespace().next()?.parse().ok()?;
@@ -26,9 +26,9 @@ pub(crate) fn median(mut x: Vec<f64>) -> f64 {
 pub struct Timed<R> {
     /// The result of the first repetition (every repetition's must be the same).
     pub result: R,
-    /// Median CPU time of the running thread [s].
+    /// Median CPU time of the running thread \[s\].
     pub cpu_s: f64,
-    /// Median wall time [s].
+    /// Median wall time \[s\].
     pub wall_s: f64,
     /// Repetitions timed.
     pub repeats: usize,
