@@ -53,7 +53,7 @@ use std::f64::consts::{FRAC_1_SQRT_2, FRAC_PI_4};
 /// Parameters of the 3-D sphere on a flat (the same meaning as in [`SphereOnFlat`]).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SphereOnFlat3d {
-    /// Radius R [m].
+    /// Radius R \[m\].
     pub radius: f64,
     /// Material.
     pub material: NeoHookean,
@@ -63,17 +63,17 @@ pub struct SphereOnFlat3d {
     pub formulation: Formulation,
     /// Element order (1 = H8, 2 = H27).
     pub order: usize,
-    /// Arc length of the fine contact zone [m].
+    /// Arc length of the fine contact zone \[m\].
     pub fine_extent: f64,
-    /// Element size in the fine zone [m].
+    /// Element size in the fine zone \[m\].
     pub fine_size: f64,
-    /// Cap thickness D [m].
+    /// Cap thickness D \[m\].
     pub depth: f64,
-    /// Polar extent of the cap [rad].
+    /// Polar extent of the cap \[rad\].
     pub psi_max: f64,
     /// Growth ratio of element sizes outside the fine zone.
     pub growth: f64,
-    /// Adhesion cutoff [m].
+    /// Adhesion cutoff \[m\].
     pub cutoff: f64,
     /// Adhesion Gauss points along the surface (per direction).
     pub gauss_plane: usize,
@@ -86,7 +86,7 @@ pub struct SphereOnFlat3d {
 pub struct SphereModel3d {
     /// The model (its planar nodes are the `(X, Y)` of [`Self::nodes`], for the length scale).
     pub model: Model,
-    /// Reference node positions [m].
+    /// Reference node positions \[m\].
     pub nodes: Vec<Vector3<f64>>,
     /// Hexahedra.
     pub elements: Vec<Vec<usize>>,
@@ -398,13 +398,13 @@ pub fn push_pull_targets(push: f64, pull: f64, steps: usize) -> Vec<f64> {
     t
 }
 
-/// Load against approach of a displacement-controlled path: grip displacement `delta` [m] and the
-/// whole body's load `P` [N] (the reaction times the symmetry factor; positive = pulling).
+/// Load against approach of a displacement-controlled path: grip displacement `delta` \[m\] and the
+/// whole body's load `P` \[N\] (the reaction times the symmetry factor; positive = pulling).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct LoadCurve {
-    /// Grip displacements [m].
+    /// Grip displacements \[m\].
     pub delta: Vec<f64>,
-    /// Loads [N].
+    /// Loads \[N\].
     pub load: Vec<f64>,
     /// How the path ended.
     pub end: super::path::PathEnd,
@@ -415,7 +415,7 @@ pub struct LoadCurve {
 }
 
 impl LoadCurve {
-    /// The pull-off force: the largest load on the path [N].
+    /// The pull-off force: the largest load on the path \[N\].
     pub fn pulloff(&self) -> f64 {
         self.load.iter().copied().fold(f64::NEG_INFINITY, f64::max)
     }

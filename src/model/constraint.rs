@@ -24,7 +24,7 @@ pub enum Motion {
     VelocityRamp {
         /// Final velocity v [m/s] (paper Sec. 5: 0.01 ... 1 m/s).
         velocity: f64,
-        /// Ramp duration T_ramp [s] (paper Sec. 5: 10 nm / v for the spatula, 10 um / v for the seta).
+        /// Ramp duration T_ramp \[s\] (paper Sec. 5: 10 nm / v for the spatula, 10 um / v for the seta).
         ramp_time: f64,
     },
     /// A piecewise-linear velocity through the knots `(t_k, v_k)`, `k < len`, from `u(0) = 0`:

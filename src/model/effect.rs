@@ -40,7 +40,7 @@ pub struct State<'a> {
     pub v: &'a [f64],
     /// Accelerations (zero in statics).
     pub a: &'a [f64],
-    /// Time [s] (0 in statics).
+    /// Time \[s\] (0 in statics).
     pub time: f64,
     /// Load factor: scales dead loads in statics; 1 in dynamics.
     pub load_factor: f64,
@@ -83,7 +83,7 @@ pub trait Effect: Send + Sync + std::fmt::Debug {
         None
     }
 
-    /// Power dissipated at `s` [W] (damping effects), used for the energy balance.
+    /// Power dissipated at `s` \[W\] (damping effects), used for the energy balance.
     fn dissipation_power(&self, _s: &State) -> f64 {
         0.0
     }

@@ -41,9 +41,9 @@ pub const DOFS_PER_NODE: usize = 3;
 /// (metres with metres) instead of guessing from the dof's index.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum DofKind {
-    /// A displacement [m].
+    /// A displacement \[m\].
     Translation,
-    /// A rotation [rad].
+    /// A rotation \[rad\].
     Rotation,
     /// A slot the model does not use (constrained; the third dof of a planar solid's node).
     Unused,
@@ -103,7 +103,7 @@ impl DofLayout {
     }
 }
 
-/// Reference coordinates of a model's nodes [m], planar or spatial.
+/// Reference coordinates of a model's nodes \[m\], planar or spatial.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Nodes {
     /// Nodes in the x-y plane.
@@ -258,7 +258,7 @@ impl Model {
         })
     }
 
-    /// Reference node coordinates [m].
+    /// Reference node coordinates \[m\].
     pub fn nodes(&self) -> &Nodes {
         &self.nodes
     }
@@ -324,7 +324,7 @@ impl Model {
         self.layout.kind(dof % self.layout.dofs_per_node())
     }
 
-    /// Whether global dof `dof` is a displacement [m] (what the increment and error norms in
+    /// Whether global dof `dof` is a displacement \[m\] (what the increment and error norms in
     /// metres run over).
     #[inline]
     pub fn is_translation(&self, dof: usize) -> bool {
@@ -444,7 +444,7 @@ impl Model {
         out
     }
 
-    /// Power dissipated by all effects at `s` [W].
+    /// Power dissipated by all effects at `s` \[W\].
     pub fn dissipation_power(&self, s: &State) -> f64 {
         self.effects.iter().map(|e| e.dissipation_power(s)).sum()
     }
@@ -463,7 +463,7 @@ impl Model {
     }
 }
 
-/// Inertia: adds `M a` with the constant consistent mass `M` (paper Sec. 4, [23]).
+/// Inertia: adds `M a` with the constant consistent mass `M` (paper Sec. 4, \[23\]).
 #[derive(Debug)]
 pub struct Inertia {
     pattern: Arc<Pattern>,
@@ -508,7 +508,7 @@ pub struct RayleighDamping {
     damping_t: Vec<f64>,
     /// Mass-proportional coefficient c_m [1/s].
     pub c_m: f64,
-    /// Stiffness-proportional coefficient c_s [s].
+    /// Stiffness-proportional coefficient c_s \[s\].
     pub c_s: f64,
 }
 
