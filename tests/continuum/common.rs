@@ -1,7 +1,10 @@
 //! Shared helpers: a deterministic pseudo-random generator and finite-difference checks.
 #![allow(dead_code)]
 
-use cgcm::model::{check_effect_derivatives, Effect, FdOptions, MatrixSink, Model, Pattern, State};
+use cgcm::model::{
+    check_effect_derivatives, Constraint, DofLayout, Effect, FdOptions, MatrixSink, Model, Nodes,
+    Pattern, State,
+};
 
 #[path = "../support/rng.rs"]
 mod rng;
@@ -69,6 +72,16 @@ pub fn residual_fd_error(effect: &dyn Effect, n: usize, u: &[f64], h: f64) -> f6
     check_effect_derivatives(effect, n, u, &o)
         .unwrap()
         .residual_error
+}
+
+/// The model of one solid body on `nodes` with the dof `layout` (constraints `cons`).
+pub fn one_body_model(
+    layout: DofLayout,
+    nodes: impl Into<Nodes>,
+    body: impl Effect + 'static,
+    cons: Vec<Constraint>,
+) -> Model {
+    Model::with_layout(layout, nodes, vec![Box::new(body)], cons).unwrap()
 }
 
 /// Sum of the residual over the given dofs at `u` for a whole model.

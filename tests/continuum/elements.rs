@@ -1,6 +1,6 @@
 //! Solid elements: material derivatives, element FD checks, patch tests, small-strain limit.
 
-use super::common::{residual_fd_error, tangent_fd_error, Rng};
+use super::common::{one_body_model, residual_fd_error, tangent_fd_error, Rng};
 use cgcm::continuum::mesh::{graded, QuadMesh};
 use cgcm::continuum::solid::{Analysis, SolidBody};
 use cgcm::continuum::NeoHookean;
@@ -193,13 +193,7 @@ fn patch_test_homogeneous_deformation_is_exact() {
                     }
                 }
             }
-            let model = Model::with_layout(
-                DofLayout::planar_solid(),
-                mesh.nodes.clone(),
-                vec![Box::new(body)],
-                cons,
-            )
-            .unwrap();
+            let model = one_body_model(DofLayout::planar_solid(), mesh.nodes.clone(), body, cons);
             solve_at_full_load(&model, &mut u);
             let mut err = 0.0f64;
             for (a, x) in mesh.nodes.iter().enumerate() {
@@ -257,13 +251,7 @@ fn plane_strain_compression_matches_linear_elasticity() {
         });
         u[dof(a, 1)] = d;
     }
-    let model = Model::with_layout(
-        DofLayout::planar_solid(),
-        mesh.nodes.clone(),
-        vec![Box::new(body)],
-        cons,
-    )
-    .unwrap();
+    let model = one_body_model(DofLayout::planar_solid(), mesh.nodes.clone(), body, cons);
     let ws = solve_at_full_load(&model, &mut u);
     let force: f64 = top.iter().map(|&a| ws.r[dof(a, 1)]).sum();
     let expect = e / (1.0 - nu * nu) * (d / 1e-8) * 1e-8;

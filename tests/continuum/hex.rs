@@ -2,7 +2,7 @@
 //! (`cgcm::continuum::hex_adhesion`): finite-difference checks, the homogeneous patch test, the
 //! uniaxial neo-Hookean stretch in closed form, and the small-strain limit (E, nu).
 
-use crate::common::Rng;
+use crate::common::{one_body_model, Rng};
 use cgcm::continuum::hex::HexBody;
 use cgcm::continuum::hex_adhesion::{
     HexAdhesionSettings, HexBodyForce, HexSurfaceAdhesion, RigidNeighbour3,
@@ -294,13 +294,7 @@ fn patch_test_reproduces_homogeneous_finite_deformation() {
                 }
             }
         }
-        let model = Model::with_layout(
-            DofLayout::solid(),
-            nodes.clone(),
-            vec![Box::new(body)],
-            cons,
-        )
-        .unwrap();
+        let model = one_body_model(DofLayout::solid(), nodes.clone(), body, cons);
         let r = solve(&model, &mut u);
         let mut err = 0.0f64;
         for (a, x) in nodes.iter().enumerate() {
@@ -388,13 +382,7 @@ fn uniaxial(order: usize, ne: usize, lam: f64, mat: NeoHookean) -> (f64, f64) {
             pulled.push(dof(a, 0));
         }
     }
-    let model = Model::with_layout(
-        DofLayout::solid(),
-        nodes.clone(),
-        vec![Box::new(body)],
-        cons,
-    )
-    .unwrap();
+    let model = one_body_model(DofLayout::solid(), nodes.clone(), body, cons);
     let r = solve(&model, &mut u);
     let force: f64 = pulled.iter().map(|&d| r[d]).sum();
     // the corner X = (L, L, L) moved laterally to s L
