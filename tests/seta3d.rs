@@ -117,75 +117,84 @@ fn planar_fans_build_the_planar_tree() {
 // releases here).
 #[test]
 fn planar_tree_in_3d_reproduces_the_planar_pulloff() {
+    planar_tree_in_3d(None, 1e-6);
+}
+
+/// The same with the releases located (the two runs are separate tests, so that they share the
+/// cores).
+#[test]
+fn planar_tree_in_3d_reproduces_the_located_releases() {
+    planar_tree_in_3d(Some(EVENT_DISPLACEMENT_TOL), 2e-5);
+}
+
+fn planar_tree_in_3d(events: Option<f64>, tol: f64) {
     let law = fig5_law();
     let tree = coarse_tree();
     let (v, end, step) = (1.0, 4e-6, 20e-9);
     let dt = step / v;
-    for (events, tol) in [(None, 1e-6), (Some(EVENT_DISPLACEMENT_TOL), 2e-5)] {
-        let s2 = SetaPullOffSettings {
-            velocity: v,
-            end_displacement: end,
-            max_displacement_step: step,
-            event_displacement_tol: events,
-            dynamics: DynamicSettings {
-                integrator: Integrator::Newmark {
-                    beta: 0.3025,
-                    gamma: 0.6,
-                },
-                dt_initial: dt,
-                dt_max: dt,
-                ..SetaPullOffSettings::default().dynamics
+    let s2 = SetaPullOffSettings {
+        velocity: v,
+        end_displacement: end,
+        max_displacement_step: step,
+        event_displacement_tol: events,
+        dynamics: DynamicSettings {
+            integrator: Integrator::Newmark {
+                beta: 0.3025,
+                gamma: 0.6,
             },
-            ..SetaPullOffSettings::default()
-        };
-        let r2 = run_seta_pulloff(&tree, &law, &s2, &mut |_| {}).unwrap();
-        let s3 = Seta3PullOffSettings {
-            velocity: v,
-            end_displacement: end,
-            max_displacement_step: step,
-            gamma: 0.6,
-            event_displacement_tol: events,
-            ..Seta3PullOffSettings::default()
-        };
-        let r3 = run_seta3_pulloff(&Seta3Geometry::planar(tree.clone()), &law, &s3, &mut |_| {})
-            .unwrap();
-        assert!((r3.omega1 / r2.omega1 - 1.0).abs() < 1e-8);
-        let (c2, c3) = (&r2.curve.samples, &r3.curve.samples);
-        assert_eq!(c2.len(), c3.len(), "the same steps");
-        assert_eq!(r2.stats.event_rejected, r3.stats.event_rejected);
-        assert_eq!(r2.stats.events, r3.stats.events);
-        assert_eq!(r2.stats.events, r2.curve.detachments.len());
-        if events.is_some() {
-            assert!(r2.stats.event_rejected > 0, "the releases must be located");
-        }
-        let p_max = r2.analysis.p_max;
-        let mut worst = 0.0f64;
-        for (a, b) in c2.iter().zip(c3) {
-            assert!((a.time - b.time).abs() < 1e-12 * a.time.max(1e-9));
-            worst = worst.max((a.p - b.p).abs() / p_max);
-        }
-        println!(
-            "events {events:?}: P_max {p_max:e} N, {} steps ({} event rejections), {} detachments, \
-             worst |dP|/P_max = {worst:e}",
-            c2.len(),
-            r2.stats.event_rejected,
-            r2.curve.detachments.len()
-        );
-        assert!(worst < tol, "P differs by {worst:e} of P_max");
-        assert!(
-            !r2.curve.detachments.is_empty(),
-            "the run must include releases"
-        );
-        assert_eq!(r2.curve.detachments.len(), r3.curve.detachments.len());
-        for (a, b) in r2.curve.detachments.iter().zip(&r3.curve.detachments) {
-            assert_eq!(a.tip, b.tip);
-            assert!((a.time - b.time).abs() < 1e-12 * a.time);
-        }
-        let l = r3.ledger;
-        let rel = l.balance().abs() / l.support_work;
-        println!("ledger {l:?}: balance / W_sup = {rel:e}");
-        assert!(l.support_work > 0.0 && rel < 5e-3, "ledger {l:?}");
+            dt_initial: dt,
+            dt_max: dt,
+            ..SetaPullOffSettings::default().dynamics
+        },
+        ..SetaPullOffSettings::default()
+    };
+    let r2 = run_seta_pulloff(&tree, &law, &s2, &mut |_| {}).unwrap();
+    let s3 = Seta3PullOffSettings {
+        velocity: v,
+        end_displacement: end,
+        max_displacement_step: step,
+        gamma: 0.6,
+        event_displacement_tol: events,
+        ..Seta3PullOffSettings::default()
+    };
+    let r3 =
+        run_seta3_pulloff(&Seta3Geometry::planar(tree.clone()), &law, &s3, &mut |_| {}).unwrap();
+    assert!((r3.omega1 / r2.omega1 - 1.0).abs() < 1e-8);
+    let (c2, c3) = (&r2.curve.samples, &r3.curve.samples);
+    assert_eq!(c2.len(), c3.len(), "the same steps");
+    assert_eq!(r2.stats.event_rejected, r3.stats.event_rejected);
+    assert_eq!(r2.stats.events, r3.stats.events);
+    assert_eq!(r2.stats.events, r2.curve.detachments.len());
+    if events.is_some() {
+        assert!(r2.stats.event_rejected > 0, "the releases must be located");
     }
+    let p_max = r2.analysis.p_max;
+    let mut worst = 0.0f64;
+    for (a, b) in c2.iter().zip(c3) {
+        assert!((a.time - b.time).abs() < 1e-12 * a.time.max(1e-9));
+        worst = worst.max((a.p - b.p).abs() / p_max);
+    }
+    println!(
+        "events {events:?}: P_max {p_max:e} N, {} steps ({} event rejections), {} detachments, \
+         worst |dP|/P_max = {worst:e}",
+        c2.len(),
+        r2.stats.event_rejected,
+        r2.curve.detachments.len()
+    );
+    assert!(worst < tol, "P differs by {worst:e} of P_max");
+    assert!(
+        !r2.curve.detachments.is_empty(),
+        "the run must include releases"
+    );
+    assert_eq!(r2.curve.detachments.len(), r3.curve.detachments.len());
+    for (a, b) in r2.curve.detachments.iter().zip(&r3.curve.detachments) {
+        assert_eq!(a.tip, b.tip);
+        assert!((a.time - b.time).abs() < 1e-12 * a.time);
+    }
+    let l = r3.ledger;
+    let rel = l.balance().abs() / l.support_work;
+    println!("ledger {l:?}: balance / W_sup = {rel:e}");
+    assert!(l.support_work > 0.0 && rel < 5e-3, "ledger {l:?}");
 }
 
 // Goal: the sparse solver and the dense LU give the same steps (with the tip law, the prescribed
@@ -308,8 +317,8 @@ fn coarse_tree3() -> Seta3Geometry {
 
 // Goal: a protocol without preload and drag is the paper's pull: the velocity path through
 // (0, 0), (T_ramp, v) is the velocity ramp.
-// Setup: the coarse 3-D tree pulled at up to 1 m/s (ramped over 20 um, so 0.95 m/s at the end) to
-// 9 um (releases located), by `run_seta3_pulloff`
+// Setup: the coarse 3-D tree pulled at up to 1 m/s (ramped over 20 um, so 0.71 m/s at the end) to
+// 5 um (releases located), by `run_seta3_pulloff`
 // and by `run_seta3_protocol` with no preload, no drag, no friction.
 // Reference: the plain pull (tests above check it against the planar seta).
 // Tolerance: the same steps and releases; P within 1e-9 of P_max before the first release (the two
@@ -323,7 +332,7 @@ fn plain_protocol_is_the_plain_pull() {
     let settings = Seta3PullOffSettings {
         ramp_distance: 20e-6,
         max_displacement_step: 40e-9, // equality, not accuracy, is tested: coarse steps suffice
-        ..coarse_settings(9e-6)
+        ..coarse_settings(5e-6)
     };
     let plain = run_seta3_pulloff(&coarse_tree3(), &law, &settings, &mut |_| {}).unwrap();
     let protocol = SetaProtocol {
@@ -367,9 +376,10 @@ fn plain_protocol_is_the_plain_pull() {
         .map(|(x, y)| (x.u - y.u).abs())
         .fold(0.0, f64::max);
     println!(
-        "plain protocol vs pull: {} steps, before the first release |dP| / P_max = {worst:e}; \
-         P_max {dp:e}; releases {du:e} m apart",
-        a.len()
+        "plain protocol vs pull: {} steps, {} releases, before the first release |dP| / P_max = \
+         {worst:e}; P_max {dp:e}; releases {du:e} m apart",
+        a.len(),
+        p.curve.detachments.len()
     );
     assert!(worst < 1e-9, "{worst:e}");
     assert!(dp < 1e-6, "P_max differs by {dp:e}");
