@@ -43,7 +43,7 @@ use super::mesh::two_zone;
 use super::scenario::{Formulation, SphereOnFlat};
 use super::solid::Analysis;
 use super::NeoHookean;
-use crate::model::{dof, Constraint, DofLayout, Effect, Model, Motion};
+use crate::model::{dof, Constraint, DofLayout, Effect, Model, Motion, Nodes};
 use crate::potential::HamakerLaw;
 use crate::Result;
 use nalgebra::Vector3;
@@ -84,10 +84,8 @@ pub struct SphereOnFlat3d {
 /// The built 3-D model.
 #[derive(Debug)]
 pub struct SphereModel3d {
-    /// The model (its planar nodes are the `(X, Y)` of [`Self::nodes`], for the length scale).
+    /// The model, on the spatial reference nodes ([`Self::nodes`]).
     pub model: Model,
-    /// Reference node positions \[m\].
-    pub nodes: Vec<Vector3<f64>>,
     /// Hexahedra.
     pub elements: Vec<Vec<usize>>,
     /// The grip's `u_y` dofs.
@@ -375,17 +373,26 @@ impl SphereOnFlat3d {
         }
         let model = Model::with_layout(
             DofLayout::solid(),
-            nodes.clone(),
+            nodes,
             vec![Box::new(solid), adhesion],
             cons,
         )?;
         Ok(SphereModel3d {
             model,
-            nodes,
             elements,
             driven,
             symmetry_factor: 4.0,
         })
+    }
+}
+
+impl SphereModel3d {
+    /// Reference node positions \[m\] (the model's).
+    pub fn nodes(&self) -> &[Vector3<f64>] {
+        match self.model.nodes() {
+            Nodes::Spatial(x) => x,
+            Nodes::Planar(_) => unreachable!("the 3-D sphere's model is built on spatial nodes"),
+        }
     }
 }
 

@@ -180,6 +180,8 @@ pub struct Model {
     effects: Vec<Box<dyn Effect>>,
     constraints: Vec<Constraint>,
     constrained: Vec<bool>,
+    /// Per dof: is it a translation (the layout's kinds, per dof, for the solvers' norms)?
+    translation: Vec<bool>,
     pattern: Arc<Pattern>,
 }
 
@@ -233,12 +235,12 @@ impl Model {
             ));
         }
         let mut groups = Vec::new();
-        for e in &effects {
+        for (i, e) in effects.iter().enumerate() {
             let first = groups.len();
             e.connectivity(&mut groups);
             if let Some(&d) = groups[first..].iter().flatten().find(|&&d| d >= n) {
                 return Err(Error::invalid(
-                    format!("effect `{}`: coupled dof", e.name()),
+                    format!("effects[{i}] ({}).connectivity", e.name()),
                     d,
                     format!(
                         "must be below the number of dofs {n} ({} nodes, {dpn} dofs each)",
@@ -248,12 +250,16 @@ impl Model {
             }
         }
         let pattern = Arc::new(Pattern::from_groups(n, groups.iter().map(Vec::as_slice)));
+        let translation = (0..n)
+            .map(|d| layout.kind(d % dpn) == DofKind::Translation)
+            .collect();
         Ok(Model {
             nodes,
             layout,
             effects,
             constraints,
             constrained,
+            translation,
             pattern,
         })
     }
@@ -328,16 +334,16 @@ impl Model {
     /// metres run over).
     #[inline]
     pub fn is_translation(&self, dof: usize) -> bool {
-        self.dof_kind(dof) == DofKind::Translation
+        self.translation[dof]
     }
 
     /// The largest magnitude over the translation dofs of `v` (a vector over all dofs): the
     /// increment norm in metres that Newton, the continuation and the continuum path test.
     pub fn max_translation(&self, v: &[f64]) -> f64 {
         v.iter()
-            .enumerate()
-            .filter(|(i, _)| self.is_translation(*i))
-            .fold(0.0f64, |m, (_, v)| m.max(v.abs()))
+            .zip(&self.translation)
+            .filter(|(_, &t)| t)
+            .fold(0.0f64, |m, (v, _)| m.max(v.abs()))
     }
 
     /// Sum every effect's residual into `r` (zeroed first) and, if `k` is given, the tangent values
@@ -632,7 +638,7 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(
-            err.contains("effect `couples`") && err.contains('6'),
+            err.contains("`effects[0] (couples).connectivity` = 6:"),
             "{err}"
         );
     }

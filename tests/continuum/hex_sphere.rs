@@ -178,13 +178,13 @@ fn sphere3d_mesh_fills_the_quarter_cap() {
         let mut s = scene(1e-9, order);
         s.order = order;
         let m = s.build().unwrap();
-        let body = HexBody::new("v", s.material, order, &m.nodes, m.elements.clone()).unwrap();
+        let body = HexBody::new("v", s.material, order, m.nodes(), m.elements.clone()).unwrap();
         let rel = (body.volume() - want) / want;
         eprintln!("order {order}: volume error {rel:.2e}");
         assert!(rel.abs() < tol, "order {order}: volume {rel}");
         // symmetry planes and grip: every node with x = 0 has u_x fixed, z = 0 u_z fixed
         let mask = m.model.constrained_mask();
-        for (a, x) in m.nodes.iter().enumerate() {
+        for (a, x) in m.nodes().iter().enumerate() {
             if x.x.abs() < 1e-15 {
                 assert!(mask[dof(a, 0)]);
             }
@@ -195,7 +195,7 @@ fn sphere3d_mesh_fills_the_quarter_cap() {
         // the grip is the whole inner face |X - c| = R - D
         let c = Vector3::new(0.0, LAW.zero_traction_gap() + r, 0.0);
         let inner = m
-            .nodes
+            .nodes()
             .iter()
             .filter(|x| ((*x - c).norm() - (r - d)).abs() < 1e-6 * r)
             .count();
