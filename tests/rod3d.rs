@@ -139,6 +139,55 @@ fn internal_force_and_tangent_match_finite_differences() {
     }
 }
 
+/// Goal: the internal force and tangent differentiated over the rotations only (the positions'
+/// part in closed form, `cgcm::rod3d::element` module docs) are those of the differentiation
+/// over every element dof.
+/// Setup: the deformed helical elements of the derivative test, orders 1-3, three states each.
+/// Reference: `Rod3Element::internal_force_all_dofs` (every dof seeded in the jets).
+/// Tolerance: the rotation rows of the force and the rotation-rotation blocks of the tangent
+/// exactly (the same jet operations on the same values; only the position seeds, which add exact
+/// zeros to them, are gone); every other entry 1e-12 of the largest (the closed-form position
+/// terms sum the same products in another order: round-off). The force-only evaluation gives
+/// the force of the tangent evaluation to the bit.
+#[test]
+fn rotation_seeded_tangent_equals_the_all_dof_one() {
+    for order in 1..=3 {
+        let (e, s0) = twisted_element(order);
+        for seed in [3u64, 11, 29] {
+            let s = deform(&s0, seed + order as u64);
+            let n = e.n_dofs();
+            let (mut f, mut k) = (vec![0.0; n], vec![0.0; n * n]);
+            let (mut fr, mut kr) = (vec![0.0; n], vec![0.0; n * n]);
+            let mut f_only = vec![0.0; n];
+            let en = e.internal_force(&s.x, &s.q, &mut f, Some(&mut k));
+            let er = e.internal_force_all_dofs(&s.x, &s.q, &mut fr, Some(&mut kr));
+            e.internal_force(&s.x, &s.q, &mut f_only, None);
+            assert_eq!(en, er, "order {order}: energy");
+            let (fmax, kmax) = (max_abs(&fr), max_abs(&kr));
+            let rot = |a: usize| a % 6 >= 3;
+            let (mut ef, mut ek) = (0.0f64, 0.0f64);
+            for a in 0..n {
+                assert_eq!(f_only[a], f[a], "order {order}: force-only f[{a}]");
+                if rot(a) {
+                    assert_eq!(f[a], fr[a], "order {order}: rotation force f[{a}]");
+                } else {
+                    ef = ef.max((f[a] - fr[a]).abs() / fmax);
+                }
+                for b in 0..n {
+                    if rot(a) && rot(b) {
+                        assert_eq!(k[a * n + b], kr[a * n + b], "order {order}: K[{a}][{b}]");
+                    } else {
+                        ek = ek.max((k[a * n + b] - kr[a * n + b]).abs() / kmax);
+                    }
+                }
+            }
+            eprintln!("order {order}, seed {seed}: position force {ef:.1e}, tangent {ek:.1e}");
+            assert!(ef < 1e-12, "order {order}: position force {ef:e}");
+            assert!(ek < 1e-12, "order {order}: tangent {ek:e}");
+        }
+    }
+}
+
 /// Goal: an initially curved and twisted element is stress free in its reference state and in
 /// any rigid motion of it.
 /// Setup: the helical, twisted elements of the derivative test (orders 1-3), at the reference

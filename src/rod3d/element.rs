@@ -65,6 +65,26 @@
 //! is checked against central differences of `f` with the perturbation applied through the
 //! multiplicative update, and `f` against differences of the energy (`tests/rod3d.rs`).
 //!
+//! **Only the rotations are seeded.** The positions enter the energy only through
+//! `phi' = sum N_I' (x_I + du_I)`, linearly, and only in `Gamma = Lambda^T phi' - Gamma_0`. So
+//! the jets carry the `3 (p + 1)` rotation increments alone (the positions are constants in
+//! them), and the position derivatives are written in closed form at each point, with the
+//! spatial force `n = Lambda C_N Gamma` (its rotation derivatives from the same jets, first
+//! order):
+//!
+//! ```text
+//! d Pi / d du_I          = int N_I' n dS
+//! d2 Pi / d du_I d du_J  = int N_I' N_J' Lambda C_N Lambda^T dS
+//! d2 Pi / d du_I d dpsi  = int N_I' (d n / d dpsi) dS        (and its transpose)
+//! ```
+//!
+//! The rotation entries of `g` and `H` are then the jets' of the all-dofs evaluation exactly (the
+//! same operations on the same values; the position seeds only added exact zeros to them), and
+//! the position entries agree with it to round-off (`tests/rod3d.rs`;
+//! [`Rod3Element::internal_force_all_dofs`] keeps the all-dofs evaluation as the reference). A
+//! Hessian over `3 (p + 1)` instead of `6 (p + 1)` variables has a quarter of the entries, and
+//! the element's jets were where a 3-D time step's time went.
+//!
 //! # Mass
 //! [`Rod3Element::mass`] is the mass matrix at the current configuration (Simo and Vu-Quoc
 //! 1988, their linearised inertia without the gyroscopic terms):
@@ -468,10 +488,153 @@ impl Rod3Element {
         ke: Option<&mut [f64]>,
     ) -> f64 {
         match self.nodes.len() {
+            2 => self.differentiate_rotations::<6>(x, q, fe, ke),
+            3 => self.differentiate_rotations::<9>(x, q, fe, ke),
+            _ => self.differentiate_rotations::<12>(x, q, fe, ke),
+        }
+    }
+
+    /// [`Self::internal_force`] differentiated over all `6 (p + 1)` element dofs at once, the
+    /// positions seeded as well: the same force and tangent to round-off, about four times the
+    /// work (module docs); the reference the rotations-only differentiation is tested against.
+    pub fn internal_force_all_dofs(
+        &self,
+        x: &[Vector3<f64>],
+        q: &[UnitQuaternion<f64>],
+        fe: &mut [f64],
+        ke: Option<&mut [f64]>,
+    ) -> f64 {
+        match self.nodes.len() {
             2 => self.differentiate::<12>(x, q, fe, ke),
             3 => self.differentiate::<18>(x, q, fe, ke),
             _ => self.differentiate::<24>(x, q, fe, ke),
         }
+    }
+
+    /// The energy's derivatives with only the nodal rotations seeded (`R = 3 (p + 1)`
+    /// variables, node `i`'s `dpsi` as variables `3 i .. 3 i + 3`) and the positions' in closed
+    /// form (module docs): the energy over `S`, and per node `k` the force `f_u,k`, its
+    /// derivatives in the rotations and the position-position blocks `K_uu,kl`.
+    fn rotation_seeded<S: Seeded<R>, const R: usize>(
+        &self,
+        x: &[Vector3<f64>],
+        q: &[UnitQuaternion<f64>],
+    ) -> RotationSeeded<S, R> {
+        let m = self.nodes.len();
+        debug_assert_eq!(R, 3 * m);
+        let zero = S::cst(0.0);
+        let mut qs = [Quat {
+            w: S::cst(1.0),
+            v: [zero; 3],
+        }; MAX_NODES];
+        for i in 0..m {
+            let dpsi: [S; 3] = std::array::from_fn(|c| S::var(0.0, 3 * i + c));
+            qs[i] = exp_quat(&dpsi).mul(&Quat::from_unit(&q[i]));
+        }
+        let (qr, psi) = self.local_rotations(&qs);
+        let mut out = RotationSeeded {
+            energy: zero,
+            fu: [[0.0; 3]; MAX_NODES],
+            fu_psi: [[[0.0; R]; 3]; MAX_NODES],
+            kuu: [[nalgebra::Matrix3::zeros(); MAX_NODES]; MAX_NODES],
+        };
+        for p in &self.points {
+            let (mut dphi, mut ps, mut dps) = ([0.0; 3], [zero; 3], [zero; 3]);
+            for k in 0..m {
+                dphi = axpy(&dphi, p.dn[k], &[x[k].x, x[k].y, x[k].z]);
+                ps = axpy(&ps, S::cst(p.n[k]), &psi[k]);
+                dps = axpy(&dps, S::cst(p.dn[k]), &psi[k]);
+            }
+            let lam = qr.mul(&exp_quat(&ps));
+            let g = lam.rotate_inv(&dphi.map(S::cst));
+            let kap = tangent_apply(&ps, &dps);
+            let cn = p.section.force_stiffness();
+            let cm = p.section.moment_stiffness();
+            let mut sn = [Dual::<R>::cst(0.0); 3];
+            for c in 0..3 {
+                let gc = g[c] - S::cst(p.gamma0[c]);
+                let kc = kap[c] - S::cst(p.kappa0[c]);
+                out.energy = out.energy
+                    + (gc * gc).scale(0.5 * cn[c] * p.ds)
+                    + (kc * kc).scale(0.5 * cm[c] * p.ds);
+                sn[c] = gc.to_dual().scale(cn[c] * p.ds);
+            }
+            // d e / d phi' = Lambda C_N (Gamma - Gamma_0) dS: the spatial force, with its
+            // derivatives in the rotations
+            let ld = Quat {
+                w: lam.w.to_dual(),
+                v: lam.v.map(|c| c.to_dual()),
+            };
+            let n = ld.rotate(&sn);
+            let lv = quat_val(&lam);
+            let cols: [[f64; 3]; 3] = std::array::from_fn(|c| {
+                let mut e = [0.0; 3];
+                e[c] = 1.0;
+                lv.rotate(&e)
+            });
+            let mut a = nalgebra::Matrix3::zeros();
+            for c in 0..3 {
+                let col = Vector3::from(cols[c]);
+                a += (cn[c] * p.ds) * col * col.transpose();
+            }
+            for k in 0..m {
+                for c in 0..3 {
+                    out.fu[k][c] += p.dn[k] * n[c].v;
+                    for r in 0..R {
+                        out.fu_psi[k][c][r] += p.dn[k] * n[c].g[r];
+                    }
+                }
+                for l in 0..m {
+                    out.kuu[k][l] += (p.dn[k] * p.dn[l]) * a;
+                }
+            }
+        }
+        out
+    }
+
+    /// The internal force and tangent from [`Self::rotation_seeded`] (module docs).
+    fn differentiate_rotations<const R: usize>(
+        &self,
+        x: &[Vector3<f64>],
+        q: &[UnitQuaternion<f64>],
+        fe: &mut [f64],
+        ke: Option<&mut [f64]>,
+    ) -> f64 {
+        let m = self.nodes.len();
+        let nd = NODE_DOFS * m;
+        let Some(k) = ke else {
+            let t = self.rotation_seeded::<Dual<R>, R>(x, q);
+            for i in 0..m {
+                for c in 0..3 {
+                    fe[NODE_DOFS * i + c] = t.fu[i][c];
+                    fe[NODE_DOFS * i + 3 + c] = t.energy.g[3 * i + c];
+                }
+            }
+            return t.energy.v;
+        };
+        let t = self.rotation_seeded::<Jet<R>, R>(x, q);
+        for i in 0..m {
+            for c in 0..3 {
+                fe[NODE_DOFS * i + c] = t.fu[i][c];
+                fe[NODE_DOFS * i + 3 + c] = t.energy.g[3 * i + c];
+            }
+        }
+        for i in 0..m {
+            for j in 0..m {
+                for a in 0..3 {
+                    for b in 0..3 {
+                        let (ua, ra) = (NODE_DOFS * i + a, NODE_DOFS * i + 3 + a);
+                        let (ub, rb) = (NODE_DOFS * j + b, NODE_DOFS * j + 3 + b);
+                        k[ua * nd + ub] = t.kuu[i][j][(a, b)];
+                        k[ua * nd + rb] = t.fu_psi[i][a][3 * j + b];
+                        k[rb * nd + ua] = t.fu_psi[i][a][3 * j + b];
+                        k[ra * nd + rb] = t.energy.hessian(3 * i + a, 3 * j + b);
+                    }
+                }
+            }
+        }
+        multiplicative_correction(fe, m, k);
+        t.energy.v
     }
 
     fn differentiate<const N: usize>(
@@ -676,10 +839,10 @@ impl Rod3Element {
             k[..nd * nd].iter_mut().for_each(|x| *x = 0.0);
         }
         // rotations at the mass points as functions of the nodal spatial increments
-        let (_, mut qs) = self.nodal::<Jet<R>>(&self.x_ref, q);
+        let (_, mut qs) = self.nodal::<Dual<R>>(&self.x_ref, q);
         if want_k {
             for (i, qi) in qs.iter_mut().enumerate().take(m) {
-                let d: [Jet<R>; 3] = std::array::from_fn(|c| Jet::var(0.0, 3 * i + c));
+                let d: [Dual<R>; 3] = std::array::from_fn(|c| Dual::var(0.0, 3 * i + c));
                 *qi = exp_quat(&d).mul(qi);
             }
         }
@@ -690,11 +853,11 @@ impl Rod3Element {
             let s = &p.section;
             // y = j (a + alpha w) + w x j w, with j depending on the nodal rotations
             let b = bh + alpha_m * wh;
-            let cst = |u: &Vector3<f64>| [Jet::<R>::cst(u.x), Jet::cst(u.y), Jet::cst(u.z)];
+            let cst = |u: &Vector3<f64>| [Dual::<R>::cst(u.x), Dual::cst(u.y), Dual::cst(u.z)];
             let jb = spatial_inertia_generic(l, s, &cst(&b));
             let jw = spatial_inertia_generic(l, s, &cst(&wh));
             let gyro = crate::rod3d::rotation::cross(&cst(&wh), &jw);
-            let y: [Jet<R>; 3] = std::array::from_fn(|c| jb[c] + gyro[c]);
+            let y: [Dual<R>; 3] = std::array::from_fn(|c| jb[c] + gyro[c]);
             let ut = ah + alpha_m * vh;
             for i in 0..m {
                 let wi = p.ds * p.n[i];
@@ -877,6 +1040,15 @@ impl Rod3Element {
             UnitQuaternion::new_normalize(nalgebra::Quaternion::new(l.w, l.v[0], l.v[1], l.v[2]));
         (pos, uq)
     }
+}
+
+/// The derivatives of [`Rod3Element::rotation_seeded`]: the energy over the rotation-seeded
+/// scalar, and per node the position force, its rotation derivatives and the position blocks.
+struct RotationSeeded<S, const R: usize> {
+    energy: S,
+    fu: [[f64; 3]; MAX_NODES],
+    fu_psi: [[[f64; R]; 3]; MAX_NODES],
+    kuu: [[nalgebra::Matrix3<f64>; MAX_NODES]; MAX_NODES],
 }
 
 /// The linearisation of the nodal velocities and accelerations in the Newton increments of a

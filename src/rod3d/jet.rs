@@ -125,37 +125,43 @@ impl<const N: usize> Jet<N> {
         [fa, fb]: [f64; 2],
         [faa, fab, fbb]: [f64; 3],
     ) -> Self {
-        let mut r = Self::cst(f0);
-        for i in 0..N {
-            r.g[i] = fa * a.g[i] + fb * b.g[i];
+        Jet {
+            v: f0,
+            g: std::array::from_fn(|i| fa * a.g[i] + fb * b.g[i]),
+            h: std::array::from_fn(|i| {
+                let (ai, bi) = (a.g[i], b.g[i]);
+                std::array::from_fn(|k| {
+                    if k >= i {
+                        fa * a.h[i][k]
+                            + fb * b.h[i][k]
+                            + faa * ai * a.g[k]
+                            + fab * (ai * b.g[k] + bi * a.g[k])
+                            + fbb * bi * b.g[k]
+                    } else {
+                        0.0
+                    }
+                })
+            }),
         }
-        for i in 0..N {
-            let (ai, bi) = (a.g[i], b.g[i]);
-            for k in i..N {
-                r.h[i][k] = fa * a.h[i][k]
-                    + fb * b.h[i][k]
-                    + faa * ai * a.g[k]
-                    + fab * (ai * b.g[k] + bi * a.g[k])
-                    + fbb * bi * b.g[k];
-            }
-        }
-        r
     }
 
     /// `f(self)` from `f0 = f(a)`, `f1 = f'(a)`, `f2 = f''(a)`.
     #[inline]
     fn chain(&self, f0: f64, f1: f64, f2: f64) -> Self {
-        let mut r = Self::cst(f0);
-        for i in 0..N {
-            r.g[i] = f1 * self.g[i];
+        Jet {
+            v: f0,
+            g: std::array::from_fn(|i| f1 * self.g[i]),
+            h: std::array::from_fn(|i| {
+                let gi = f2 * self.g[i];
+                std::array::from_fn(|k| {
+                    if k >= i {
+                        f1 * self.h[i][k] + gi * self.g[k]
+                    } else {
+                        0.0
+                    }
+                })
+            }),
         }
-        for i in 0..N {
-            let gi = f2 * self.g[i];
-            for k in i..N {
-                r.h[i][k] = f1 * self.h[i][k] + gi * self.g[k];
-            }
-        }
-        r
     }
 }
 
@@ -199,19 +205,27 @@ impl<const N: usize> Neg for Jet<N> {
 
 impl<const N: usize> Mul for Jet<N> {
     type Output = Self;
+    // the product rule has sums in it
+    #[allow(clippy::suspicious_arithmetic_impl)]
     #[inline]
     fn mul(self, o: Self) -> Self {
-        let mut r = Self::cst(self.v * o.v);
-        for i in 0..N {
-            r.g[i] = self.v * o.g[i] + o.v * self.g[i];
+        // the upper triangle only (the rest is not maintained, type docs), each entry written
+        // once, without zeroing the whole Hessian first
+        let (u, w) = (self.v, o.v);
+        Jet {
+            v: u * w,
+            g: std::array::from_fn(|i| u * o.g[i] + w * self.g[i]),
+            h: std::array::from_fn(|i| {
+                let (a, b) = (self.g[i], o.g[i]);
+                std::array::from_fn(|k| {
+                    if k >= i {
+                        u * o.h[i][k] + w * self.h[i][k] + a * o.g[k] + b * self.g[k]
+                    } else {
+                        0.0
+                    }
+                })
+            }),
         }
-        for i in 0..N {
-            let (a, b) = (self.g[i], o.g[i]);
-            for k in 0..N {
-                r.h[i][k] = self.v * o.h[i][k] + o.v * self.h[i][k] + a * o.g[k] + b * self.g[k];
-            }
-        }
-        r
     }
 }
 
@@ -280,6 +294,8 @@ pub trait Seeded<const N: usize>: Scalar {
     fn var(v: f64, i: usize) -> Self;
     /// The gradient.
     fn grad(&self) -> &[f64; N];
+    /// The value and gradient as a [`Dual`] (the same numbers to the bit).
+    fn to_dual(&self) -> Dual<N>;
 }
 
 impl<const N: usize> Seeded<N> for Jet<N> {
@@ -290,6 +306,13 @@ impl<const N: usize> Seeded<N> for Jet<N> {
     #[inline]
     fn grad(&self) -> &[f64; N] {
         &self.g
+    }
+    #[inline]
+    fn to_dual(&self) -> Dual<N> {
+        Dual {
+            v: self.v,
+            g: self.g,
+        }
     }
 }
 
@@ -325,6 +348,10 @@ impl<const N: usize> Seeded<N> for Dual<N> {
     #[inline]
     fn grad(&self) -> &[f64; N] {
         &self.g
+    }
+    #[inline]
+    fn to_dual(&self) -> Dual<N> {
+        *self
     }
 }
 
