@@ -157,8 +157,11 @@
 //!
 //! **Linear solver.** The dense LU suits the small verification models; a seta of several
 //! hundred dofs uses [`crate::solve::LinearSolver`] (banded after reverse Cuthill-McKee when the
-//! band is narrow, else faer's sparse LU) on the pattern of the elements and effects
-//! ([`Extras3::sparse`]).
+//! band is narrow, else faer's sparse LU with its supernodal factorisation forced,
+//! [`crate::solve::LinearBackend::Supernodal`]: a node's six dofs are coupled in every element
+//! block, so the columns group into dense supernodes; on the 3-D seta's 822 dofs the pull-off
+//! took 0.70x the time of faer's own choice, the simplicial LU) on the pattern of the elements
+//! and effects ([`Extras3::sparse`]).
 //!
 //! # Modal analysis
 //! [`modes`]: `K phi = omega^2 M phi` with `K` the symmetric part of the static tangent and `M`
@@ -185,7 +188,7 @@ use super::rotation::{exp_map, log_map, skew, tangent_inv};
 use super::statics::{element_dofs, gather, newton_increment, Rod3Model, Rod3State, Tangent3};
 use crate::model::{Effect, MatrixSink, Motion, Pattern, State};
 use crate::solve::dynamics::EventLocator;
-use crate::solve::LinearSolver;
+use crate::solve::{LinearBackend, LinearSolver};
 use crate::{Error, Result};
 use nalgebra::{DMatrix, DVector, Matrix3, UnitQuaternion, Vector3};
 use std::cell::RefCell;
@@ -702,13 +705,21 @@ impl<'m> Rod3Dynamics<'m> {
                 }
             }
             let pattern = Pattern::from_groups(nd, all.iter().map(|g| g.as_slice()));
-            let solver = LinearSolver::new(&pattern, &model.fixed).map_err(|e| {
-                Error::invalid(
-                    "rod3d.dynamics.sparse",
-                    e,
-                    "the pattern could not be analysed",
-                )
-            })?;
+            let analyse = |backend| {
+                LinearSolver::with_backend(&pattern, &model.fixed, backend).map_err(|e| {
+                    Error::invalid(
+                        "rod3d.dynamics.sparse",
+                        e,
+                        "the pattern could not be analysed",
+                    )
+                })
+            };
+            // the band where it is narrow; else the supernodal LU, whose dense kernels suit the
+            // six coupled dofs of every node (module docs)
+            let mut solver = analyse(LinearBackend::Auto)?;
+            if solver.backend() == LinearBackend::Sparse {
+                solver = analyse(LinearBackend::Supernodal)?;
+            }
             Some((pattern, RefCell::new(solver)))
         } else {
             None

@@ -27,7 +27,8 @@
 
 use crate::model::Pattern;
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
-use faer::sparse::linalg::lu::{factorize_symbolic_lu, NumericLu, SymbolicLu};
+use faer::sparse::linalg::lu::{factorize_symbolic_lu, LuSymbolicParams, NumericLu, SymbolicLu};
+use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
 use faer::{Conj, MatMut, Par};
 
@@ -48,6 +49,19 @@ pub(crate) fn fixed_par() -> Par {
     Par::rayon(2)
 }
 
+/// The parallelism of the sparse LU: [`fixed_par`] for faer's own choice of factorisation (the
+/// committed figures were computed with it), sequential for the forced supernodal one, whose
+/// dense kernels on supernodes of a few dozen columns lost more to handing work between two
+/// threads than they gained (a fifth of the 3-D seta's pull-off went to the scheduler). Either
+/// is a fixed degree, so neither depends on the thread count.
+fn sparse_par(supernodal: bool) -> Par {
+    if supernodal {
+        Par::Seq
+    } else {
+        fixed_par()
+    }
+}
+
 /// Largest half-bandwidth for which [`LinearBackend::Auto`] picks the banded LU.
 pub const MAX_AUTO_BANDWIDTH: usize = 32;
 
@@ -57,8 +71,14 @@ pub enum LinearBackend {
     /// Banded if the half-bandwidth (natural or RCM numbering) is at most [`MAX_AUTO_BANDWIDTH`],
     /// sparse otherwise.
     Auto,
-    /// faer's sparse LU.
+    /// faer's sparse LU (faer picks its simplicial or supernodal factorisation by the estimated
+    /// flop count; for the systems here it picks the simplicial one).
     Sparse,
+    /// faer's sparse LU with the supernodal factorisation forced: dense kernels on the columns
+    /// that share a structure. For models whose nodes carry six coupled dofs (the 3-D rods) the
+    /// node blocks make supernodes of their own, and the 3-D seta's pull-off took 0.70x the time
+    /// of the simplicial factorisation (`figures/accuracy/benchmarks.md`).
+    Supernodal,
     /// Banded LU with partial pivoting (in the better of the natural and the RCM numbering).
     Banded,
 }
@@ -68,8 +88,22 @@ enum Backend {
     Sparse {
         symbolic_matrix: SymbolicSparseColMat<usize>,
         symbolic_lu: SymbolicLu<usize>,
+        supernodal: bool,
+        /// The numeric factors and the scratch space, kept between solves (no allocation per
+        /// factorisation once they have grown to size).
+        numeric: Box<NumericLu<usize, f64>>,
+        buffer: Scratch,
     },
     Banded(Band),
+}
+
+/// faer's scratch space for the sparse LU (a newtype for its `Debug`).
+struct Scratch(MemBuffer);
+
+impl std::fmt::Debug for Scratch {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("Scratch")
+    }
 }
 
 /// A banded matrix in LAPACK's `gb` storage with room for the fill of partial pivoting: entry
@@ -370,8 +404,9 @@ impl LinearSolver {
                 (rcm, br)
             }
         };
+        let supernodal = backend == LinearBackend::Supernodal;
         let backend = match backend {
-            LinearBackend::Sparse => None,
+            LinearBackend::Sparse | LinearBackend::Supernodal => None,
             LinearBackend::Banded => Some(banded()),
             LinearBackend::Auto => Some(banded()).filter(|(_, b)| *b <= MAX_AUTO_BANDWIDTH),
         };
@@ -379,12 +414,24 @@ impl LinearSolver {
             Some((perm, b)) => Backend::Banded(Band::new(pattern, perm, b)),
             None => {
                 let symbolic_matrix = pattern.to_faer();
-                let symbolic_lu =
-                    factorize_symbolic_lu(symbolic_matrix.as_ref(), Default::default())
-                        .map_err(|e| format!("{e:?}"))?;
+                let mut params = LuSymbolicParams::default();
+                if supernodal {
+                    params.supernodal_flop_ratio_threshold = SupernodalThreshold::FORCE_SUPERNODAL;
+                }
+                let symbolic_lu = factorize_symbolic_lu(symbolic_matrix.as_ref(), params)
+                    .map_err(|e| format!("{e:?}"))?;
+                let par = sparse_par(supernodal);
+                let buffer = MemBuffer::try_new(StackReq::any_of(&[
+                    symbolic_lu.factorize_numeric_lu_scratch::<f64>(par, Default::default()),
+                    symbolic_lu.solve_in_place_scratch::<f64>(1, par),
+                ]))
+                .map_err(|e| format!("{e:?}"))?;
                 Backend::Sparse {
                     symbolic_matrix,
                     symbolic_lu,
+                    supernodal,
+                    numeric: Box::new(NumericLu::new()),
+                    buffer: Scratch(buffer),
                 }
             }
         };
@@ -415,6 +462,9 @@ impl LinearSolver {
     /// The backend in use.
     pub fn backend(&self) -> LinearBackend {
         match self.backend {
+            Backend::Sparse {
+                supernodal: true, ..
+            } => LinearBackend::Supernodal,
             Backend::Sparse { .. } => LinearBackend::Sparse,
             Backend::Banded(_) => LinearBackend::Banded,
         }
@@ -469,19 +519,16 @@ impl LinearSolver {
             Backend::Sparse {
                 symbolic_matrix,
                 symbolic_lu,
+                numeric,
+                buffer,
+                supernodal,
             } => {
                 let mat = SparseColMatRef::new(symbolic_matrix.as_ref(), &self.work);
                 // A fixed degree on purpose: see the module docs.
-                let par = fixed_par();
-                let mut buffer = MemBuffer::try_new(StackReq::any_of(&[
-                    symbolic_lu.factorize_numeric_lu_scratch::<f64>(par, Default::default()),
-                    symbolic_lu.solve_in_place_scratch::<f64>(1, par),
-                ]))
-                .map_err(|e| format!("{e:?}"))?;
-                let stack = MemStack::new(&mut buffer);
-                let mut numeric = NumericLu::<usize, f64>::new();
+                let par = sparse_par(*supernodal);
+                let stack = MemStack::new(&mut buffer.0);
                 let lu = symbolic_lu
-                    .factorize_numeric_lu(&mut numeric, mat, par, stack, Default::default())
+                    .factorize_numeric_lu(numeric, mat, par, stack, Default::default())
                     .map_err(|e| format!("{e:?}"))?;
                 let n = b.len();
                 lu.solve_in_place_with_conj(
@@ -558,8 +605,20 @@ mod tests {
         let mut sparse =
             LinearSolver::with_backend(&p, constrained, LinearBackend::Sparse).unwrap();
         let mut band = LinearSolver::with_backend(&p, constrained, LinearBackend::Banded).unwrap();
+        let mut sn =
+            LinearSolver::with_backend(&p, constrained, LinearBackend::Supernodal).unwrap();
+        assert_eq!(sn.backend(), LinearBackend::Supernodal);
         sparse.solve(&k, &mut xs).unwrap();
         band.solve(&k, &mut xb).unwrap();
+        let mut xn = b0.clone();
+        sn.solve(&k, &mut xn).unwrap();
+        let dn = xs
+            .iter()
+            .zip(&xn)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max)
+            / xs.iter().map(|a| a.abs()).fold(0.0, f64::max);
+        assert!(dn < 1e-10, "supernodal against simplicial: {dn:e}");
         // Residual of the banded solution on the free rows.
         let mut r = vec![0.0; n];
         let mut kf = k.clone();
@@ -584,7 +643,8 @@ mod tests {
             / xs.iter().map(|a| a.abs()).fold(0.0, f64::max)
     }
 
-    // Goal: the banded LU solves what faer's sparse LU solves, with the constrained-dof elimination.
+    // Goal: the banded LU and the forced supernodal LU solve what faer's sparse LU solves, with
+    // the constrained-dof elimination.
     // Setup: random non-symmetric values (pivoting needed) on a chain pattern (natural numbering
     // is best) and on a branched pattern numbered badly (RCM needed), two constrained dofs.
     // Reference: faer's sparse LU on the same matrix; the banded residual on the free rows.
