@@ -665,11 +665,21 @@ pub fn check_seta_calibration(omega1: f64, c_s: f64) {
 
 /// The headline checks of a seta figure's test: P_max grows with v and lies in (0, 40 uN) (paper
 /// Sec. 5), every one of the `tips` detaches before the run's end (u_jump < 32 um).
-pub fn check_seta_runs(runs: &[SetaRunRow], tips: usize) {
+///
+/// `resolution` is the relative precision to which the figure resolves P_max: between neighbouring
+/// velocities P_max may not fall by more than it (a fall within it is not resolved), and over the
+/// whole range it must grow by more than it. `0.0` asks for strict growth at every step.
+pub fn check_seta_runs(runs: &[SetaRunRow], tips: usize, resolution: f64) {
     for w in runs.windows(2) {
         assert!(
-            w[1].p_max_n > w[0].p_max_n,
-            "P_max must grow with v: {runs:?}"
+            w[1].p_max_n > w[0].p_max_n * (1.0 - resolution),
+            "P_max must grow with v (resolution {resolution}): {runs:?}"
+        );
+    }
+    if let (Some(first), Some(last)) = (runs.first(), runs.last()) {
+        assert!(
+            last.p_max_n > first.p_max_n * (1.0 + resolution),
+            "P_max must grow over the velocity range by more than {resolution}: {runs:?}"
         );
     }
     for r in runs {

@@ -17,6 +17,18 @@ use rayon::prelude::*;
 use std::fmt::Write;
 use std::path::Path;
 
+/// The relative precision to which the 3-D figure resolves P_max at the slow pulls: 0.5 %.
+///
+/// Measured: a change of the code at round-off level (the element's position derivatives summed
+/// in closed form instead of by the jets, and faer's supernodal sparse LU instead of its
+/// simplicial one; forces and tangents equal to 1e-15 relative, `tests/rod3d.rs`) moved P_max by
+/// +0.40 % at 0.01 m/s, -0.02 % at 0.02 m/s and +0.17 % at 0.05 m/s, and by less than 1e-9 at
+/// 0.1-1 m/s. At 0.01-0.05 m/s P_max is the force of the last group of tips just before it lets
+/// go, and which mirror pair of that group releases first, and how the others follow, is decided
+/// by round-off. A P_max difference smaller than this between two slow velocities is therefore not
+/// a result of the model; the figure's test asserts growth with v to this resolution.
+pub const PMAX_RESOLUTION: f64 = 5e-3;
+
 /// The 3-D reference seta with its stalk diameter calibrated to omega_1 = 2.29e5 rad/s (paper
 /// Sec. 5), stalk top clamped and tips free (the planar calibration's conditions).
 pub fn calibrated_geometry3() -> anyhow::Result<Calibration3> {
@@ -369,6 +381,31 @@ fn caption(
             "within the paper's 27-30 um".into()
         }
     };
+    // where P_max does not grow, by how much (against the figure's resolution)
+    let dips: Vec<String> = s
+        .runs
+        .windows(2)
+        .filter(|w| w[1].p_max_n <= w[0].p_max_n)
+        .map(|w| {
+            format!(
+                "from {} to {} m/s ({:+.3} %)",
+                w[0].v_m_s,
+                w[1].v_m_s,
+                100.0 * (w[1].p_max_n / w[0].p_max_n - 1.0)
+            )
+        })
+        .collect();
+    let growth = if dips.is_empty() {
+        "increasing with v".to_string()
+    } else {
+        format!(
+            "increasing with v except {}: a fall within the {:.1} % to which the slow pulls' P_max is \
+             resolved (round-off decides which tips of the last group let go first; \
+             `reproduce::seta3d::PMAX_RESOLUTION` gives the measurement), so flat there, not falling",
+            dips.join(", "),
+            100.0 * PMAX_RESOLUTION
+        )
+    };
     let _ = write!(
         t,
         "\nQuadratic fit: P_max = {:.4} uN + {:.4} uN/(m/s) v + {:.4} uN/(m/s)^2 v^2. Energy ledger closure\n\
@@ -376,7 +413,7 @@ fn caption(
          ## Against the paper (predictions)\n\n\
          - Jump-off at 0.1 m/s: the last tip lets go at u = {:.2} um, {}; the planar tree's at {:.2} um. Tips attached\n\
            per Fig. 4 frame: {}.\n\
-         - P_max: {:.3}-{:.3} uN over 0.01-1 m/s, increasing with v, below the 40 uN of Autumn et al. (2000) as in the paper.\n\
+         - P_max: {:.3}-{:.3} uN over 0.01-1 m/s, {}, below the 40 uN of Autumn et al. (2000) as in the paper.\n\
          - Load sharing at 0.1 m/s: the first tip lets go at u = {:.2} um; all {:.0} spatulae at their peak at once\n\
            (the law's {:.2} nN at 0.1 m/s) would carry {:.2} uN, and P_max reaches {:.0} % of that.\n\
          - Why the jump-off falls short, in numbers: at P_max {} of 16 tips adhere and the tree's secant\n\
@@ -406,6 +443,7 @@ fn caption(
         paper_frames.join(", "),
         s.runs.first().map_or(f64::NAN, |r| r.p_max_n * 1e6),
         s.runs.last().map_or(f64::NAN, |r| r.p_max_n * 1e6),
+        growth,
         a.u_first_detach * 1e6,
         s.group_size * s.tips as f64,
         spatula_peak * 1e9,

@@ -1,17 +1,13 @@
 //! Snapshot tests of the 3-D seta figure (`figures/seta3d`), through the same code path as
 //! `cargo run --release -p reproduce --bin seta3d`.
 //!
-//! - `seta3d_figure` (about 5 min on 2 cores in release, run by `.ci/run` with
-//!   `--release -- --ignored`): recomputes the calibration and two of the seven velocities
-//!   (0.1 m/s, the Fig. 4 frames' run, and 1 m/s, where inertia and damping weigh most), asserts
-//!   that they equal the committed `figures/seta3d/summary.json` rows, and holds the committed
-//!   table of all seven velocities, the 0.1 m/s release sequence and the Fig. 4 frames in insta
-//!   snapshots rounded to significant digits. Regenerating the figure rewrites `summary.json`, so
-//!   `cargo insta review` shows any change in any velocity's row.
-//! - `seta3d_figure_every_velocity` (about 17 min on 2 cores; not in `.ci/run`, whose 90 min it
-//!   would strain): recomputes all seven velocities and asserts that each equals the committed row.
-//!   Run it after changing the 3-D seta or its figure's settings:
-//!   `cargo test --release -p reproduce --test seta3d_figure -- --ignored every_velocity`.
+//! - `seta3d_figure` (about 2 min on 2 cores in release, run by `.ci/run` with
+//!   `--release -- --ignored`): recomputes the calibration and all seven velocities, asserts that
+//!   they equal the committed `figures/seta3d/summary.json` rows, and holds the committed table,
+//!   the 0.1 m/s release sequence and the Fig. 4 frames in insta snapshots rounded to significant
+//!   digits. Regenerating the figure rewrites `summary.json`, so `cargo insta review` shows any
+//!   change in any velocity's row. (It recomputed two of the seven, 0.1 and 1 m/s, while a 3-D
+//!   pull-off cost a few minutes; the faster element made all seven cheaper than those two were.)
 
 use reproduce::output::figures_dir;
 use reproduce::output::sig;
@@ -45,24 +41,26 @@ fn assert_committed(committed: &[SetaRunRow], runs: &[SetaRunRow]) {
     }
 }
 
-// Goal: the 3-D seta's Fig. 5 (two velocities recomputed, seven held) and Fig. 4 frames.
+// Goal: the 3-D seta's Fig. 5 (every velocity recomputed and held) and Fig. 4 frames.
 // Setup: the law fitted to the committed Fig. 3 curves (reproduce::seta3d::figure_law), the 3-D
 // reference tree calibrated to omega_1 (reproduce::seta3d::calibrated_geometry3), the figure
 // settings (reproduce::seta3d::settings3).
 // References: paper Sec. 5: omega_1 = 2.29e5 rad/s (the calibration target), c_s = 0.437 us
-// (derived); P_max grows with v (Fig. 5b) and stays below 40 uN (Sec. 5, Autumn et al. 2000);
+// (derived); P_max grows with v (Fig. 5b; asserted to the figure's resolution,
+// reproduce::seta3d::PMAX_RESOLUTION, whose docs give the measurement) and stays below 40 uN
+// (Sec. 5, Autumn et al. 2000);
 // every tip lets go before the run ends (the paper's jump-off).
 // Tolerances: 1 % on omega_1 and c_s (the reproduction's acceptance band); 4 significant digits
 // between the committed and the regenerated rows; the energy ledger closes to 1e-2 of the
-// support's work at both velocities (the trapezoid of the tip forces is first order across each of
+// support's work at every velocity (the trapezoid of the tip forces is first order across each of
 // the 16 releases, where a tip's force drops to zero within a step: tests/seta3d.rs measures 6.3e-4
 // for 6 releases on the planar tree).
 #[test]
-#[ignore = "about 5 min in release: run by .ci/run (cargo test --release -p reproduce --test seta3d_figure -- --ignored --exact seta3d_figure)"]
+#[ignore = "about 2 min in release: run by .ci/run (cargo test --release -p reproduce --test seta3d_figure -- --ignored)"]
 fn seta3d_figure() {
     let law = seta3d::figure_law().unwrap();
     let calibration = seta3d::calibrated_geometry3().unwrap();
-    let velocities = [0.1, 1.0];
+    let velocities = seta::VELOCITIES;
     let results = seta3d::run_all3(&calibration.geometry, &law, &velocities, &|_, _| {}).unwrap();
     let s = seta3d::summarize3(&calibration, &velocities, &results).unwrap();
     seta::check_seta_calibration(s.omega1_rad_s, s.c_s_s);
@@ -75,7 +73,7 @@ fn seta3d_figure() {
     // the committed table of all seven velocities: the figure's claims, and the snapshot
     let vs: Vec<f64> = committed.iter().map(|r| r.v_m_s).collect();
     assert_eq!(vs, seta::VELOCITIES);
-    seta::check_seta_runs(&committed, s.tips);
+    seta::check_seta_runs(&committed, s.tips, seta3d::PMAX_RESOLUTION);
     seta::check_committed_pmax("seta3d", &committed);
     let mut table = seta::pmax_snapshot_rows(&committed);
     writeln!(
@@ -89,7 +87,7 @@ fn seta3d_figure() {
     .unwrap();
     insta::assert_snapshot!("seta3d_pmax", table);
 
-    let r01 = &results[0];
+    let r01 = &results[velocities.iter().position(|&v| v == 0.1).unwrap()];
     insta::assert_snapshot!(
         "seta3d_detachments_v0.1",
         seta::detachments_snapshot(&r01.curve)
@@ -123,21 +121,4 @@ fn seta3d_figure() {
         }
     }
     insta::assert_snapshot!("seta3d_shapes", shapes);
-}
-
-// Goal: every velocity of the committed 3-D figure is what the code computes now.
-// Setup and references as above; the same 4 significant digits per row.
-#[test]
-#[ignore = "about 17 min in release, not in .ci/run: cargo test --release -p reproduce --test seta3d_figure -- --ignored every_velocity"]
-fn seta3d_figure_every_velocity() {
-    let law = seta3d::figure_law().unwrap();
-    let calibration = seta3d::calibrated_geometry3().unwrap();
-    let results =
-        seta3d::run_all3(&calibration.geometry, &law, &seta::VELOCITIES, &|_, _| {}).unwrap();
-    let s = seta3d::summarize3(&calibration, &seta::VELOCITIES, &results).unwrap();
-    for (r, c) in s.runs.iter().zip(&s.ledger_closure) {
-        assert!(*c < 1e-2, "v = {}: ledger closure {c:e}", r.v_m_s);
-    }
-    assert_committed(&committed_runs(), &s.runs);
-    seta::check_committed_pmax("seta3d", &s.runs);
 }
