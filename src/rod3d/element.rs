@@ -604,21 +604,11 @@ impl Rod3Element {
         let nd = NODE_DOFS * m;
         let Some(k) = ke else {
             let t = self.rotation_seeded::<Dual<R>, R>(x, q);
-            for i in 0..m {
-                for c in 0..3 {
-                    fe[NODE_DOFS * i + c] = t.fu[i][c];
-                    fe[NODE_DOFS * i + 3 + c] = t.energy.g[3 * i + c];
-                }
-            }
+            t.force_into(m, fe);
             return t.energy.v;
         };
         let t = self.rotation_seeded::<Jet<R>, R>(x, q);
-        for i in 0..m {
-            for c in 0..3 {
-                fe[NODE_DOFS * i + c] = t.fu[i][c];
-                fe[NODE_DOFS * i + 3 + c] = t.energy.g[3 * i + c];
-            }
-        }
+        t.force_into(m, fe);
         for i in 0..m {
             for j in 0..m {
                 for a in 0..3 {
@@ -1049,6 +1039,18 @@ struct RotationSeeded<S, const R: usize> {
     fu: [[f64; 3]; MAX_NODES],
     fu_psi: [[[f64; R]; 3]; MAX_NODES],
     kuu: [[nalgebra::Matrix3<f64>; MAX_NODES]; MAX_NODES],
+}
+
+impl<S: Seeded<R>, const R: usize> RotationSeeded<S, R> {
+    /// The internal force of the element's `m` nodes into `fe` (element dof order).
+    fn force_into(&self, m: usize, fe: &mut [f64]) {
+        for i in 0..m {
+            for c in 0..3 {
+                fe[NODE_DOFS * i + c] = self.fu[i][c];
+                fe[NODE_DOFS * i + 3 + c] = self.energy.grad()[3 * i + c];
+            }
+        }
+    }
 }
 
 /// The linearisation of the nodal velocities and accelerations in the Newton increments of a
