@@ -349,8 +349,22 @@ pub struct SetaRow {
     pub wall_s: f64,
 }
 
-/// Run one variant on `geometry` (the calibrated 3-D tree, `reproduce::seta3d::calibrated_geometry3`,
-/// built once by the caller).
+/// The 3-D tree of the friction study: the reference tree at its chosen 60 deg (the planar tree's
+/// inclination), its stalk calibrated to omega_1. The friction figure was built and computed on it
+/// before the 3-D figure's inclination was identified (38.19 deg, `reproduce::seta3d`); moving the
+/// friction study to the identified tree (whose last tip lets go near 28 um, not 11.7 um) is open.
+pub fn friction_geometry3() -> anyhow::Result<Seta3Geometry> {
+    Ok(cgcm::seta::geometry3d::calibrate_stalk_diameter3(
+        &Seta3Geometry::reference(),
+        cgcm::seta::geometry::OMEGA1_PAPER,
+        cgcm::seta::geometry::TipSupport::Free,
+        crate::seta::CALIBRATION_TOL,
+    )?
+    .geometry)
+}
+
+/// Run one variant on `geometry` (the friction study's 3-D tree, [`friction_geometry3`], built once
+/// by the caller).
 pub fn run_variant(
     variant: &Variant,
     geometry: &Seta3Geometry,

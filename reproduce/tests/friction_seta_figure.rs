@@ -98,7 +98,7 @@ fn seta_tip_laws() {
 fn seta_friction_runs() {
     let laws = seta_friction::tip_laws().unwrap();
     let paper = reproduce::seta3d::figure_law().unwrap();
-    let geometry = reproduce::seta3d::calibrated_geometry3().unwrap().geometry;
+    let geometry = reproduce::seta_friction::friction_geometry3().unwrap();
     let names = ["friction, plain pull", "friction, drag 0.5 um"];
     let variants: Vec<_> = seta_friction::variants()
         .into_iter()

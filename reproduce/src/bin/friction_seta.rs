@@ -21,7 +21,7 @@ fn main() -> anyhow::Result<()> {
         );
     }
     let paper = reproduce::seta3d::figure_law()?;
-    let geometry = reproduce::seta3d::calibrated_geometry3()?.geometry;
+    let geometry = reproduce::seta_friction::friction_geometry3()?;
     let variants = seta_friction::variants();
     eprintln!(
         "friction_seta: {} seta runs in parallel ...",
