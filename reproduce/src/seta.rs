@@ -664,12 +664,12 @@ pub fn check_seta_calibration(omega1: f64, c_s: f64) {
 }
 
 /// The headline checks of a seta figure's test: P_max grows with v and lies in (0, 40 uN) (paper
-/// Sec. 5), every one of the `tips` detaches before the run's end (u_jump < 32 um).
+/// Sec. 5), every one of the `tips` detaches before the run's end `end` \[m\].
 ///
 /// `resolution` is the relative precision to which the figure resolves P_max: between neighbouring
 /// velocities P_max may not fall by more than it (a fall within it is not resolved), and over the
 /// whole range it must grow by more than it. `0.0` asks for strict growth at every step.
-pub fn check_seta_runs(runs: &[SetaRunRow], tips: usize, resolution: f64) {
+pub fn check_seta_runs(runs: &[SetaRunRow], tips: usize, resolution: f64, end: f64) {
     for w in runs.windows(2) {
         assert!(
             w[1].p_max_n > w[0].p_max_n * (1.0 - resolution),
@@ -684,7 +684,7 @@ pub fn check_seta_runs(runs: &[SetaRunRow], tips: usize, resolution: f64) {
     }
     for r in runs {
         assert_eq!(r.detached, tips, "v = {}: not every tip detached", r.v_m_s);
-        assert!(r.u_jump_m.is_finite() && r.u_jump_m < 32e-6, "{r:?}");
+        assert!(r.u_jump_m.is_finite() && r.u_jump_m < end, "{r:?}");
         assert!(r.p_max_n > 0.0 && r.p_max_n < 40e-6, "{r:?}");
     }
 }

@@ -29,22 +29,24 @@ use std::path::Path;
 /// a result of the model; the figure's test asserts growth with v to this resolution.
 pub const PMAX_RESOLUTION: f64 = 5e-3;
 
-/// The 3-D reference seta with its stalk diameter calibrated to omega_1 = 2.29e5 rad/s (paper
-/// Sec. 5), stalk top clamped and tips free (the planar calibration's conditions).
+/// The figure's 3-D seta: the reference tree at the identified stalk inclination
+/// ([`IDENTIFIED_INCLINATION_DEG`]), its stalk diameter calibrated to omega_1 = 2.29e5 rad/s
+/// (paper Sec. 5), stalk top clamped and tips free (the planar calibration's conditions).
 pub fn calibrated_geometry3() -> anyhow::Result<Calibration3> {
-    Ok(calibrate_stalk_diameter3(
-        &Seta3Geometry::reference(),
-        OMEGA1_PAPER,
-        TipSupport::Free,
-        CALIBRATION_TOL,
-    )?)
+    calibrated_at(IDENTIFIED_INCLINATION_DEG)
 }
 
-/// The figure's settings at velocity `v` (the library defaults and Fig. 4's displacements).
+/// Pull displacement at which the figure's runs end \[m\]: past the last release at every
+/// velocity (the slowest pulls let go last).
+pub const FIGURE_END: f64 = 50e-6;
+
+/// The figure's settings at velocity `v` (the library defaults, Fig. 4's displacements, the
+/// runs to [`FIGURE_END`]).
 pub fn settings3(v: f64) -> Seta3PullOffSettings {
     Seta3PullOffSettings {
         velocity: v,
         snapshots: FIG4_DISPLACEMENTS[1..].to_vec(),
+        end_displacement: FIGURE_END,
         ..Seta3PullOffSettings::default()
     }
 }
@@ -298,7 +300,8 @@ fn caption(
     t.push_str("# The 3-D seta: Fig. 4 and Fig. 5 with the tree branching in 3-D\n\n");
     t.push_str(
         "Regenerate: `cargo run --release -p reproduce --bin seta3d` (after `fig3`, whose curves give the spatula\n\
-         law; ~10 min on 2 cores). Files: `pmax.csv` (v, P_max, u at P_max, u_jump = pull displacement when the\n\
+         law; about 5 min on 2 cores; `--identify` reruns the identification of the stalk inclination,\n\
+         `identify.md`, about 3 min). Files: `pmax.csv` (v, P_max, u at P_max, u_jump = pull displacement when the\n\
          last tip lets go), `curves.csv` (every step: v, t, u, P, sum of the tip forces, tips attached),\n\
          `detachments.csv`, `shapes.csv` (node positions per branch at u = 0, 16, 22, 25, 27, 30 um for 0.1 m/s),\n\
          `summary.json`, `scene.toml` (resolved geometry, calibration and settings), `fig5_3d.svg` (a: P(u) per\n\
@@ -307,22 +310,31 @@ fn caption(
     let _ = write!(
         t,
         "The tree of `figures/fig5` (the same lengths, diameter ratio, fan half-angles, 16 tips of {:.0} spatulae)\n\
-         with its fans alternating in plane and sideways (`cgcm::seta::geometry3d`), so the tips stand on a\n\
+         at the identified stalk inclination of {} deg (the planar tree's: 60 deg, chosen), with its fans alternating\n\
+         in plane and sideways (`cgcm::seta::geometry3d`), so the tips stand on a\n\
          {:.1} um x {:.1} um patch (across x along the stalk's plane); 3-D geometrically exact rods\n\
          (`cgcm::rod3d`), the paper's Rayleigh damping C = c_s K_el,0, Newmark with gamma = 0.6 (module docs of\n\
          `cgcm::seta::pulloff3d`). The same pull-off protocol, law and tip rule as the planar figure.\n\n",
         s.group_size,
+        IDENTIFIED_INCLINATION_DEG,
         s.patch_m[0] * 1e6,
         s.patch_m[1] * 1e6
     );
     let _ = writeln!(
         t,
-        "**Calibration target** (the only one): omega_1 = {:.5e} rad/s with the stalk top clamped and the tips free\n\
-         (paper: 2.29e5 rad/s), from the stalk diameter d_0 = {:.4} um; c_s = 2 (0.05) / omega_1 = {:.4} us\n\
-         (paper: 0.437 us). Everything below is a **prediction**.\n",
+        "**Declared targets** (two, `docs/physics.md` Sec. 6): omega_1 = {:.5e} rad/s with the stalk top clamped and\n\
+         the tips free (paper: 2.29e5 rad/s), met by the stalk diameter d_0 = {:.4} um; c_s = 2 (0.05) / omega_1 =\n\
+         {:.4} us (paper: 0.437 us); and u_jump(0.1 m/s) = {:.1} um (the middle of the paper's Fig. 4, attached at\n\
+         27 um and off at 30 um), met to {:.1} um by the stalk inclination ({} deg, searched in {:?} deg, `identify.md`).\n\
+         Everything else below is a **prediction**: P_max and its growth with v, u_jump at the other six velocities,\n\
+         the first release, the ramp hump, the tips attached per Fig. 4 frame.\n",
         s.omega1_rad_s,
         s.stalk_diameter_m * 1e6,
-        s.c_s_s * 1e6
+        s.c_s_s * 1e6,
+        U_JUMP_TARGET * 1e6,
+        U_JUMP_TOL * 1e6,
+        IDENTIFIED_INCLINATION_DEG,
+        INCLINATION_BRACKET_DEG,
     );
     t.push_str(
         "| v [m/s] | P_max 3-D [uN] | P_max planar [uN] | u at P_max 3-D [um] | first tip off [um] | u_jump 3-D [um] | u_jump planar [um] | ramp hump [uN] | steps | Newton |\n\
@@ -365,8 +377,16 @@ fn caption(
         .max_by(|x, y| x.p.total_cmp(&y.p))
         .expect("samples");
     let at_peak = peak_sample.attached;
-    // secant compliance [m/N] and the all-spatulae capacity [N]
-    let compliance = a.u_at_p_max / a.p_max;
+    // secant compliance [m/N] with every tip attached (the last sample before the first release)
+    // and the all-spatulae capacity [N]
+    let before_first = r01
+        .curve
+        .samples
+        .iter()
+        .take_while(|x| x.attached == s.tips)
+        .last()
+        .expect("samples");
+    let compliance = before_first.u / before_first.p;
     let capacity = s.group_size * s.tips as f64 * spatula_peak;
     let miss = |u: f64| {
         if u < 27e-6 {
@@ -411,20 +431,20 @@ fn caption(
         "\nQuadratic fit: P_max = {:.4} uN + {:.4} uN/(m/s) v + {:.4} uN/(m/s)^2 v^2. Energy ledger closure\n\
          |T + U + D + W_eff - W_sup| / W_sup per velocity: {}.\n\n\
          ## Against the paper (predictions)\n\n\
-         - Jump-off at 0.1 m/s: the last tip lets go at u = {:.2} um, {}; the planar tree's at {:.2} um. Tips attached\n\
-           per Fig. 4 frame: {}.\n\
+         - Jump-off at 0.1 m/s (the target): the last tip lets go at u = {:.2} um, {}; the planar tree's at {:.2} um.\n\
+           Tips attached per Fig. 4 frame (prediction; the paper's frames show the seta attached at 27 um and off at\n\
+           30 um): {}.\n\
          - P_max: {:.3}-{:.3} uN over 0.01-1 m/s, {}, below the 40 uN of Autumn et al. (2000) as in the paper.\n\
          - Load sharing at 0.1 m/s: the first tip lets go at u = {:.2} um; all {:.0} spatulae at their peak at once\n\
            (the law's {:.2} nN at 0.1 m/s) would carry {:.2} uN, and P_max reaches {:.0} % of that.\n\
-         - Why the jump-off falls short, in numbers: at P_max {} of 16 tips adhere and the tree's secant\n\
-           compliance there is u / P = {:.2} um/uN; at that compliance even all spatulae peaking together\n\
-           ({:.2} uN) would hold only to about {:.1} um. The tips let go in groups of four (each lateral pair\n\
-           of branches and its mirror image load alike; in each group one mirror pair reaches its jump-off and\n\
-           snaps the other off within a few nm of pull, `detachments.csv`), so P_max stays at a fifth of that\n\
-           capacity and the last group lets go at u_jump. Reaching the paper's 27-30 um needs a tree both\n\
-           more compliant between top and tips at the same omega_1 and loading its tips more evenly: the\n\
-           geometry (Sauer 2009) is the open input, and the branching planes, fan angles and inclination are\n\
-           chosen, not measured (provenance in `cgcm::seta::geometry3d` and `cgcm::seta::geometry`).\n\
+         - Compliance and load sharing, in numbers: at P_max {} of 16 tips adhere. Just before the first release, with\n\
+           every tip attached, the tree's secant compliance is u / P = {:.2} um/uN (at the planar tree's 60 deg 4.85\n\
+           um/uN, and the last tip let go at 11.7 um: the flatter stalk bends more under the vertical pull at the same\n\
+           omega_1); all spatulae peaking together ({:.2} uN) would, at that compliance, hold to about {:.1} um. The\n\
+           tips let go in groups (each lateral pair of branches and its mirror image load alike, `detachments.csv`),\n\
+           and each release unloads the tree, so the remaining tips carry the pull further. The geometry (Sauer 2009)\n\
+           is the open input: the branching planes and fan angles are chosen, the inclination identified (provenance\n\
+           in `cgcm::seta::geometry3d`, `cgcm::seta::geometry` and `identify.md`).\n\
          - Tip releases are located in time to 0.01 nm of pull (the step that passes a tip's jump-off is\n\
            bisected), so each tip lets go at the law's u_jump (`detachments.csv`); the time-step study at\n\
            0.1 m/s (`step_study.md`, `seta3d --step-study`) measures how far the figure's 20 nm steps are\n\
@@ -481,8 +501,8 @@ pub fn regenerate(
 }
 
 /// Pull displacement at which the step study's runs end \[m\]: past the last release at 0.1 m/s
-/// (11.7 um), short of the figure's 32 um of ringing, which does not enter P_max or u_jump.
-pub const STEP_STUDY_END: f64 = 16e-6;
+/// (28.3 um), short of the figure's 50 um of ringing, which does not enter P_max or u_jump.
+pub const STEP_STUDY_END: f64 = 32e-6;
 
 /// One run of the step study.
 #[derive(Debug, Clone, serde::Serialize)]
@@ -580,4 +600,190 @@ pub fn step_study(dir: &Path, v: f64, steps_nm: &[f64]) -> anyhow::Result<Vec<St
     }
     write_atomic(&dir.join("step_study.md"), md.as_bytes())?;
     Ok(rows)
+}
+
+/// The 3-D seta's second declared target (`docs/physics.md` Sec. 6): the pull displacement at
+/// which the last tip lets go at 0.1 m/s, 28.5 um, the middle of the paper's Fig. 4 ("attached at
+/// 27 um", the enlargement, and off in the 30 um frame).
+pub const U_JUMP_TARGET: f64 = 28.5e-6;
+
+/// Tolerance of the identification on u_jump \[m\]: 0.3 um (about 1 %).
+pub const U_JUMP_TOL: f64 = 0.3e-6;
+
+/// The bracket searched for the stalk inclination \[deg\]: the lower half of the literature's
+/// 30-60 deg (`docs/physics.md` Sec. 6); at 45 deg the last tip let go at 22.5 um, at 60 deg (the
+/// planar reference) at 11.7 um, so the target lies below 45 deg.
+pub const INCLINATION_BRACKET_DEG: [f64; 2] = [30.0, 45.0];
+
+/// The stalk inclination identified by [`identify_inclination`] (`seta3d --identify`,
+/// `figures/seta3d/identify.md`) \[deg\]: the figure's geometry.
+pub const IDENTIFIED_INCLINATION_DEG: f64 = 38.19;
+
+/// One trial of the identification: the reference tree at `inclination_deg`, its stalk
+/// recalibrated to omega_1, pulled at 0.1 m/s.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct InclinationTrial {
+    /// Stalk inclination to the substrate \[deg\].
+    pub inclination_deg: f64,
+    /// Stalk diameter calibrated to omega_1 \[m\].
+    pub stalk_diameter_m: f64,
+    /// P_max at 0.1 m/s \[N\].
+    pub p_max_n: f64,
+    /// First tip off \[m\].
+    pub u_first_detach_m: f64,
+    /// Last tip off \[m\] (NaN if a tip was still attached at the run's end).
+    pub u_jump_m: f64,
+    /// Tips off by the run's end.
+    pub detached: usize,
+    /// Wall time \[s\] (two trials share the cores).
+    pub wall_s: f64,
+}
+
+/// The reference 3-D tree at stalk inclination `inclination_deg`, its stalk diameter calibrated
+/// to omega_1 = 2.29e5 rad/s (stalk top clamped, tips free).
+pub fn calibrated_at(inclination_deg: f64) -> anyhow::Result<Calibration3> {
+    let mut g = Seta3Geometry::reference();
+    g.tree.inclination = inclination_deg.to_radians();
+    Ok(calibrate_stalk_diameter3(
+        &g,
+        OMEGA1_PAPER,
+        TipSupport::Free,
+        CALIBRATION_TOL,
+    )?)
+}
+
+fn inclination_trial(law: &SpatulaLaw, inclination_deg: f64) -> anyhow::Result<InclinationTrial> {
+    let t = std::time::Instant::now();
+    let cal = calibrated_at(inclination_deg)?;
+    let r = run_seta3_pulloff(&cal.geometry, law, &settings3(0.1), &mut |_| {})
+        .map_err(|e| anyhow::anyhow!("3-D seta at {inclination_deg} deg failed: {e}"))?;
+    Ok(InclinationTrial {
+        inclination_deg,
+        stalk_diameter_m: cal.geometry.tree.stalk_diameter,
+        p_max_n: r.analysis.p_max,
+        u_first_detach_m: r.analysis.u_first_detach,
+        u_jump_m: r.analysis.u_jump,
+        detached: r.analysis.detached,
+        wall_s: t.elapsed().as_secs_f64(),
+    })
+}
+
+/// Identify the stalk inclination (the 3-D seta's one free input besides the calibrated stalk
+/// diameter) so that u_jump(0.1 m/s) = [`U_JUMP_TARGET`] within [`U_JUMP_TOL`]: a bracketed search
+/// on [`INCLINATION_BRACKET_DEG`] that evaluates two inclinations per round on the two cores (the
+/// regula-falsi point and the bracket's midpoint, each rounded to 0.01 deg) and keeps the tightest
+/// bracket. u_jump falls as the stalk steepens (a steeper stalk is stiffer against the vertical
+/// pull); a tip still attached at the run's end counts as above the target. Returns every trial in
+/// order and the index of the best.
+pub fn identify_inclination(law: &SpatulaLaw) -> anyhow::Result<(Vec<InclinationTrial>, usize)> {
+    let miss = |t: &InclinationTrial| {
+        if t.u_jump_m.is_finite() {
+            t.u_jump_m - U_JUMP_TARGET
+        } else {
+            f64::INFINITY
+        }
+    };
+    let round = |x: f64| (x * 100.0).round() / 100.0;
+    let mut trials: Vec<InclinationTrial> = INCLINATION_BRACKET_DEG
+        .par_iter()
+        .map(|&p| inclination_trial(law, p))
+        .collect::<anyhow::Result<_>>()?;
+    let (mut lo, mut hi) = (trials[0].clone(), trials[1].clone());
+    if !(miss(&lo) > 0.0 && miss(&hi) < 0.0) {
+        anyhow::bail!(
+            "the target u_jump = {:.1} um is not bracketed by {:?} deg: u_jump = {:.2} and {:.2} um",
+            U_JUMP_TARGET * 1e6,
+            INCLINATION_BRACKET_DEG,
+            lo.u_jump_m * 1e6,
+            hi.u_jump_m * 1e6
+        );
+    }
+    for _ in 0..8 {
+        let best = trials
+            .iter()
+            .map(|t| miss(t).abs())
+            .fold(f64::INFINITY, f64::min);
+        if best < U_JUMP_TOL || hi.inclination_deg - lo.inclination_deg < 0.03 {
+            break;
+        }
+        let mid = round(0.5 * (lo.inclination_deg + hi.inclination_deg));
+        let (fl, fh) = (miss(&lo), miss(&hi));
+        let secant = if fl.is_finite() {
+            round(hi.inclination_deg - fh * (hi.inclination_deg - lo.inclination_deg) / (fh - fl))
+        } else {
+            round(0.5 * (mid + hi.inclination_deg))
+        };
+        let mut points = vec![mid];
+        if (secant - mid).abs() >= 0.01
+            && secant > lo.inclination_deg
+            && secant < hi.inclination_deg
+        {
+            points.push(secant);
+        }
+        let new: Vec<InclinationTrial> = points
+            .par_iter()
+            .map(|&p| inclination_trial(law, p))
+            .collect::<anyhow::Result<_>>()?;
+        for t in new {
+            if t.inclination_deg > lo.inclination_deg && t.inclination_deg < hi.inclination_deg {
+                if miss(&t) > 0.0 {
+                    lo = t.clone();
+                } else {
+                    hi = t.clone();
+                }
+            }
+            trials.push(t);
+        }
+    }
+    let best = (0..trials.len())
+        .min_by(|&a, &b| miss(&trials[a]).abs().total_cmp(&miss(&trials[b]).abs()))
+        .expect("trials");
+    Ok((trials, best))
+}
+
+/// Run [`identify_inclination`] and write `identify.csv` and `identify.md` into `dir`.
+pub fn write_identification(dir: &Path) -> anyhow::Result<InclinationTrial> {
+    let law = figure_law()?;
+    let (trials, best) = identify_inclination(&law)?;
+    let mut csv = csv::Writer::from_writer(Vec::new());
+    for t in &trials {
+        csv.serialize(t)?;
+    }
+    write_atomic(&dir.join("identify.csv"), &csv.into_inner()?)?;
+    let mut md = String::new();
+    writeln!(
+        md,
+        "# 3-D seta: the stalk inclination identified from u_jump(0.1 m/s)\n\n\
+         `cargo run --release -p reproduce --bin seta3d -- --identify` (data: `identify.csv`).\n\n\
+         **Declared targets** (`docs/physics.md` Sec. 6, at most two for the seta): omega_1 = 2.29e5 \
+         rad/s (paper Sec. 5), met by the stalk diameter at every trial; u_jump(0.1 m/s) = {:.1} um \
+         (the middle of the paper's Fig. 4: attached at 27 um, off at 30 um), met by the stalk \
+         inclination, searched in {:?} deg (the literature gives 30-60 deg), to {:.1} um. Every \
+         other input is the reference tree's (`cgcm::seta::geometry3d`), and every other number of \
+         the figure is a prediction.\n",
+        U_JUMP_TARGET * 1e6,
+        INCLINATION_BRACKET_DEG,
+        U_JUMP_TOL * 1e6
+    )?;
+    writeln!(
+        md,
+        "| trial | inclination [deg] | d_0 [um] | P_max [uN] | first tip off [um] | u_jump [um] | tips off | wall [s] |\n|---|---|---|---|---|---|---|---|"
+    )?;
+    for (i, t) in trials.iter().enumerate() {
+        writeln!(
+            md,
+            "| {}{} | {} | {:.4} | {:.4} | {:.2} | {:.2} | {} | {:.0} |",
+            i + 1,
+            if i == best { " (identified)" } else { "" },
+            t.inclination_deg,
+            t.stalk_diameter_m * 1e6,
+            t.p_max_n * 1e6,
+            t.u_first_detach_m * 1e6,
+            t.u_jump_m * 1e6,
+            t.detached,
+            t.wall_s
+        )?;
+    }
+    write_atomic(&dir.join("identify.md"), md.as_bytes())?;
+    Ok(trials[best].clone())
 }

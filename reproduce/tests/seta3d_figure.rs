@@ -9,8 +9,8 @@
 //!   change in any velocity's row. (It recomputed two of the seven, 0.1 and 1 m/s, while a 3-D
 //!   pull-off cost a few minutes; the faster element made all seven cheaper than those two were.)
 
-use reproduce::output::figures_dir;
 use reproduce::output::sig;
+use reproduce::output::{figures_dir, read_numeric_csv};
 use reproduce::seta::SetaRunRow;
 use reproduce::{seta, seta3d};
 use std::fmt::Write;
@@ -43,8 +43,10 @@ fn assert_committed(committed: &[SetaRunRow], runs: &[SetaRunRow]) {
 
 // Goal: the 3-D seta's Fig. 5 (every velocity recomputed and held) and Fig. 4 frames.
 // Setup: the law fitted to the committed Fig. 3 curves (reproduce::seta3d::figure_law), the 3-D
-// reference tree calibrated to omega_1 (reproduce::seta3d::calibrated_geometry3), the figure
-// settings (reproduce::seta3d::settings3).
+// reference tree at the identified stalk inclination, calibrated to omega_1
+// (reproduce::seta3d::calibrated_geometry3), the figure settings (reproduce::seta3d::settings3).
+// The identification's target, u_jump(0.1 m/s) = 28.5 um within 0.3 um, must hold for the
+// figure's run, and the figure's inclination must be the best trial of identify.csv.
 // References: paper Sec. 5: omega_1 = 2.29e5 rad/s (the calibration target), c_s = 0.437 us
 // (derived); P_max grows with v (Fig. 5b; asserted to the figure's resolution,
 // reproduce::seta3d::PMAX_RESOLUTION, whose docs give the measurement) and stays below 40 uN
@@ -70,10 +72,32 @@ fn seta3d_figure() {
     let committed = committed_runs();
     assert_committed(&committed, &s.runs);
 
+    // the identification's target is met by the figure's geometry, which is the identified one
+    let r01_row = s.runs.iter().find(|r| r.v_m_s == 0.1).unwrap();
+    assert!(
+        (r01_row.u_jump_m - seta3d::U_JUMP_TARGET).abs() < seta3d::U_JUMP_TOL,
+        "u_jump(0.1 m/s) = {:e}: the identified inclination misses its target",
+        r01_row.u_jump_m
+    );
+    let trials = read_numeric_csv(&figures_dir().join("seta3d/identify.csv"));
+    let best = trials
+        .iter()
+        .min_by(|a, b| {
+            let miss = |t: &Vec<f64>| (t[4] - seta3d::U_JUMP_TARGET).abs();
+            miss(a).total_cmp(&miss(b))
+        })
+        .expect("identify.csv");
+    assert_eq!(best[0], seta3d::IDENTIFIED_INCLINATION_DEG, "identify.csv");
+
     // the committed table of all seven velocities: the figure's claims, and the snapshot
     let vs: Vec<f64> = committed.iter().map(|r| r.v_m_s).collect();
     assert_eq!(vs, seta::VELOCITIES);
-    seta::check_seta_runs(&committed, s.tips, seta3d::PMAX_RESOLUTION);
+    seta::check_seta_runs(
+        &committed,
+        s.tips,
+        seta3d::PMAX_RESOLUTION,
+        seta3d::FIGURE_END,
+    );
     seta::check_committed_pmax("seta3d", &committed);
     let mut table = seta::pmax_snapshot_rows(&committed);
     writeln!(

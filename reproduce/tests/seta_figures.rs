@@ -68,7 +68,7 @@ fn fig5_seta_pulloff() {
     );
 
     seta::check_seta_calibration(s.omega1_rad_s, s.c_s_s);
-    seta::check_seta_runs(&s.runs, s.tips, 0.0);
+    seta::check_seta_runs(&s.runs, s.tips, 0.0, 32e-6);
     // The committed figure data are the regenerated ones (4 significant digits).
     seta::check_committed_pmax("fig5", &s.runs);
 

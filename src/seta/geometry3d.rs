@@ -36,6 +36,7 @@
 //! | every input of the planar tree | as [`SetaGeometry::reference`] | its provenance table |
 //! | fan planes | in plane, lateral, in plane, lateral | chosen: the simplest binary fractal that spreads 16 tips over a 2-D patch (4 rows of 4); alternating planes are the usual idealisation of a hierarchically branching seta (no measurement of the branching planes exists in the sources of `docs/physics.md` Sec. 6) |
 //! | stalk diameter d_0 | calibrated to omega_1 = 2.29e5 rad/s | paper Sec. 5; the modal conditions of the planar tree (stalk top clamped, tips free), [`calibrate_stalk_diameter3`] |
+//! | stalk inclination (in the 3-D figure) | identified: u_jump(0.1 m/s) = 28.5 um | paper Fig. 4 (attached at 27 um, off at 30 um); `reproduce::seta3d::identify_inclination`, searched in 30-45 deg (literature 30-60 deg); the reference keeps the planar tree's chosen 60 deg |
 //!
 //! Units: SI (m, rad).
 

@@ -1,12 +1,32 @@
 //! The 3-D seta's Fig. 4 and Fig. 5 (`figures/seta3d`): the reference tree branching in 3-D,
 //! calibrated to the paper's omega_1, pulled off at the seven velocities (in parallel, the slow
 //! runs first) with the spatula law fitted to Fig. 3. `--step-study` instead runs the time-step
-//! study at 0.1 m/s (`figures/seta3d/step_study.md`).
+//! study at 0.1 m/s (`figures/seta3d/step_study.md`); `--identify` the identification of the stalk
+//! inclination from u_jump(0.1 m/s) (`figures/seta3d/identify.md`).
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 use reproduce::{output::figures_dir, seta, seta3d};
 
 fn main() -> anyhow::Result<()> {
     let t = std::time::Instant::now();
+    if std::env::args().any(|a| a == "--identify") {
+        // the stalk inclination from u_jump(0.1 m/s) (figures/seta3d/identify.*)
+        let dir = figures_dir().join("seta3d");
+        std::fs::create_dir_all(&dir)?;
+        eprintln!(
+            "seta3d --identify: inclination in {:?} deg for u_jump(0.1 m/s) = {:.1} um ...",
+            seta3d::INCLINATION_BRACKET_DEG,
+            seta3d::U_JUMP_TARGET * 1e6
+        );
+        let best = seta3d::write_identification(&dir)?;
+        eprintln!(
+            "seta3d --identify: {} deg, u_jump = {:.2} um ({:.1} s); set \
+             reproduce::seta3d::IDENTIFIED_INCLINATION_DEG to it",
+            best.inclination_deg,
+            best.u_jump_m * 1e6,
+            t.elapsed().as_secs_f64()
+        );
+        return Ok(());
+    }
     if std::env::args().any(|a| a == "--step-study") {
         // the time-step study at 0.1 m/s (figures/seta3d/step_study.*)
         let dir = figures_dir().join("seta3d");
