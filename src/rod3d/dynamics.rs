@@ -158,10 +158,10 @@
 //! **Linear solver.** The dense LU suits the small verification models; a seta of several
 //! hundred dofs uses [`crate::solve::LinearSolver`] (banded after reverse Cuthill-McKee when the
 //! band is narrow, else faer's sparse LU with its supernodal factorisation forced,
-//! [`crate::solve::LinearBackend::Supernodal`]: a node's six dofs are coupled in every element
+//! [`crate::solve::LinearBackend::AutoSupernodal`]: a node's six dofs are coupled in every element
 //! block, so the columns group into dense supernodes; on the 3-D seta's 822 dofs the pull-off
-//! took 0.70x the time of faer's own choice, the simplicial LU) on the pattern of the elements
-//! and effects ([`Extras3::sparse`]).
+//! took 0.54x the time of faer's own choice, the simplicial LU, with the supernodal LU run
+//! sequentially) on the pattern of the elements and effects ([`Extras3::sparse`]).
 //!
 //! # Modal analysis
 //! [`modes`]: `K phi = omega^2 M phi` with `K` the symmetric part of the static tangent and `M`
@@ -716,10 +716,7 @@ impl<'m> Rod3Dynamics<'m> {
             };
             // the band where it is narrow; else the supernodal LU, whose dense kernels suit the
             // six coupled dofs of every node (module docs)
-            let mut solver = analyse(LinearBackend::Auto)?;
-            if solver.backend() == LinearBackend::Sparse {
-                solver = analyse(LinearBackend::Supernodal)?;
-            }
+            let solver = analyse(LinearBackend::AutoSupernodal)?;
             Some((pattern, RefCell::new(solver)))
         } else {
             None

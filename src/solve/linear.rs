@@ -75,10 +75,14 @@ pub enum LinearBackend {
     /// flop count; for the systems here it picks the simplicial one).
     Sparse,
     /// faer's sparse LU with the supernodal factorisation forced: dense kernels on the columns
-    /// that share a structure. For models whose nodes carry six coupled dofs (the 3-D rods) the
-    /// node blocks make supernodes of their own, and the 3-D seta's pull-off took 0.70x the time
-    /// of the simplicial factorisation (`figures/accuracy/benchmarks.md`).
+    /// that share a structure, run sequentially. For models whose nodes carry six coupled dofs
+    /// (the 3-D rods) the node blocks make supernodes of their own: the 3-D seta's pull-off went
+    /// from 60.6 s with the simplicial factorisation to 32.9 s (0.54x; 41.1 s with faer's
+    /// parallel supernodal kernels; `figures/accuracy/benchmarks.md`).
     Supernodal,
+    /// Banded as [`LinearBackend::Auto`] where the band is narrow, else [`LinearBackend::Supernodal`]
+    /// (the 3-D rods' choice): the pattern is analysed once, for the backend it ends with.
+    AutoSupernodal,
     /// Banded LU with partial pivoting (in the better of the natural and the RCM numbering).
     Banded,
 }
@@ -404,11 +408,16 @@ impl LinearSolver {
                 (rcm, br)
             }
         };
-        let supernodal = backend == LinearBackend::Supernodal;
+        let supernodal = matches!(
+            backend,
+            LinearBackend::Supernodal | LinearBackend::AutoSupernodal
+        );
         let backend = match backend {
             LinearBackend::Sparse | LinearBackend::Supernodal => None,
             LinearBackend::Banded => Some(banded()),
-            LinearBackend::Auto => Some(banded()).filter(|(_, b)| *b <= MAX_AUTO_BANDWIDTH),
+            LinearBackend::Auto | LinearBackend::AutoSupernodal => {
+                Some(banded()).filter(|(_, b)| *b <= MAX_AUTO_BANDWIDTH)
+            }
         };
         let backend = match backend {
             Some((perm, b)) => Backend::Banded(Band::new(pattern, perm, b)),
@@ -704,16 +713,18 @@ mod tests {
         assert!(e < 1e-10, "tree: {e:e}");
     }
 
-    // Goal: Auto picks the band for a chain and keeps faer for a wide band; RCM narrows a badly
-    // numbered chain. Reference: the chain's half-bandwidth 3 (order + 1) - 1 = 8 for 3-node elements.
+    // Goal: Auto picks the band for a chain and keeps faer for a wide band, AutoSupernodal the band
+    // and faer's supernodal LU; RCM narrows a badly numbered chain. Reference: the chain's half-bandwidth 3 (order + 1) - 1 = 8 for 3-node elements.
     #[test]
     fn auto_backend_and_rcm_bandwidth() {
         let n = 3 * 41;
         let p = Pattern::from_groups(n, chain(20, 0, 0).iter().map(Vec::as_slice));
         let natural: Vec<usize> = (0..n).collect();
         assert_eq!(bandwidth(&p, &natural), 8);
-        let s = LinearSolver::with_backend(&p, &vec![false; n], LinearBackend::Auto).unwrap();
-        assert_eq!(s.backend(), LinearBackend::Banded);
+        for auto in [LinearBackend::Auto, LinearBackend::AutoSupernodal] {
+            let s = LinearSolver::with_backend(&p, &vec![false; n], auto).unwrap();
+            assert_eq!(s.backend(), LinearBackend::Banded, "{auto:?}");
+        }
         // Scramble the numbering node-wise: RCM recovers a narrow band.
         let scramble: Vec<usize> = (0..41).map(|k| (k * 17) % 41).collect();
         let groups: Vec<Vec<usize>> = chain(20, 0, 0)
@@ -732,6 +743,12 @@ mod tests {
                 .unwrap()
                 .backend(),
             LinearBackend::Sparse
+        );
+        assert_eq!(
+            LinearSolver::with_backend(&d, &[false; 60], LinearBackend::AutoSupernodal)
+                .unwrap()
+                .backend(),
+            LinearBackend::Supernodal
         );
     }
 
