@@ -3,7 +3,8 @@
 //! Rayleigh damping, the sparse solver), checked against the verified planar seta.
 //!
 //! The spatula law of every run here is the one `figures/fig5/summary.json` commits (the law
-//! fitted to Fig. 3's curves): an input, not a result under test.
+//! fitted to Fig. 3's curves, the same in the planar variant's `figures/fig5/planar`): an input,
+//! not a result under test.
 
 use cgcm::model::{Effect, Motion};
 use cgcm::rod3d::dynamics::{Dyn3Settings, Extras3, Prescribed3, StiffnessDamping};
@@ -29,7 +30,7 @@ fn fig5_law() -> SpatulaLaw {
 /// The reference tree, coarsely meshed (order 2, 4 stalk elements, 1 per branch) for speed.
 fn coarse_tree() -> SetaGeometry {
     SetaGeometry {
-        // the planar calibration's stalk diameter (figures/fig5/summary.json: 2.2037 um)
+        // the planar calibration's stalk diameter (figures/fig5/planar/summary.json: 2.2037 um)
         stalk_diameter: 2.2037e-6,
         stalk_elements: 4,
         branch_elements: 1,

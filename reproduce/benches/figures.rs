@@ -1,11 +1,12 @@
-//! Figure benchmarks: the computations of `fig3` and `fig5` at paper fidelity.
+//! Figure benchmarks: the computations of `fig3` and of the planar variant of `fig5` at paper
+//! fidelity (the 3-D `fig5`, about 5 min on 2 cores, is timed by the command itself).
 //!
 //! `cargo bench -p reproduce --bench figures` runs, with criterion (10 samples, its minimum):
 //!
 //! - `figures/fig3`: the spatula pull-off at the paper's seven velocities in parallel
 //!   ([`spatula::run_all`] with `SpatulaGeometry::default()`, what `fig3` computes before it writes);
-//! - `figures/fig5`: the seta pull-off at the seven velocities in parallel ([`seta::run_all`] on the
-//!   calibrated seta with the spatula law fitted to the committed `figures/fig3` data; the fit and
+//! - `figures/fig5_planar`: the planar seta pull-off at the seven velocities in parallel
+//!   ([`seta::run_all`] on the calibrated planar seta, `fig5 -- --planar` with the spatula law fitted to the committed `figures/fig3` data; the fit and
 //!   the calibration are done once outside the timing).
 //!
 //! Writing the CSV and SVG files is not timed. The wall time depends on the cores free: the runs of
@@ -106,7 +107,7 @@ fn figures(c: &mut Criterion) {
     let curves = seta::read_spatula_curves(&figures_dir().join("fig3")).unwrap();
     let (law, _) = seta::fit_law(&curves).unwrap();
     let calibration = seta::calibrated_geometry().unwrap();
-    g.bench_function("fig5", |b| {
+    g.bench_function("fig5_planar", |b| {
         b.iter(|| {
             seta::run_all(&calibration.geometry, &law, &seta::VELOCITIES, &|_, _| {}).unwrap()
         })

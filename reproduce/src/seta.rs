@@ -99,6 +99,54 @@ pub fn fit_polynomial(curves: &[PullOffCurve]) -> anyhow::Result<(SpatulaLaw, Fi
     Ok(SpatulaLaw::fit(curves, &FitSettings::default())?)
 }
 
+/// The spatula law of the seta figures with what its captions report: the Fig. 3 curves it is
+/// fitted to, the piecewise law ([`fit_law`]) and the global polynomial ([`fit_polynomial`]) with
+/// their reports.
+pub struct FigureLaw {
+    /// The Fig. 3 curves (the fit's data).
+    pub curves: Vec<PullOffCurve>,
+    /// The piecewise law on the seta's tips.
+    pub law: SpatulaLaw,
+    /// Its residuals.
+    pub report: FitReport,
+    /// The global polynomial, for comparison.
+    pub polynomial: SpatulaLaw,
+    /// Its residuals.
+    pub polynomial_report: FitReport,
+}
+
+impl FigureLaw {
+    /// Fit both forms to the committed Fig. 3 curves in `fig3_dir`.
+    pub fn fit(fig3_dir: &Path) -> anyhow::Result<Self> {
+        let curves = read_spatula_curves(fig3_dir)?;
+        let (law, report) = fit_law(&curves)?;
+        let (polynomial, polynomial_report) = fit_polynomial(&curves)?;
+        Ok(Self {
+            curves,
+            law,
+            report,
+            polynomial,
+            polynomial_report,
+        })
+    }
+
+    /// The law's part of a figure's summary.
+    pub fn summary(&self) -> LawFitSummary {
+        LawFitSummary::new(&self.law, &self.report, &self.polynomial_report)
+    }
+
+    /// Write the law's files of a figure ([`write_law_fit`]) into `dir`.
+    pub fn write(&self, dir: &Path) -> anyhow::Result<()> {
+        write_law_fit(
+            dir,
+            &self.curves,
+            &self.law,
+            &self.polynomial,
+            &self.summary(),
+        )
+    }
+}
+
 /// The reference seta with its stalk diameter calibrated to omega_1 = 2.29e5 rad/s (paper Sec. 5),
 /// tips free (the calibration condition of `cgcm::geometry::seta`).
 pub fn calibrated_geometry() -> anyhow::Result<Calibration> {
@@ -204,7 +252,36 @@ fn fit_rows(rep: &FitReport) -> Vec<FitRow> {
         .collect()
 }
 
-/// The Fig. 5 headline numbers.
+/// The spatula law the seta figures put on their tips, with its residuals on the Fig. 3 curves
+/// (flattened into each figure's `summary.json`).
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct LawFitSummary {
+    /// The fitted spatula law (piecewise form: knots, data velocities, u_p, u_J, coefficients).
+    pub law: SpatulaLaw,
+    /// Its residuals on the Fig. 3 curves.
+    pub law_fit: Vec<FitRow>,
+    /// Overall RMS residual of the law relative to each curve's P_max.
+    pub law_rms_rel: f64,
+    /// The global polynomial (degrees 6 in u, 2 in v) on the same data, for comparison.
+    pub polynomial_fit: Vec<FitRow>,
+    /// Its overall relative RMS residual.
+    pub polynomial_rms_rel: f64,
+}
+
+impl LawFitSummary {
+    /// The law and the two fits' reports.
+    pub fn new(law: &SpatulaLaw, report: &FitReport, polynomial: &FitReport) -> Self {
+        Self {
+            law: law.clone(),
+            law_fit: fit_rows(report),
+            law_rms_rel: report.rms_rel,
+            polynomial_fit: fit_rows(polynomial),
+            polynomial_rms_rel: polynomial.rms_rel,
+        }
+    }
+}
+
+/// The Fig. 5 headline numbers (the planar tree).
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct Fig5Summary {
     /// First angular frequency of the seta (stalk top clamped, tips free) [rad/s] (paper: 2.29e5).
@@ -219,16 +296,9 @@ pub struct Fig5Summary {
     pub group_size: f64,
     /// Spatulae of the seta.
     pub spatulae: f64,
-    /// The fitted spatula law (piecewise form: knots, data velocities, u_p, u_J, coefficients).
-    pub law: SpatulaLaw,
-    /// Its residuals on the Fig. 3 curves.
-    pub law_fit: Vec<FitRow>,
-    /// Overall RMS residual of the law relative to each curve's P_max.
-    pub law_rms_rel: f64,
-    /// The global polynomial (degrees 6 in u, 2 in v) on the same data, for comparison.
-    pub polynomial_fit: Vec<FitRow>,
-    /// Its overall relative RMS residual.
-    pub polynomial_rms_rel: f64,
+    /// The spatula law and its fit.
+    #[serde(flatten)]
+    pub fit: LawFitSummary,
     /// Quadratic least-squares fit P_max = c0 + c1 v + c2 v^2 [N, N s/m, N s^2/m^2].
     pub p_max_quadratic: Vec<f64>,
     /// Per velocity.
@@ -310,11 +380,7 @@ pub fn summarize(
         tips: r0.tips,
         group_size: r0.group_size,
         spatulae: r0.group_size * r0.tips as f64,
-        law: law.clone(),
-        law_fit: fit_rows(report),
-        law_rms_rel: report.rms_rel,
-        polynomial_fit: fit_rows(polynomial),
-        polynomial_rms_rel: polynomial.rms_rel,
+        fit: LawFitSummary::new(law, report, polynomial),
         p_max_quadratic: crate::spatula::polyfit(&v, &p, 2),
         runs,
     }
@@ -398,11 +464,52 @@ pub fn write_fig5(
     results: &[SetaPullOffResult],
 ) -> anyhow::Result<Fig5Summary> {
     let summary = summarize(calibration, law, report, polynomial.1, velocities, results);
-    // The law fit.
-    let fit_table: Vec<Vec<f64>> = summary
+    write_law_fit(dir, curves, law, polynomial.0, &summary.fit)?;
+    // The seta runs.
+    let curves: Vec<&SetaPullOffCurve> = results.iter().map(|r| &r.curve).collect();
+    let curve_rows = write_run_tables(dir, &summary.runs, velocities, &curves)?;
+    write_atomic(
+        &dir.join("summary.json"),
+        serde_json::to_string_pretty(&summary)?.as_bytes(),
+    )?;
+    write_scene(dir, calibration, velocities)?;
+    render_fig5(&dir.join("fig5.svg"), &summary, &curve_rows)?;
+    write_atomic(&dir.join("README.md"), fig5_caption(&summary).as_bytes())?;
+    Ok(summary)
+}
+
+/// `scene.toml` of a planar seta figure: the resolved geometry, calibration, law settings and data,
+/// and the settings of the runs at `velocities`.
+fn write_scene(dir: &Path, calibration: &Calibration, velocities: &[f64]) -> anyhow::Result<()> {
+    write_atomic(
+        &dir.join("scene.toml"),
+        toml::to_string(&Resolved {
+            geometry: &calibration.geometry,
+            calibration_target_rad_s: calibration.target,
+            calibration_history: &calibration.history,
+            law_settings: law_settings(),
+            law_data: "figures/fig3/curves.csv, figures/fig3/pmax.csv",
+            settings: settings(0.1),
+            velocities,
+        })?
+        .as_bytes(),
+    )
+}
+
+/// Write a seta figure's law files into `dir`: `law_fit.csv` (residuals per velocity, the global
+/// polynomial's beside), `law_curves.csv` (data, law and polynomial on a 1 nm grid) and
+/// `law_fit.svg`.
+pub fn write_law_fit(
+    dir: &Path,
+    curves: &[PullOffCurve],
+    law: &SpatulaLaw,
+    polynomial: &SpatulaLaw,
+    fit: &LawFitSummary,
+) -> anyhow::Result<()> {
+    let fit_table: Vec<Vec<f64>> = fit
         .law_fit
         .iter()
-        .zip(&summary.polynomial_fit)
+        .zip(&fit.polynomial_fit)
         .map(|(a, b)| {
             vec![
                 a.v_m_s,
@@ -441,7 +548,7 @@ pub fn write_fig5(
         )
         .as_bytes(),
     )?;
-    let samples = law_samples(curves, law, polynomial.0);
+    let samples = law_samples(curves, law, polynomial);
     write_atomic(
         &dir.join("law_curves.csv"),
         csv_text(
@@ -451,29 +558,7 @@ pub fn write_fig5(
         .as_bytes(),
     )?;
     render_law_fit(&dir.join("law_fit.svg"), curves, &samples)?;
-    // The seta runs.
-    let curves: Vec<&SetaPullOffCurve> = results.iter().map(|r| &r.curve).collect();
-    let curve_rows = write_run_tables(dir, &summary.runs, velocities, &curves)?;
-    write_atomic(
-        &dir.join("summary.json"),
-        serde_json::to_string_pretty(&summary)?.as_bytes(),
-    )?;
-    write_atomic(
-        &dir.join("scene.toml"),
-        toml::to_string(&Resolved {
-            geometry: &calibration.geometry,
-            calibration_target_rad_s: calibration.target,
-            calibration_history: &calibration.history,
-            law_settings: law_settings(),
-            law_data: "figures/fig3/curves.csv, figures/fig3/pmax.csv",
-            settings: settings(0.1),
-            velocities,
-        })?
-        .as_bytes(),
-    )?;
-    render_fig5(&dir.join("fig5.svg"), &summary, &curve_rows)?;
-    write_atomic(&dir.join("README.md"), fig5_caption(&summary).as_bytes())?;
-    Ok(summary)
+    Ok(())
 }
 
 /// Write a seta figure's run tables: `pmax.csv` from `runs`, and from the curves (one per
@@ -729,19 +814,9 @@ pub fn render_fig5(path: &Path, s: &Fig5Summary, curve_rows: &[Vec<f64>]) -> any
     write_svg_atomic(path, |p| write_svg(p, &[a, b], 620, 440))
 }
 
-fn fig5_caption(s: &Fig5Summary) -> String {
+/// The caption section on the spatula law (paper eq. 15) and its fit, with the residual table.
+pub fn law_caption(fit: &LawFitSummary) -> String {
     let mut t = String::new();
-    t.push_str("# Figure 5: seta pull-off forces\n\n");
-    t.push_str(
-        "Regenerate: `cargo run --release -p reproduce --bin fig5` (after `fig3`, whose data it fits). Files:\n\
-         `pmax.csv` (v, P_max, u at P_max, u_jump = pull displacement when the last tip lets go), `curves.csv`\n\
-         (every recorded step: v, t, u, P, sum of the tip forces, tips attached), `detachments.csv` (each tip's\n\
-         release: v, tip, node, t, u, the tip's normal displacement and rate), `summary.json`, `scene.toml` (the\n\
-         resolved geometry, calibration, law settings and run settings), `fig5.svg` (a: P(u) per velocity; b: P_max(v)\n\
-         with a least-squares quadratic). The spatula law: `law_fit.csv` (residuals per velocity, with the global\n\
-         polynomial's beside), `law_curves.csv` (data, law and polynomial on a 1 nm grid), `law_fit.svg` (a: data,\n\
-         b: law, c: law minus data).\n\n",
-    );
     t.push_str("## The spatula law (paper eq. 15)\n\n");
     t.push_str(&format!(
         "Fitted by least squares to the Fig. 3 spatula curves up to each jump-off (`figures/fig3`), piecewise form of\n\
@@ -751,11 +826,11 @@ fn fig5_caption(s: &Fig5Summary) -> String {
          in v (the paper's \"polynomial on a least squares basis\") gives {:.1} % on the same data, because it cannot\n\
          follow the sharp drop at the jump-off; most of either residual is the ringing of the pad's final snap in the\n\
          last nm before u_jump, which neither smooth form follows:\n\n",
-        100.0 * s.law_rms_rel,
-        100.0 * s.polynomial_rms_rel
+        100.0 * fit.law_rms_rel,
+        100.0 * fit.polynomial_rms_rel
     ));
     t.push_str("| v [m/s] | points | RMS [nN] | max [nN] | RMS/P_max | P_max data / law [nN] | polynomial RMS [nN] | polynomial P_max [nN] |\n|---|---|---|---|---|---|---|---|\n");
-    for (a, b) in s.law_fit.iter().zip(&s.polynomial_fit) {
+    for (a, b) in fit.law_fit.iter().zip(&fit.polynomial_fit) {
         t.push_str(&format!(
             "| {} | {} | {:.3} | {:.3} | {:.2} % | {:.2} / {:.2} | {:.3} | {:.2} |\n",
             a.v_m_s,
@@ -769,6 +844,25 @@ fn fig5_caption(s: &Fig5Summary) -> String {
             b.p_max_law_n * 1e9
         ));
     }
+    t
+}
+
+fn fig5_caption(s: &Fig5Summary) -> String {
+    let mut t = String::new();
+    t.push_str("# Figure 5, planar tree variant: seta pull-off forces\n\n");
+    t.push_str(
+        "The paper's Fig. 5 is `figures/fig5`, computed on the tree branching in 3-D; this variant keeps the planar\n\
+         tree, the same law and protocol, for its comparison panel. Regenerate:\n\
+         `cargo run --release -p reproduce --bin fig5 -- --planar` (after `fig3`, whose data it fits). Files:\n\
+         `pmax.csv` (v, P_max, u at P_max, u_jump = pull displacement when the last tip lets go), `curves.csv`\n\
+         (every recorded step: v, t, u, P, sum of the tip forces, tips attached), `detachments.csv` (each tip's\n\
+         release: v, tip, node, t, u, the tip's normal displacement and rate), `summary.json`, `scene.toml` (the\n\
+         resolved geometry, calibration, law settings and run settings), `fig5.svg` (a: P(u) per velocity; b: P_max(v)\n\
+         with a least-squares quadratic). The spatula law: `law_fit.csv` (residuals per velocity, with the global\n\
+         polynomial's beside), `law_curves.csv` (data, law and polynomial on a 1 nm grid), `law_fit.svg` (a: data,\n\
+         b: law, c: law minus data).\n\n",
+    );
+    t.push_str(&law_caption(&s.fit));
     t.push_str(&format!(
         "\n## The seta\n\nPlanar fractal tree of `cgcm::geometry::seta` (reference geometry), {} tips of {} spatulae each ({} spatulae),\n\
          stalk diameter calibrated to {:.4} um so that omega_1 = {:.5e} rad/s with the stalk top clamped and the tips free\n\
@@ -810,7 +904,13 @@ fn fig5_caption(s: &Fig5Summary) -> String {
         .iter()
         .find(|r| r.v_m_s == 0.1)
         .map_or(f64::NAN, |r| r.u_jump_m * 1e6);
-    let ideal = s.spatulae * s.law_fit.iter().map(|f| f.p_max_law_n).fold(0.0, f64::max) * 1e6;
+    let ideal = s.spatulae
+        * s.fit
+            .law_fit
+            .iter()
+            .map(|f| f.p_max_law_n)
+            .fold(0.0, f64::max)
+        * 1e6;
     t.push_str(&format!(
         "## Against the paper\n\n\
          - P_max: {lo:.2}-{hi:.2} uN over 0.01-1 m/s, below the 40 uN that Autumn et al. (2000) measured per seta, as in\n  \
@@ -828,6 +928,27 @@ fn fig5_caption(s: &Fig5Summary) -> String {
         n = s.spatulae
     ));
     t
+}
+
+/// The tip region of a drawn tree `pts` (um), for the enlargement at 27 um: the points within 4 um
+/// of the tree's lowest point and within 1 um sideways of the points within 3 um of it, with that
+/// window's horizontal bounds `(points, x0 - 1, x1 + 1)`. Measured from the lowest point, not the
+/// substrate: past the jump-off the released tips hang above the substrate, and a window fixed at
+/// it would be empty.
+pub(crate) fn tip_region(pts: &[(f64, f64)]) -> (Vec<(f64, f64)>, f64, f64) {
+    let y_low = pts.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
+    let (x0, x1) = pts
+        .iter()
+        .filter(|p| p.1 < y_low + 3.0)
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| {
+            (a.0.min(p.0), a.1.max(p.0))
+        });
+    let zoom = pts
+        .iter()
+        .copied()
+        .filter(|p| p.1 < y_low + 4.0 && p.0 > x0 - 1.0 && p.0 < x1 + 1.0)
+        .collect();
+    (zoom, x0 - 1.0, x1 + 1.0)
 }
 
 /// Walk a tree's branches depth first, returning along each branch, so one polyline draws the
@@ -908,19 +1029,7 @@ pub fn write_fig4(
         &dir.join("attached.csv"),
         csv_text(&header, &att).as_bytes(),
     )?;
-    write_atomic(
-        &dir.join("scene.toml"),
-        toml::to_string(&Resolved {
-            geometry: &calibration.geometry,
-            calibration_target_rad_s: calibration.target,
-            calibration_history: &calibration.history,
-            law_settings: law_settings(),
-            law_data: "figures/fig3/curves.csv, figures/fig3/pmax.csv",
-            settings: settings(0.1),
-            velocities: &[0.1],
-        })?
-        .as_bytes(),
-    )?;
+    write_scene(dir, calibration, &[0.1])?;
     render_fig4(
         dir,
         &result
@@ -932,18 +1041,20 @@ pub fn write_fig4(
     )?;
     let a = result.analysis;
     let caption = format!(
-        "# Figure 4: pull-off of a gecko seta, v = 0.1 m/s\n\n\
-         Regenerate: `cargo run --release -p reproduce --bin fig4` (after `fig3`). `shapes.csv` holds the deformed\n\
+        "# Figure 4, planar tree variant: pull-off of a gecko seta, v = 0.1 m/s\n\n\
+         The paper's Fig. 4 is `figures/fig4`, computed on the tree branching in 3-D; this variant keeps the planar tree.\n\
+         Regenerate: `cargo run --release -p reproduce --bin fig4 -- --planar` (after `fig3`). `shapes.csv` holds the deformed\n\
          centreline (node positions per branch; segment 0 is the stalk) at u = 0, 16, 22, 25, 27 and 30 um, the paper's\n\
          displacements; `attached.csv` which tips still adhere in each frame. `fig4_top.svg` and `fig4_bottom.svg` draw\n\
          the six frames (the substrate is the line y = 0); `fig4_zoom.svg` enlarges the tip region at 27 um, as the\n\
-         paper does. The same run as Fig. 5 at 0.1 m/s (calibrated reference seta, fitted spatula law).\n\n\
+         paper does. The same run as the planar Fig. 5 at 0.1 m/s (`figures/fig5/planar`: calibrated reference seta, fitted spatula\n\
+         law).\n\n\
          Here the first tip lets go at u = {:.2} um, P_max = {:.3} uN at u = {:.2} um, and the last tip at u = {:.2} um;\n\
          the paper's seta is still attached at 27 um and jumps off between 27 and 30 um. Tips attached per frame: {}.\n\
          Where a frame lies past this model's jump-off it shows the free seta, pulled up and rung down by the damping,\n\
          and the enlarged view at 27 um then shows released tips above the substrate instead of the paper's last\n\
-         adhering tips. The earlier jump-off follows from the planar tree's unevenly loaded tips (see the Fig. 5\n\
-         caption).\n",
+         adhering tips. The earlier jump-off follows from the planar tree's unevenly loaded tips (see the caption of\n\
+         `figures/fig5/planar`).\n",
         a.u_first_detach * 1e6,
         a.p_max * 1e6,
         a.u_at_p_max * 1e6,
@@ -993,27 +1104,12 @@ pub fn render_fig4(
         // (measured from the lowest point of the tree: past this model's jump-off the released
         // tips hang above the substrate, and a window fixed at the substrate would be empty)
         let pts = tree_polyline(segs, parent, 1e6);
-        let y_low = pts.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
-        let tips_x: Vec<f64> = pts
-            .iter()
-            .filter(|p| p.1 < y_low + 3.0)
-            .map(|p| p.0)
-            .collect();
-        let (x0, x1) = tips_x
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |a, &x| {
-                (a.0.min(x), a.1.max(x))
-            });
-        let zoom: Vec<(f64, f64)> = pts
-            .iter()
-            .copied()
-            .filter(|p| p.1 < y_low + 4.0 && p.0 > x0 - 1.0 && p.0 < x1 + 1.0)
-            .collect();
+        let (zoom, x0, x1) = tip_region(&pts);
         let chart = Chart {
             title: format!("u = {:.0} um, tip region enlarged", u * 1e6),
             x_label: "x [um]".into(),
             y_label: "y [um]".into(),
-            series: vec![Series::markers("nodes", zoom), ground(x0 - 1.0, x1 + 1.0)],
+            series: vec![Series::markers("nodes", zoom), ground(x0, x1)],
             equal_aspect: true,
         };
         write_svg_atomic(&dir.join("fig4_zoom.svg"), |p| {

@@ -1,12 +1,15 @@
-//! The 3-D seta's Fig. 4 and Fig. 5 (`figures/seta3d`): the reference tree branching in 3-D
-//! (`cgcm::seta::geometry3d`), its stalk calibrated to the paper's omega_1, pulled off at the
-//! seven velocities with the spatula law fitted to Fig. 3 (the law of `figures/fig5`), beside the
-//! planar tree of `figures/fig5`.
+//! The paper's Fig. 4 and Fig. 5 (`figures/fig4`, `figures/fig5`) on the seta branching in 3-D:
+//! the reference tree (`cgcm::seta::geometry3d`) at the identified stalk inclination, its stalk
+//! calibrated to the paper's omega_1, pulled off at the seven velocities with the spatula law
+//! fitted to Fig. 3, beside the planar tree variant (`figures/fig5/planar`, [`crate::seta`]).
+//! Also the identification of the inclination (`figures/fig5/identify.md`) and the 3-D seta's
+//! convergence study (`figures/accuracy/seta3d_convergence.md`).
 
 use crate::output::{csv_text, read_numeric_csv, write_atomic, write_svg_atomic};
 use crate::seta::{
-    fit_law, p_u_chart, quadratic_series, read_spatula_curves, run_rows, tree_polyline,
-    write_run_tables, SetaRunRow, CALIBRATION_TOL, FIG4_DISPLACEMENTS, VELOCITIES,
+    law_caption, p_u_chart, quadratic_series, run_rows, tip_region, tree_polyline,
+    write_run_tables, FigureLaw, LawFitSummary, SetaRunRow, CALIBRATION_TOL, FIG4_DISPLACEMENTS,
+    VELOCITIES,
 };
 use crate::svg::{write_svg, Chart, Series};
 use cgcm::adhesion::SpatulaLaw;
@@ -51,10 +54,14 @@ pub fn settings3(v: f64) -> Seta3PullOffSettings {
     }
 }
 
-/// The spatula law of the seta figures: fitted to the committed Fig. 3 curves (as `fig5` does).
+/// The spatula law of the seta figures with its fit: fitted to the committed Fig. 3 curves.
+pub fn figure_law_fit() -> anyhow::Result<FigureLaw> {
+    FigureLaw::fit(&crate::output::figures_dir().join("fig3"))
+}
+
+/// The spatula law of the seta figures ([`figure_law_fit`]'s law).
 pub fn figure_law() -> anyhow::Result<SpatulaLaw> {
-    let curves = read_spatula_curves(&crate::output::figures_dir().join("fig3"))?;
-    Ok(fit_law(&curves)?.0)
+    Ok(figure_law_fit()?.law)
 }
 
 /// Run the 3-D pull-off at every velocity, in parallel; `progress(i, fraction)` reports run `i`.
@@ -101,11 +108,15 @@ pub struct Seta3Summary {
     pub runs: Vec<SetaRunRow>,
     /// The energy ledger's closure per velocity, |T + U + D + W_eff - W_sup| / W_sup.
     pub ledger_closure: Vec<f64>,
+    /// The spatula law on the tips and its fit.
+    #[serde(flatten)]
+    pub fit: LawFitSummary,
 }
 
-/// Reduce the runs.
+/// Reduce the runs (made with `law`'s law).
 pub fn summarize3(
     calibration: &Calibration3,
+    law: &FigureLaw,
     velocities: &[f64],
     results: &[Seta3PullOffResult],
 ) -> anyhow::Result<Seta3Summary> {
@@ -145,6 +156,7 @@ pub fn summarize3(
             .iter()
             .map(|r| r.ledger.balance().abs() / r.ledger.support_work)
             .collect(),
+        fit: law.summary(),
     })
 }
 
@@ -158,26 +170,73 @@ struct Resolved3<'a> {
     velocities: &'a [f64],
 }
 
-/// Write `figures/seta3d/`: P_max table, curves, detachments, shapes at Fig. 4's displacements
-/// (v = 0.1 m/s), summary, resolved settings, the plots and the caption. `planar` is the planar
-/// figure's `pmax.csv` (v, P_max, u at P_max, u_jump), drawn beside.
-pub fn write_seta3d(
+/// Write `figures/fig5/`: P_max table, curves, detachments, summary, resolved settings, the law's
+/// files, the plot and the caption. `planar` is the planar variant's `pmax.csv` (v, P_max, u at
+/// P_max, u_jump), drawn beside; the caption's Fig. 4 numbers come from the run at 0.1 m/s.
+pub fn write_fig5_3d(
     dir: &Path,
     calibration: &Calibration3,
     velocities: &[f64],
     results: &[Seta3PullOffResult],
     planar: &[Vec<f64>],
-    law: &SpatulaLaw,
+    law: &FigureLaw,
 ) -> anyhow::Result<Seta3Summary> {
-    let s = summarize3(calibration, velocities, results)?;
+    let s = summarize3(calibration, law, velocities, results)?;
     let curves: Vec<_> = results.iter().map(|r| &r.curve).collect();
     let curve_rows = write_run_tables(dir, &s.runs, velocities, &curves)?;
-    // Fig. 4: the run at 0.1 m/s
-    let i01 = velocities
+    let r01 = run_at(velocities, results, 0.1)?;
+    write_atomic(
+        &dir.join("summary.json"),
+        serde_json::to_string_pretty(&s)?.as_bytes(),
+    )?;
+    write_scene(dir, calibration, velocities)?;
+    law.write(dir)?;
+    render_p(&dir.join("fig5.svg"), &s, &curve_rows, planar)?;
+    let spatula_peak = law.law.peak(0.1, 4000).0;
+    write_atomic(
+        &dir.join("README.md"),
+        caption(&s, r01, planar, spatula_peak).as_bytes(),
+    )?;
+    Ok(s)
+}
+
+/// The run at velocity `v` of `results` (one per velocity).
+fn run_at<'a>(
+    velocities: &[f64],
+    results: &'a [Seta3PullOffResult],
+    v: f64,
+) -> anyhow::Result<&'a Seta3PullOffResult> {
+    velocities
         .iter()
-        .position(|&v| v == 0.1)
-        .ok_or_else(|| anyhow::anyhow!("Fig. 4 needs the run at 0.1 m/s"))?;
-    let r01 = &results[i01];
+        .position(|&x| x == v)
+        .map(|i| &results[i])
+        .ok_or_else(|| anyhow::anyhow!("the figure needs the run at {v} m/s"))
+}
+
+/// `scene.toml`: the resolved geometry, calibration, law data and settings of the runs.
+fn write_scene(dir: &Path, calibration: &Calibration3, velocities: &[f64]) -> anyhow::Result<()> {
+    write_atomic(
+        &dir.join("scene.toml"),
+        toml::to_string(&Resolved3 {
+            geometry: &calibration.geometry,
+            calibration_target_rad_s: calibration.target,
+            calibration_history: &calibration.history,
+            law_data: "figures/fig3/curves.csv, figures/fig3/pmax.csv (the fitted spatula law)",
+            settings: settings3(0.1),
+            velocities,
+        })?
+        .as_bytes(),
+    )
+}
+
+/// Write `figures/fig4/` from the run at 0.1 m/s (`r01`, [`settings3`]): `shapes.csv` (node
+/// positions per branch at Fig. 4's displacements), `attached.csv`, `scene.toml`, `fig4.svg` (side
+/// and front view of each frame), `fig4_zoom.svg` (the tip region at 27 um) and the caption.
+pub fn write_fig4_3d(
+    dir: &Path,
+    calibration: &Calibration3,
+    r01: &Seta3PullOffResult,
+) -> anyhow::Result<()> {
     let mut shape_rows = Vec::new();
     for snap in &r01.snapshots {
         for (b, pts) in snap.segments.iter().enumerate() {
@@ -190,32 +249,69 @@ pub fn write_seta3d(
         &dir.join("shapes.csv"),
         csv_text(&["u_m", "branch", "x_m", "y_m", "z_m"], &shape_rows).as_bytes(),
     )?;
+    let att: Vec<Vec<f64>> = r01
+        .snapshots
+        .iter()
+        .map(|x| {
+            std::iter::once(x.u)
+                .chain(x.attached.iter().map(|&a| if a { 1.0 } else { 0.0 }))
+                .collect()
+        })
+        .collect();
+    let header: Vec<String> = std::iter::once("u_m".to_string())
+        .chain((0..r01.tips).map(|i| format!("tip{i}_attached")))
+        .collect();
+    let header: Vec<&str> = header.iter().map(String::as_str).collect();
     write_atomic(
-        &dir.join("summary.json"),
-        serde_json::to_string_pretty(&s)?.as_bytes(),
+        &dir.join("attached.csv"),
+        csv_text(&header, &att).as_bytes(),
     )?;
-    write_atomic(
-        &dir.join("scene.toml"),
-        toml::to_string(&Resolved3 {
-            geometry: &calibration.geometry,
-            calibration_target_rad_s: calibration.target,
-            calibration_history: &calibration.history,
-            law_data: "figures/fig3/curves.csv, figures/fig3/pmax.csv (the fig5 law)",
-            settings: settings3(0.1),
-            velocities,
-        })?
-        .as_bytes(),
-    )?;
-    render_p(&dir.join("fig5_3d.svg"), &s, &curve_rows, planar)?;
+    write_scene(dir, calibration, &[0.1])?;
     let seta = calibration.geometry.build()?;
     let parent: Vec<Option<usize>> = seta.branches.iter().map(|b| b.parent).collect();
-    render_shapes(&dir.join("fig4_3d.svg"), r01, &parent)?;
-    let spatula_peak = law.peak(0.1, 4000).0;
-    write_atomic(
-        &dir.join("README.md"),
-        caption(&s, r01, planar, spatula_peak).as_bytes(),
-    )?;
-    Ok(s)
+    render_shapes(dir, r01, &parent)?;
+    write_atomic(&dir.join("README.md"), fig4_caption(r01).as_bytes())?;
+    Ok(())
+}
+
+/// Tips attached per Fig. 4 frame of run `r`: "0 um: 16, 16 um: 8, ...".
+fn attached_per_frame(r: &Seta3PullOffResult) -> String {
+    r.snapshots
+        .iter()
+        .map(|x| {
+            format!(
+                "{:.0} um: {}",
+                x.u * 1e6,
+                x.attached.iter().filter(|&&a| a).count()
+            )
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+fn fig4_caption(r: &Seta3PullOffResult) -> String {
+    let a = &r.analysis;
+    format!(
+        "# Figure 4: pull-off of a gecko seta, v = 0.1 m/s (the tree branching in 3-D)\n\n\
+         Regenerate: `cargo run --release -p reproduce --bin fig4` (after `fig3`; about 1 min). The run at 0.1 m/s of\n\
+         `figures/fig5` (the same tree, law and settings; its caption gives the geometry, the two declared targets and\n\
+         the predictions). `shapes.csv` holds the deformed centreline (node positions x, y, z per branch; branch 0 is the\n\
+         stalk) at u = 0, 16, 22, 25, 27 and 30 um, the paper's displacements; `attached.csv` which tips still adhere in\n\
+         each frame. `fig4.svg` draws each frame in two projections: the side view (x, y), the plane of the stalk, and\n\
+         the front view (z, y), across it; the substrate is the line y = 0. `fig4_zoom.svg` enlarges the tip region at\n\
+         27 um in both views, as the paper does. The planar tree's frames are the variant `figures/fig4/planar`.\n\n\
+         Here the first tip lets go at u = {:.2} um, P_max = {:.3} uN at u = {:.2} um, and the last tip at u = {:.2} um\n\
+         (the declared target of the stalk inclination: {:.1} um within {:.1} um, `figures/fig5/identify.md`). The\n\
+         paper's seta is still attached at 27 um and off in the 30 um frame. Tips attached per frame (a prediction;\n\
+         weak evidence, since the last release is the target): {}.\n",
+        a.u_first_detach * 1e6,
+        a.p_max * 1e6,
+        a.u_at_p_max * 1e6,
+        a.u_jump * 1e6,
+        U_JUMP_TARGET * 1e6,
+        U_JUMP_TOL * 1e6,
+        attached_per_frame(r)
+    )
 }
 
 /// a) P(u) per velocity, b) P_max(v) of the 3-D and the planar tree with the 3-D quadratic fit.
@@ -237,7 +333,7 @@ fn render_p(
             ),
             quadratic_series("3-D quadratic fit", &s.p_max_quadratic),
             Series::markers(
-                "planar tree (fig5)",
+                "planar tree (fig5/planar)",
                 planar.iter().map(|r| (r[0], r[1] * 1e6)).collect(),
             ),
         ],
@@ -246,14 +342,16 @@ fn render_p(
     write_svg_atomic(path, |p| write_svg(p, &[a, b], 620, 440))
 }
 
-/// Fig. 4 in 3-D: per displacement, the side view (x, y) and the front view (z, y).
+/// Fig. 4 in 3-D: per displacement, the side view (x, y) and the front view (z, y)
+/// (`fig4.svg`), and the tip region at 27 um in both views (`fig4_zoom.svg`).
 fn render_shapes(
-    path: &Path,
+    dir: &Path,
     r: &Seta3PullOffResult,
     parent: &[Option<usize>],
 ) -> anyhow::Result<()> {
     let ground = |x0: f64, x1: f64| Series::line("", vec![(x0, 0.0), (x1, 0.0)]);
     let mut panels = Vec::new();
+    let mut zoom = Vec::new();
     for snap in &r.snapshots {
         let side: Vec<Vec<[f64; 2]>> = snap
             .segments
@@ -266,6 +364,21 @@ fn render_shapes(
             .map(|b| b.iter().map(|p| [p[2], p[1]]).collect())
             .collect();
         let attached = snap.attached.iter().filter(|&&a| a).count();
+        if (snap.u - 27e-6).abs() < 1e-9 {
+            for (view, pts, x) in [("side", &side, "x"), ("front", &front, "z")] {
+                let (points, x0, x1) = tip_region(&tree_polyline(pts, parent, 1e6));
+                zoom.push(Chart {
+                    title: format!(
+                        "u = {:.0} um, {view}, tip region enlarged ({attached} tips on)",
+                        snap.u * 1e6
+                    ),
+                    x_label: format!("{x} [um]"),
+                    y_label: "y [um]".into(),
+                    series: vec![Series::markers("nodes", points), ground(x0, x1)],
+                    equal_aspect: true,
+                });
+            }
+        }
         panels.push(Chart {
             title: format!("u = {:.0} um, side ({attached} tips on)", snap.u * 1e6),
             x_label: "x [um]".into(),
@@ -287,7 +400,13 @@ fn render_shapes(
             equal_aspect: true,
         });
     }
-    write_svg_atomic(path, |p| write_svg(p, &panels, 380, 420))
+    write_svg_atomic(&dir.join("fig4.svg"), |p| write_svg(p, &panels, 380, 420))?;
+    if !zoom.is_empty() {
+        write_svg_atomic(&dir.join("fig4_zoom.svg"), |p| {
+            write_svg(p, &zoom, 520, 420)
+        })?;
+    }
+    Ok(())
 }
 
 fn caption(
@@ -297,24 +416,28 @@ fn caption(
     spatula_peak: f64,
 ) -> String {
     let mut t = String::new();
-    t.push_str("# The 3-D seta: Fig. 4 and Fig. 5 with the tree branching in 3-D\n\n");
+    t.push_str("# Figure 5: seta pull-off forces (the tree branching in 3-D)\n\n");
     t.push_str(
-        "Regenerate: `cargo run --release -p reproduce --bin seta3d` (after `fig3`, whose curves give the spatula\n\
-         law; about 5 min on 2 cores; `--identify` reruns the identification of the stalk inclination,\n\
-         `identify.md`, about 3 min). Files: `pmax.csv` (v, P_max, u at P_max, u_jump = pull displacement when the\n\
-         last tip lets go), `curves.csv` (every step: v, t, u, P, sum of the tip forces, tips attached),\n\
-         `detachments.csv`, `shapes.csv` (node positions per branch at u = 0, 16, 22, 25, 27, 30 um for 0.1 m/s),\n\
-         `summary.json`, `scene.toml` (resolved geometry, calibration and settings), `fig5_3d.svg` (a: P(u) per\n\
-         velocity; b: P_max(v) with the planar tree's beside), `fig4_3d.svg` (side and front views of each frame).\n\n",
+        "Regenerate: `cargo run --release -p reproduce --bin fig5` (after `fig3`, whose curves give the spatula\n\
+         law; about 5 min on 2 cores; `-- --identify` reruns the identification of the stalk inclination,\n\
+         `identify.md`, about 3 min; `-- --planar` the planar tree variant, `planar/`). Files: `pmax.csv` (v,\n\
+         P_max, u at P_max, u_jump = pull displacement when the last tip lets go), `curves.csv` (every step: v, t,\n\
+         u, P, sum of the tip forces, tips attached), `detachments.csv` (each tip's release: v, tip, node, t, u, the\n\
+         tip's normal displacement and rate), `summary.json` (with the law), `scene.toml` (resolved geometry,\n\
+         calibration and settings), `fig5.svg` (a: P(u) per velocity; b: P_max(v) with the planar tree's beside).\n\
+         The spatula law: `law_fit.csv` (residuals per velocity, with the global polynomial's beside),\n\
+         `law_curves.csv` (data, law and polynomial on a 1 nm grid), `law_fit.svg` (a: data, b: law, c: law minus\n\
+         data). Fig. 4 (the frames of the run at 0.1 m/s) is `figures/fig4`.\n\n",
     );
     let _ = write!(
         t,
-        "The tree of `figures/fig5` (the same lengths, diameter ratio, fan half-angles, 16 tips of {:.0} spatulae)\n\
+        "## The seta\n\n\
+         The planar variant's tree (`planar/`: the same lengths, diameter ratio, fan half-angles, 16 tips of {:.0} spatulae)\n\
          at the identified stalk inclination of {} deg (the planar tree's: 60 deg, chosen), with its fans alternating\n\
          in plane and sideways (`cgcm::seta::geometry3d`), so the tips stand on a\n\
          {:.1} um x {:.1} um patch (across x along the stalk's plane); 3-D geometrically exact rods\n\
          (`cgcm::rod3d`), the paper's Rayleigh damping C = c_s K_el,0, Newmark with gamma = 0.6 (module docs of\n\
-         `cgcm::seta::pulloff3d`). The same pull-off protocol, law and tip rule as the planar figure.\n\n",
+         `cgcm::seta::pulloff3d`). The same pull-off protocol, law and tip rule as the planar variant.\n\n",
         s.group_size,
         IDENTIFIED_INCLINATION_DEG,
         s.patch_m[0] * 1e6,
@@ -359,17 +482,6 @@ fn caption(
     }
     let q = &s.p_max_quadratic;
     let a = &r01.analysis;
-    let paper_frames: Vec<String> = r01
-        .snapshots
-        .iter()
-        .map(|x| {
-            format!(
-                "{:.0} um: {}",
-                x.u * 1e6,
-                x.attached.iter().filter(|&&a| a).count()
-            )
-        })
-        .collect();
     let peak_sample = r01
         .curve
         .samples
@@ -438,17 +550,17 @@ fn caption(
          - Load sharing at 0.1 m/s: the first tip lets go at u = {:.2} um; all {:.0} spatulae at their peak at once\n\
            (the law's {:.2} nN at 0.1 m/s) would carry {:.2} uN, and P_max reaches {:.0} % of that.\n\
          - Compliance and load sharing, in numbers: at P_max {} of 16 tips adhere. Just before the first release, with\n\
-           every tip attached, the tree's secant compliance is u / P = {:.2} um/uN (at the planar tree's 60 deg 4.85\n\
-           um/uN, and the last tip let go at 11.7 um: the flatter stalk bends more under the vertical pull at the same\n\
-           omega_1); all spatulae peaking together ({:.2} uN) would, at that compliance, hold to about {:.1} um. The\n\
+           every tip attached, the tree's secant compliance is u / P = {:.2} um/uN (the same 3-D tree at the planar\n\
+           tree's 60 deg, in that figure's caption at commit 639a434: 4.85 um/uN, the last tip off at\n\
+           11.7 um; the flatter stalk bends more under the vertical pull at the same omega_1); all spatulae peaking together ({:.2} uN) would, at that compliance, hold to about {:.1} um. The\n\
            tips let go in groups (each lateral pair of branches and its mirror image load alike, `detachments.csv`),\n\
            and each release unloads the tree, so the remaining tips carry the pull further. The geometry (Sauer 2009)\n\
            is the open input: the branching planes and fan angles are chosen, the inclination identified (provenance\n\
            in `cgcm::seta::geometry3d`, `cgcm::seta::geometry` and `identify.md`).\n\
          - Tip releases are located in time to 0.01 nm of pull (the step that passes a tip's jump-off is\n\
-           bisected), so each tip lets go at the law's u_jump (`detachments.csv`); the time-step study at\n\
-           0.1 m/s (`step_study.md`, `seta3d --step-study`) measures how far the figure's 20 nm steps are\n\
-           from converged.\n",
+           bisected), so each tip lets go at the law's u_jump (`detachments.csv`); the convergence study at\n\
+           0.1 m/s (`figures/accuracy/seta3d_convergence.md`, `accuracy -- --seta3d`) measures how far the figure's\n\
+           20 nm steps and mesh are from converged.\n",
         q[0] * 1e6,
         q[1] * 1e6,
         q[2] * 1e6,
@@ -460,7 +572,7 @@ fn caption(
         a.u_jump * 1e6,
         miss(a.u_jump),
         planar.get(3).map_or(f64::NAN, |p| p[3] * 1e6),
-        paper_frames.join(", "),
+        attached_per_frame(r01),
         s.runs.first().map_or(f64::NAN, |r| r.p_max_n * 1e6),
         s.runs.last().map_or(f64::NAN, |r| r.p_max_n * 1e6),
         growth,
@@ -474,23 +586,26 @@ fn caption(
         capacity * 1e6,
         compliance * capacity * 1e6,
     );
+    t.push('\n');
+    t.push_str(&law_caption(&s.fit));
     t
 }
 
-/// The planar figure's committed P_max table (`figures/fig5/pmax.csv`).
+/// The planar variant's committed P_max table (`figures/fig5/planar/pmax.csv`).
 pub fn planar_pmax() -> Vec<Vec<f64>> {
-    read_numeric_csv(&crate::output::figures_dir().join("fig5/pmax.csv"))
+    read_numeric_csv(&crate::output::figures_dir().join("fig5/planar/pmax.csv"))
 }
 
-/// Run every velocity (the slow first), write the folder and return the summary.
-pub fn regenerate(
+/// Fig. 5: run every velocity (the slow first), write `dir` (`figures/fig5`) and return the
+/// summary.
+pub fn regenerate_fig5(
     dir: &Path,
     progress: &(dyn Fn(usize, f64) + Sync),
 ) -> anyhow::Result<Seta3Summary> {
-    let law = figure_law()?;
+    let law = figure_law_fit()?;
     let calibration = calibrated_geometry3()?;
-    let results = run_all3(&calibration.geometry, &law, &VELOCITIES, progress)?;
-    write_seta3d(
+    let results = run_all3(&calibration.geometry, &law.law, &VELOCITIES, progress)?;
+    write_fig5_3d(
         dir,
         &calibration,
         &VELOCITIES,
@@ -500,15 +615,41 @@ pub fn regenerate(
     )
 }
 
-/// Pull displacement at which the step study's runs end \[m\]: past the last release at 0.1 m/s
-/// (28.3 um), short of the figure's 50 um of ringing, which does not enter P_max or u_jump.
-pub const STEP_STUDY_END: f64 = 32e-6;
+/// Fig. 4: the run at 0.1 m/s, written to `dir` (`figures/fig4`); returns it.
+pub fn regenerate_fig4(
+    dir: &Path,
+    progress: &mut dyn FnMut(f64),
+) -> anyhow::Result<Seta3PullOffResult> {
+    let law = figure_law()?;
+    let calibration = calibrated_geometry3()?;
+    let r = run_seta3_pulloff(&calibration.geometry, &law, &settings3(0.1), progress)
+        .map_err(|e| anyhow::anyhow!("3-D seta pull-off at 0.1 m/s failed: {e}"))?;
+    write_fig4_3d(dir, &calibration, &r)?;
+    Ok(r)
+}
 
-/// One run of the step study.
-#[derive(Debug, Clone, serde::Serialize)]
-pub struct StepStudyRow {
+/// Pull displacement at which the convergence study's runs end \[m\]: past the last release at
+/// 0.1 m/s (28.3 um), short of the figure's 50 um of ringing, which does not enter P_max or
+/// u_jump.
+pub const STUDY_END: f64 = 32e-6;
+
+/// The convergence study's runs at 0.1 m/s: (mesh factor, pull step \[nm\]). The figure's run
+/// (mesh x 1, 20 nm), the step halved twice, and the mesh doubled (stalk and branch elements x 2)
+/// at 20 and 10 nm; the reference is the finest mesh at its finest step (mesh x 2, 10 nm). The
+/// run at mesh x 2 and 5 nm was left out: on 2026-12-24 it had not finished after 30 min on one
+/// core, where the four runs at mesh x 1 and mesh x 2 at 10 nm took about 11 min together.
+pub const CONVERGENCE_CASES: [(usize, f64); 5] =
+    [(1, 20.0), (1, 10.0), (1, 5.0), (2, 20.0), (2, 10.0)];
+
+/// One run of the convergence study.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub struct ConvergenceRow {
+    /// Stalk and branch elements relative to the figure's mesh.
+    pub mesh_factor: usize,
     /// Pull displacement per step \[nm\].
     pub step_nm: f64,
+    /// omega_1 of this mesh (the figure's stalk diameter kept) \[rad/s\].
+    pub omega1_rad_s: f64,
     /// P_max \[N\].
     pub p_max_n: f64,
     /// Pull displacement at P_max \[m\].
@@ -527,79 +668,139 @@ pub struct StepStudyRow {
     pub wall_s: f64,
 }
 
-/// The time-step study of the 3-D seta (`seta3d --step-study`): the figure's calibrated tree and
-/// law at velocity `v`, run to [`STEP_STUDY_END`] with each pull step of `steps_nm` (in parallel);
-/// writes `step_study.csv` and `step_study.md` (differences against the finest step) into `dir`.
-pub fn step_study(dir: &Path, v: f64, steps_nm: &[f64]) -> anyhow::Result<Vec<StepStudyRow>> {
+/// The convergence study of the 3-D seta (`accuracy -- --seta3d`): the figure's calibrated tree
+/// (its stalk diameter kept when the mesh is refined), law and settings ([`settings3`], whose Fig. 4
+/// snapshots also end steps) at velocity `v`, run to [`STUDY_END`] for each (mesh factor, step)
+/// of `cases`, the costliest first, in parallel. The figure's own run (mesh x 1, 20 nm) is the
+/// same run to that point.
+pub fn convergence_study(v: f64, cases: &[(usize, f64)]) -> anyhow::Result<Vec<ConvergenceRow>> {
     let law = figure_law()?;
     let calibration = calibrated_geometry3()?;
-    let rows: Vec<StepStudyRow> = steps_nm
+    let mut order: Vec<usize> = (0..cases.len()).collect();
+    order.sort_by(|&a, &b| {
+        let cost = |(m, step): (usize, f64)| m as f64 / step;
+        cost(cases[b]).total_cmp(&cost(cases[a]))
+    });
+    let mut rows: Vec<(usize, ConvergenceRow)> = order
         .par_iter()
-        .map(|&step| {
+        .map(|&i| {
+            let (mesh, step) = cases[i];
+            let mut geometry = calibration.geometry.clone();
+            geometry.tree.stalk_elements *= mesh;
+            geometry.tree.branch_elements *= mesh;
+            // the figure's settings (its Fig. 4 snapshots end steps too), to the study's end
             let settings = Seta3PullOffSettings {
-                velocity: v,
-                end_displacement: STEP_STUDY_END,
+                end_displacement: STUDY_END,
                 max_displacement_step: step * 1e-9,
-                ..Seta3PullOffSettings::default()
+                ..settings3(v)
             };
             let t = std::time::Instant::now();
-            let r = run_seta3_pulloff(&calibration.geometry, &law, &settings, &mut |_| {})
-                .map_err(|e| anyhow::anyhow!("3-D seta at {v} m/s, step {step} nm failed: {e}"))?;
-            Ok(StepStudyRow {
-                step_nm: step,
-                p_max_n: r.analysis.p_max,
-                u_at_p_max_m: r.analysis.u_at_p_max,
-                u_first_detach_m: r.analysis.u_first_detach,
-                u_jump_m: r.analysis.u_jump,
-                steps: r.stats.steps,
-                event_rejected: r.stats.event_rejected,
-                newton_iterations: r.stats.iterations,
-                wall_s: t.elapsed().as_secs_f64(),
-            })
+            let r = run_seta3_pulloff(&geometry, &law, &settings, &mut |_| {}).map_err(|e| {
+                anyhow::anyhow!("3-D seta at {v} m/s, mesh x {mesh}, step {step} nm failed: {e}")
+            })?;
+            eprintln!(
+                "  mesh x {mesh}, {step} nm: P_max = {:.5} uN, u_jump = {:.4} um ({} steps, {:.0} s)",
+                r.analysis.p_max * 1e6,
+                r.analysis.u_jump * 1e6,
+                r.stats.steps,
+                t.elapsed().as_secs_f64()
+            );
+            Ok((
+                i,
+                ConvergenceRow {
+                    mesh_factor: mesh,
+                    step_nm: step,
+                    omega1_rad_s: r.omega1,
+                    p_max_n: r.analysis.p_max,
+                    u_at_p_max_m: r.analysis.u_at_p_max,
+                    u_first_detach_m: r.analysis.u_first_detach,
+                    u_jump_m: r.analysis.u_jump,
+                    steps: r.stats.steps,
+                    event_rejected: r.stats.event_rejected,
+                    newton_iterations: r.stats.iterations,
+                    wall_s: t.elapsed().as_secs_f64(),
+                },
+            ))
         })
         .collect::<anyhow::Result<_>>()?;
+    rows.sort_by_key(|(i, _)| *i);
+    Ok(rows.into_iter().map(|(_, r)| r).collect())
+}
+
+/// The reference of the convergence study: the finest mesh, then the finest step.
+pub fn convergence_reference(rows: &[ConvergenceRow]) -> Option<&ConvergenceRow> {
+    rows.iter().max_by(|a, b| {
+        a.mesh_factor
+            .cmp(&b.mesh_factor)
+            .then(b.step_nm.total_cmp(&a.step_nm))
+    })
+}
+
+/// Write the convergence study at `v` into `dir` (`figures/accuracy`): `seta3d_convergence.csv`
+/// and `seta3d_convergence.md` (differences against [`convergence_reference`]).
+pub fn write_convergence(dir: &Path, v: f64, rows: &[ConvergenceRow]) -> anyhow::Result<()> {
     let mut csv = csv::Writer::from_writer(Vec::new());
-    for r in &rows {
+    for r in rows {
         csv.serialize(r)?;
     }
-    write_atomic(&dir.join("step_study.csv"), &csv.into_inner()?)?;
-    let finest = rows
-        .iter()
-        .min_by(|a, b| a.step_nm.total_cmp(&b.step_nm))
-        .expect("at least one step");
+    write_atomic(&dir.join("seta3d_convergence.csv"), &csv.into_inner()?)?;
+    let reference = convergence_reference(rows).ok_or_else(|| anyhow::anyhow!("no runs"))?;
+    let spread = |f: &dyn Fn(&ConvergenceRow) -> f64| {
+        let (lo, hi) = rows.iter().fold((f64::MAX, f64::MIN), |(lo, hi), r| {
+            (lo.min(f(r)), hi.max(f(r)))
+        });
+        hi / lo - 1.0
+    };
     let mut md = String::new();
     writeln!(
         md,
-        "# 3-D seta: time-step study at {v} m/s\n\n`cargo run --release -p reproduce --bin seta3d -- \
-         --step-study` (data: `step_study.csv`). The figure's calibrated tree and fitted law, \
-         runs to {:.0} um (past the last release), tip releases located to 0.01 nm of pull; \
-         differences against the finest step ({} nm).\n",
-        STEP_STUDY_END * 1e6,
-        finest.step_nm
+        "# 3-D seta: convergence of P_max and u_jump in mesh and time step at {v} m/s\n\n\
+         `cargo run --release -p reproduce --bin accuracy -- --seta3d --no-spatula --no-seta` (data: \
+         `seta3d_convergence.csv`; about 10 min on 2 cores). The tree, law and settings of `figures/fig5` \
+         (the figure's run is mesh x 1 at 20 nm), runs to {:.0} um (past the last release); the \
+         refined meshes keep the figure's stalk diameter, so their omega_1 moves with the mesh (column). \
+         Tip releases are located to 0.01 nm of pull. Differences against the reference, the finest \
+         mesh at the finest step (mesh x {}, {} nm).\n",
+        STUDY_END * 1e6,
+        reference.mesh_factor,
+        reference.step_nm
     )?;
     writeln!(
         md,
-        "| step [nm] | P_max [uN] | at u [um] | P_max diff | first tip off [um] | u_jump [um] | u_jump diff | steps | bisection attempts | Newton | wall [s] |\n|---|---|---|---|---|---|---|---|---|---|---|"
+        "| mesh | step [nm] | omega_1 [rad/s] | P_max [uN] | at u [um] | P_max diff | first tip off [um] | u_jump [um] | u_jump diff | steps | bisection attempts | Newton | wall [s] |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|"
     )?;
-    for r in &rows {
+    for r in rows {
         writeln!(
             md,
-            "| {} | {:.5} | {:.3} | {:.2e} | {:.3} | {:.4} | {:.2e} | {} | {} | {} | {:.0} |",
+            "| x {} | {} | {:.5e} | {:.5} | {:.3} | {:.2e} | {:.3} | {:.4} | {:.2e} | {} | {} | {} | {:.0} |",
+            r.mesh_factor,
             r.step_nm,
+            r.omega1_rad_s,
             r.p_max_n * 1e6,
             r.u_at_p_max_m * 1e6,
-            (r.p_max_n / finest.p_max_n - 1.0).abs(),
+            (r.p_max_n / reference.p_max_n - 1.0).abs(),
             r.u_first_detach_m * 1e6,
             r.u_jump_m * 1e6,
-            (r.u_jump_m / finest.u_jump_m - 1.0).abs(),
+            (r.u_jump_m / reference.u_jump_m - 1.0).abs(),
             r.steps,
             r.event_rejected,
             r.newton_iterations,
             r.wall_s
         )?;
     }
-    write_atomic(&dir.join("step_study.md"), md.as_bytes())?;
-    Ok(rows)
+    writeln!(
+        md,
+        "\nOver all {} runs P_max spreads by {:.3} % and u_jump by {:.3} % (largest over smallest, minus \
+         one); the issue's bar for the seta's P_max at 0.1 m/s is 0.5 %. The differences need not fall \
+         monotonically: P_max is the force just before a group of tips lets go, and which tip of a mirror \
+         pair goes first is decided by round-off (`reproduce::seta3d::PMAX_RESOLUTION`), so this is a \
+         spread, not a convergence rate.",
+        rows.len(),
+        100.0 * spread(&|r| r.p_max_n),
+        100.0 * spread(&|r| r.u_jump_m)
+    )?;
+    write_atomic(&dir.join("seta3d_convergence.md"), md.as_bytes())?;
+    Ok(())
 }
 
 /// The 3-D seta's second declared target (`docs/physics.md` Sec. 6): the pull displacement at
@@ -615,8 +816,8 @@ pub const U_JUMP_TOL: f64 = 0.3e-6;
 /// planar reference) at 11.7 um, so the target lies below 45 deg.
 pub const INCLINATION_BRACKET_DEG: [f64; 2] = [30.0, 45.0];
 
-/// The stalk inclination identified by [`identify_inclination`] (`seta3d --identify`,
-/// `figures/seta3d/identify.md`) \[deg\]: the figure's geometry.
+/// The stalk inclination identified by [`identify_inclination`] (`fig5 -- --identify`,
+/// `figures/fig5/identify.md`) \[deg\]: the figure's geometry.
 pub const IDENTIFIED_INCLINATION_DEG: f64 = 38.19;
 
 /// One trial of the identification: the reference tree at `inclination_deg`, its stalk
@@ -644,8 +845,14 @@ pub struct InclinationTrial {
 pub fn calibrated_at(inclination_deg: f64) -> anyhow::Result<Calibration3> {
     let mut g = Seta3Geometry::reference();
     g.tree.inclination = inclination_deg.to_radians();
+    calibrated(&g)
+}
+
+/// `geometry` with its stalk diameter calibrated to omega_1 = 2.29e5 rad/s (stalk top clamped,
+/// tips free) to [`CALIBRATION_TOL`].
+pub fn calibrated(geometry: &Seta3Geometry) -> anyhow::Result<Calibration3> {
     Ok(calibrate_stalk_diameter3(
-        &g,
+        geometry,
         OMEGA1_PAPER,
         TipSupport::Free,
         CALIBRATION_TOL,
@@ -754,7 +961,7 @@ pub fn write_identification(dir: &Path) -> anyhow::Result<InclinationTrial> {
     writeln!(
         md,
         "# 3-D seta: the stalk inclination identified from u_jump(0.1 m/s)\n\n\
-         `cargo run --release -p reproduce --bin seta3d -- --identify` (data: `identify.csv`).\n\n\
+         `cargo run --release -p reproduce --bin fig5 -- --identify` (data: `identify.csv`).\n\n\
          **Declared targets** (`docs/physics.md` Sec. 6, at most two for the seta): omega_1 = 2.29e5 \
          rad/s (paper Sec. 5), met by the stalk diameter at every trial; u_jump(0.1 m/s) = {:.1} um \
          (the middle of the paper's Fig. 4: attached at 27 um, off at 30 um), met by the stalk \

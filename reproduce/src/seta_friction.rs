@@ -13,7 +13,7 @@
 //!      spatula protocol accepts): the largest tangential reaction before it lets go is the
 //!      **shear capacity T** of one spatula, and its secant stiffness to half of T the **stick
 //!      stiffness k** of the tip's tangential law ([`cgcm::seta::tip_law::friction`]).
-//! 2. **The seta** (the calibrated 3-D tree of `figures/seta3d`, 16 tips of 32 spatulae) under
+//! 2. **The seta** (the calibrated 3-D reference tree at 60 deg, 16 tips of 32 spatulae) under
 //!    [`protocol`]: a preload, a drag along the substrate, a pull away at 0.1 m/s, in three
 //!    variants: the paper's model (Fig. 5's law, tips free along the substrate) under the
 //!    protocol; friction (the friction-fitted normal law and the tangential law) under the
@@ -354,13 +354,7 @@ pub struct SetaRow {
 /// before the 3-D figure's inclination was identified (38.19 deg, `reproduce::seta3d`); moving the
 /// friction study to the identified tree (whose last tip lets go near 28 um, not 11.7 um) is open.
 pub fn friction_geometry3() -> anyhow::Result<Seta3Geometry> {
-    Ok(cgcm::seta::geometry3d::calibrate_stalk_diameter3(
-        &Seta3Geometry::reference(),
-        cgcm::seta::geometry::OMEGA1_PAPER,
-        cgcm::seta::geometry::TipSupport::Free,
-        crate::seta::CALIBRATION_TOL,
-    )?
-    .geometry)
+    Ok(crate::seta3d::calibrated(&Seta3Geometry::reference())?.geometry)
 }
 
 /// Run one variant on `geometry` (the friction study's 3-D tree, [`friction_geometry3`], built once
@@ -588,18 +582,20 @@ pub fn caption(laws: &TipLaws, rows: &[SetaRow], fig3: Option<&[(f64, f64)]>) ->
     let un = |x: f64| x * 1e6;
     let nn = |x: f64| x * 1e9;
     let mut s = String::new();
+    let identified = crate::seta3d::IDENTIFIED_INCLINATION_DEG;
     let _ = write!(
         s,
         "# Adhesive friction at the seta: preload, drag, pull (`reproduce --bin friction_seta`)\n\n\
-         Beyond the paper. The 3-D seta of `figures/seta3d` (16 tips of 32 spatulae, stalk calibrated to \
-         omega_1 = 2.29e5 rad/s) under a protocol after the single-seta experiments of Autumn et al. \
+         Beyond the paper. The 3-D seta of `figures/fig5` at its 60-deg reference inclination (16 tips of 32 \
+         spatulae, stalk calibrated to omega_1 = 2.29e5 rad/s; the Fig. 5 tree stands at the identified {identified} deg, \
+         and this study has not moved to it) under a protocol after the single-seta experiments of Autumn et al. \
          (Nature 405, 2000, 681): a small push towards the substrate, a drag along it (the stalk top moved \
          along -x, away from the tips, so the stalk's lean flattens), then the paper's pull away at \
          {VELOCITY} m/s. Autumn et al. measured about {:.0} uN of shear and {:.0} uN of adhesion per seta; \
          the paper (Sec. 5) quotes the 40 uN and names the neglect of friction as a likely cause of its \
          lower forces. **No number of this figure was calibrated to Autumn's**: the chain is the identified \
          spatula (figures/identify), its friction law of `figures/friction` (shifted Amontons, mu = {VARIANT_MU}, \
-         chosen), the seta geometry of `figures/seta3d`, and the protocol below (chosen). Files: \
+         chosen), the 3-D reference seta geometry (`cgcm::seta::geometry3d`), and the protocol below (chosen). Files: \
          `summary.json` (tip laws and runs), `curves.csv` (per variant: time, top displacement, shear, normal, \
          tips attached and slipping, slip dissipation; thinned to 50 nm or 0.1 uN), `scene.toml` (settings), \
          `seta_friction.svg`.\n\n",
@@ -673,7 +669,7 @@ pub fn caption(laws: &TipLaws, rows: &[SetaRow], fig3: Option<&[(f64, f64)]>) ->
          Protocol (chosen): a push of {:.2} um, a drag of {} um along -x, both at {} m/s with {:.2} um \
          ramps, \
          then the pull at {VELOCITY} m/s (ramped over the paper's 10 um) to 32 um above the start. Tips let go \
-         at the normal law's jump-off, located in time (`figures/seta3d`).\n\n\
+         at the normal law's jump-off, located in time (as in `figures/fig5`).\n\n\
          | variant | push [uN] | drag: largest shear [uN] (normal there) | tips attached after the drag (slipping) | pull: largest normal [uN] at height [um] (shear there) | last tip lets go at height [um] | slip dissipation [J] | ledger closure | steps | wall [s] |\n\
          |---|---|---|---|---|---|---|---|---|---|\n",
         un(pr.preload),
@@ -825,7 +821,7 @@ pub fn caption(laws: &TipLaws, rows: &[SetaRow], fig3: Option<&[(f64, f64)]>) ->
          only load the tips and release them.\n\
          - **Energy ledger** (|T + U + D + W_eff - W_sup| / |W_sup| at the end): {}. Not resolved: the larger \
          values belong to the runs whose tips let go in the pull under large tangential forces. Candidates \
-         are the numerical damping of Newmark's gamma = 0.6 (`figures/seta3d`), which the ledger does not \
+         are the numerical damping of Newmark's gamma = 0.6 (`cgcm::seta::pulloff3d`), which the ledger does not \
          count (5.5 % of a frictionless drag's small work in `tests/seta3d.rs`, 1.4e-4 with gamma = 1/2), \
          and the trapezoid of the tip forces across the releases.\n\n\
          Verification: the tip's return mapping, tangent (finite differences), history, release and \

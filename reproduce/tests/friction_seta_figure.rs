@@ -11,7 +11,7 @@
 //!   plain pull and under the short drag.
 //!
 //! References: the paper has no friction, so the claims are the caption's own, against the
-//! frictionless runs this repository verifies (Fig. 3's spatula, `figures/seta3d`'s seta) and
+//! frictionless runs this repository verifies (Fig. 3's spatula, `figures/fig5`'s seta) and
 //! Autumn et al. (Nature 405, 2000, 681) as quoted by the paper: adhesion 40 uN, shear 200 uN per
 //! seta.
 
@@ -91,7 +91,8 @@ fn seta_tip_laws() {
 // Setup: reproduce::seta_friction::run_variant for "friction, plain pull" and "friction, drag
 // 0.5 um", with the laws of `seta_tip_laws` and Fig. 5's law (not used by these two).
 // Claims (caption): friction under the plain pull raises the seta's pull-off force above 5 times
-// the paper model's at 0.1 m/s (figures/seta3d/pmax.csv), and it stays below Autumn's 40 uN;
+// the paper model's at 0.1 m/s (figures/fig5/pmax.csv, the 3-D tree at its identified 38.19 deg;
+// the friction study's tree stands at 60 deg), and it stays below Autumn's 40 uN;
 // the drag's shear stays below Autumn's 200 uN; every tip lets go before the run ends.
 #[test]
 #[ignore = "about 4 min on 2 cores in release: run by .ci/run (cargo test --release -p reproduce --test friction_seta_figure -- --ignored)"]
@@ -116,7 +117,7 @@ fn seta_friction_runs() {
             })
             .collect()
     };
-    let seta3d = read_numeric_csv(&figures_dir().join("seta3d/pmax.csv"));
+    let seta3d = read_numeric_csv(&figures_dir().join("fig5/pmax.csv"));
     let paper_p_max = seta3d.iter().find(|r| r[0] == 0.1).expect("0.1 m/s")[1];
     let plain = rows
         .iter()

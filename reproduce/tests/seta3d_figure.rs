@@ -1,9 +1,10 @@
-//! Snapshot tests of the 3-D seta figure (`figures/seta3d`), through the same code path as
-//! `cargo run --release -p reproduce --bin seta3d`.
+//! Snapshot tests of the paper's Fig. 4 and Fig. 5 on the seta branching in 3-D (`figures/fig4`,
+//! `figures/fig5`), through the same code path as `cargo run --release -p reproduce --bin fig5`
+//! (and `fig4`).
 //!
-//! - `seta3d_figure` (about 2 min on 2 cores in release, run by `.ci/run` with
+//! - `seta3d_figure` (about 4 min on 2 cores in release, run by `.ci/run` with
 //!   `--release -- --ignored`): recomputes the calibration and all seven velocities, asserts that
-//!   they equal the committed `figures/seta3d/summary.json` rows, and holds the committed table,
+//!   they equal the committed `figures/fig5/summary.json` rows, and holds the committed table,
 //!   the 0.1 m/s release sequence and the Fig. 4 frames in insta snapshots rounded to significant
 //!   digits. Regenerating the figure rewrites `summary.json`, so `cargo insta review` shows any
 //!   change in any velocity's row. (It recomputed two of the seven, 0.1 and 1 m/s, while a 3-D
@@ -15,10 +16,10 @@ use reproduce::seta::SetaRunRow;
 use reproduce::{seta, seta3d};
 use std::fmt::Write;
 
-/// The committed figure's rows (`figures/seta3d/summary.json`), one per velocity.
+/// The committed figure's rows (`figures/fig5/summary.json`), one per velocity.
 fn committed_runs() -> Vec<SetaRunRow> {
-    let path = figures_dir().join("seta3d/summary.json");
-    let text = std::fs::read_to_string(&path).expect("figures/seta3d/summary.json");
+    let path = figures_dir().join("fig5/summary.json");
+    let text = std::fs::read_to_string(&path).expect("figures/fig5/summary.json");
     let json: serde_json::Value = serde_json::from_str(&text).unwrap();
     serde_json::from_value(json["runs"].clone()).expect("summary.json runs")
 }
@@ -34,7 +35,7 @@ fn assert_committed(committed: &[SetaRunRow], runs: &[SetaRunRow]) {
         assert_eq!(
             seta::pmax_snapshot_rows(std::slice::from_ref(c)),
             seta::pmax_snapshot_rows(std::slice::from_ref(r)),
-            "figures/seta3d/summary.json is stale at v = {} m/s: rerun `reproduce --bin seta3d`",
+            "figures/fig5/summary.json is stale at v = {} m/s: rerun `reproduce --bin fig5`",
             r.v_m_s
         );
         assert_eq!(c.detached, r.detached, "v = {}", r.v_m_s);
@@ -51,7 +52,10 @@ fn assert_committed(committed: &[SetaRunRow], runs: &[SetaRunRow]) {
 // (derived); P_max grows with v (Fig. 5b; asserted to the figure's resolution,
 // reproduce::seta3d::PMAX_RESOLUTION, whose docs give the measurement) and stays below 40 uN
 // (Sec. 5, Autumn et al. 2000);
-// every tip lets go before the run ends (the paper's jump-off).
+// every tip lets go before the run ends (the paper's jump-off). The committed Fig. 4 frames
+// (figures/fig4/attached.csv) are the recomputed run's at 0.1 m/s, and the committed convergence
+// study (figures/accuracy/seta3d_convergence.csv) has the figure's run as its mesh x 1, 20 nm row
+// and P_max within 0.5 % (the bar) of its reference.
 // Tolerances: 1 % on omega_1 and c_s (the reproduction's acceptance band); 4 significant digits
 // between the committed and the regenerated rows; the energy ledger closes to 1e-2 of the
 // support's work at every velocity (the trapezoid of the tip forces is first order across each of
@@ -60,11 +64,12 @@ fn assert_committed(committed: &[SetaRunRow], runs: &[SetaRunRow]) {
 #[test]
 #[ignore = "about 2 min in release: run by .ci/run (cargo test --release -p reproduce --test seta3d_figure -- --ignored)"]
 fn seta3d_figure() {
-    let law = seta3d::figure_law().unwrap();
+    let law = seta3d::figure_law_fit().unwrap();
     let calibration = seta3d::calibrated_geometry3().unwrap();
     let velocities = seta::VELOCITIES;
-    let results = seta3d::run_all3(&calibration.geometry, &law, &velocities, &|_, _| {}).unwrap();
-    let s = seta3d::summarize3(&calibration, &velocities, &results).unwrap();
+    let results =
+        seta3d::run_all3(&calibration.geometry, &law.law, &velocities, &|_, _| {}).unwrap();
+    let s = seta3d::summarize3(&calibration, &law, &velocities, &results).unwrap();
     seta::check_seta_calibration(s.omega1_rad_s, s.c_s_s);
     for (r, c) in s.runs.iter().zip(&s.ledger_closure) {
         assert!(*c < 1e-2, "v = {}: ledger closure {c:e}", r.v_m_s);
@@ -79,7 +84,7 @@ fn seta3d_figure() {
         "u_jump(0.1 m/s) = {:e}: the identified inclination misses its target",
         r01_row.u_jump_m
     );
-    let trials = read_numeric_csv(&figures_dir().join("seta3d/identify.csv"));
+    let trials = read_numeric_csv(&figures_dir().join("fig5/identify.csv"));
     let best = trials
         .iter()
         .min_by(|a, b| {
@@ -98,7 +103,7 @@ fn seta3d_figure() {
         seta3d::PMAX_RESOLUTION,
         seta3d::FIGURE_END,
     );
-    seta::check_committed_pmax("seta3d", &committed);
+    seta::check_committed_pmax("fig5", &committed);
     let mut table = seta::pmax_snapshot_rows(&committed);
     writeln!(
         table,
@@ -112,6 +117,56 @@ fn seta3d_figure() {
     insta::assert_snapshot!("seta3d_pmax", table);
 
     let r01 = &results[velocities.iter().position(|&v| v == 0.1).unwrap()];
+    // Fig. 4's committed frames are this run's: tips attached per frame
+    let frames = read_numeric_csv(&figures_dir().join("fig4/attached.csv"));
+    assert_eq!(
+        frames.len(),
+        r01.snapshots.len(),
+        "figures/fig4/attached.csv"
+    );
+    for (row, snap) in frames.iter().zip(&r01.snapshots) {
+        let on: Vec<f64> = snap
+            .attached
+            .iter()
+            .map(|&a| if a { 1.0 } else { 0.0 })
+            .collect();
+        assert_eq!(
+            row[0], snap.u,
+            "figures/fig4/attached.csv is stale: rerun fig4"
+        );
+        assert_eq!(
+            row[1..],
+            on[..],
+            "figures/fig4/attached.csv is stale: rerun fig4"
+        );
+    }
+    // the committed convergence study holds the figure's run and bounds its P_max error
+    let conv: Vec<seta3d::ConvergenceRow> =
+        csv::Reader::from_path(figures_dir().join("accuracy/seta3d_convergence.csv"))
+            .expect("figures/accuracy/seta3d_convergence.csv")
+            .deserialize()
+            .collect::<Result<_, _>>()
+            .unwrap();
+    let reference = seta3d::convergence_reference(&conv).expect("runs");
+    let figure_run = conv
+        .iter()
+        .find(|r| r.mesh_factor == 1 && r.step_nm == 20.0)
+        .expect("the figure's run (mesh x 1, 20 nm)");
+    assert_eq!(
+        sig(figure_run.p_max_n, 4),
+        sig(r01.analysis.p_max, 4),
+        "the convergence study's figure run is the figure's: rerun accuracy --seta3d"
+    );
+    for r in &conv {
+        assert!(
+            (r.p_max_n / reference.p_max_n - 1.0).abs() <= 5e-3,
+            "mesh x {}, {} nm: P_max {:e} against {:e}",
+            r.mesh_factor,
+            r.step_nm,
+            r.p_max_n,
+            reference.p_max_n
+        );
+    }
     insta::assert_snapshot!(
         "seta3d_detachments_v0.1",
         seta::detachments_snapshot(&r01.curve)

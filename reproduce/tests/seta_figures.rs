@@ -1,7 +1,9 @@
-//! Snapshot tests of the paper's Fig. 4 and 5 (the seta pull-off) and of the spatula law fitted for
-//! them: they recompute the figure data through the same code path as
-//! `cargo run -p reproduce --bin fig5` (and `fig4`), assert the headline numbers, check that the
-//! committed `figures/fig5/pmax.csv` is the regenerated one, and hold the data in insta snapshots
+//! Snapshot tests of the planar tree variant of the paper's Fig. 4 and 5 (the seta pull-off;
+//! `figures/fig4/planar`, `figures/fig5/planar`; the figures themselves are the 3-D tree's,
+//! `seta3d_figure.rs`) and of the spatula law fitted for both: they recompute the data through the
+//! same code path as `cargo run -p reproduce --bin fig5 -- --planar` (and `fig4 -- --planar`),
+//! assert the headline numbers, check that the committed `figures/fig5/planar/pmax.csv` is the
+//! regenerated one, and hold the data in insta snapshots
 //! rounded to significant digits (so round-off does not flap them). The work done (steps, rejected
 //! steps, Newton iterations) is not held: it is in the figures' summary.json and the benchmark
 //! report, so a faster solver that moves nothing physical leaves the snapshots alone.
@@ -70,9 +72,9 @@ fn fig5_seta_pulloff() {
     seta::check_seta_calibration(s.omega1_rad_s, s.c_s_s);
     seta::check_seta_runs(&s.runs, s.tips, 0.0, 32e-6);
     // The committed figure data are the regenerated ones (4 significant digits).
-    seta::check_committed_pmax("fig5", &s.runs);
+    seta::check_committed_pmax("fig5/planar", &s.runs);
 
-    // Physics only: the work counts are in figures/fig5/summary.json, not in the snapshot.
+    // Physics only: the work counts are in figures/fig5/planar/summary.json, not in the snapshot.
     let mut table = seta::pmax_snapshot_rows(&s.runs);
     writeln!(
         table,
@@ -106,7 +108,7 @@ fn fig5_seta_pulloff() {
     // The law's residuals per data velocity (3 significant digits), polynomial beside.
     let mut fit =
         String::from("v_m_s,points,rms_rel,max_abs_n,p_max_data_n,p_max_law_n,poly_rms_rel\n");
-    for (a, b) in s.law_fit.iter().zip(&s.polynomial_fit) {
+    for (a, b) in s.fit.law_fit.iter().zip(&s.fit.polynomial_fit) {
         writeln!(
             fit,
             "{},{},{:e},{:e},{:e},{:e},{:e}",

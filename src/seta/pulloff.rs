@@ -45,7 +45,7 @@ use crate::{Error, Result};
 /// default 20 nm step (about 11 bisections per release). A release located to `tol` lets the
 /// tip's force act for at most `tol / v` beyond it, an impulse `N P_jump tol / v`: at this value
 /// 5e-4 of what a delay of one default step gives, so the release sequence no longer moves with
-/// the step sequence (the step ladders of `figures/accuracy` and `figures/seta3d/step_study.md`).
+/// the step sequence (the step ladders of `figures/accuracy`, and its `seta3d_convergence.md`).
 pub const EVENT_DISPLACEMENT_TOL: f64 = 1e-11;
 
 /// Settings of a seta pull-off run.

@@ -2,7 +2,8 @@
 //!
 //! `accuracy` runs the full study (both velocities, every knob) and renders it; `--quick` runs a
 //! smaller ladder (three levels per knob); `--render` redraws the plots and README from the
-//! committed `runs.csv` and `references.json` without running anything.
+//! committed `runs.csv` and `references.json` without running anything; `--seta3d` adds the 3-D
+//! seta's convergence in mesh and step at 0.1 m/s (`seta3d_convergence.md`, about 10 min).
 use clap::Parser;
 use reproduce::output::figures_dir;
 use reproduce::studies::accuracy::{self, Family};
@@ -34,6 +35,10 @@ struct Args {
     /// Skip the seta study (keep its committed data, if any).
     #[arg(long)]
     no_seta: bool,
+    /// Also run the 3-D seta's convergence study (the tree of figures/fig5, mesh and step at
+    /// 0.1 m/s; about 10 min on 2 cores).
+    #[arg(long)]
+    seta3d: bool,
 }
 
 fn main() -> anyhow::Result<()> {
@@ -50,6 +55,16 @@ fn main() -> anyhow::Result<()> {
         eprintln!("accuracy: {} seta runs ...", cases.len());
         let (rows, refs) = accuracy::seta_study(&cases, &law, args.jobs)?;
         accuracy::write_seta_data(&dir, &rows, &refs)?;
+    }
+    if !args.render && args.seta3d {
+        let cases = reproduce::seta3d::CONVERGENCE_CASES;
+        eprintln!(
+            "accuracy: {} runs of the 3-D seta at 0.1 m/s ...",
+            cases.len()
+        );
+        let rows = reproduce::seta3d::convergence_study(0.1, &cases)?;
+        std::fs::create_dir_all(&dir)?;
+        reproduce::seta3d::write_convergence(&dir, 0.1, &rows)?;
     }
     if !args.render && !args.no_spatula {
         let mut cases = Vec::new();

@@ -1,32 +1,37 @@
 //! Regenerate every figure: runs each figure command of this crate in turn, as
 //! `cargo run --release -p reproduce --bin NAME` (so each is built and up to date). The
-//! work-precision study (`accuracy`, ~8 min for its spatula part) and the geometry identification
-//! (`identify`, ~8 min, whose result the library's `TAPE_NECK` holds) and the snap-resolution
-//! study (`snap`, ~5 min) are not part of it: run them on their own.
+//! work-precision study (`accuracy`, ~8 min for its spatula part; `--seta3d` adds the 3-D seta's
+//! convergence, ~10 min), the geometry identifications (`identify`, ~8 min, whose result the
+//! library's `TAPE_NECK` holds; `fig5 --identify`, ~3 min, whose result
+//! `reproduce::seta3d::IDENTIFIED_INCLINATION_DEG` holds) and the snap-resolution study (`snap`,
+//! ~5 min) are not part of it: run them on their own.
 use std::process::Command;
 
-/// The figure commands, in order.
-const FIGURES: &[&str] = &[
-    "verify_potential",
-    "verify_rod",
-    "fig2",
-    "fig3",
-    "spatula_variants",
-    "fig1",
-    "fig4",
-    "fig5",
-    "seta3d",
-    "quasistatic",
-    "sphere3d",
-    "friction",
-    "friction_seta",
+/// The figure commands with their arguments, in order (the planar seta variants before the 3-D
+/// Fig. 5, which draws the planar P_max beside its own).
+const FIGURES: &[&[&str]] = &[
+    &["verify_potential"],
+    &["verify_rod"],
+    &["fig2"],
+    &["fig3"],
+    &["spatula_variants"],
+    &["fig1"],
+    &["fig4", "--planar"],
+    &["fig5", "--planar"],
+    &["fig4"],
+    &["fig5"],
+    &["quasistatic"],
+    &["sphere3d"],
+    &["friction"],
+    &["friction_seta"],
 ];
 
 fn main() -> anyhow::Result<()> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let t = std::time::Instant::now();
-    for name in FIGURES {
-        eprintln!("== {name}");
+    for command in FIGURES {
+        let (name, args) = command.split_first().expect("a command name");
+        eprintln!("== {}", command.join(" "));
         let status = Command::new(&cargo)
             .args([
                 "run",
@@ -36,10 +41,12 @@ fn main() -> anyhow::Result<()> {
                 "reproduce",
                 "--bin",
                 name,
+                "--",
             ])
+            .args(args)
             .status()?;
         if !status.success() {
-            anyhow::bail!("{name} failed with {status}");
+            anyhow::bail!("{} failed with {status}", command.join(" "));
         }
     }
     eprintln!(

@@ -1,29 +1,16 @@
 //! Paper Fig. 5: the spatula law fitted to Fig. 3's data, then the seta pull-off at the paper's
-//! seven velocities (in parallel): P(u) per velocity and P_max(v).
+//! seven velocities (in parallel, the slow runs first): P(u) per velocity and P_max(v), on the
+//! tree branching in 3-D (`figures/fig5`), with the planar variant's P_max beside.
+//!
+//! `--planar` runs the planar tree variant (`figures/fig5/planar`; the 3-D figure reads its
+//! `pmax.csv`, so run it first on a fresh tree); `--identify` the identification of the 3-D stalk
+//! inclination from u_jump(0.1 m/s) (`figures/fig5/identify.md`).
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
-use reproduce::{output::figures_dir, seta};
+use reproduce::{output::figures_dir, seta, seta3d};
 
-fn main() -> anyhow::Result<()> {
-    let t = std::time::Instant::now();
-    let curves = seta::read_spatula_curves(&figures_dir().join("fig3"))?;
-    let (law, report) = seta::fit_law(&curves)?;
-    let (poly, poly_report) = seta::fit_polynomial(&curves)?;
-    eprintln!(
-        "fig5: spatula law fitted to {} curves: RMS {:.2} % of P_max (global polynomial: {:.1} %)",
-        curves.len(),
-        100.0 * report.rms_rel,
-        100.0 * poly_report.rms_rel
-    );
-    let calibration = seta::calibrated_geometry()?;
-    eprintln!(
-        "fig5: stalk diameter {:.4} um -> omega_1 = {:.5e} rad/s; {} seta pull-off runs in parallel ...",
-        calibration.geometry.stalk_diameter * 1e6,
-        calibration.omega1,
-        seta::VELOCITIES.len()
-    );
-    let multi = MultiProgress::new();
+fn bars(multi: &MultiProgress) -> anyhow::Result<Vec<ProgressBar>> {
     let style = ProgressStyle::with_template("{prefix:>10} {bar:40} {percent:>3}% {elapsed}")?;
-    let bars: Vec<ProgressBar> = seta::VELOCITIES
+    Ok(seta::VELOCITIES
         .iter()
         .map(|v| {
             let b = multi.add(ProgressBar::new(1000));
@@ -31,13 +18,79 @@ fn main() -> anyhow::Result<()> {
             b.set_prefix(format!("{v} m/s"));
             b
         })
-        .collect();
+        .collect())
+}
+
+fn main() -> anyhow::Result<()> {
+    let t = std::time::Instant::now();
+    let dir = figures_dir().join("fig5");
+    std::fs::create_dir_all(&dir)?;
+    if std::env::args().any(|a| a == "--identify") {
+        eprintln!(
+            "fig5 --identify: inclination in {:?} deg for u_jump(0.1 m/s) = {:.1} um ...",
+            seta3d::INCLINATION_BRACKET_DEG,
+            seta3d::U_JUMP_TARGET * 1e6
+        );
+        let best = seta3d::write_identification(&dir)?;
+        eprintln!(
+            "fig5 --identify: {} deg, u_jump = {:.2} um ({:.1} s); set \
+             reproduce::seta3d::IDENTIFIED_INCLINATION_DEG to it",
+            best.inclination_deg,
+            best.u_jump_m * 1e6,
+            t.elapsed().as_secs_f64()
+        );
+        return Ok(());
+    }
+    if !std::env::args().any(|a| a == "--planar") {
+        let multi = MultiProgress::new();
+        let bars = bars(&multi)?;
+        let s = seta3d::regenerate_fig5(&dir, &|i, f| bars[i].set_position((f * 1000.0) as u64))?;
+        bars.iter().for_each(ProgressBar::finish_and_clear);
+        for r in &s.runs {
+            eprintln!(
+                "  v = {:>5} m/s: P_max = {:.3} uN at u = {:.2} um, u_jump = {:.2} um ({} steps, {} Newton)",
+                r.v_m_s,
+                r.p_max_n * 1e6,
+                r.u_at_p_max_m * 1e6,
+                r.u_jump_m * 1e6,
+                r.steps,
+                r.newton_iterations
+            );
+        }
+        eprintln!(
+            "fig5 (3-D seta): omega1 = {:.5e} rad/s, d_0 = {:.4} um; {:.1} s",
+            s.omega1_rad_s,
+            s.stalk_diameter_m * 1e6,
+            t.elapsed().as_secs_f64()
+        );
+        return Ok(());
+    }
+    let dir = dir.join("planar");
+    std::fs::create_dir_all(&dir)?;
+    let curves = seta::read_spatula_curves(&figures_dir().join("fig3"))?;
+    let (law, report) = seta::fit_law(&curves)?;
+    let (poly, poly_report) = seta::fit_polynomial(&curves)?;
+    eprintln!(
+        "fig5 --planar: spatula law fitted to {} curves: RMS {:.2} % of P_max (global polynomial: {:.1} %)",
+        curves.len(),
+        100.0 * report.rms_rel,
+        100.0 * poly_report.rms_rel
+    );
+    let calibration = seta::calibrated_geometry()?;
+    eprintln!(
+        "fig5 --planar: stalk diameter {:.4} um -> omega_1 = {:.5e} rad/s; {} seta pull-off runs in parallel ...",
+        calibration.geometry.stalk_diameter * 1e6,
+        calibration.omega1,
+        seta::VELOCITIES.len()
+    );
+    let multi = MultiProgress::new();
+    let bars = bars(&multi)?;
     let results = seta::run_all(&calibration.geometry, &law, &seta::VELOCITIES, &|i, f| {
         bars[i].set_position((f * 1000.0) as u64)
     })?;
     bars.iter().for_each(ProgressBar::finish_and_clear);
     let s = seta::write_fig5(
-        &figures_dir().join("fig5"),
+        &dir,
         &curves,
         &calibration,
         &law,
@@ -57,7 +110,7 @@ fn main() -> anyhow::Result<()> {
         );
     }
     eprintln!(
-        "fig5: omega1 = {:.4e} rad/s, c_s = {:.4} us; {:.1} s",
+        "fig5 --planar: omega1 = {:.4e} rad/s, c_s = {:.4} us; {:.1} s",
         s.omega1_rad_s,
         s.c_s_s * 1e6,
         t.elapsed().as_secs_f64()

@@ -132,7 +132,7 @@ const SETA_NOTE: &str = "
   0.46 % and 0.42 % of them.
 - **u_jump** (the last tip's release) agrees within 0.07 % over every run at 0.1 m/s (10.66 um)
   and within 0.37 % at 1 m/s (7.20 um). This planar seta lets go well before the paper's
-  27-30 um; `figures/seta3d` has the 3-D tree.
+  27-30 um; `figures/fig5` is the 3-D tree (its convergence: the next section).
 ";
 /// One row of `seta_runs.csv`.
 #[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
@@ -377,5 +377,11 @@ pub fn render_seta(dir: &Path, rows: &[SetaRow], refs: &[Reference]) -> anyhow::
         );
     }
     t.push_str(SETA_NOTE);
+    // the 3-D seta's study (`accuracy --seta3d`), when it has been run: its own table, after its
+    // title line
+    if let Ok(md) = std::fs::read_to_string(dir.join("seta3d_convergence.md")) {
+        t.push_str("\n## The 3-D seta (the tree of `figures/fig5`): mesh and time step\n");
+        t.push_str(md.split_once('\n').map_or("", |(_, rest)| rest));
+    }
     Ok(t)
 }
