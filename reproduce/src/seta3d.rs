@@ -602,17 +602,20 @@ pub fn regenerate_fig5(
     dir: &Path,
     progress: &(dyn Fn(usize, f64) + Sync),
 ) -> anyhow::Result<Seta3Summary> {
+    // the planar variant's table first: the comparison panel needs it, and a missing file should
+    // stop the command before its runs, not after
+    let planar_path = crate::output::figures_dir().join("fig5/planar/pmax.csv");
+    anyhow::ensure!(
+        planar_path.is_file(),
+        "{} is missing: run `cargo run --release -p reproduce --bin fig5 -- --planar` first \
+         (the comparison panel draws the planar variant's P_max)",
+        planar_path.display()
+    );
+    let planar = planar_pmax();
     let law = figure_law_fit()?;
     let calibration = calibrated_geometry3()?;
     let results = run_all3(&calibration.geometry, &law.law, &VELOCITIES, progress)?;
-    write_fig5_3d(
-        dir,
-        &calibration,
-        &VELOCITIES,
-        &results,
-        &planar_pmax(),
-        &law,
-    )
+    write_fig5_3d(dir, &calibration, &VELOCITIES, &results, &planar, &law)
 }
 
 /// Fig. 4: the run at 0.1 m/s, written to `dir` (`figures/fig4`); returns it.
