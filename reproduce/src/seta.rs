@@ -135,15 +135,10 @@ impl FigureLaw {
         LawFitSummary::new(&self.law, &self.report, &self.polynomial_report)
     }
 
-    /// Write the law's files of a figure ([`write_law_fit`]) into `dir`.
-    pub fn write(&self, dir: &Path) -> anyhow::Result<()> {
-        write_law_fit(
-            dir,
-            &self.curves,
-            &self.law,
-            &self.polynomial,
-            &self.summary(),
-        )
+    /// Write the law's files of a figure ([`write_law_fit`]) into `dir`; `summary` is
+    /// [`FigureLaw::summary`], as the figure's summary holds it.
+    pub fn write(&self, dir: &Path, summary: &LawFitSummary) -> anyhow::Result<()> {
+        write_law_fit(dir, &self.curves, &self.law, &self.polynomial, summary)
     }
 }
 
@@ -356,9 +351,7 @@ pub fn run_rows<'a>(
 /// Reduce the runs and the fits to the Fig. 5 summary.
 pub fn summarize(
     calibration: &Calibration,
-    law: &SpatulaLaw,
-    report: &FitReport,
-    polynomial: &FitReport,
+    law: &FigureLaw,
     velocities: &[f64],
     results: &[SetaPullOffResult],
 ) -> Fig5Summary {
@@ -380,7 +373,7 @@ pub fn summarize(
         tips: r0.tips,
         group_size: r0.group_size,
         spatulae: r0.group_size * r0.tips as f64,
-        fit: LawFitSummary::new(law, report, polynomial),
+        fit: law.summary(),
         p_max_quadratic: crate::spatula::polyfit(&v, &p, 2),
         runs,
     }
@@ -452,19 +445,15 @@ struct Resolved<'a> {
 
 /// Write `figures/fig5/`: the law fit (data, residuals, plot), the seta runs (P_max table, curves,
 /// detachments, summary, plot), the resolved settings and the caption.
-#[allow(clippy::too_many_arguments)]
 pub fn write_fig5(
     dir: &Path,
-    curves: &[PullOffCurve],
     calibration: &Calibration,
-    law: &SpatulaLaw,
-    report: &FitReport,
-    polynomial: (&SpatulaLaw, &FitReport),
+    law: &FigureLaw,
     velocities: &[f64],
     results: &[SetaPullOffResult],
 ) -> anyhow::Result<Fig5Summary> {
-    let summary = summarize(calibration, law, report, polynomial.1, velocities, results);
-    write_law_fit(dir, curves, law, polynomial.0, &summary.fit)?;
+    let summary = summarize(calibration, law, velocities, results);
+    law.write(dir, &summary.fit)?;
     // The seta runs.
     let curves: Vec<&SetaPullOffCurve> = results.iter().map(|r| &r.curve).collect();
     let curve_rows = write_run_tables(dir, &summary.runs, velocities, &curves)?;

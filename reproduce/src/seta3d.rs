@@ -59,9 +59,10 @@ pub fn figure_law_fit() -> anyhow::Result<FigureLaw> {
     FigureLaw::fit(&crate::output::figures_dir().join("fig3"))
 }
 
-/// The spatula law of the seta figures ([`figure_law_fit`]'s law).
+/// The spatula law of the seta figures ([`figure_law_fit`]'s law, without the polynomial fit
+/// that only the captions use).
 pub fn figure_law() -> anyhow::Result<SpatulaLaw> {
-    Ok(figure_law_fit()?.law)
+    crate::studies::accuracy::seta_law(&crate::output::figures_dir().join("fig3"))
 }
 
 /// Run the 3-D pull-off at every velocity, in parallel; `progress(i, fraction)` reports run `i`.
@@ -190,7 +191,7 @@ pub fn write_fig5_3d(
         serde_json::to_string_pretty(&s)?.as_bytes(),
     )?;
     write_scene(dir, calibration, velocities)?;
-    law.write(dir)?;
+    law.write(dir, &s.fit)?;
     render_p(&dir.join("fig5.svg"), &s, &curve_rows, planar)?;
     let spatula_peak = law.law.peak(0.1, 4000).0;
     write_atomic(

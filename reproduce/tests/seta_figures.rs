@@ -36,9 +36,8 @@ use std::fmt::Write;
 // the regenerated P_max table.
 #[test]
 fn fig5_seta_pulloff() {
-    let curves = seta::read_spatula_curves(&figures_dir().join("fig3")).unwrap();
-    let (law, report) = seta::fit_law(&curves).unwrap();
-    let (_, poly) = seta::fit_polynomial(&curves).unwrap();
+    let fit = seta::FigureLaw::fit(&figures_dir().join("fig3")).unwrap();
+    let (report, poly) = (&fit.report, &fit.polynomial_report);
     assert!(
         report.rms_rel < 0.75 * poly.rms_rel,
         "the piecewise law ({}) must fit clearly better than the polynomial ({})",
@@ -58,16 +57,14 @@ fn fig5_seta_pulloff() {
         );
     }
     let calibration = seta::calibrated_geometry().unwrap();
-    let results =
-        seta::run_all(&calibration.geometry, &law, &seta::VELOCITIES, &|_, _| {}).unwrap();
-    let s = seta::summarize(
-        &calibration,
-        &law,
-        &report,
-        &poly,
+    let results = seta::run_all(
+        &calibration.geometry,
+        &fit.law,
         &seta::VELOCITIES,
-        &results,
-    );
+        &|_, _| {},
+    )
+    .unwrap();
+    let s = seta::summarize(&calibration, &fit, &seta::VELOCITIES, &results);
 
     seta::check_seta_calibration(s.omega1_rad_s, s.c_s_s);
     seta::check_seta_runs(&s.runs, s.tips, 0.0, 32e-6);

@@ -67,14 +67,12 @@ fn main() -> anyhow::Result<()> {
     }
     let dir = dir.join("planar");
     std::fs::create_dir_all(&dir)?;
-    let curves = seta::read_spatula_curves(&figures_dir().join("fig3"))?;
-    let (law, report) = seta::fit_law(&curves)?;
-    let (poly, poly_report) = seta::fit_polynomial(&curves)?;
+    let law = seta::FigureLaw::fit(&figures_dir().join("fig3"))?;
     eprintln!(
         "fig5 --planar: spatula law fitted to {} curves: RMS {:.2} % of P_max (global polynomial: {:.1} %)",
-        curves.len(),
-        100.0 * report.rms_rel,
-        100.0 * poly_report.rms_rel
+        law.curves.len(),
+        100.0 * law.report.rms_rel,
+        100.0 * law.polynomial_report.rms_rel
     );
     let calibration = seta::calibrated_geometry()?;
     eprintln!(
@@ -85,20 +83,14 @@ fn main() -> anyhow::Result<()> {
     );
     let multi = MultiProgress::new();
     let bars = bars(&multi)?;
-    let results = seta::run_all(&calibration.geometry, &law, &seta::VELOCITIES, &|i, f| {
-        bars[i].set_position((f * 1000.0) as u64)
-    })?;
-    bars.iter().for_each(ProgressBar::finish_and_clear);
-    let s = seta::write_fig5(
-        &dir,
-        &curves,
-        &calibration,
-        &law,
-        &report,
-        (&poly, &poly_report),
+    let results = seta::run_all(
+        &calibration.geometry,
+        &law.law,
         &seta::VELOCITIES,
-        &results,
+        &|i, f| bars[i].set_position((f * 1000.0) as u64),
     )?;
+    bars.iter().for_each(ProgressBar::finish_and_clear);
+    let s = seta::write_fig5(&dir, &calibration, &law, &seta::VELOCITIES, &results)?;
     for r in &s.runs {
         eprintln!(
             "  v = {:>5} m/s: P_max = {:.3} uN at u = {:.2} um, u_jump = {:.2} um ({} steps)",
