@@ -254,3 +254,63 @@ fn resolved_snap_leaves_the_pad_standing_on_its_end_face() {
     let p_end = b.curve.samples.last().unwrap().p;
     assert!(p_end > peel(&b), "P at the end {p_end:e}");
 }
+
+/// The end-of-step reactions assemble only the elements at the wanted rows
+/// (`Model::assemble_rows`): on the spatula with inertia and damping, at a state with the pad
+/// pressed into the adhesive range and nonzero rates, the wanted rows must be those of the full
+/// assembly to the bit and the others zero; for the constrained rows (the reactions) and for rows
+/// spread over the pad, where the line load acts.
+#[test]
+fn assemble_rows_gives_the_full_residual_on_the_wanted_rows() {
+    use cgcm::model::State;
+    use cgcm::pulloff::{adhered_equilibrium, PullOffSettings};
+    let settings = PullOffSettings::default();
+    let mesh = SpatulaGeometry::default().build().unwrap();
+    let mut start = adhered_equilibrium(&mesh, &settings).unwrap();
+    start.model.add_inertia();
+    start.model.add_rayleigh_damping(0.0, 6e-10).unwrap();
+    let model = &start.model;
+    let n = model.n_dofs();
+    // A deformed state near the adhered one, with velocities and accelerations on every dof.
+    let wave = |i: usize, f: f64| (f * i as f64).sin();
+    let u: Vec<f64> = (0..n)
+        .map(|i| start.u0[i] + 2e-11 * wave(i, 0.37))
+        .collect();
+    let v: Vec<f64> = (0..n).map(|i| 0.3 * wave(i, 1.1)).collect();
+    let a: Vec<f64> = (0..n).map(|i| 1e7 * wave(i, 2.3)).collect();
+    let s = State {
+        u: &u,
+        v: &v,
+        a: &a,
+        time: 1e-8,
+        load_factor: 1.0,
+        c_v: 0.0,
+        c_a: 0.0,
+    };
+    let mut full = vec![0.0; n];
+    model.assemble(&s, &mut full, None).unwrap();
+    let pad_rows: Vec<bool> = (0..n).map(|i| i % 7 == 3).collect();
+    for rows in [model.constrained_mask().to_vec(), pad_rows] {
+        assert!(rows.iter().any(|&w| w));
+        let mut r = vec![f64::NAN; n];
+        model.assemble_rows(&s, &rows, &mut r).unwrap();
+        for i in 0..n {
+            let want = if rows[i] { full[i] } else { 0.0 };
+            assert_eq!(
+                r[i].to_bits(),
+                want.to_bits(),
+                "row {i}: {} vs {want}",
+                r[i]
+            );
+        }
+    }
+    // The spread rows include rows where the line load contributes (the test sees the adhesion).
+    let line_load = model
+        .effects()
+        .iter()
+        .find(|e| e.name() == "adhesion_line_load")
+        .unwrap();
+    let mut adhesion = vec![0.0; n];
+    line_load.assemble(&s, &mut adhesion, None).unwrap();
+    assert!((0..n).any(|i| i % 7 == 3 && adhesion[i] != 0.0));
+}

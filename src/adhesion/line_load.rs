@@ -672,6 +672,30 @@ impl Effect for AdhesionLineLoad {
         Ok(())
     }
 
+    /// The elements with a wanted row, within the cutoff, as `assemble` adds them (the statistics
+    /// of `status` stay those of the last `assemble`).
+    fn assemble_rows(&self, s: &State, rows: &[bool], r: &mut [f64]) -> Result<()> {
+        let (x, w) = gauss_rule(self.quadrature.points());
+        for (e, el) in self.elements.iter().enumerate() {
+            let wanted = el.nodes.iter().any(|&n| rows[dof(n, 1)] || rows[dof(n, 2)]);
+            if !wanted || self.element_gap_bound(e, s.u) > self.cutoff {
+                continue;
+            }
+            let mut loc = Local {
+                r: [0.0; MAX_DOFS],
+                k: [[0.0; MAX_DOFS]; MAX_DOFS],
+                energy: 0.0,
+            };
+            self.element(e, (x, w), s.u, s.time, false, &mut loc)?;
+            for (a, &na) in el.nodes.iter().enumerate() {
+                for c in 1..3 {
+                    r[dof(na, c)] += loc.r[3 * a + c];
+                }
+            }
+        }
+        Ok(())
+    }
+
     /// The adhesion energy `sum_e int w [W(r1) - W(r2)] / cos theta dS` \[J\] over the elements within
     /// the cutoff. A penetrating section (where `assemble` returns `Err`) gives `+infinity`: the
     /// repulsion diverges there.

@@ -78,6 +78,18 @@ pub trait Effect: Send + Sync + std::fmt::Debug {
     /// Add this effect's residual contribution to `r` and, if `k` is given, its total tangent.
     fn assemble(&self, s: &State, r: &mut [f64], k: Option<&mut MatrixSink>) -> Result<()>;
 
+    /// Add this effect's residual contribution to the rows of `r` where `rows` is true, as
+    /// [`Effect::assemble`] adds them (the same values to the bit); the other rows may receive
+    /// anything ([`Model::assemble_rows`](crate::model::Model::assemble_rows) zeroes them). The
+    /// default assembles every row; effects whose elements mostly miss the wanted rows skip them
+    /// (the rod, the adhesion line load, inertia, damping), for the reactions at the end of a
+    /// time step, which need only the constrained rows. An effect that skips elements also skips
+    /// their admissibility checks: callers must know the state admissible (the dynamics' wall
+    /// check).
+    fn assemble_rows(&self, s: &State, _rows: &[bool], r: &mut [f64]) -> Result<()> {
+        self.assemble(s, r, None)
+    }
+
     /// Stored energy at `s` and what kind it is, if the effect has one.
     fn energy(&self, _s: &State) -> Option<(EnergyKind, f64)> {
         None

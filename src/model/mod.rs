@@ -367,6 +367,24 @@ impl Model {
         Ok(())
     }
 
+    /// The residual at `s` on the rows where `rows` is true, zero on the others: every effect's
+    /// [`Effect::assemble_rows`]. The wanted rows are those of [`Model::assemble`] to the bit. For
+    /// the reactions at a time step's end (`rows`: [`Model::constrained_mask`]), where most
+    /// elements touch no wanted row; the state must be known admissible (effects skip the
+    /// elements, and so the checks, away from the wanted rows).
+    pub fn assemble_rows(&self, s: &State, rows: &[bool], r: &mut [f64]) -> Result<()> {
+        r.iter_mut().for_each(|x| *x = 0.0);
+        for e in &self.effects {
+            e.assemble_rows(s, rows, r)?;
+        }
+        for (x, &want) in r.iter_mut().zip(rows) {
+            if !want {
+                *x = 0.0;
+            }
+        }
+        Ok(())
+    }
+
     /// Consistent mass matrix values on the pattern, from every effect that carries mass; `None` if
     /// no effect does.
     pub fn mass_values(&self) -> Option<Vec<f64>> {
@@ -497,6 +515,11 @@ impl Effect for Inertia {
         }
         Ok(())
     }
+    fn assemble_rows(&self, s: &State, rows: &[bool], r: &mut [f64]) -> Result<()> {
+        self.pattern
+            .add_mul_vec_transposed_rows(&self.mass_t, s.a, r, rows);
+        Ok(())
+    }
     fn energy(&self, s: &State) -> Option<(EnergyKind, f64)> {
         Some((
             EnergyKind::Kinetic,
@@ -528,6 +551,11 @@ impl Effect for RayleighDamping {
         if let Some(k) = k {
             add_matrix_scaled(&self.pattern, &self.damping, s.c_v, k);
         }
+        Ok(())
+    }
+    fn assemble_rows(&self, s: &State, rows: &[bool], r: &mut [f64]) -> Result<()> {
+        self.pattern
+            .add_mul_vec_transposed_rows(&self.damping_t, s.v, r, rows);
         Ok(())
     }
     fn dissipation_power(&self, s: &State) -> f64 {

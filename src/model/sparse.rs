@@ -130,6 +130,29 @@ impl Pattern {
         }
     }
 
+    /// [`Pattern::add_mul_vec_transposed`] on the rows where `rows` is true only (the same
+    /// values to the bit there; the other rows untouched).
+    pub fn add_mul_vec_transposed_rows(
+        &self,
+        vals_t: &[f64],
+        x: &[f64],
+        y: &mut [f64],
+        rows: &[bool],
+    ) {
+        for (i, yi) in y.iter_mut().enumerate().take(self.n) {
+            if !rows[i] {
+                continue;
+            }
+            let (a, b) = (self.col_ptr[i], self.col_ptr[i + 1]);
+            let acc: f64 = vals_t[a..b]
+                .iter()
+                .zip(&self.row_idx[a..b])
+                .map(|(v, &j)| v * x[j])
+                .sum();
+            *yi += acc;
+        }
+    }
+
     /// Matrix-vector product `y = A x` for values `vals` on this pattern.
     pub fn mul_vec(&self, vals: &[f64], x: &[f64], y: &mut [f64]) {
         y.iter_mut().for_each(|v| *v = 0.0);

@@ -77,6 +77,23 @@ impl Effect for ElasticRod {
         Ok(())
     }
 
+    fn assemble_rows(&self, s: &State, rows: &[bool], r: &mut [f64]) -> Result<()> {
+        let mut ue = [0.0; MAX_DOFS];
+        let mut fe = [0.0; MAX_DOFS];
+        for e in &self.elements {
+            if !e.dofs().iter().any(|&d| rows[d]) {
+                continue;
+            }
+            let nd = e.n_dofs();
+            e.gather(s.u, &mut ue);
+            e.internal_force(&ue[..nd], &mut fe[..nd], None);
+            for (a, &d) in e.dofs().iter().enumerate() {
+                r[d] += fe[a];
+            }
+        }
+        Ok(())
+    }
+
     fn energy(&self, s: &State) -> Option<(EnergyKind, f64)> {
         Some((EnergyKind::Strain, self.strain_energy(s.u)))
     }

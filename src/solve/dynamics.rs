@@ -345,7 +345,8 @@ pub enum Control {
 pub trait Observer {
     /// Called once with the initial state (step 0).
     fn initial(&mut self, _model: &Model, _u: &[f64], _reactions: &[f64]) {}
-    /// Called after each accepted step with the state and the reactions (residual) at its end.
+    /// Called after each accepted step with the state and the reactions at its end (the
+    /// residual on the constrained dofs, zero on the free ones).
     fn step(
         &mut self,
         record: &StepRecord,
@@ -462,7 +463,7 @@ pub struct Dynamics<'m> {
     pub v: Vec<f64>,
     /// Accelerations.
     pub a: Vec<f64>,
-    /// Reactions (residual) at the current time.
+    /// Reactions at the current time: the residual on the constrained dofs, zero on the free ones.
     pub reactions: Vec<f64>,
     /// Current time \[s\].
     pub time: f64,
@@ -622,6 +623,11 @@ impl<'m> Dynamics<'m> {
             c_a: 0.0,
         };
         self.model.assemble(&s, &mut self.reactions, None)?;
+        for (r, &c) in self.reactions.iter_mut().zip(self.model.constrained_mask()) {
+            if !c {
+                *r = 0.0;
+            }
+        }
         let _ = zero;
         Ok(())
     }
@@ -773,10 +779,13 @@ impl<'m> Dynamics<'m> {
                 return Ok((report.iterations, Some(c1)));
             }
         }
-        // Reactions at t_{n+1} from the end-of-step state. With alpha_f > 0 that state is
-        // extrapolated from the converged alpha-level state and can be inadmissible (a pad point
-        // through the substrate) although the solve converged: the attempt is then rejected and
-        // the step cut back like a failed solve.
+        // Reactions at t_{n+1} from the end-of-step state: the residual's constrained rows (the
+        // free rows are zero). With alpha_f > 0 that state is extrapolated from the converged
+        // alpha-level state and can be inadmissible (a pad point through the substrate) although
+        // the solve converged: the attempt is then rejected and the step cut back like a failed
+        // solve. The wall check above has refused such states when it is on, so only the elements
+        // at constrained dofs are assembled (`Model::assemble_rows`); without it, all of them, for
+        // the effects' own admissibility checks.
         let s = State {
             u: &b.u1,
             v: &b.v1,
@@ -786,7 +795,17 @@ impl<'m> Dynamics<'m> {
             c_v: 0.0,
             c_a: 0.0,
         };
-        self.model.assemble(&s, &mut b.r1, None)?;
+        let mask = self.model.constrained_mask();
+        if self.settings.min_wall_clearance.is_some() {
+            self.model.assemble_rows(&s, mask, &mut b.r1)?;
+        } else {
+            self.model.assemble(&s, &mut b.r1, None)?;
+            for (r, &c) in b.r1.iter_mut().zip(mask) {
+                if !c {
+                    *r = 0.0;
+                }
+            }
+        }
         Ok((report.iterations, None))
     }
 
