@@ -82,8 +82,8 @@ pub fn plain_pull() -> SetaProtocol {
 /// The settings of the normal law's fit: Fig. 5's knots (8 rise, 2 uniform decay intervals) with
 /// the peak looked for up to the release (Fig. 5's window of 2.5 r0 before the run's jump-off
 /// would lie past the release here, which is within 0.5-15 nm of P_max). Measured
-/// (`reproduce/examples/friction_law_probe.rs`): RMS / P_max about 3 % overall (2.98 % and 3.24 % in
-/// two regenerations that differed only in round-off: the friction spatula's stick-slip makes
+/// (`reproduce/examples/friction_law_probe.rs`): RMS / P_max about 3 % overall (2.98 %, 3.24 % and
+/// 3.18 % in three regenerations that differed only in round-off: the friction spatula's stick-slip makes
 /// the fitted pulls sensitive to it, and the seta runs move by up to 3 % with them); 12 rise or 3 decay
 /// intervals gain 0.2-0.7 % of RMS but move the fitted P_max further (+5-9 %); the largest
 /// residual, 10-15 %, is the first slip event of the rise (a 20 % dip at 12 nm that no smooth
