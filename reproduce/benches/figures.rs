@@ -16,8 +16,10 @@
 //! wall and CPU time of fig3's seven pull-offs (median of 3 plain runs, the process' CPU time from
 //! `/proc/self/stat`), their Newton iterations and the CPU time per iteration with every overhead
 //! of the step included, and the P_max error at the velocities of the work-precision study
-//! against its references (`figures/accuracy/references.json`). The bare banded factorisation of
-//! the same matrix is in `cargo bench --bench solver -- factorisation`.
+//! against its references (`figures/accuracy/references.json`); then, side by side, the cost of
+//! one Newton iteration of the same spatula, its assembly, and the bare banded factorisation and
+//! solve of the matrix it factors (thread CPU time). LAPACK's `dgbtrf` on that matrix is in
+//! `cargo bench --bench solver --features lapack -- factorisation`.
 
 use criterion::{criterion_group, Criterion};
 use reproduce::output::figures_dir;
@@ -91,6 +93,96 @@ fn goal_report() -> anyhow::Result<()> {
     println!(
         "  worst P_max error with the reference's: {:.3} % (goal: 0.1 % in 2 s wall on 2 cores)",
         100.0 * worst
+    );
+    iteration_costs(&geometry)?;
+    Ok(())
+}
+
+/// Median CPU time of one call of `f` [s] (this thread's, from `/proc/thread-self/schedstat`,
+/// wall time where that is missing): 7 samples of as many calls as fill 20 ms.
+fn median_call_seconds(mut f: impl FnMut()) -> f64 {
+    let thread_seconds = |origin: Instant| {
+        std::fs::read_to_string("/proc/thread-self/schedstat")
+            .ok()
+            .and_then(|t| t.split_whitespace().next()?.parse::<f64>().ok())
+            .map_or_else(|| origin.elapsed().as_secs_f64(), |ns| ns * 1e-9)
+    };
+    let t = Instant::now();
+    let mut reps = 0;
+    while t.elapsed() < Duration::from_millis(20) {
+        f();
+        reps += 1;
+    }
+    let origin = Instant::now();
+    let mut samples: Vec<f64> = (0..7)
+        .map(|_| {
+            let t0 = thread_seconds(origin);
+            for _ in 0..reps {
+                f();
+            }
+            (thread_seconds(origin) - t0) / reps as f64
+        })
+        .collect();
+    samples.sort_by(f64::total_cmp);
+    samples[3]
+}
+
+/// The goal table's second half, beside the whole runs: one Newton iteration of the figures'
+/// spatula (its tangent and residual assembled, the banded LU factored and solved, at the adhered
+/// start with the coefficients of a 2.5 ns step), its assembly alone, and the bare factorisation
+/// and solve of the very matrix it factors by the backend's kernels (`LinearSolver::band_matrix`,
+/// copied into fresh storage each time as the iteration does). LAPACK's `dgbtrf` on the same
+/// matrix: `cargo bench --bench solver --features lapack -- factorisation`.
+fn iteration_costs(geometry: &cgcm::geometry::spatula::SpatulaGeometry) -> anyhow::Result<()> {
+    use cgcm::model::{Motion, State};
+    use cgcm::pulloff::{held_equilibrium, PullOffSettings};
+    use cgcm::solve::LinearSolver;
+    let mesh = geometry.build()?;
+    let settings = PullOffSettings::default();
+    let mut start = held_equilibrium(&mesh, &settings, [Motion::Fixed; 2], false)?;
+    start.model.add_inertia();
+    start.model.add_rayleigh_damping(0.0, 6.2e-10)?;
+    let (model, u) = (&start.model, &start.u0);
+    let n = model.n_dofs();
+    let z = vec![0.0; n];
+    let dt = 2.5e-9;
+    let s = State {
+        u,
+        v: &z,
+        a: &z,
+        time: 0.0,
+        load_factor: 1.0,
+        c_v: 0.5 / (0.25 * dt),
+        c_a: 1.0 / (0.25 * dt * dt),
+    };
+    let (mut r, mut k) = (vec![0.0; n], vec![0.0; model.pattern().nnz()]);
+    let mut linear =
+        LinearSolver::new(model.pattern(), model.constrained_mask()).map_err(anyhow::Error::msg)?;
+    let mut x = vec![0.0; n];
+    let t_iteration = median_call_seconds(|| {
+        model.assemble(&s, &mut r, Some(&mut k)).unwrap();
+        x.copy_from_slice(&r);
+        linear.solve(&k, &mut x).unwrap();
+    });
+    let t_assembly = median_call_seconds(|| model.assemble(&s, &mut r, Some(&mut k)).unwrap());
+    let band = linear
+        .band_matrix(&k)
+        .ok_or_else(|| anyhow::anyhow!("the figures' spatula is not on the banded backend"))?;
+    let (mut work, mut ipiv) = (band.clone(), vec![0usize; band.n]);
+    let t_factor = median_call_seconds(|| {
+        work.ab.copy_from_slice(&band.ab);
+        x.copy_from_slice(&r);
+        work.factor_solve(&mut ipiv, &mut x).unwrap();
+    });
+    println!(
+        "  one Newton iteration ({n} dofs, kl = ku = {}): {:.1} us, of which assembly {:.1} us; \
+         the bare factorisation and solve of its matrix {:.1} us (iteration / bare {:.2}; \
+         thread CPU time, median of 7)",
+        band.kl,
+        1e6 * t_iteration,
+        1e6 * t_assembly,
+        1e6 * t_factor,
+        t_iteration / t_factor
     );
     Ok(())
 }
