@@ -535,12 +535,24 @@ impl AdhesionLineLoad {
         u: &[f64],
         time: f64,
         want_k: bool,
+        sink: impl FnMut(usize, &LineLoadElement, &Local),
+    ) -> Result<(usize, usize)> {
+        self.for_active_where(u, time, want_k, |_| true, sink)
+    }
+
+    /// [`Self::for_active`] over the elements that `keep` accepts.
+    fn for_active_where(
+        &self,
+        u: &[f64],
+        time: f64,
+        want_k: bool,
+        keep: impl Fn(&LineLoadElement) -> bool,
         mut sink: impl FnMut(usize, &LineLoadElement, &Local),
     ) -> Result<(usize, usize)> {
         let (x, w) = gauss_rule(self.quadrature.points());
         let (mut active, mut points) = (0, 0);
         for e in 0..self.elements.len() {
-            if self.element_gap_bound(e, u) > self.cutoff {
+            if !keep(&self.elements[e]) || self.element_gap_bound(e, u) > self.cutoff {
                 continue;
             }
             let mut loc = Local {
@@ -675,24 +687,15 @@ impl Effect for AdhesionLineLoad {
     /// The elements with a wanted row, within the cutoff, as `assemble` adds them (the statistics
     /// of `status` stay those of the last `assemble`).
     fn assemble_rows(&self, s: &State, rows: &[bool], r: &mut [f64]) -> Result<()> {
-        let (x, w) = gauss_rule(self.quadrature.points());
-        for (e, el) in self.elements.iter().enumerate() {
-            let wanted = el.nodes.iter().any(|&n| rows[dof(n, 1)] || rows[dof(n, 2)]);
-            if !wanted || self.element_gap_bound(e, s.u) > self.cutoff {
-                continue;
-            }
-            let mut loc = Local {
-                r: [0.0; MAX_DOFS],
-                k: [[0.0; MAX_DOFS]; MAX_DOFS],
-                energy: 0.0,
-            };
-            self.element(e, (x, w), s.u, s.time, false, &mut loc)?;
+        let wanted =
+            |el: &LineLoadElement| el.nodes.iter().any(|&n| rows[dof(n, 1)] || rows[dof(n, 2)]);
+        self.for_active_where(s.u, s.time, false, wanted, |_, el, loc| {
             for (a, &na) in el.nodes.iter().enumerate() {
                 for c in 1..3 {
                     r[dof(na, c)] += loc.r[3 * a + c];
                 }
             }
-        }
+        })?;
         Ok(())
     }
 

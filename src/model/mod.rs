@@ -377,11 +377,16 @@ impl Model {
         for e in &self.effects {
             e.assemble_rows(s, rows, r)?;
         }
-        for (x, &want) in r.iter_mut().zip(rows) {
-            if !want {
-                *x = 0.0;
-            }
-        }
+        zero_other_rows(rows, r);
+        Ok(())
+    }
+
+    /// [`Model::assemble`] without the tangent, then the rows where `rows` is false zeroed: what
+    /// [`Model::assemble_rows`] gives, with every effect assembling all of its elements (and so
+    /// running all of its admissibility checks).
+    pub fn assemble_all_keep_rows(&self, s: &State, rows: &[bool], r: &mut [f64]) -> Result<()> {
+        self.assemble(s, r, None)?;
+        zero_other_rows(rows, r);
         Ok(())
     }
 
@@ -484,6 +489,15 @@ impl Model {
     /// ([`Effect::pending_events`]).
     pub fn pending_events(&self, s: &State) -> usize {
         self.effects.iter().map(|e| e.pending_events(s)).sum()
+    }
+}
+
+/// Zero the entries of `r` where `rows` is false.
+fn zero_other_rows(rows: &[bool], r: &mut [f64]) {
+    for (x, &want) in r.iter_mut().zip(rows) {
+        if !want {
+            *x = 0.0;
+        }
     }
 }
 

@@ -120,13 +120,7 @@ impl Pattern {
     /// gather instead of the scatter of [`Self::mul_vec`].
     pub fn add_mul_vec_transposed(&self, vals_t: &[f64], x: &[f64], y: &mut [f64]) {
         for (i, yi) in y.iter_mut().enumerate().take(self.n) {
-            let (a, b) = (self.col_ptr[i], self.col_ptr[i + 1]);
-            let acc: f64 = vals_t[a..b]
-                .iter()
-                .zip(&self.row_idx[a..b])
-                .map(|(v, &j)| v * x[j])
-                .sum();
-            *yi += acc;
+            *yi += self.column_dot(i, vals_t, x);
         }
     }
 
@@ -140,17 +134,20 @@ impl Pattern {
         rows: &[bool],
     ) {
         for (i, yi) in y.iter_mut().enumerate().take(self.n) {
-            if !rows[i] {
-                continue;
+            if rows[i] {
+                *yi += self.column_dot(i, vals_t, x);
             }
-            let (a, b) = (self.col_ptr[i], self.col_ptr[i + 1]);
-            let acc: f64 = vals_t[a..b]
-                .iter()
-                .zip(&self.row_idx[a..b])
-                .map(|(v, &j)| v * x[j])
-                .sum();
-            *yi += acc;
         }
+    }
+
+    /// The dot product of column `i` of the values `vals` with `x`.
+    fn column_dot(&self, i: usize, vals: &[f64], x: &[f64]) -> f64 {
+        let (a, b) = (self.col_ptr[i], self.col_ptr[i + 1]);
+        vals[a..b]
+            .iter()
+            .zip(&self.row_idx[a..b])
+            .map(|(v, &j)| v * x[j])
+            .sum()
     }
 
     /// Matrix-vector product `y = A x` for values `vals` on this pattern.

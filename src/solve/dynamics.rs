@@ -622,12 +622,9 @@ impl<'m> Dynamics<'m> {
             c_v: 0.0,
             c_a: 0.0,
         };
-        self.model.assemble(&s, &mut self.reactions, None)?;
-        for (r, &c) in self.reactions.iter_mut().zip(self.model.constrained_mask()) {
-            if !c {
-                *r = 0.0;
-            }
-        }
+        let mask = self.model.constrained_mask();
+        self.model
+            .assemble_all_keep_rows(&s, mask, &mut self.reactions)?;
         let _ = zero;
         Ok(())
     }
@@ -799,12 +796,7 @@ impl<'m> Dynamics<'m> {
         if self.settings.min_wall_clearance.is_some() {
             self.model.assemble_rows(&s, mask, &mut b.r1)?;
         } else {
-            self.model.assemble(&s, &mut b.r1, None)?;
-            for (r, &c) in b.r1.iter_mut().zip(mask) {
-                if !c {
-                    *r = 0.0;
-                }
-            }
+            self.model.assemble_all_keep_rows(&s, mask, &mut b.r1)?;
         }
         Ok((report.iterations, None))
     }
