@@ -8,15 +8,47 @@ use super::pulloff::{adhered_equilibrium, AdheredSpatula, ModalSupport, PullOffS
 use crate::model::{dof, Constraint, Effect, Model, Motion};
 use crate::solve::modal_analysis;
 use crate::{Error, Result};
+use std::sync::Mutex;
 
 /// First angular frequency of the spatula with its shaft end clamped and no adhesion (the modal
 /// boundary conditions of [`crate::spatula::geometry`]).
+///
+/// The value depends on the geometry alone, and a sweep pulls one geometry at many velocities
+/// (`fig3`: seven), so the last [`FREQUENCY_CACHE_LEN`] geometries asked for in this process keep
+/// their frequency: a geometry equal in every field (`==` on each `f64`) gets the stored value, which
+/// is bit for bit the one a new modal analysis would give (the mesh and the eigensolve are
+/// deterministic). The modal analysis costs about 5 % of one spatula pull-off.
 pub fn first_frequency(geometry: &SpatulaGeometry) -> Result<f64> {
-    pad_free_frequency(&geometry.build()?)
+    let cached = || {
+        let cache = FREQUENCY_CACHE
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner());
+        cache.iter().find(|(g, _)| g == geometry).map(|&(_, w)| w)
+    };
+    if let Some(omega) = cached() {
+        return Ok(omega);
+    }
+    let omega = pad_free_frequency(&geometry.build()?)?;
+    let mut cache = FREQUENCY_CACHE
+        .lock()
+        .unwrap_or_else(|poisoned| poisoned.into_inner());
+    if !cache.iter().any(|(g, _)| g == geometry) {
+        if cache.len() == FREQUENCY_CACHE_LEN {
+            cache.remove(0);
+        }
+        cache.push((*geometry, omega));
+    }
+    Ok(omega)
 }
 
-/// [`first_frequency`] of an already meshed spatula.
-pub(crate) fn pad_free_frequency(mesh: &SpatulaMesh) -> Result<f64> {
+/// How many geometries [`first_frequency`] remembers (the oldest is dropped first).
+pub const FREQUENCY_CACHE_LEN: usize = 16;
+
+/// The geometries [`first_frequency`] remembers, oldest first, with their frequency.
+static FREQUENCY_CACHE: Mutex<Vec<(SpatulaGeometry, f64)>> = Mutex::new(Vec::new());
+
+/// [`first_frequency`] of an already meshed spatula, computed.
+fn pad_free_frequency(mesh: &SpatulaMesh) -> Result<f64> {
     let constraints = (0..3)
         .map(|c| Constraint {
             dof: dof(mesh.top, c),
@@ -86,4 +118,55 @@ pub fn calibrate_shaft_thickness(geometry: &SpatulaGeometry, target: f64) -> Res
         ..PullOffSettings::default()
     };
     calibrate_shaft_thickness_with(geometry, &settings, target)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A coarse tape-neck spatula (a few elements a part, so that each modal analysis is quick).
+    fn coarse(shaft_length: f64) -> SpatulaGeometry {
+        SpatulaGeometry {
+            pad_elements: 4,
+            neck_elements: 2,
+            shaft_elements: 2,
+            pad_end_elements: 1,
+            shaft_length,
+            ..SpatulaGeometry::tape_neck()
+        }
+    }
+
+    /// The remembered frequency is the computed one bit for bit, a geometry that differs in one
+    /// field gets its own, and the store stays bounded.
+    #[test]
+    fn first_frequency_remembers_exactly_what_it_computed() {
+        let g = coarse(800e-9);
+        let computed = pad_free_frequency(&g.build().unwrap()).unwrap();
+        assert_eq!(first_frequency(&g).unwrap().to_bits(), computed.to_bits());
+        assert_eq!(first_frequency(&g).unwrap().to_bits(), computed.to_bits());
+        let longer = coarse(900e-9);
+        let omega_longer = first_frequency(&longer).unwrap();
+        assert_eq!(
+            omega_longer.to_bits(),
+            pad_free_frequency(&longer.build().unwrap())
+                .unwrap()
+                .to_bits()
+        );
+        assert!(
+            omega_longer < computed,
+            "a longer shaft lowers omega_1: {omega_longer} vs {computed}"
+        );
+        // Other tests of this binary may use the store too; only its bound and its newest entry
+        // are asserted.
+        for k in 0..FREQUENCY_CACHE_LEN + 3 {
+            let gk = coarse(800e-9 + k as f64 * 1e-9);
+            let omega = first_frequency(&gk).unwrap();
+            assert_eq!(
+                omega.to_bits(),
+                pad_free_frequency(&gk.build().unwrap()).unwrap().to_bits()
+            );
+        }
+        let len = FREQUENCY_CACHE.lock().unwrap().len();
+        assert!(len <= FREQUENCY_CACHE_LEN, "{len} entries");
+    }
 }

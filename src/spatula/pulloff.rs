@@ -34,7 +34,6 @@
 //! rod's contact face (`figures/friction`, `reproduce/src/friction.rs`). Their defaults (normal pull,
 //! no friction) are the paper's model, and leave every run unchanged.
 
-use super::calibration::pad_free_frequency;
 pub use super::calibration::{
     calibrate_shaft_thickness, calibrate_shaft_thickness_with, first_frequency,
     first_frequency_with,
@@ -572,8 +571,8 @@ pub fn run_pulloff(
     let mesh = geometry.build()?;
     let (start, friction) =
         equilibrium_and_meter(&mesh, settings, settings.ramp().motions(), true)?;
-    let first_frequency = |model: &Model, u0: &[f64]| match settings.modal_support {
-        ModalSupport::PadFree => pad_free_frequency(&mesh),
+    let modal_frequency = |model: &Model, u0: &[f64]| match settings.modal_support {
+        ModalSupport::PadFree => first_frequency(geometry),
         ModalSupport::Adhered => Ok(modal_analysis(model, u0, 1)?.omega[0]),
     };
     let recorder = Recorder {
@@ -588,7 +587,7 @@ pub fn run_pulloff(
         &settings.ramp(),
         start,
         mesh.top,
-        first_frequency,
+        modal_frequency,
         recorder,
         progress,
     )?;
