@@ -566,13 +566,13 @@ pub fn write(dir: &Path, runs: &[(Row, PullOffResult)]) -> anyhow::Result<()> {
     }
     // The frictionless closed form, sin(theta) P_max,normal(v sin(theta)), with Fig. 3's committed
     // P_max(v) interpolated linearly in v (where fig3 has been generated).
-    let fig3 = fig3_p_max(&dir.join("../fig3/pmax.csv"));
-    if let Some(normal) = &fig3 {
+    let fig3 = fig3_rows(&dir.join("../fig3/pmax.csv"));
+    if let Some(normal) = fig3_p_max(&dir.join("../fig3/pmax.csv")) {
         let pts = PULL_ANGLES_DEG
             .iter()
             .filter_map(|&t| {
                 let s = t.to_radians().sin();
-                interpolate(normal, VELOCITY * s).map(|p| (t, s * p * 1e9))
+                interpolate(&normal, VELOCITY * s).map(|p| (t, s * p * 1e9))
             })
             .collect();
         a.series
@@ -642,10 +642,15 @@ pub fn write(dir: &Path, runs: &[(Row, PullOffResult)]) -> anyhow::Result<()> {
 
 /// Fig. 3's committed `(v, P_max)` rows, if the file is there.
 pub fn fig3_p_max(path: &Path) -> Option<Vec<(f64, f64)>> {
+    fig3_rows(path).map(|rows| rows.iter().map(|r| (r[0], r[1])).collect())
+}
+
+/// Fig. 3's committed `[v, P_max, u_jump]` rows, if the file is there.
+pub fn fig3_rows(path: &Path) -> Option<Vec<[f64; 3]>> {
     path.exists().then(|| {
         read_numeric_csv(path)
             .iter()
-            .map(|r| (r[0], r[1]))
+            .map(|r| [r[0], r[1], r[3]])
             .collect()
     })
 }
@@ -690,9 +695,9 @@ fn range_e(values: impl Iterator<Item = f64>) -> String {
     format!("{lo:.1e} to {hi:.1e}")
 }
 
-/// The figure's caption, every number computed from `rows` (and Fig. 3's committed `(v, P_max)`,
-/// if given).
-pub fn caption(rows: &[Row], fig3: Option<&[(f64, f64)]>) -> String {
+/// The figure's caption, every number computed from `rows` (and Fig. 3's committed
+/// `[v, P_max, u_jump]`, if given).
+pub fn caption(rows: &[Row], fig3: Option<&[[f64; 3]]>) -> String {
     let mut s = String::new();
     let sweep = |mu: f64| -> Vec<&Row> {
         rows.iter()
@@ -743,19 +748,30 @@ pub fn caption(rows: &[Row], fig3: Option<&[(f64, f64)]>) -> String {
     if let Some(r30) = free.iter().find(|r| r.case.pull_angle_deg == 30.0) {
         s.push_str(&format!(
             " At 30 deg (v sin(theta) = 0.05 m/s): P_max / sin(theta) = {:.4} nN and \
-             u_jump sin(theta) = {:.2} nm, against Fig. 3's normal pull at 0.05 m/s, 8.6231 nN and \
-             187.83 nm (`figures/fig3/pmax.csv`); `tests/friction/angle.rs` checks the relation \
-             at 30 deg and 0.2 m/s against the normal pull at 0.1 m/s.",
+             u_jump sin(theta) = {:.2} nm",
             r30.p_max_n / 0.5 * 1e9,
             r30.u_jump_m * 0.5 * 1e9
         ));
+        if let Some(n) = fig3.and_then(|f| f.iter().find(|r| r[0] == 0.5 * VELOCITY)) {
+            s.push_str(&format!(
+                ", against Fig. 3's normal pull at 0.05 m/s, {:.4} nN and {:.2} nm \
+                 (`figures/fig3/pmax.csv`)",
+                n[1] * 1e9,
+                n[2] * 1e9
+            ));
+        }
+        s.push_str(
+            "; `tests/friction/angle.rs` checks the relation at 30 deg and 0.2 m/s against the \
+             normal pull at 0.1 m/s.",
+        );
     }
-    if let Some(normal) = fig3 {
+    if let Some(fig3) = fig3 {
+        let normal: Vec<(f64, f64)> = fig3.iter().map(|r| (r[0], r[1])).collect();
         let misses: Vec<f64> = free
             .iter()
             .filter_map(|r| {
                 let sn = r.case.pull_angle_deg.to_radians().sin();
-                interpolate(normal, VELOCITY * sn).map(|p| r.p_max_n / (sn * p) - 1.0)
+                interpolate(&normal, VELOCITY * sn).map(|p| r.p_max_n / (sn * p) - 1.0)
             })
             .collect();
         s.push_str(&format!(
