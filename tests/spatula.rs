@@ -183,7 +183,7 @@ fn thin_tape_starts_converge_by_newton() {
 /// (`displacement_tol = None`); then the default geometry with the library's settings.
 /// Reference: figures/snap (square end at 0.1 m/s resolved with fixed 0.2 ns steps: still attached
 /// at 250 nm, tip angle -89.1 deg, tip gap 0.228 nm; rounded end: u_jump 193.0 nm).
-/// Tolerance: the peel peaks equal to 1e-3 (the same peeling, differently stepped); the resolved
+/// Tolerance: the peel peaks (figures/snap's definition) equal to 1e-3 (the same peeling, differently stepped); the resolved
 /// tip within 10 deg of normal to the substrate and below the zero-traction gap; the fixed step and
 /// the rounded end detached. If a change makes the square-ended pad let go under the error control,
 /// this test fails on purpose: update figures/snap and the captions that state the reason.
@@ -212,13 +212,19 @@ fn resolved_snap_leaves_the_pad_standing_on_its_end_face() {
         "rounded end u_jump {:e}",
         c.analysis.u_jump
     );
+    // The peel peak as figures/snap defines it: the running maximum of P until P first falls
+    // below 90 % of it after 20 nm of pull. (A plain maximum below 191 nm would also catch the
+    // snap itself: the fixed-step run's snap has a one-sample transient of 9.39 nN at 182.9 nm,
+    // above its peel peak of 8.98 nN at 180.7 nm.)
     let peel = |r: &cgcm::pulloff::PullOffResult| {
-        r.curve
-            .samples
-            .iter()
-            .filter(|s| s.u < 191e-9)
-            .map(|s| s.p)
-            .fold(f64::NEG_INFINITY, f64::max)
+        let mut peak = f64::NEG_INFINITY;
+        for s in &r.curve.samples {
+            if s.u > 20e-9 && s.p < 0.9 * peak {
+                break;
+            }
+            peak = peak.max(s.p);
+        }
+        peak
     };
     assert!(
         (peel(&a) / peel(&b) - 1.0).abs() < 1e-3,

@@ -59,7 +59,7 @@ pub const DEFAULT_OUTPUT_COUNT: usize = 50;
 /// scene whose valid settings would take hours or for ever (an `end_displacement` of 1 m, a tiny
 /// `dt_max`, a step that stays cut back near `dt_min`) stops with status `step_budget` instead.
 /// The rule: a fixed 100000 steps, about 50 times what the most demanding shipped scene needs
-/// (`spatula.toml`: 2079 steps, ~1 ms each, so the budget is ~2 min of spatula steps); a scene
+/// (`spatula.toml`: 1258 steps, under 1 ms each, so the budget is under 2 min of spatula steps); a scene
 /// that needs more sets `max_steps` (the CLI warns before solving when the end time needs more
 /// than the budget at `dt_max`, [`StepBudget`]).
 pub const DEFAULT_MAX_STEPS: usize = 100_000;

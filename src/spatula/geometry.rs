@@ -50,8 +50,8 @@
 //! a pad with a square end slides under the pull (the substrate is frictionless), hangs vertically
 //! and stands on its end face: in the rod line load (eq. 10-13) a section parallel to the substrate
 //! is a flat punch of the section, whose strength (the law's peak adhesive traction times the tip
-//! section, about 215 nN) holds the spatula far beyond the paper's jump-off (measured: to 490 nm
-//! and 203 nN at 0.1 m/s; `figures/snap`). Only time steps too coarse to resolve the snap let such
+//! section, about 197 nN) holds the spatula far beyond the paper's jump-off (measured: to 469 nm
+//! and 186 nN at 0.1 m/s; `figures/snap`). Only time steps too coarse to resolve the snap let such
 //! a pad go. A pad end that narrows to nearly a point (`pad_end_length`, `pad_end_width`) cannot
 //! stand on a face, and the resolved pull-off jumps off completely; the tape-neck spatula has one,
 //! and its other values were identified with it.
@@ -203,7 +203,7 @@ impl SpatulaGeometry {
             pad_end_width: TAPE_PAD_END_WIDTH,
             pad_end_elements: 5,
             material: Material::PAPER,
-            pad_elements: 40,
+            pad_elements: 60,
             neck_elements: 10,
             shaft_elements: 16,
             order: 2,
@@ -262,10 +262,10 @@ pub const TAPE_PAD_WIDTH_RATIO: f64 = 4.6;
 /// The tape-neck spatula's identified values (`figures/identify/results.json`, its `identified`
 /// entry; a test holds the two equal).
 pub const TAPE_NECK: IdentifiedSpatula = IdentifiedSpatula {
-    thickness: 7.584258420855983e-09,
-    pad_length: 1.0492482869028338e-07,
-    width_scale: 1.2649811111392344,
-    pad_taper: 0.7012037871305083,
+    thickness: 7.688216376511565e-09,
+    pad_length: 1.0561779874286946e-07,
+    width_scale: 1.264153134091555,
+    pad_taper: 0.7115748058788927,
 };
 
 /// The meshed spatula and the nodes a pull-off needs.

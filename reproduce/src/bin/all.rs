@@ -1,10 +1,10 @@
 //! Regenerate every figure: runs each figure command of this crate in turn, as
 //! `cargo run --release -p reproduce --bin NAME` (so each is built and up to date). The
-//! work-precision study (`accuracy`, ~8 min for its spatula part; `--seta3d` adds the 3-D seta's
-//! convergence, ~10 min), the geometry identifications (`identify`, ~8 min, whose result the
-//! library's `TAPE_NECK` holds; `fig5 --identify`, ~3 min, whose result
+//! work-precision study (`accuracy`, ~2 min for its spatula part and ~1 min for the planar seta's; `--seta3d` adds the
+//! 3-D seta's convergence, ~9 min), the geometry identifications (`identify`, ~1.5 min, whose result the
+//! library's `TAPE_NECK` holds; `fig5 --identify`, ~2 min, whose result
 //! `reproduce::seta3d::IDENTIFIED_INCLINATION_DEG` holds) and the snap-resolution study (`snap`,
-//! ~5 min) are not part of it: run them on their own.
+//! ~2-3 min) are not part of it: run them on their own.
 use std::process::Command;
 
 /// The figure commands with their arguments, in order (the planar seta variants before the 3-D

@@ -5,8 +5,8 @@
 //! `--max-iters N` bounds the Nelder-Mead iterations (default 40), `--step` sizes the initial
 //! simplex (default 3 %); `--render` redraws the folder from its `results.json`;
 //! `--sensitivity-only` keeps the committed fit (`results.json`) and recomputes the sensitivity
-//! table at its identified point (after a knob is added to `identify::knobs`, about 4 min instead
-//! of the fit's 10).
+//! table at its identified point (after a knob is added to `identify::knobs`; the whole run, fit and
+//! sensitivity, took 73 s on 2 cores on 2026-12-25).
 use anyhow::Context;
 use cgcm::geometry::spatula::{SpatulaGeometry, TAPE_NECK};
 use cgcm::pulloff::ModalSupport;

@@ -108,12 +108,12 @@ pub fn cases(v: f64, quick: bool) -> Vec<Case> {
     for f in pick(&[0.25, 0.5, 1.0, 2.0, 4.0], &[0.5, 1.0, 2.0]) {
         add(Family::Mesh, f, mesh(f, g0.order), base.clone());
     }
-    for n in pick(&[10.0, 20.0, 40.0, 80.0, 160.0], &[20.0, 40.0, 80.0]) {
+    for f in pick(&[0.25, 0.5, 1.0, 2.0, 4.0], &[0.5, 1.0, 2.0]) {
         let g = SpatulaGeometry {
-            pad_elements: n as usize,
+            pad_elements: scaled(g0.pad_elements, f),
             ..g0
         };
-        add(Family::Pad, n, g, base.clone());
+        add(Family::Pad, g.pad_elements as f64, g, base.clone());
     }
     for f in pick(&[0.25, 0.5, 1.0, 2.0], &[0.5, 1.0, 2.0]) {
         let g = SpatulaGeometry {

@@ -7,6 +7,7 @@ use super::spatula::{Row, Study};
 use super::TARGETS;
 use crate::output::{write_atomic, write_svg_atomic};
 use crate::plot::{panels, Chart, Series, Style};
+use cgcm::geometry::spatula::SpatulaGeometry;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -309,7 +310,7 @@ pub fn readme(study: &Study) -> String {
     t.push_str(
         "| knob | refined to | P_max error change | u_jump error change |\n|---|---|---|---|\n",
     );
-    for (family, default_param, finer) in KNOB_STEPS {
+    for (family, default_param, finer) in knob_steps() {
         let mut dp: f64 = 0.0;
         let mut du: f64 = 0.0;
         let mut found = false;
@@ -337,17 +338,22 @@ pub fn readme(study: &Study) -> String {
     t
 }
 
-/// `(family, default parameter, one refinement)` for the per-knob table.
+/// `(family, default parameter, one refinement)` for the per-knob table; the element counts are
+/// the default geometry's and twice them (the pad and shaft families scale from it).
 /// The time-step knob is the default integrator's (`ga0.9_dt`): the `newmark_dt` family does not
 /// contain the default configuration, so its first refinement measures Newmark against itself.
-const KNOB_STEPS: [(Family, f64, f64); 6] = [
-    (Family::Pad, 40.0, 80.0),
-    (Family::Shaft, 16.0, 32.0),
-    (Family::Mesh, 1.0, 2.0),
-    (Family::GapRatio, 1.0, 0.5),
-    (Family::Ga09Dt, 0.5, 0.25),
-    (Family::AdaptivePoints, 8.0, 12.0),
-];
+fn knob_steps() -> [(Family, f64, f64); 6] {
+    let g = SpatulaGeometry::default();
+    let (pad, shaft) = (g.pad_elements as f64, g.shaft_elements as f64);
+    [
+        (Family::Pad, pad, 2.0 * pad),
+        (Family::Shaft, shaft, 2.0 * shaft),
+        (Family::Mesh, 1.0, 2.0),
+        (Family::GapRatio, 1.0, 0.5),
+        (Family::Ga09Dt, 0.5, 0.25),
+        (Family::AdaptivePoints, 8.0, 12.0),
+    ]
+}
 
 /// The fidelity recommendation for the paper figures, from the data: the defaults' worst errors
 /// over the studied velocities with the reference's own error estimate added (the guaranteed
@@ -413,40 +419,39 @@ pub fn recommendation(study: &Study) -> String {
 /// The judgment on top of the numbers (kept with the code that measured them).
 const RECOMMENDATION_NOTE: &str = "
 
-**What this run shows** (the identified tape-neck spatula with its rounded pad end, under the
-library's error-controlled steps; numbers from `runs.csv`):
+**What this run shows** (the identified tape-neck spatula with its rounded pad end, identified at
+the figures' 60-element pad, under the library's error-controlled steps; numbers from `runs.csv`):
 
-- **The step no longer decides how the pull ends.** With the rounded pad end every run of the
-  time-step families (fixed steps of 0.125 ... 2 nm with rho_inf = 0.9 or 0.5, and the
-  Zienkiewicz-Xie tolerances 3e-11 ... 3e-13 m) jumps off completely, at 192.8-193.1 nm (0.1 m/s)
-  and 234.4-235.0 nm (1 m/s), with P_max within 0.15 % of the reference for steps up to 1 nm (0.6 %
-  at 2 nm and 1 m/s; at 0.1 m/s 1 and 2 nm give the same run, the dynamics' largest time step
-  capping both).
+- **The step does not decide how the pull ends.** With the rounded pad end every run of the
+  time-step families (fixed steps of 0.125 ... 2 nm with rho_inf = 0.9 or 0.5 or Newmark, and
+  the Zienkiewicz-Xie tolerances 3e-11 ... 3e-13 m) jumps off completely, at 192.8-193.0 nm
+  (0.1 m/s) and 234.3-234.9 nm (1 m/s), with P_max within 0.15 % of the reference for
+  generalized-alpha steps up to 1 nm (0.65 % at 2 nm and 1 m/s; at 0.1 m/s 1 and 2 nm give the
+  same run, the dynamics' largest time step capping both).
 - **The error control costs what fixed steps cost.** The tolerance family moves P_max by at most
-  1.0e-4 relative. At the default 1e-11 m the controlled run takes 0.68 s at 0.1 m/s and 0.61 s at
-  1 m/s, against 0.70 s and 0.62 s for fixed 0.25 nm steps; 1e-12 m costs 2.1x at 0.1 m/s (1.43 s,
-  5263 Newton iterations against 2437, 364 rejected attempts) for P_max within 1e-4 of it.
-- **The pad mesh sets the figures' error**: 40 -> 80 pad elements moves P_max by 0.05 % (0.1 m/s)
-  and 0.24 % (1 m/s), to within 0.008 % and 0.013 % of the references. The shaft (4 ... 32
-  elements) moves it by less than 0.003 %; 6- to 16-point Gauss, 6- to 12-point adaptive rules and
-  gap ratios 1/4 to 4 agree within 2e-6 relative, while 4-point Gauss and 3- and 4-point adaptive
-  rules move it by up to 0.017, 0.034 and 0.008 %.
-- **For 0.1 % use 80 pad elements** (`p80n10s16`, 2.17 s for both velocities against the default's
-  1.29 s: worst 0.013 %). The cheapest single setting under 0.1 % (fixed 1 nm steps) gets there by
-  a cancellation of its step error against the mesh error at 1 m/s (17.025 against 16.999 nN at
-  the default step, reference 17.041 nN); its P(u) curve error is 0.9 %.
-- **Element order**: order 1 with up to 4x the elements is 24-31 % high at 0.1 m/s (the thin,
-  tapering pad peels too late); order 3 with half the elements (`o3` x 1/2) is within 0.11 % and
-  0.75 %.
-- **Newmark's average acceleration does not converge in P_max at 1 m/s** (42.5, 18.9, 23.4, 19.9,
-  24.7 nN at 2, 1, 0.5, 0.25, 0.125 nm against 17.04 nN): its undamped high modes ring in the
+  8e-5 relative. At the default 1e-11 m the controlled run takes 0.36 s at 0.1 m/s and 0.33 s at
+  1 m/s, against 0.38 s and 0.36 s for fixed 0.25 nm steps; 1e-12 m costs 1.5x at 0.1 m/s (0.52 s,
+  3529 Newton iterations against 2442, 192 rejected attempts) for P_max within 1.5e-5 of it.
+- **The pad mesh sets the figures' error**: 60 -> 120 pad elements moves P_max by 0.007 %
+  (0.1 m/s) and 0.066 % (1 m/s), to within 0.009 % and 0.006 % of the references; 30 elements are
+  0.5 % off. The shaft (4 ... 32 elements) moves it by less than 0.004 %; 6- to 16-point Gauss,
+  6- to 12-point adaptive rules and gap ratios 1/4 to 4 agree within 1e-6 relative, while 4-point
+  Gauss and 3- and 4-point adaptive rules move it by up to 0.010, 0.043 and 0.010 %.
+- **The default meets 0.1 %** (worst 0.060 % at 1 m/s, 0.69 s for both velocities). For 0.01 %
+  use 120 pad elements (`p120n10s16`, 1.21 s: worst 0.009 %). The cheapest single setting under
+  0.1 % (fixed 0.5 nm steps, rho_inf = 0.5, 0.46 s) pays with its P(u) curve, 0.6 % off.
+- **Element order**: order 1 with up to 4x the elements is 25-29 % high at 0.1 m/s (the thin,
+  tapering pad peels too late); order 3 with the same or half the elements stays 0.22-0.38 % off
+  at both velocities (not examined further: order 2 is the figures' choice).
+- **Newmark's average acceleration does not converge in P_max at 1 m/s** (42.4, 18.9, 23.4, 19.9,
+  24.7 nN at 2, 1, 0.5, 0.25, 0.125 nm against 17.02 nN): its undamped high modes ring in the
   reaction; generalized-alpha (the default) is the right integrator.
-- **The references**: the `together` ladder (fixed steps) gives P_max = 9.85845, 9.34284,
-  9.33758, 9.33787 nN at 0.1 m/s, not asymptotic beyond level 2 (reference = the finest run,
-  estimated error 3.1e-3 %), and 16.96569, 16.99823, 17.03719, 17.04098 nN at 1 m/s (order 3.4,
-  Richardson, estimated error 2.4e-3 %).
+- **The references**: the `together` ladder (fixed steps) gives P_max = 9.42195, 9.37353,
+  9.37392, 9.37399 nN at 0.1 m/s (order 2.4, Richardson, estimated error 1.8e-4 %) and 16.93224,
+  17.00501, 17.01551, 17.01617 nN at 1 m/s (order 4.0, estimated error 2.5e-4 %).
 
-The earlier spatulas' studies (the thick neck; the square-ended tape neck under fixed steps) are
-in this folder's git history; their lessons that still hold are above: the pad mesh sets the
-error, generalized-alpha and not Newmark, the quadrature is converged at the default.
+The earlier spatulas' studies (the thick neck; the square-ended tape neck under fixed steps; the
+tape neck identified at a 40-element pad, whose figures were 0.25 % off at 1 m/s) are in this
+folder's git history; their lessons that still hold are above: the pad mesh sets the error,
+generalized-alpha and not Newmark, the quadrature is converged at the default.
 ";

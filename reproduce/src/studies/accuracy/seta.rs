@@ -118,20 +118,22 @@ const SETA_NOTE: &str = "
 - **Tip releases are located in time** (the step that passes a tip's jump-off is bisected to
   0.01 nm of pull, `SetaPullOffSettings::event_displacement_tol`), so the release sequence no
   longer moves with the step sequence. Without it the step ladder 80, 40, 20, 10, 5 nm gave
-  0.53256, 0.52396, 0.52704, 0.52628, 0.52812 uN at 0.1 m/s, a 0.3-0.5 % scatter with no order.
-- **The step ladder** (default mesh) now gives 0.52805, 0.52787, 0.52634, 0.52963, 0.52960 uN at
-  0.1 m/s and 1.15179, 1.14779, 1.14919, 1.14574, 1.14485 uN at 1 m/s. The last two steps agree to
-  6e-5 at 0.1 m/s, and at 1 m/s they differ by 0.08 %. The ladder is not monotone because P_max
-  sits in the transient of a release: the reaction overshoots while the releasing tip's force
-  falls past its peak towards the jump-off. Steps of 20 nm and more under-resolve that transient.
-- **The mesh** moves P_max by up to 0.15 % at the finest step (stalk 8 / 32 elements at 5 nm:
-  0.52960 / 0.52879 uN at 0.1 m/s). At 20 nm, stalk 4 / 8 / 16 / 32 give 0.52757, 0.52634,
-  0.52634, 0.52716 uN (0.1 m/s) and 1.14823, 1.14919, 1.14908, 1.14908 uN (1 m/s).
-- **The references**: the together ladder's last two runs agree to 0.04 % (0.1 m/s) and 0.03 %
-  (1 m/s), which is their estimated error. The figures' runs (20 nm, default mesh) lie within
-  0.46 % and 0.42 % of them.
-- **u_jump** (the last tip's release) agrees within 0.07 % over every run at 0.1 m/s (10.66 um)
-  and within 0.37 % at 1 m/s (7.20 um). This planar seta lets go well before the paper's
+  (with the law of an earlier spatula identification) 0.53256, 0.52396, 0.52704, 0.52628, 0.52812 uN at 0.1 m/s, a 0.3-0.5 % scatter with no order.
+- **The step ladder** (default mesh, 80, 40, 20, 10, 5 nm) gives 0.53204, 0.53164, 0.53070,
+  0.53318, 0.53223 uN at 0.1 m/s and 1.15677, 1.15261, 1.15118, 1.15031, 1.14995 uN at 1 m/s.
+  The last two steps differ by 0.18 % at 0.1 m/s and 0.03 % at 1 m/s. The ladder is not monotone
+  because P_max sits in the transient of a release: the reaction overshoots while the releasing
+  tip's force falls past its peak towards the jump-off. Steps of 20 nm and more under-resolve that
+  transient.
+- **The mesh** moves P_max by less than 0.02 % at the finest step (stalk 8 / 32 elements at 5 nm:
+  0.53223 / 0.53220 uN at 0.1 m/s, 1.14995 / 1.14977 uN at 1 m/s). At 20 nm, stalk 4 / 8 / 16 /
+  32 give 0.53422, 0.53070, 0.53067, 0.53280 uN (0.1 m/s) and 1.15305, 1.15118, 1.15105,
+  1.15104 uN (1 m/s).
+- **The references**: the together ladder's last two runs differ by 0.18 % (0.1 m/s, the
+  reference's estimated error) and 0.05 % (1 m/s; Richardson of order 0.6 there, estimated error
+  0.10 %). The figures' runs (20 nm, default mesh) lie within 0.28 % and 0.22 % of them.
+- **u_jump** (the last tip's release) agrees within 0.09 % over every run at 0.1 m/s (10.69 um)
+  and within 0.36 % at 1 m/s (7.22 um). This planar seta lets go well before the paper's
   27-30 um; `figures/fig5` is the 3-D tree (its convergence: the next section).
 ";
 /// One row of `seta_runs.csv`.
