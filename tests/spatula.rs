@@ -182,7 +182,7 @@ fn thin_tape_starts_converge_by_newton() {
 /// library's settings at 0.1 m/s (error control, tolerance 1e-11 m) and the same with fixed steps
 /// (`displacement_tol = None`); then the default geometry with the library's settings.
 /// Reference: figures/snap (square end at 0.1 m/s resolved with fixed 0.2 ns steps: still attached
-/// at 250 nm, tip angle -89.1 deg, tip gap 0.228 nm; rounded end: u_jump 193.0 nm).
+/// at 250 nm, tip angle -89.0 deg, tip gap 0.226 nm; rounded end: u_jump 193.0 nm).
 /// Tolerance: the peel peaks (figures/snap's definition) equal to 1e-3 (the same peeling, differently stepped); the resolved
 /// tip within 10 deg of normal to the substrate and below the zero-traction gap; the fixed step and
 /// the rounded end detached. If a change makes the square-ended pad let go under the error control,

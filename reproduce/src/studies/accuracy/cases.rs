@@ -30,8 +30,9 @@ impl Config for Case {
             .displacement_tol
             .map_or(String::new(), |t| format!(" tol{t:e}"));
         format!(
-            "p{}n{}s{} o{} {} step{}nm {}{}",
+            "p{}e{}n{}s{} o{} {} step{}nm {}{}",
             g.pad_elements,
+            g.pad_end_elements,
             g.neck_elements,
             g.shaft_elements,
             g.order,
@@ -47,11 +48,13 @@ pub(crate) fn scaled(n: usize, f: f64) -> usize {
     ((n as f64 * f).round() as usize).max(1)
 }
 
-/// The default mesh with every element count scaled by `f` and order `order`.
+/// The default mesh with every element count (the pad's rounded end's too) scaled by `f` and
+/// order `order`.
 pub fn mesh(f: f64, order: usize) -> SpatulaGeometry {
     let d = SpatulaGeometry::default();
     SpatulaGeometry {
         pad_elements: scaled(d.pad_elements, f),
+        pad_end_elements: scaled(d.pad_end_elements, f),
         neck_elements: scaled(d.neck_elements, f),
         shaft_elements: scaled(d.shaft_elements, f),
         order,
@@ -109,8 +112,12 @@ pub fn cases(v: f64, quick: bool) -> Vec<Case> {
         add(Family::Mesh, f, mesh(f, g0.order), base.clone());
     }
     for f in pick(&[0.25, 0.5, 1.0, 2.0, 4.0], &[0.5, 1.0, 2.0]) {
+        // The pad with its rounded end: both refined together (the end's 20 nm, narrowing to
+        // 5 nm, need their own elements: 5 of them put P_max 0.24 % high, 10 and more agree to
+        // 1e-6, figures/accuracy).
         let g = SpatulaGeometry {
             pad_elements: scaled(g0.pad_elements, f),
+            pad_end_elements: scaled(g0.pad_end_elements, f),
             ..g0
         };
         add(Family::Pad, g.pad_elements as f64, g, base.clone());

@@ -420,38 +420,47 @@ pub fn recommendation(study: &Study) -> String {
 const RECOMMENDATION_NOTE: &str = "
 
 **What this run shows** (the identified tape-neck spatula with its rounded pad end, identified at
-the figures' 60-element pad, under the library's error-controlled steps; numbers from `runs.csv`):
+the figures' mesh of 60 pad and 5 pad-end elements, under the library's error-controlled steps;
+numbers from `runs.csv`):
 
+- **The pad's rounded end sets the figures' error.** Its 20 nm, narrowing from the tip's 291 nm
+  width to 5 nm, have 5 elements in the figures: that puts P_max 0.25 % high at 0.1 m/s and 0.20 %
+  at 1 m/s. With the pad at 60 elements and order 2, 5, 10, 20 and 40 end elements give 9.37419,
+  9.35195, 9.35193, 9.35192 nN (0.1 m/s) and 17.00597, 16.96296, 16.96282, 16.96285 nN (1 m/s):
+  from 10 end elements on the end is converged (scratch runs of 2026-12-25). This study's mesh and
+  pad families refine the end with the pad since 2026-12-25 (the `e` in the labels); before, every
+  level kept 5 end elements, so the references carried the end's error and the figures' error
+  read 0.002 % and 0.06 % instead of 0.25 % and 0.20 %.
+- **Order 3 resolves the end with the same elements**: order 3 at the figures' mesh is within
+  0.008 % (0.1 m/s) and 3e-4 % (1 m/s); at half the elements (`p30e3n5s8 o3`) within 0.028 % and
+  0.018 % for 0.70 s of CPU for both velocities, 0.89x the default's time: the cheapest setting
+  under 0.1 %. Order 1 converges too, slowly: 25 %, 0.5 % and 0.005 % high at 1, 2 and 4 times
+  the elements (0.1 m/s).
 - **The step does not decide how the pull ends.** With the rounded pad end every run of the
   time-step families (fixed steps of 0.125 ... 2 nm with rho_inf = 0.9 or 0.5 or Newmark, and
   the Zienkiewicz-Xie tolerances 3e-11 ... 3e-13 m) jumps off completely, at 192.8-193.0 nm
-  (0.1 m/s) and 234.3-234.9 nm (1 m/s), with P_max within 0.15 % of the reference for
-  generalized-alpha steps up to 1 nm (0.65 % at 2 nm and 1 m/s; at 0.1 m/s 1 and 2 nm give the
-  same run, the dynamics' largest time step capping both).
+  (0.1 m/s) and 234.3-234.9 nm (1 m/s); generalized-alpha steps up to 1 nm move P_max by less
+  than 0.15 % from the default's (0.65 % at 2 nm and 1 m/s; at 0.1 m/s 1 and 2 nm give the same
+  run, the dynamics' largest time step capping both).
 - **The error control costs what fixed steps cost.** The tolerance family moves P_max by at most
-  8e-5 relative. At the default 1e-11 m the controlled run takes 0.36 s at 0.1 m/s and 0.33 s at
-  1 m/s, against 0.38 s and 0.36 s for fixed 0.25 nm steps; 1e-12 m costs 1.5x at 0.1 m/s (0.52 s,
-  3529 Newton iterations against 2442, 192 rejected attempts) for P_max within 1.5e-5 of it.
-- **The pad mesh sets the figures' error**: 60 -> 120 pad elements moves P_max by 0.007 %
-  (0.1 m/s) and 0.066 % (1 m/s), to within 0.009 % and 0.006 % of the references; 30 elements are
-  0.5 % off. The shaft (4 ... 32 elements) moves it by less than 0.004 %; 6- to 16-point Gauss,
-  6- to 12-point adaptive rules and gap ratios 1/4 to 4 agree within 1e-6 relative, while 4-point
-  Gauss and 3- and 4-point adaptive rules move it by up to 0.010, 0.043 and 0.010 %.
-- **The default meets 0.1 %** (worst 0.060 % at 1 m/s, 0.69 s for both velocities). For 0.01 %
-  use 120 pad elements (`p120n10s16`, 1.21 s: worst 0.009 %). The cheapest single setting under
-  0.1 % (fixed 0.5 nm steps, rho_inf = 0.5, 0.46 s) pays with its P(u) curve, 0.6 % off.
-- **Element order**: order 1 with up to 4x the elements is 25-29 % high at 0.1 m/s (the thin,
-  tapering pad peels too late); order 3 with the same or half the elements stays 0.22-0.38 % off
-  at both velocities (not examined further: order 2 is the figures' choice).
+  8e-5 relative. At the default 1e-11 m the controlled run costs what fixed 0.25 nm steps cost;
+  1e-12 m costs about 1.5x at 0.1 m/s (3529 Newton iterations against 2442) for P_max within
+  1.5e-5 of it.
+- **The rest is converged at the default**: the shaft (4 ... 32 elements) moves P_max by less
+  than 0.004 %; 6- to 16-point Gauss, 6- to 12-point adaptive rules and gap ratios 1/4 to 4 agree
+  within 1e-6 relative, while 4-point Gauss and 3- and 4-point adaptive rules move it by up to
+  0.010, 0.043 and 0.010 %.
 - **Newmark's average acceleration does not converge in P_max at 1 m/s** (42.4, 18.9, 23.4, 19.9,
-  24.7 nN at 2, 1, 0.5, 0.25, 0.125 nm against 17.02 nN): its undamped high modes ring in the
+  24.7 nN at 2, 1, 0.5, 0.25, 0.125 nm against 16.97 nN): its undamped high modes ring in the
   reaction; generalized-alpha (the default) is the right integrator.
-- **The references**: the `together` ladder (fixed steps) gives P_max = 9.42195, 9.37353,
-  9.37392, 9.37399 nN at 0.1 m/s (order 2.4, Richardson, estimated error 1.8e-4 %) and 16.93224,
-  17.00501, 17.01551, 17.01617 nN at 1 m/s (order 4.0, estimated error 2.5e-4 %).
+- **The references**: the `together` ladder (fixed steps; pad, end, neck and shaft refined
+  together) gives P_max = 10.13818, 9.37353, 9.35098, 9.35081 nN at 0.1 m/s (Richardson from the
+  last three, estimated error 1.3e-5 %) and 17.33270, 17.00501, 16.97168, 16.97222 nN at 1 m/s (not
+  monotone: the finest run, estimated error 3.2e-3 %).
 
 The earlier spatulas' studies (the thick neck; the square-ended tape neck under fixed steps; the
-tape neck identified at a 40-element pad, whose figures were 0.25 % off at 1 m/s) are in this
-folder's git history; their lessons that still hold are above: the pad mesh sets the error,
-generalized-alpha and not Newmark, the quadrature is converged at the default.
+tape neck identified at a 40-element pad) are in this folder's git history; their error numbers
+were measured against references with the 5-element end. Their lessons that still hold are above:
+the mesh at the pad's tip sets the error, generalized-alpha and not Newmark, the quadrature is
+converged at the default.
 ";
