@@ -212,20 +212,10 @@ fn resolved_snap_leaves_the_pad_standing_on_its_end_face() {
         "rounded end u_jump {:e}",
         c.analysis.u_jump
     );
-    // The peel peak as figures/snap defines it: the running maximum of P until P first falls
-    // below 90 % of it after 20 nm of pull. (A plain maximum below 191 nm would also catch the
-    // snap itself: the fixed-step run's snap has a one-sample transient of 9.39 nN at 182.9 nm,
-    // above its peel peak of 8.98 nN at 180.7 nm.)
-    let peel = |r: &cgcm::pulloff::PullOffResult| {
-        let mut peak = f64::NEG_INFINITY;
-        for s in &r.curve.samples {
-            if s.u > 20e-9 && s.p < 0.9 * peak {
-                break;
-            }
-            peak = peak.max(s.p);
-        }
-        peak
-    };
+    // The peel peak as figures/snap takes it (after twice the 10 nm velocity ramp). A plain
+    // maximum below 191 nm would also catch the snap itself: the fixed-step run's snap has a
+    // one-sample transient of 9.39 nN at 182.9 nm, above its peel peak of 8.98 nN at 180.7 nm.
+    let peel = |r: &cgcm::pulloff::PullOffResult| r.curve.peel_peak(20e-9).0;
     assert!(
         (peel(&a) / peel(&b) - 1.0).abs() < 1e-3,
         "peel peaks {:e} vs {:e}",

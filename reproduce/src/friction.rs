@@ -567,7 +567,7 @@ pub fn write(dir: &Path, runs: &[(Row, PullOffResult)]) -> anyhow::Result<()> {
     // The frictionless closed form, sin(theta) P_max,normal(v sin(theta)), with Fig. 3's committed
     // P_max(v) interpolated linearly in v (where fig3 has been generated).
     let fig3 = fig3_rows(&dir.join("../fig3/pmax.csv"));
-    if let Some(normal) = fig3_p_max(&dir.join("../fig3/pmax.csv")) {
+    if let Some(normal) = fig3.as_deref().map(p_max_points) {
         let pts = PULL_ANGLES_DEG
             .iter()
             .filter_map(|&t| {
@@ -642,7 +642,12 @@ pub fn write(dir: &Path, runs: &[(Row, PullOffResult)]) -> anyhow::Result<()> {
 
 /// Fig. 3's committed `(v, P_max)` rows, if the file is there.
 pub fn fig3_p_max(path: &Path) -> Option<Vec<(f64, f64)>> {
-    fig3_rows(path).map(|rows| rows.iter().map(|r| (r[0], r[1])).collect())
+    fig3_rows(path).as_deref().map(p_max_points)
+}
+
+/// The `(v, P_max)` points of Fig. 3's `[v, P_max, u_jump]` rows.
+fn p_max_points(rows: &[[f64; 3]]) -> Vec<(f64, f64)> {
+    rows.iter().map(|r| (r[0], r[1])).collect()
 }
 
 /// Fig. 3's committed `[v, P_max, u_jump]` rows, if the file is there.
@@ -766,7 +771,7 @@ pub fn caption(rows: &[Row], fig3: Option<&[[f64; 3]]>) -> String {
         );
     }
     if let Some(fig3) = fig3 {
-        let normal: Vec<(f64, f64)> = fig3.iter().map(|r| (r[0], r[1])).collect();
+        let normal = p_max_points(fig3);
         let misses: Vec<f64> = free
             .iter()
             .filter_map(|r| {

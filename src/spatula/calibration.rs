@@ -156,8 +156,8 @@ mod tests {
             omega_longer < computed,
             "a longer shaft lowers omega_1: {omega_longer} vs {computed}"
         );
-        // Other tests of this binary may use the store too; only its bound and its newest entry
-        // are asserted.
+        // Other tests of this binary may use the store too; only its bound is asserted, and every
+        // value it returns against a fresh eigensolve.
         for k in 0..FREQUENCY_CACHE_LEN + 3 {
             let gk = coarse(800e-9 + k as f64 * 1e-9);
             let omega = first_frequency(&gk).unwrap();

@@ -337,6 +337,11 @@ impl SpatulaGeometry {
         self.material.validate("spatula.material")
     }
 
+    /// The number of rod elements: shaft, neck, pad and the pad's rounded end.
+    pub fn element_count(&self) -> usize {
+        self.shaft_elements + self.neck_elements + self.pad_elements + self.pad_end_elements
+    }
+
     /// Whether the identified values of [`TAPE_NECK`] are this geometry's.
     fn is_identified_tape_neck(&self) -> bool {
         let t = SpatulaGeometry::tape_neck();

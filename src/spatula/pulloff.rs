@@ -290,6 +290,22 @@ pub struct PullOffAnalysis {
 }
 
 impl SpatulaPullOffCurve {
+    /// The peel peak: the largest P \[N\] (and its u \[m\]) among the samples from `after` \[m\] of
+    /// pull on, up to where P first falls below 90 % of that running maximum (the snap at the end
+    /// of peeling, whether the pad then lets go or not). Unlike [`Self::analyse`]'s P_max it does
+    /// not depend on the pad letting go, and it stops before the snap's own transients.
+    pub fn peel_peak(&self, after: f64) -> (f64, f64) {
+        let mut best = (f64::NEG_INFINITY, f64::NAN);
+        for s in self.samples.iter().filter(|s| s.u >= after) {
+            if s.p > best.0 {
+                best = (s.p, s.u);
+            } else if s.p < 0.9 * best.0 {
+                break;
+            }
+        }
+        best
+    }
+
     /// P_max, where it is, and the jump-off displacement (see the module docs).
     pub fn analyse(&self, law: &HamakerLaw) -> PullOffAnalysis {
         let jump = self

@@ -82,10 +82,7 @@ fn main() -> anyhow::Result<()> {
         // The most expensive first, so that the pool is not left waiting on one long run.
         cases.sort_by_key(|c| {
             std::cmp::Reverse(
-                (c.geometry.pad_elements
-                    + c.geometry.pad_end_elements
-                    + c.geometry.neck_elements
-                    + c.geometry.shaft_elements)
+                c.geometry.element_count()
                     * c.geometry.order
                     * (1e-9 / c.settings.max_displacement_step).ceil() as usize,
             )

@@ -173,16 +173,8 @@ fn main() -> anyhow::Result<()> {
 /// running maximum (the snap at the end of peeling, whether the pad then lets go or not), after
 /// twice the velocity ramp (P rings while the pull starts).
 fn peel_peak(r: &PullOffResult) -> (f64, f64) {
-    let start = 2.0 * PullOffSettings::default().ramp_distance;
-    let mut best = (f64::NEG_INFINITY, f64::NAN);
-    for s in r.curve.samples.iter().filter(|s| s.u >= start) {
-        if s.p > best.0 {
-            best = (s.p, s.u);
-        } else if s.p < 0.9 * best.0 {
-            break;
-        }
-    }
-    best
+    r.curve
+        .peel_peak(2.0 * PullOffSettings::default().ramp_distance)
 }
 
 /// The pad's last node: its lowest point's gap \[m\] and the section angle \[deg\] in a snapshot.

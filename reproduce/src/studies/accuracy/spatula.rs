@@ -192,10 +192,7 @@ pub fn analyse(outcomes: &[Outcome]) -> anyhow::Result<Study> {
                 neck: g.neck_elements,
                 shaft: g.shaft_elements,
                 order: g.order,
-                dofs: 3
-                    * ((g.pad_elements + g.pad_end_elements + g.neck_elements + g.shaft_elements)
-                        * g.order
-                        + 1),
+                dofs: 3 * (g.element_count() * g.order + 1),
                 cpu_s: o.cpu_s,
                 wall_s: o.wall_s,
                 repeats: o.repeats,
