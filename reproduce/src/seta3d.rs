@@ -822,7 +822,7 @@ pub const INCLINATION_BRACKET_DEG: [f64; 2] = [30.0, 45.0];
 
 /// The stalk inclination identified by [`identify_inclination`] (`fig5 -- --identify`,
 /// `figures/fig5/identify.md`) \[deg\]: the figure's geometry.
-pub const IDENTIFIED_INCLINATION_DEG: f64 = 38.25;
+pub const IDENTIFIED_INCLINATION_DEG: f64 = 38.23;
 
 /// One trial of the identification: the reference tree at `inclination_deg`, its stalk
 /// recalibrated to omega_1, pulled at 0.1 m/s.

@@ -351,7 +351,7 @@ pub struct SetaRow {
 
 /// The 3-D tree of the friction study: the reference tree at its chosen 60 deg (the planar tree's
 /// inclination), its stalk calibrated to omega_1. The friction figure was built and computed on it
-/// before the 3-D figure's inclination was identified (38.25 deg, `reproduce::seta3d`); moving the
+/// before the 3-D figure's inclination was identified (38.23 deg, `reproduce::seta3d`); moving the
 /// friction study to the identified tree (whose last tip lets go near 28 um, not 11.7 um) is open.
 pub fn friction_geometry3() -> anyhow::Result<Seta3Geometry> {
     Ok(crate::seta3d::calibrated(&Seta3Geometry::reference())?.geometry)

@@ -402,8 +402,8 @@ fn fig3_caption(s: &Fig3Summary) -> String {
          forces depend significantly on the considered damping\"), and `figures/identify` shows how the predictions\n\
          move with the chosen parameters and with the modal boundary conditions behind c_s.\n\
          The largest step is 0.25 nm of pull (the error control takes smaller ones where it must): fixed steps of\n\
-         0.125 ... 1 nm give P_max within 0.15 % and u_jump within 0.5 nm of the error-controlled runs at 0.1 and\n\
-         1 m/s (`figures/accuracy`).\n\
+         0.125 ... 0.5 nm give P_max within 0.05 % (1 nm: 0.21 %) and u_jump within 0.5 nm of the error-controlled\n\
+         runs at 0.1 and 1 m/s (`figures/accuracy`).\n\
          \n\
          **The pad's end and the time step** (`figures/snap`). The steps are error-controlled (Zienkiewicz-Xie,\n\
          1e-11 m), which resolves the pad's final snap at the end of peeling (well under a nanosecond; a fixed\n\

@@ -91,7 +91,7 @@ fn seta_tip_laws() {
 // Setup: reproduce::seta_friction::run_variant for "friction, plain pull" and "friction, drag
 // 0.5 um", with the laws of `seta_tip_laws` and Fig. 5's law (not used by these two).
 // Claims (caption): friction under the plain pull raises the seta's pull-off force above 5 times
-// the paper model's at 0.1 m/s (figures/fig5/pmax.csv, the 3-D tree at its identified 38.25 deg;
+// the paper model's at 0.1 m/s (figures/fig5/pmax.csv, the 3-D tree at its identified 38.23 deg;
 // the friction study's tree stands at 60 deg), and it stays below Autumn's 40 uN;
 // the drag's shear stays below Autumn's 200 uN; every tip lets go before the run ends.
 #[test]

@@ -7,7 +7,7 @@ use reproduce::spatula;
 
 // Goal: `spatula::run_all` (the fig2/fig3 path, rayon-parallel over velocities) returns, bit for
 // bit and in order, what one serial `run_pulloff` per velocity returns.
-// Setup: a coarse spatula (pad 10, neck 3, shaft 4 elements, order 2) at 1 and 0.5 m/s with the
+// Setup: a coarse spatula (pad 10, neck 3, shaft 4 elements, the default's end and order) at 1 and 0.5 m/s with the
 // figures' settings (`spatula::settings`), so that the test takes about a second.
 // Reference: the serial runs. Tolerance: none (runs share no state, so any difference, including a
 // permutation of the results, is a bug). The Debug text is compared so that a NaN (a pad that never

@@ -184,6 +184,13 @@ impl SpatulaGeometry {
     /// The tape-neck spatula: a thin neck of the pad's heel thickness joins the shaft to a pad
     /// that widens and thins towards its tip. The values are those identified by
     /// `reproduce --bin identify` (see the module docs for which were identified and which chosen).
+    ///
+    /// The mesh (chosen): 8 shaft, 5 neck, 30 pad and 3 pad-end elements of order 3, the cheapest
+    /// setting of the work-precision study within 0.1 % of its references in P_max at 0.1 and
+    /// 1 m/s (0.033 % and 0.021 %, `figures/accuracy`). The earlier quadratic mesh (16, 10, 60, 5)
+    /// was 0.25 % high: 5 quadratic elements under-resolve the rounded end, which narrows from the
+    /// tip's 291 nm to 5 nm in 20 nm. The identification ran at this mesh, so changing it calls for
+    /// `identify` again.
     pub fn tape_neck() -> Self {
         SpatulaGeometry {
             pad_length: TAPE_NECK.pad_length,
@@ -201,12 +208,12 @@ impl SpatulaGeometry {
             initial_gap: equilibrium_gap(),
             pad_end_length: TAPE_PAD_END_LENGTH,
             pad_end_width: TAPE_PAD_END_WIDTH,
-            pad_end_elements: 5,
+            pad_end_elements: 3,
             material: Material::PAPER,
-            pad_elements: 60,
-            neck_elements: 10,
-            shaft_elements: 16,
-            order: 2,
+            pad_elements: 30,
+            neck_elements: 5,
+            shaft_elements: 8,
+            order: 3,
         }
     }
 
@@ -262,10 +269,10 @@ pub const TAPE_PAD_WIDTH_RATIO: f64 = 4.6;
 /// The tape-neck spatula's identified values (`figures/identify/results.json`, its `identified`
 /// entry; a test holds the two equal).
 pub const TAPE_NECK: IdentifiedSpatula = IdentifiedSpatula {
-    thickness: 7.688216376511565e-09,
-    pad_length: 1.0561779874286946e-07,
-    width_scale: 1.264153134091555,
-    pad_taper: 0.7115748058788927,
+    thickness: 7.667928804638328e-9,
+    pad_length: 1.0550877997760661e-7,
+    width_scale: 1.2668990364976662,
+    pad_taper: 0.7076466193269269,
 };
 
 /// The meshed spatula and the nodes a pull-off needs.
@@ -466,10 +473,14 @@ impl SpatulaGeometry {
             (
                 "mesh".into(),
                 format!(
-                    "{} + {} + {} elements of order {} (shaft, neck, pad)",
-                    self.shaft_elements, self.neck_elements, self.pad_elements, self.order
+                    "{} + {} + {} + {} elements of order {} (shaft, neck, pad, pad end)",
+                    self.shaft_elements,
+                    self.neck_elements,
+                    self.pad_elements,
+                    self.pad_end_elements,
+                    self.order
                 ),
-                "chosen (see figures/accuracy)".into(),
+                "chosen: the cheapest under 0.1 % P_max error (figures/accuracy)".into(),
             ),
         ];
         let mut t = String::from("| parameter | value | provenance |\n|---|---|---|\n");

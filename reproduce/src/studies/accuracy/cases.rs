@@ -62,6 +62,16 @@ pub fn mesh(f: f64, order: usize) -> SpatulaGeometry {
     }
 }
 
+/// Lagrange order `order` on the default mesh with its element counts scaled by
+/// `f x (default order) / order`: at `f = 1` every order has about the default's dofs, so the
+/// order families compare orders at equal work.
+pub fn mesh_of_order(f: f64, order: usize) -> SpatulaGeometry {
+    mesh(
+        f * SpatulaGeometry::default().order as f64 / order as f64,
+        order,
+    )
+}
+
 fn adaptive(points: usize, gap_ratio: f64) -> LineLoadQuadrature {
     LineLoadQuadrature::Adaptive {
         points,
@@ -135,11 +145,25 @@ pub fn cases(v: f64, quick: bool) -> Vec<Case> {
             base.clone(),
         );
     }
-    for f in pick(&[1.0, 2.0, 4.0], &[1.0, 2.0]) {
-        add(Family::Order1, f, mesh(f, 1), base.clone());
-    }
-    for f in pick(&[0.25, 0.5, 1.0], &[0.5, 1.0]) {
-        add(Family::Order3, f, mesh(f, 3), base.clone());
+    // The orders other than the default's, at the default's dofs and around them (order 1 from
+    // there up: it is the least accurate per dof; the higher orders from there down).
+    for (family, order) in [
+        (Family::Order1, 1),
+        (Family::Order2, 2),
+        (Family::Order3, 3),
+    ] {
+        if order == g0.order {
+            continue;
+        }
+        let factors: &[f64] = if order < g0.order {
+            &[0.5, 1.0, 2.0, 4.0]
+        } else {
+            &[0.25, 0.5, 1.0]
+        };
+        let factors = if quick { &factors[1..3] } else { factors };
+        for &f in factors {
+            add(family, f, mesh_of_order(f, order), base.clone());
+        }
     }
     for p in pick(&[4.0, 6.0, 8.0, 12.0, 16.0], &[4.0, 8.0, 16.0]) {
         let s = PullOffSettings {

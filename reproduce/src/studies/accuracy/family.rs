@@ -18,9 +18,12 @@ pub enum Family {
     Pad,
     /// Shaft and neck elements (`shaft`, value: the shaft's count).
     Shaft,
-    /// Lagrange order 1 with the mesh scaled (`order1`, value: the factor).
+    /// Lagrange order 1 with the mesh scaled (`order1`, value: the factor at equal dofs, see
+    /// [`super::cases::mesh_of_order`]).
     Order1,
-    /// Lagrange order 3 with the mesh scaled (`order3`, value: the factor).
+    /// Lagrange order 2 with the mesh scaled (`order2`, value: the factor at equal dofs).
+    Order2,
+    /// Lagrange order 3 with the mesh scaled (`order3`, value: the factor at equal dofs).
     Order3,
     /// Plain Gauss-Legendre points per element (`gauss`, value: the points).
     Gauss,
@@ -44,12 +47,13 @@ pub enum Family {
 
 impl Family {
     /// Every family, in the order of [`Family::name`]'s table.
-    pub const ALL: [Family; 15] = [
+    pub const ALL: [Family; 16] = [
         Family::Default,
         Family::Mesh,
         Family::Pad,
         Family::Shaft,
         Family::Order1,
+        Family::Order2,
         Family::Order3,
         Family::Gauss,
         Family::AdaptivePoints,
@@ -70,6 +74,7 @@ impl Family {
             Family::Pad => "pad",
             Family::Shaft => "shaft",
             Family::Order1 => "order1",
+            Family::Order2 => "order2",
             Family::Order3 => "order3",
             Family::Gauss => "gauss",
             Family::AdaptivePoints => "adaptive_points",

@@ -9,7 +9,7 @@
 //! | `mesh` | pad, neck and shaft element counts scaled together | x 1/4 ... 4 |
 //! | `pad` | pad elements only | 10 ... 160 |
 //! | `shaft` | shaft and neck elements only | (4, 3) ... (32, 20) |
-//! | `order1`, `order3` | Lagrange order 1 or 3 with the mesh scaled | x 1 ... 4, x 1/4 ... 1 |
+//! | `order1`, `order2`, `order3` | the orders other than the default's, the mesh scaled at equal dofs ([`cases::mesh_of_order`]) | lower orders x 1/2 ... 4, higher x 1/4 ... 1 |
 //! | `gauss` | plain Gauss-Legendre points per element | 4 ... 16 |
 //! | `adaptive_points` | points per sub-interval of the adaptive rule (gap ratio 1) | 3 ... 12 |
 //! | `gap_ratio` | gap ratio of the adaptive rule (8 points) | 4 ... 1/4 |

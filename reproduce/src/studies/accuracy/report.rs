@@ -29,7 +29,7 @@ const GROUPS: [(&str, &[Family]); 3] = {
     [
         (
             "mesh and order",
-            &[Mesh, Pad, Shaft, Order1, Order3, Together],
+            &[Mesh, Pad, Shaft, Order1, Order2, Order3, Together],
         ),
         (
             "adhesion quadrature",
@@ -420,47 +420,40 @@ pub fn recommendation(study: &Study) -> String {
 const RECOMMENDATION_NOTE: &str = "
 
 **What this run shows** (the identified tape-neck spatula with its rounded pad end, identified at
-the figures' mesh of 60 pad and 5 pad-end elements, under the library's error-controlled steps;
-numbers from `runs.csv`):
+the figures' mesh `p30e3n5s8 o3`, under the library's error-controlled steps; numbers from
+`runs.csv`):
 
-- **The pad's rounded end sets the figures' error.** Its 20 nm, narrowing from the tip's 291 nm
-  width to 5 nm, have 5 elements in the figures: that puts P_max 0.25 % high at 0.1 m/s and 0.20 %
-  at 1 m/s. With the pad at 60 elements and order 2, 5, 10, 20 and 40 end elements give 9.37419,
-  9.35195, 9.35193, 9.35192 nN (0.1 m/s) and 17.00597, 16.96296, 16.96282, 16.96285 nN (1 m/s):
-  from 10 end elements on the end is converged (scratch runs of 2026-12-25). This study's mesh and
-  pad families refine the end with the pad since 2026-12-25 (the `e` in the labels); before, every
-  level kept 5 end elements, so the references carried the end's error and the figures' error
-  read 0.002 % and 0.06 % instead of 0.25 % and 0.20 %.
-- **Order 3 resolves the end with the same elements**: order 3 at the figures' mesh is within
-  0.008 % (0.1 m/s) and 3e-4 % (1 m/s); at half the elements (`p30e3n5s8 o3`) within 0.028 % and
-  0.018 % for 0.70 s of CPU for both velocities, 0.89x the default's time: the cheapest setting
-  under 0.1 %. Order 1 converges too, slowly: 25 %, 0.5 % and 0.005 % high at 1, 2 and 4 times
-  the elements (0.1 m/s).
+- **Order 3 is the figures' element.** The figures ran at `p60e5n10s16 o2` until 2026-12-25 and
+  were 0.25 % (0.1 m/s) and 0.20 % (1 m/s) high: the pad's rounded end (20 nm, narrowing from the
+  tip's 291 nm width to 5 nm) was under-resolved by its 5 quadratic elements. Cubic elements at
+  half the element counts resolve it: the default `p30e3n5s8 o3` is within 0.033 % and 0.021 %,
+  for 0.59 s of CPU for both velocities against the old default's 0.79 s (previous study). At the default's dofs (about 420) order 2
+  (`p45e5n8s12`) is 0.30 % and 0.093 % off, order 1 (`p90e9n15s24`) 0.98 % and 0.29 %.
+- **Three orders, one limit**: at 1659 dofs orders 1, 2 and 3 give 9.35070, 9.35083, 9.35087 nN
+  (0.1 m/s) and 17.00892, 17.00828, 17.00840 nN (1 m/s), within 2e-5 and 4e-5 relative of each
+  other; the reference below comes from the order-3 ladder and is an independent check on them.
 - **The step does not decide how the pull ends.** With the rounded pad end every run of the
   time-step families (fixed steps of 0.125 ... 2 nm with rho_inf = 0.9 or 0.5 or Newmark, and
   the Zienkiewicz-Xie tolerances 3e-11 ... 3e-13 m) jumps off completely, at 192.8-193.0 nm
-  (0.1 m/s) and 234.3-234.9 nm (1 m/s); generalized-alpha steps up to 1 nm move P_max by less
-  than 0.15 % from the default's (0.65 % at 2 nm and 1 m/s; at 0.1 m/s 1 and 2 nm give the same
-  run, the dynamics' largest time step capping both).
+  (0.1 m/s) and 234.4-235.4 nm (1 m/s). Generalized-alpha steps up to 0.5 nm move P_max by less
+  than 0.05 % from the default's, 1 and 2 nm by up to 0.21 % and 0.69 % (1 m/s; at 0.1 m/s 1 and
+  2 nm give the same run, the dynamics' largest time step capping both).
+- **Fixed 0.5 nm steps with rho_inf = 0.5 meet 0.1 % for 0.67x the default's time**, but the
+  figures keep the error control: fixed steps do not resolve the pad's final snap at the slow
+  pulls (`figures/snap`), and the identification and the 0.01 m/s curve need it.
 - **The error control costs what fixed steps cost.** The tolerance family moves P_max by at most
-  8e-5 relative. At the default 1e-11 m the controlled run costs what fixed 0.25 nm steps cost;
-  1e-12 m costs about 1.5x at 0.1 m/s (3529 Newton iterations against 2442) for P_max within
-  1.5e-5 of it.
-- **The rest is converged at the default**: the shaft (4 ... 32 elements) moves P_max by less
-  than 0.004 %; 6- to 16-point Gauss, 6- to 12-point adaptive rules and gap ratios 1/4 to 4 agree
-  within 1e-6 relative, while 4-point Gauss and 3- and 4-point adaptive rules move it by up to
-  0.010, 0.043 and 0.010 %.
-- **Newmark's average acceleration does not converge in P_max at 1 m/s** (42.4, 18.9, 23.4, 19.9,
-  24.7 nN at 2, 1, 0.5, 0.25, 0.125 nm against 16.97 nN): its undamped high modes ring in the
-  reaction; generalized-alpha (the default) is the right integrator.
+  5e-5 relative. At the default 1e-11 m the controlled run costs what fixed 0.25 nm steps cost;
+  1e-12 m costs about 1.3x at 0.1 m/s (3404 Newton iterations against 2551) for P_max within
+  3.5e-5 of it.
+- **The rest is converged at the default**: shafts of 4 to 16 elements (necks of 3 to 10) move
+  P_max by less than 2e-6 relative, 2 (and a 1-element neck) by 0.08 %; 6- to 16-point Gauss,
+  6- to 12-point adaptive rules and gap ratios 1/4 to 4 agree within 5e-5 relative, while
+  4-point Gauss and 3- and 4-point adaptive rules move it by up to 0.24, 1.9 and 0.09 %.
+- **Newmark's average acceleration does not converge in P_max at 1 m/s** (37.97, 18.92, 23.40,
+  19.93, 25.17 nN at 2, 1, 0.5, 0.25, 0.125 nm against 17.00 nN): its undamped high modes ring in
+  the reaction; generalized-alpha (the default) is the right integrator.
 - **The references**: the `together` ladder (fixed steps; pad, end, neck and shaft refined
-  together) gives P_max = 10.13818, 9.37353, 9.35098, 9.35081 nN at 0.1 m/s (Richardson from the
-  last three, estimated error 1.3e-5 %) and 17.33270, 17.00501, 16.97168, 16.97222 nN at 1 m/s (not
-  monotone: the finest run, estimated error 3.2e-3 %).
-
-The earlier spatulas' studies (the thick neck; the square-ended tape neck under fixed steps; the
-tape neck identified at a 40-element pad) are in this folder's git history; their error numbers
-were measured against references with the 5-element end. Their lessons that still hold are above:
-the mesh at the pad's tip sets the error, generalized-alpha and not Newmark, the quadrature is
-converged at the default.
+  together, order 3) gives P_max = 9.59844, 9.35321, 9.35078, 9.35058 nN at 0.1 m/s and
+  17.02147, 17.00194, 17.00623, 17.00662 nN at 1 m/s; Richardson from the last three (observed
+  orders 3.6 and 3.5) estimates their own errors at 2e-4 %.
 ";

@@ -119,21 +119,21 @@ const SETA_NOTE: &str = "
   0.01 nm of pull, `SetaPullOffSettings::event_displacement_tol`), so the release sequence no
   longer moves with the step sequence. Without it the step ladder 80, 40, 20, 10, 5 nm gave
   (with the law of an earlier spatula identification) 0.53256, 0.52396, 0.52704, 0.52628, 0.52812 uN at 0.1 m/s, a 0.3-0.5 % scatter with no order.
-- **The step ladder** (default mesh, 80, 40, 20, 10, 5 nm) gives 0.53204, 0.53164, 0.53070,
-  0.53318, 0.53223 uN at 0.1 m/s and 1.15677, 1.15261, 1.15118, 1.15031, 1.14995 uN at 1 m/s.
-  The last two steps differ by 0.18 % at 0.1 m/s and 0.03 % at 1 m/s. The ladder is not monotone
+- **The step ladder** (default mesh, 80, 40, 20, 10, 5 nm) gives 0.53012, 0.53286, 0.52963,
+  0.53023, 0.53050 uN at 0.1 m/s and 1.15638, 1.15216, 1.15069, 1.14982, 1.14938 uN at 1 m/s.
+  The last two steps differ by 0.05 % at 0.1 m/s and 0.04 % at 1 m/s. The ladder is not monotone
   because P_max sits in the transient of a release: the reaction overshoots while the releasing
   tip's force falls past its peak towards the jump-off. Steps of 20 nm and more under-resolve that
   transient.
-- **The mesh** moves P_max by less than 0.02 % at the finest step (stalk 8 / 32 elements at 5 nm:
-  0.53223 / 0.53220 uN at 0.1 m/s, 1.14995 / 1.14977 uN at 1 m/s). At 20 nm, stalk 4 / 8 / 16 /
-  32 give 0.53422, 0.53070, 0.53067, 0.53280 uN (0.1 m/s) and 1.15305, 1.15118, 1.15105,
-  1.15104 uN (1 m/s).
-- **The references**: the together ladder's last two runs differ by 0.18 % (0.1 m/s, the
-  reference's estimated error) and 0.05 % (1 m/s; Richardson of order 0.6 there, estimated error
-  0.10 %). The figures' runs (20 nm, default mesh) lie within 0.28 % and 0.22 % of them.
-- **u_jump** (the last tip's release) agrees within 0.09 % over every run at 0.1 m/s (10.69 um)
-  and within 0.36 % at 1 m/s (7.22 um). This planar seta lets go well before the paper's
+- **The mesh** moves P_max by less than 0.03 % at the finest step (stalk 8 / 32 elements at 5 nm:
+  0.53050 / 0.53035 uN at 0.1 m/s, 1.14938 / 1.14919 uN at 1 m/s). At 20 nm, stalk 4 / 8 / 16 /
+  32 give 0.53129, 0.52963, 0.53013, 0.53013 uN (0.1 m/s) and 1.15260, 1.15069, 1.15342,
+  1.15342 uN (1 m/s).
+- **The references**: the together ladder's last two runs differ by 0.002 % (0.1 m/s) and
+  0.06 % (1 m/s), the references' estimated errors (not asymptotic: no extrapolation). The
+  figures' runs (20 nm, default mesh) lie within 0.14 % and 0.13 % of them.
+- **u_jump** (the last tip's release) agrees within 0.08 % over every run at 0.1 m/s (10.68 um)
+  and within 0.51 % at 1 m/s (7.21 um). This planar seta lets go well before the paper's
   27-30 um; `figures/fig5` is the 3-D tree (its convergence: the next section).
 ";
 /// One row of `seta_runs.csv`.
