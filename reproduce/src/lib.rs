@@ -1,6 +1,7 @@
 //! Figure commands of the cgcm reproduction: compute with the library, then write the figure
 //! folders (data, plots, resolved settings, captions). This crate is the only code that writes figures.
 
+pub mod cli;
 pub mod continuum;
 pub mod friction;
 pub mod identify;

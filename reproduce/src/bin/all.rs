@@ -27,6 +27,10 @@ const FIGURES: &[&[&str]] = &[
 ];
 
 fn main() -> anyhow::Result<()> {
+    reproduce::cli::no_options(
+        "all",
+        "Regenerate every figure, each figure command in turn through cargo run --release",
+    );
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let t = std::time::Instant::now();
     for command in FIGURES {

@@ -4,6 +4,7 @@ use cgcm::pulloff::run_pulloff;
 use reproduce::{output::figures_dir, spatula};
 
 fn main() -> anyhow::Result<()> {
+    reproduce::cli::no_options("fig2", "Paper Fig. 2: the deformed spatula at the paper's six displacements, v = 0.1 m/s (writes figures/fig2)");
     let t = std::time::Instant::now();
     let geometry = SpatulaGeometry::default();
     let bar = indicatif::ProgressBar::new(1000);

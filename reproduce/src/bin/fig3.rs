@@ -3,6 +3,7 @@ use cgcm::geometry::spatula::SpatulaGeometry;
 use reproduce::{output::figures_dir, spatula};
 
 fn main() -> anyhow::Result<()> {
+    reproduce::cli::no_options("fig3", "Paper Fig. 3: spatula P(u) at seven velocities and P_max(v) with a quadratic fit (writes figures/fig3)");
     let t = std::time::Instant::now();
     let geometry = SpatulaGeometry::default();
     eprintln!(

@@ -2,12 +2,25 @@
 //! branching in 3-D (`figures/fig4`: side and front views, the tip region enlarged at 27 um).
 //! `--planar` instead draws the planar tree variant (`figures/fig4/planar`).
 use cgcm::seta_pulloff::run_seta_pulloff;
+use clap::Parser;
 use reproduce::{output::figures_dir, seta, seta3d};
 
+#[derive(Parser)]
+#[command(
+    name = "fig4",
+    about = "Paper Fig. 4: the deformed seta at the paper's six displacements, v = 0.1 m/s (writes figures/fig4)"
+)]
+struct Args {
+    /// Draw the planar tree variant instead (figures/fig4/planar).
+    #[arg(long)]
+    planar: bool,
+}
+
 fn main() -> anyhow::Result<()> {
+    let args = Args::parse();
     let t = std::time::Instant::now();
     let bar = indicatif::ProgressBar::new(1000);
-    if std::env::args().any(|a| a == "--planar") {
+    if args.planar {
         let curves = seta::read_spatula_curves(&figures_dir().join("fig3"))?;
         let (law, _) = seta::fit_law(&curves)?;
         let calibration = seta::calibrated_geometry()?;

@@ -5,8 +5,23 @@
 //! `--planar` runs the planar tree variant (`figures/fig5/planar`; the 3-D figure reads its
 //! `pmax.csv`, so run it first on a fresh tree); `--identify` the identification of the 3-D stalk
 //! inclination from u_jump(0.1 m/s) (`figures/fig5/identify.md`).
+use clap::Parser;
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 use reproduce::{output::figures_dir, seta, seta3d};
+
+#[derive(Parser)]
+#[command(
+    name = "fig5",
+    about = "Paper Fig. 5: the spatula law fitted to Fig. 3, then the seta pull-off at seven velocities (writes figures/fig5)"
+)]
+struct Args {
+    /// Run the planar tree variant instead (figures/fig5/planar; the 3-D figure reads its pmax.csv).
+    #[arg(long)]
+    planar: bool,
+    /// Identify the 3-D stalk inclination from u_jump(0.1 m/s) instead (figures/fig5/identify.md).
+    #[arg(long, conflicts_with = "planar")]
+    identify: bool,
+}
 
 fn bars(multi: &MultiProgress) -> anyhow::Result<Vec<ProgressBar>> {
     let style = ProgressStyle::with_template("{prefix:>10} {bar:40} {percent:>3}% {elapsed}")?;
@@ -22,10 +37,11 @@ fn bars(multi: &MultiProgress) -> anyhow::Result<Vec<ProgressBar>> {
 }
 
 fn main() -> anyhow::Result<()> {
+    let args = Args::parse();
     let t = std::time::Instant::now();
     let dir = figures_dir().join("fig5");
     std::fs::create_dir_all(&dir)?;
-    if std::env::args().any(|a| a == "--identify") {
+    if args.identify {
         eprintln!(
             "fig5 --identify: inclination in {:?} deg for u_jump(0.1 m/s) = {:.1} um ...",
             seta3d::INCLINATION_BRACKET_DEG,
@@ -41,7 +57,7 @@ fn main() -> anyhow::Result<()> {
         );
         return Ok(());
     }
-    if !std::env::args().any(|a| a == "--planar") {
+    if !args.planar {
         let multi = MultiProgress::new();
         let bars = bars(&multi)?;
         let s = seta3d::regenerate_fig5(&dir, &|i, f| bars[i].set_position((f * 1000.0) as u64))?;

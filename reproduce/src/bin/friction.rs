@@ -3,6 +3,7 @@
 use reproduce::{friction, output::figures_dir};
 
 fn main() -> anyhow::Result<()> {
+    reproduce::cli::no_options("friction", "Adhesive friction at the spatula level: pull-angle sweep and normal pulls with friction (writes figures/friction)");
     let t = std::time::Instant::now();
     let cases = friction::cases();
     eprintln!(

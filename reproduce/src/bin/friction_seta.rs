@@ -3,6 +3,7 @@
 use reproduce::{output::figures_dir, seta_friction};
 
 fn main() -> anyhow::Result<()> {
+    reproduce::cli::no_options("friction_seta", "Adhesive friction at the seta level: the 3-D seta pushed, dragged and pulled (writes figures/friction/seta)");
     let t = std::time::Instant::now();
     eprintln!("friction_seta: the spatula with friction (drag, 7 normal pulls) ...");
     let laws = seta_friction::tip_laws()?;

@@ -4,6 +4,7 @@ use cgcm::geometry::spatula::SpatulaGeometry;
 use reproduce::{output::figures_dir, quasistatic};
 
 fn main() -> anyhow::Result<()> {
+    reproduce::cli::no_options("quasistatic", "The quasi-static spatula pull-off past jump-off against the slow dynamic runs (writes figures/quasistatic)");
     let t = std::time::Instant::now();
     // The thick-neck variant: for the tape-neck spatula of the figures the continuation from the
     // adhering state follows a branch on which P keeps growing (277.8 nN at u = 530.7 nm, measured)

@@ -117,6 +117,7 @@ fn cases() -> Vec<Case> {
 }
 
 fn main() -> anyhow::Result<()> {
+    reproduce::cli::no_options("snap", "Does the time step decide how the spatula's pull-off ends? Square and rounded pad ends (writes figures/snap)");
     let t0 = std::time::Instant::now();
     let mut cases = cases();
     // The slow, finely stepped runs first so that the two cores stay busy to the end.

@@ -12,6 +12,7 @@ use reproduce::spatula::VELOCITIES;
 use reproduce::svg::{write_svg, Chart, Series};
 
 fn main() -> anyhow::Result<()> {
+    reproduce::cli::no_options("spatula_variants", "The two spatula shapes and the two line-load moment treatments side by side (writes figures/spatula_variants)");
     let t = std::time::Instant::now();
     let dir = figures_dir().join("spatula_variants");
     let tape = SpatulaGeometry::tape_neck();

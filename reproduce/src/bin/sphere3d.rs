@@ -72,6 +72,10 @@ fn run(s: SphereOnFlat3d, targets: &[f64]) -> anyhow::Result<Run> {
 }
 
 fn main() -> anyhow::Result<()> {
+    reproduce::cli::no_options(
+        "sphere3d",
+        "A 3-D sphere on a flat against its axisymmetric twin (writes figures/sphere3d)",
+    );
     let t0 = Instant::now();
     let dir = figures_dir().join("sphere3d");
     let targets = push_pull_targets(0.2e-9, 2e-9, 44);

@@ -103,6 +103,7 @@ fn ase_errors(lattice: &str, kind: &str, offset: f64) -> Result<Vec<(f64, f64)>>
 }
 
 fn main() -> Result<()> {
+    reproduce::cli::no_options("verify_potential", "Verification panel of the coarse-grained Lennard-Jones law (writes figures/verification/potential)");
     let out = workspace().join("figures/verification/potential");
     std::fs::create_dir_all(&out)?;
     let r0 = LAW.r0;

@@ -78,6 +78,10 @@ fn tapered(scale: f64) -> SectionProfile {
 }
 
 fn main() -> Result<()> {
+    reproduce::cli::no_options(
+        "verify_rod",
+        "Verification panel of the geometrically exact rod (writes figures/verification/rod)",
+    );
     let out = workspace().join("figures/verification/rod");
     std::fs::create_dir_all(&out)?;
     let skfem = workspace().join("verification/data/skfem");
