@@ -62,7 +62,7 @@ fn assert_committed(committed: &[SetaRunRow], runs: &[SetaRunRow]) {
 // the 16 releases, where a tip's force drops to zero within a step: tests/seta3d.rs measures 6.3e-4
 // for 6 releases on the planar tree).
 #[test]
-#[ignore = "about 2 min in release: run by .ci/run (cargo test --release -p reproduce --test seta3d_figure -- --ignored)"]
+#[ignore = "about 4-6 min on 2 cores in release: run by .ci/run (cargo test --release -p reproduce --test seta3d_figure -- --ignored)"]
 fn seta3d_figure() {
     let law = seta3d::figure_law_fit().unwrap();
     let calibration = seta3d::calibrated_geometry3().unwrap();
