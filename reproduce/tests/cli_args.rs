@@ -42,6 +42,22 @@ fn every_command_rejects_unknown_options_and_answers_help() {
     }
 }
 
+// Goal: the list above is every command of the crate, so a new command cannot skip the test above.
+// Setup: the files of `reproduce/src/bin`. Reference: their names. Tolerance: exact.
+#[test]
+fn the_command_list_is_every_binary() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src/bin");
+    let mut files: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "rs"))
+        .map(|p| p.file_stem().unwrap().to_string_lossy().into_owned())
+        .collect();
+    files.sort();
+    let listed: Vec<&str> = COMMANDS.iter().map(|(name, _)| *name).collect();
+    assert_eq!(files, listed, "reproduce/tests/cli_args.rs: COMMANDS");
+}
+
 // Goal: fig5's two modes exclude each other. Setup: `fig5 --planar --identify`. Reference: clap's
 // conflict error (status 2).
 #[test]
