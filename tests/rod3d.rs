@@ -139,18 +139,19 @@ fn internal_force_and_tangent_match_finite_differences() {
     }
 }
 
-/// Goal: the internal force and tangent differentiated over the rotations only (the positions'
-/// part in closed form, `cgcm::rod3d::element` module docs) are those of the differentiation
-/// over every element dof.
+/// Goal: the internal force in closed form and its tangent from first-order duals (the
+/// element's evaluation, `cgcm::rod3d::element` module docs) are the derivatives of the
+/// element's discrete energy that second-order forward differentiation gives.
 /// Setup: the deformed helical elements of the derivative test, orders 1-3, three states each.
-/// Reference: `Rod3Element::internal_force_all_dofs` (every dof seeded in the jets).
-/// Tolerance: the rotation rows of the force and the rotation-rotation blocks of the tangent
-/// exactly (the same jet operations on the same values; only the position seeds, which add exact
-/// zeros to them, are gone); every other entry 1e-12 of the largest (the closed-form position
-/// terms sum the same products in another order: round-off). The force-only evaluation gives
-/// the force of the tangent evaluation to the bit.
+/// Reference: `Rod3Element::internal_force_all_dofs` (the energy over jets with every dof
+/// seeded: gradient and Hessian, with the multiplicative correction).
+/// Tolerance: 1e-12 of the largest entry for the force and the tangent, 1e-13 relative for the
+/// energy (two evaluations of the same derivatives in different orders of operations:
+/// round-off, observed ~1e-15). The force of the force-only evaluation (over `f64`) and of the
+/// tangent evaluation (over duals, whose quotient is a product with the reciprocal) agree to
+/// 1e-14 of the largest entry (observed ~1e-16).
 #[test]
-fn rotation_seeded_tangent_equals_the_all_dof_one() {
+fn closed_form_force_and_tangent_equal_the_jets() {
     for order in 1..=3 {
         let (e, s0) = twisted_element(order);
         for seed in [3u64, 11, 29] {
@@ -162,28 +163,24 @@ fn rotation_seeded_tangent_equals_the_all_dof_one() {
             let en = e.internal_force(&s.x, &s.q, &mut f, Some(&mut k));
             let er = e.internal_force_all_dofs(&s.x, &s.q, &mut fr, Some(&mut kr));
             e.internal_force(&s.x, &s.q, &mut f_only, None);
-            assert_eq!(en, er, "order {order}: energy");
+            let de = (en - er).abs() / er.abs();
             let (fmax, kmax) = (max_abs(&fr), max_abs(&kr));
-            let rot = |a: usize| a % 6 >= 3;
-            let (mut ef, mut ek) = (0.0f64, 0.0f64);
+            let (mut ef, mut ek, mut eo) = (0.0f64, 0.0f64, 0.0f64);
             for a in 0..n {
-                assert_eq!(f_only[a], f[a], "order {order}: force-only f[{a}]");
-                if rot(a) {
-                    assert_eq!(f[a], fr[a], "order {order}: rotation force f[{a}]");
-                } else {
-                    ef = ef.max((f[a] - fr[a]).abs() / fmax);
-                }
+                eo = eo.max((f_only[a] - f[a]).abs() / fmax);
+                ef = ef.max((f[a] - fr[a]).abs() / fmax);
                 for b in 0..n {
-                    if rot(a) && rot(b) {
-                        assert_eq!(k[a * n + b], kr[a * n + b], "order {order}: K[{a}][{b}]");
-                    } else {
-                        ek = ek.max((k[a * n + b] - kr[a * n + b]).abs() / kmax);
-                    }
+                    ek = ek.max((k[a * n + b] - kr[a * n + b]).abs() / kmax);
                 }
             }
-            eprintln!("order {order}, seed {seed}: position force {ef:.1e}, tangent {ek:.1e}");
-            assert!(ef < 1e-12, "order {order}: position force {ef:e}");
+            eprintln!(
+                "order {order}, seed {seed}: energy {de:.1e}, force {ef:.1e}, tangent {ek:.1e}, \
+                 force-only {eo:.1e}"
+            );
+            assert!(de < 1e-13, "order {order}: energy {de:e}");
+            assert!(ef < 1e-12, "order {order}: force {ef:e}");
             assert!(ek < 1e-12, "order {order}: tangent {ek:e}");
+            assert!(eo < 1e-14, "order {order}: force-only force {eo:e}");
         }
     }
 }

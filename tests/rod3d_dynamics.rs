@@ -378,6 +378,11 @@ fn cantilever_frequencies(
     let md = modes(&m, &m.reference, 0.0, usize::MAX).unwrap();
     let mut out = [Vec::new(), Vec::new(), Vec::new()];
     for (om, phi) in md.omega.iter().zip(&md.shapes) {
+        if out.iter().all(|o| o.len() == 3) {
+            // the modes above are not used; among them, near-coincident modes of different
+            // groups mix by round-off over their small gap (observed 1e-10 at 3.4e6 rad/s)
+            break;
+        }
         let (k, mix) = mode_kind(phi, l);
         assert!(mix < 1e-10, "mode at {om} rad/s mixes groups: {mix:e}");
         if k >= 1 && out[k - 1].len() < 3 {

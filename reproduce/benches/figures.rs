@@ -1,5 +1,5 @@
 //! Figure benchmarks: the computations of `fig3` and of the planar variant of `fig5` at paper
-//! fidelity (the 3-D `fig5`, about 5 min on 2 cores, is timed by the command itself).
+//! fidelity (the 3-D `fig5`, about 1.5 min on 2 cores, is timed by the command itself).
 //!
 //! `cargo bench -p reproduce --bench figures` runs, with criterion (10 samples, its minimum):
 //!

@@ -420,7 +420,7 @@ fn caption(
     t.push_str("# Figure 5: seta pull-off forces (the tree branching in 3-D)\n\n");
     t.push_str(
         "Regenerate: `cargo run --release -p reproduce --bin fig5` (after `fig3`, whose curves give the spatula\n\
-         law; about 5 min on 2 cores; `-- --identify` reruns the identification of the stalk inclination,\n\
+         law; about 1.5 min on 2 cores; `-- --identify` reruns the identification of the stalk inclination,\n\
          `identify.md`, about 3 min; `-- --planar` the planar tree variant, `planar/`). Files: `pmax.csv` (v,\n\
          P_max, u at P_max, u_jump = pull displacement when the last tip lets go), `curves.csv` (every step: v, t,\n\
          u, P, sum of the tip forces, tips attached), `detachments.csv` (each tip's release: v, tip, node, t, u, the\n\
@@ -760,7 +760,7 @@ pub fn write_convergence(dir: &Path, v: f64, rows: &[ConvergenceRow]) -> anyhow:
         md,
         "# 3-D seta: convergence of P_max and u_jump in mesh and time step at {v} m/s\n\n\
          `cargo run --release -p reproduce --bin accuracy -- --seta3d --no-spatula --no-seta` (data: \
-         `seta3d_convergence.csv`; about 10 min on 2 cores). The tree, law and settings of `figures/fig5` \
+         `seta3d_convergence.csv`; about 4 min on 2 cores). The tree, law and settings of `figures/fig5` \
          (the figure's run is mesh x 1 at 20 nm), runs to {:.0} um (past the last release); the \
          refined meshes keep the figure's stalk diameter, so their omega_1 moves with the mesh (column). \
          Tip releases are located to 0.01 nm of pull. Differences against the reference, the finest \

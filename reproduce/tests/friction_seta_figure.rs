@@ -6,7 +6,7 @@
 //!
 //! - `seta_tip_laws` (in `cargo test --workspace`, about 20 s): the spatula with friction, dragged
 //!   and pulled normally at Fig. 3's seven velocities, and the tip laws measured on it.
-//! - `seta_friction_runs` (about 4 min on 2 cores in release, so ignored there and run by
+//! - `seta_friction_runs` (about half a minute on 2 cores in release, so ignored there and run by
 //!   `.ci/run` with `--release -- --ignored`): two of the figure's seta runs, friction under the
 //!   plain pull and under the short drag.
 //!
@@ -95,7 +95,7 @@ fn seta_tip_laws() {
 // the friction study's tree stands at 60 deg), and it stays below Autumn's 40 uN;
 // the drag's shear stays below Autumn's 200 uN; every tip lets go before the run ends.
 #[test]
-#[ignore = "about 4 min on 2 cores in release: run by .ci/run (cargo test --release -p reproduce --test friction_seta_figure -- --ignored)"]
+#[ignore = "about half a minute on 2 cores in release (minutes in the test profile): run by .ci/run (cargo test --release -p reproduce --test friction_seta_figure -- --ignored)"]
 fn seta_friction_runs() {
     let laws = seta_friction::tip_laws().unwrap();
     let paper = reproduce::seta3d::figure_law().unwrap();

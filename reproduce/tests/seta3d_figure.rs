@@ -2,7 +2,7 @@
 //! `figures/fig5`), through the same code path as `cargo run --release -p reproduce --bin fig5`
 //! (and `fig4`).
 //!
-//! - `seta3d_figure` (about 4 min on 2 cores in release, run by `.ci/run` with
+//! - `seta3d_figure` (about 1.5 min on 2 cores in release, run by `.ci/run` with
 //!   `--release -- --ignored`): recomputes the calibration and all seven velocities, asserts that
 //!   they equal the committed `figures/fig5/summary.json` rows, and holds the committed table,
 //!   the 0.1 m/s release sequence and the Fig. 4 frames in insta snapshots rounded to significant
@@ -62,7 +62,7 @@ fn assert_committed(committed: &[SetaRunRow], runs: &[SetaRunRow]) {
 // the 16 releases, where a tip's force drops to zero within a step: tests/seta3d.rs measures 6.3e-4
 // for 6 releases on the planar tree).
 #[test]
-#[ignore = "about 4-6 min on 2 cores in release: run by .ci/run (cargo test --release -p reproduce --test seta3d_figure -- --ignored)"]
+#[ignore = "about 1.5-2 min on 2 cores in release: run by .ci/run (cargo test --release -p reproduce --test seta3d_figure -- --ignored)"]
 fn seta3d_figure() {
     let law = seta3d::figure_law_fit().unwrap();
     let calibration = seta3d::calibrated_geometry3().unwrap();

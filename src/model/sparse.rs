@@ -71,6 +71,11 @@ impl Pattern {
         self.row_idx.len()
     }
 
+    /// A number unique to this pattern in the process (caches of value positions check it).
+    pub fn id(&self) -> u64 {
+        self.id
+    }
+
     /// Position of entry `(i, j)` in the value array, if it is in the pattern.
     #[inline]
     pub fn position(&self, i: usize, j: usize) -> Option<usize> {
@@ -329,6 +334,23 @@ impl<'a> MatrixSink<'a> {
                 }
             }
         }
+    }
+
+    /// Add `scale * v` at value position `k` of the pattern ([`Pattern::position`]): the same
+    /// single `+=` as [`Self::add`] at that entry, without its search.
+    #[inline]
+    pub fn add_at(&mut self, k: usize, v: f64) {
+        self.values[k] += self.scale * v;
+    }
+
+    /// The identity of the sink's pattern ([`Pattern::id`]).
+    pub fn pattern_id(&self) -> u64 {
+        self.pattern.id
+    }
+
+    /// The value position of entry `(i, j)` on the sink's pattern ([`Pattern::position`]).
+    pub fn position(&self, i: usize, j: usize) -> Option<usize> {
+        self.pattern.position(i, j)
     }
 
     /// Add a dense element block `ke` (row-major) at value positions `positions` from

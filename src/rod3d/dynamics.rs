@@ -120,12 +120,6 @@
 //! revolution: the accelerations of the axial modes that such a step does not resolve alternate in
 //! sign under the trapezoidal rule, and extrapolating with them put Newton 1e3 times the converged
 //! force scale away, where it wandered into a spurious root and the energy jumped by 3e3).
-//! The residual-only evaluations (the state that converged by its increment) use the force-only
-//! numbers of [`super::jet`], whose gradient is the full jet's to the bit. Skipping the tangent
-//! of a state that Newton's contraction predicts to converge, as the planar integrator does, does
-//! not pay here: measured on the 3-D seta at 1 m/s, 1656 of 1857 predictions missed (the 3-D
-//! iteration contracts more slowly than quadratically, 2.8 iterations a step), each miss
-//! assembling the tangent once more.
 //! Fixed steps (a step whose Newton iteration fails is halved, and the step doubles back to the
 //! set size after each success), or adaptive: a failure halves the step (down to `dt_min`); with
 //! [`Dyn3Settings::error_tol`] the local error estimate of Zienkiewicz and Xie (1991), `e = h^2
@@ -133,6 +127,37 @@
 //! accelerations `A = Lambda^T a` for rotations, is held below `(tol_x, tol_theta)`, with the step
 //! changed by `0.9 (tol / e)^(1/3)` (at most 1.5 up, 0.2 down), as the planar
 //! [`crate::solve::dynamics`].
+//!
+//! # Newton iteration
+//! - **The residual before the tangent.** Every iteration after the first evaluates the residual
+//!   alone (the element's closed-form force over `f64`, the residual the full evaluation gives
+//!   to round-off, [`super::element`]) and builds the tangent only if that residual has not
+//!   converged: the last evaluation of a step, which only confirms convergence, builds none.
+//!   Predicting convergence from the contraction instead, as the planar integrator does, does
+//!   not pay here: measured on the 3-D seta at 1 m/s, 1656 of 1857 predictions missed
+//!   (the 3-D iteration contracts more slowly than quadratically, 2.8 iterations a step), each
+//!   miss assembling the tangent once more; a residual-only evaluation costs a fraction of a
+//!   tangent's. Measured on the seta's first 8 um at 0.1 m/s (650 steps, 1061 iterations, the
+//!   same states to the bit; the element's force and tangent then both from its jets): 6.5 s
+//!   before, 5.3 s after.
+//! - **A stalled iteration is given up** ([`Dyn3Settings::stall_iterations`], default 3): once
+//!   the residual has not reached a new minimum for three iterations, from the fourth on (the
+//!   predictor's residual not counted), while that minimum is still above 100 tolerances, the
+//!   attempt fails at once and the step is halved, as after `max_iterations`. Why: a seta tip
+//!   near its jump-off sits on a kink of its law (the force held past the jump-off, [`crate::seta::tip_law::JumpOffRate::Located`]), where Newton
+//!   cycles at about 1e-5 of the force scale without converging. Measured on the 3-D seta at
+//!   0.1 m/s with `max_iterations = 30` and no stall test: 220 attempts ran all 30 iterations
+//!   before the step was halved, 6743 iterations in all against the 4940 of the accepted steps.
+//!   Of the 3048 attempts that converged, one went more than three iterations without a new
+//!   minimum (it converged at its 17th); the test stops all 220 failing ones, on average at
+//!   their 7th iteration. With it the same run spends 1706 iterations in rejected attempts
+//!   (P_max 0.05 % and u_jump 0.002 % away, within the run-to-run spread of which tip of a
+//!   mirror pair lets go first) and takes 38 s instead of 58 s; at 1 m/s, 1433 instead of 3646
+//!   and 53 s instead of 67 s (run side by side). The floor of 100 tolerances: on the tree
+//!   meshed twice as finely at 10 nm steps the residual's round-off floor lies at 1-1.6
+//!   tolerances, and iterations that wander there converge by luck or by their increment; the
+//!   test without the floor gave up on them, and that run took 7971 steps instead of 4165. The
+//!   cycling at a release lies 1e4-1e7 tolerances up.
 //!
 //! # Prescribed motions, extra effects, reactions ([`Extras3`])
 //! A prescribed dof (a fixed translational dof, [`Prescribed3`]) takes its initial value plus
@@ -193,6 +218,11 @@ use crate::{Error, Result};
 use nalgebra::{DMatrix, DVector, Matrix3, UnitQuaternion, Vector3};
 use std::cell::RefCell;
 
+/// The stall test of [`Dyn3Settings::stall_iterations`] applies while the smallest residual of
+/// the attempt is above this many tolerances: an iteration that stagnates at its round-off floor
+/// near the tolerance keeps trying (module docs, "Newton iteration").
+const STALL_ABOVE_TOLERANCE: f64 = 100.0;
+
 /// Settings of [`Rod3Dynamics`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Dyn3Settings {
@@ -217,6 +247,12 @@ pub struct Dyn3Settings {
     pub stiffness_damping: StiffnessDamping,
     /// Newton iterations per attempt.
     pub max_iterations: usize,
+    /// Give an attempt up (and halve the step, as after `max_iterations`) once its residual has
+    /// not reached a new minimum for this many iterations, from the fourth iteration on (the
+    /// predictor's residual, iteration 0, not counted), while that minimum is still above 100
+    /// tolerances; `None`: only `max_iterations` ends an attempt. Default 3 (module docs,
+    /// "Newton iteration").
+    pub stall_iterations: Option<usize>,
     /// Relative residual tolerance (of the largest of the internal, inertial and external forces
     /// and [`Self::force_floor`]).
     pub rel_tol: f64,
@@ -247,6 +283,7 @@ impl Default for Dyn3Settings {
             beta_k: 0.0,
             stiffness_damping: StiffnessDamping::StrainRate,
             max_iterations: 25,
+            stall_iterations: Some(3),
             rel_tol: 1e-11,
             force_floor: 0.0,
             increment_tol: 1e-14,
@@ -584,6 +621,11 @@ pub struct Dyn3Stats {
     pub event_rejected: usize,
     /// Events triggered by accepted steps.
     pub events: usize,
+    /// Of the rejected attempts, those whose Newton iteration failed (diverged, a non-finite
+    /// residual or a singular tangent).
+    pub newton_failures: usize,
+    /// Newton iterations spent in rejected attempts (not in [`Self::iterations`]).
+    pub rejected_iterations: usize,
 }
 
 /// A dynamic run of a [`Rod3Model`] (module docs).
@@ -619,6 +661,9 @@ pub struct Rod3Dynamics<'m> {
     solver: Option<(Pattern, RefCell<LinearSolver>)>,
     /// `beta_k K_el,0` as `(i, j, value)` for [`StiffnessDamping::ReferenceTangent`] (else empty).
     c0: Vec<(usize, usize, f64)>,
+    /// The value positions on the sparse solver's pattern of the damping tangent's entries, in
+    /// the order [`Self::forces`] adds them (empty without a sparse solver).
+    c0_positions: Vec<usize>,
     /// Event location (as in the planar integrator).
     events: EventLocator,
 }
@@ -770,6 +815,7 @@ impl<'m> Rod3Dynamics<'m> {
             residual: vec![0.0; nd],
             solver,
             c0: Vec::new(),
+            c0_positions: Vec::new(),
             events: EventLocator::default(),
         };
         if settings.stiffness_damping == StiffnessDamping::ReferenceTangent
@@ -782,6 +828,23 @@ impl<'m> Rod3Dynamics<'m> {
                     let v = k0[(i, j)];
                     if v != 0.0 {
                         d.c0.push((i, j, settings.beta_k * v));
+                    }
+                }
+            }
+            if let Some((pattern, _)) = &d.solver {
+                let at = |i, j| {
+                    pattern
+                        .position(i, j)
+                        .expect("the damping tangent's entries are the elements' couplings")
+                };
+                for &(i, j, _) in &d.c0 {
+                    let (node, cj) = (j / NODE_DOFS, j % NODE_DOFS);
+                    if cj < 3 {
+                        d.c0_positions.push(at(i, j));
+                    } else {
+                        for b in 0..3 {
+                            d.c0_positions.push(at(i, NODE_DOFS * node + 3 + b));
+                        }
                     }
                 }
             }
@@ -889,6 +952,27 @@ impl<'m> Rod3Dynamics<'m> {
             f.power += qdot(i) * fd;
         }
         if let (Some((_, c_v, nl)), Some(t)) = (lin, target) {
+            let cached = match (&self.solver, t.pattern_id()) {
+                (Some((p, _)), Some(id)) => p.id() == id && !self.c0_positions.is_empty(),
+                _ => false,
+            };
+            if cached {
+                // the same additions in the same order as below, at the cached positions
+                let mut pos = self.c0_positions.iter();
+                for &(_, j, c) in &self.c0 {
+                    let (node, cj) = (j / NODE_DOFS, j % NODE_DOFS);
+                    if cj < 3 {
+                        t.add_at(*pos.next().expect("a position per entry"), c * c_v);
+                    } else {
+                        let dw = &nl[node].1;
+                        for b in 0..3 {
+                            let k = *pos.next().expect("a position per entry");
+                            t.add_at(k, c * dw[(cj - 3, b)]);
+                        }
+                    }
+                }
+                return f;
+            }
             for &(i, j, c) in &self.c0 {
                 let (node, cj) = (j / NODE_DOFS, j % NODE_DOFS);
                 if cj < 3 {
@@ -1126,23 +1210,56 @@ impl<'m> Rod3Dynamics<'m> {
             .max(self.settings.force_floor)
             .max(1e-300);
         let mut last = f64::NAN;
+        // the smallest residual since iteration 1 and the iterations since it fell
+        let (mut best, mut since) = (f64::INFINITY, 0usize);
+        let non_finite = |it| Error::NonFinite {
+            what: "rod3d dynamic residual".into(),
+            step,
+            time: t1,
+            iteration: it,
+        };
         for it in 0..=self.settings.max_iterations {
-            let (r, rates, scale, k) = self.newton_system(&s1, h);
+            if it > 0 {
+                // converged? The residual alone first: the test needs no tangent (the
+                // residual-only evaluation is the full one's to round-off, module docs), so a
+                // step's last evaluation, which only confirms convergence, builds none
+                let (r, _, rates, scale) = self.step_residual(&s1, h, false);
+                let rfree = free.iter().fold(0.0f64, |a, &d| a.max(r[d].abs()));
+                if !rfree.is_finite() {
+                    return Err(non_finite(it));
+                }
+                if rfree <= self.settings.rel_tol * scale.max(fscale) {
+                    return Ok((s1, rates, it, r));
+                }
+                if rfree < best {
+                    (best, since) = (rfree, 0);
+                } else {
+                    since += 1;
+                }
+                let tol = self.settings.rel_tol * scale.max(fscale);
+                let stalled = self
+                    .settings
+                    .stall_iterations
+                    .is_some_and(|k| it >= 4 && since >= k && best > STALL_ABOVE_TOLERANCE * tol);
+                if it == self.settings.max_iterations || stalled {
+                    return Err(Error::NewtonDiverged {
+                        step,
+                        time: t1,
+                        load_factor: (self.load_factor)(t1),
+                        residual: rfree,
+                        tolerance: tol,
+                        iterations: it,
+                    });
+                }
+            }
+            let (r, _, _, k) = self.newton_system(&s1, h);
             let rfree = free.iter().fold(0.0f64, |a, &d| a.max(r[d].abs()));
             if !rfree.is_finite() {
-                return Err(Error::NonFinite {
-                    what: "rod3d dynamic residual".into(),
-                    step,
-                    time: t1,
-                    iteration: it,
-                });
+                return Err(non_finite(it));
             }
             last = rfree;
-            if it > 0 && rfree <= self.settings.rel_tol * scale.max(fscale) {
-                return Ok((s1, rates, it, r));
-            }
             if it == self.settings.max_iterations {
-                break;
+                break; // max_iterations = 0
             }
             let (d, dx, dr) =
                 self.solve_system(k, &r, &free)
@@ -1197,6 +1314,7 @@ impl<'m> Rod3Dynamics<'m> {
                         }
                         if eta > 1.0 && h > 2.0 * self.settings.dt_min {
                             self.stats.rejected += 1;
+                            self.stats.rejected_iterations += iterations;
                             self.dt = (h * (0.9 / eta.cbrt()).max(0.2)).max(self.settings.dt_min);
                             continue;
                         }
@@ -1206,6 +1324,7 @@ impl<'m> Rod3Dynamics<'m> {
                     if let Some(tol) = self.settings.event_time_tol {
                         if self.events.reject(events, h, self.time + h, tol) {
                             self.stats.rejected += 1;
+                            self.stats.rejected_iterations += iterations;
                             self.stats.event_rejected += 1;
                             continue;
                         }
@@ -1228,13 +1347,15 @@ impl<'m> Rod3Dynamics<'m> {
                     return Ok(h);
                 }
                 Err(e) => {
-                    match e {
-                        Error::NewtonDiverged { .. }
-                        | Error::NonFinite { .. }
-                        | Error::SingularTangent { .. } => {}
+                    let spent = match e {
+                        Error::NewtonDiverged { iterations, .. } => iterations,
+                        Error::NonFinite { iteration, .. }
+                        | Error::SingularTangent { iteration, .. } => iteration,
                         other => return Err(other),
-                    }
+                    };
                     self.stats.rejected += 1;
+                    self.stats.newton_failures += 1;
+                    self.stats.rejected_iterations += spent;
                     let new = 0.5 * h;
                     if new < self.settings.dt_min {
                         return Err(Error::StepTooSmall {

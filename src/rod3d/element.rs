@@ -48,12 +48,10 @@
 //! p points for order p, as the planar element (removes shear and membrane locking).
 //!
 //! # Internal force and consistent tangent
-//! The discrete energy `Pi_h(du, dpsi) = Pi(x_I + du_I, exp(dpsi_I) Lambda_I)` is evaluated once
-//! with second-order forward differentiation ([`super::jet`]), which gives its exact gradient
-//! `g` and Hessian `H` at `du = dpsi = 0`. The internal force is `f = g` (for a node's rotation
-//! dofs it is the spatial moment conjugate to `dpsi`). The tangent of `f` under the
-//! multiplicative update is not `H`: since `exp(eta) exp(dpsi) = exp(eta + dpsi + 1/2 eta x dpsi
-//! + ...)`,
+//! The internal force `f` is the gradient of the discrete energy `Pi_h(du, dpsi) = Pi(x_I +
+//! du_I, exp(dpsi_I) Lambda_I)` at `du = dpsi = 0` (for a node's rotation dofs, the spatial
+//! moment conjugate to `dpsi`). Its tangent under the multiplicative update is not the energy's
+//! Hessian `H`: since `exp(eta) exp(dpsi) = exp(eta + dpsi + 1/2 eta x dpsi + ...)`,
 //!
 //! ```text
 //! K = d f(exp(dpsi) Lambda) / d dpsi = H - 1/2 hat(f_I^psi)     on each node's rotation block
@@ -61,29 +59,53 @@
 //!
 //! so `K` is unsymmetric away from equilibrium; assembled, the skew part is `-1/2 hat` of the
 //! nodal moment residual, which vanishes at equilibrium for nodes without an applied moment
-//! (a node loaded by a dead moment keeps it: a dead moment is not conservative in 3-D). `K`
-//! is checked against central differences of `f` with the perturbation applied through the
-//! multiplicative update, and `f` against differences of the energy (`tests/rod3d.rs`).
+//! (a node loaded by a dead moment keeps it: a dead moment is not conservative in 3-D).
 //!
-//! **Only the rotations are seeded.** The positions enter the energy only through
-//! `phi' = sum N_I' (x_I + du_I)`, linearly, and only in `Gamma = Lambda^T phi' - Gamma_0`. So
-//! the jets carry the `3 (p + 1)` rotation increments alone (the positions are constants in
-//! them), and the position derivatives are written in closed form at each point, with the
-//! spatial force `n = Lambda C_N Gamma` (its rotation derivatives from the same jets, first
-//! order):
+//! **The internal force in closed form** ([`Rod3Element::internal_force`]; derived here, checked
+//! below). At a quadrature point, with `Lambda = Lambda_r exp(psi_h)`, `psi_h = sum N_I psi_I`,
+//! `psi_h' = sum N_I' psi_I`, the raw strains `g = Lambda^T phi'` and `k = T(psi_h) psi_h'`, and
+//! the material resultants times the weight, `N = C_N (g - Gamma_0) dS`, `M = C_M (k - K_0)
+//! dS`: perturb the section by a spatial spin `theta_r` of the reference rotation and by `dpsi_h`
+//! of the interpolated vector, `Lambda -> exp(theta_r) Lambda exp(W)`, `W = T(psi_h) dpsi_h`
+//! (material, [`super::rotation`]). Then
 //!
 //! ```text
-//! d Pi / d du_I          = int N_I' n dS
-//! d2 Pi / d du_I d du_J  = int N_I' N_J' Lambda C_N Lambda^T dS
-//! d2 Pi / d du_I d dpsi  = int N_I' (d n / d dpsi) dS        (and its transpose)
+//! d Gamma = Lambda^T d phi' + g x (W + Lambda^T theta_r)
+//! d K     = W' + k x W,   W' = T(psi_h) dpsi_h' + D T(psi_h)[psi_h'] dpsi_h
+//! d Pi_p  = n . d phi' + P . dpsi_h + Q . dpsi_h' + (Lambda (N x g)) . theta_r
+//! n = Lambda N,  P = T^T (N x g + M x k) + (D T(psi_h)[psi_h'])^T M,  Q = T^T M
 //! ```
 //!
-//! The rotation entries of `g` and `H` are then the jets' of the all-dofs evaluation exactly (the
-//! same operations on the same values; the position seeds only added exact zeros to them), and
-//! the position entries agree with it to round-off (`tests/rod3d.rs`;
-//! [`Rod3Element::internal_force_all_dofs`] keeps the all-dofs evaluation as the reference). A
-//! Hessian over `3 (p + 1)` instead of `6 (p + 1)` variables has a quarter of the entries, and
-//! the element's jets were where a 3-D time step's time went.
+//! (`k` does not change with `theta_r`: the curvature is objective). The local vectors vary as
+//! `dpsi_I = T(psi_I)^-T Lambda_r^T (dpsi_spatial,I - theta_r)` (a spin of `exp(psi_I)` from
+//! the left), so the force on node `I` is `Lambda_r T(psi_I)^-1 G_I` with
+//! `G_I = sum_p (N_I P + N_I' Q)`, and `theta_r` collects
+//! `sum_p Lambda (N x g) - sum_I Lambda_r T(psi_I)^-1 G_I`, which goes to the reference pair: all
+//! to node `i` when `Lambda_r = Lambda_i` (order 2), else `theta_r = dpsi_i + B (dpsi_j - dpsi_i)`
+//! with `B = 1/2 Lambda_r T(phi/2) T(phi)^-T Lambda_i^T`, `phi = log(Lambda_i^T Lambda_j)`, so
+//! node `j` takes `B^T` of it and node `i` the rest. The positions' part is `int N_I' n dS`. The derivative of the tangent operator,
+//! `(D T[d])^T m`, is [`super::rotation::tangent_derivative_apply`] (closed form there).
+//!
+//! **Its tangent from first-order duals.** The closed form is written over a generic scalar and
+//! evaluated once over [`Dual`] numbers in the `3 (p + 1)` rotation increments, applied as
+//! `exp(dpsi_I) Lambda_I`: so its gradient is `K`'s rotation columns under the multiplicative
+//! update directly (no correction term), the position force's gradient gives the
+//! position-rotation blocks (the rotation-position ones are their transposes: `H` is
+//! symmetric there and the correction touches only the rotation blocks), and the
+//! position-position blocks are closed form, `int N_I' N_J' Lambda C_N Lambda^T dS`. Each
+//! reference rotation and local vector is evaluated over the increments it depends on alone
+//! and embedded ([`super::jet::Embed`]). The force alone is the closed form over `f64`; it agrees
+//! with the tangent evaluation's force to round-off (observed ~1e-16 relative; the duals'
+//! quotient is a product with the reciprocal).
+//!
+//! **Checks** (`tests/rod3d.rs`): `f` against central differences of the energy and `K` against
+//! central differences of `f` through the multiplicative update (orders 1-3, a deformed helical
+//! element); both against the all-dofs second-order differentiation of the energy
+//! ([`Rod3Element::internal_force_all_dofs`], jets over every dof, with the correction above),
+//! observed to agree within 6e-16 of the largest entry. History: until 2026-12-25 the element's
+//! force and tangent came from that second-order differentiation (over the rotations only, the
+//! positions in closed form); the closed form with duals made a 3-D seta pull-off at 0.1 m/s
+//! run in 15 s instead of 28 s (benchmarks in `figures/accuracy/benchmarks.md`).
 //!
 //! # Mass
 //! [`Rod3Element::mass`] is the mass matrix at the current configuration (Simo and Vu-Quoc
@@ -103,8 +125,11 @@
 //! Units: SI. The kernels allocate only the element-sized outputs the caller provides
 //! (`6 (p + 1)` entries, `(6 (p + 1))^2` for the tangent).
 
-use super::jet::{Dual, Jet, Scalar, Seeded};
-use super::rotation::{axpy, exp_quat, log_quat, tangent_apply, Quat};
+use super::jet::{Dual, Embed, Jet, Scalar, Seeded};
+use super::rotation::{
+    axpy, axpy_c, cross, exp_quat, log_quat, tangent_apply, tangent_derivative_apply,
+    tangent_inv_apply, tangent_t_apply, Quat,
+};
 use super::section::Section3;
 use crate::rod::element::{check_profile_span, check_reference_nodes};
 use crate::rod::shape::{
@@ -348,13 +373,10 @@ impl Rod3Element {
         (xs, qs)
     }
 
-    /// Reference rotation and the nodal rotation vectors relative to it.
-    fn local_rotations<S: Scalar>(
-        &self,
-        q: &[Quat<S>; MAX_NODES],
-    ) -> (Quat<S>, [[S; 3]; MAX_NODES]) {
+    /// The reference rotation `Lambda_r` of the nodal rotations `q` (module docs).
+    fn reference_rotation<S: Scalar>(&self, q: &[Quat<S>; MAX_NODES]) -> Quat<S> {
         let (i, j) = reference_pair(self.order());
-        let qr = if i == j {
+        if i == j {
             q[i]
         } else {
             let half = log_quat(&q[i].conj().mul(&q[j]));
@@ -363,7 +385,82 @@ impl Rod3Element {
                 half[1].scale(0.5),
                 half[2].scale(0.5),
             ]))
-        };
+        }
+    }
+
+    /// [`Self::local_rotations`] of the nodal rotations `q` perturbed by the seeded spatial
+    /// increments (node `i`'s `dpsi` as variables `3 i .. 3 i + 3` of `S`), each result evaluated
+    /// over the increments it depends on alone and embedded ([`Embed`]): the reference rotation
+    /// over its pair's, node `k`'s vector over its own and the pair's. The same numbers to the
+    /// bit as seeding all nodes at once (for order 1 every result depends on every node, and
+    /// they are), for a fraction of the work at orders 2 and 3.
+    fn seeded_local_rotations<S, const R: usize>(
+        &self,
+        q: &[UnitQuaternion<f64>],
+    ) -> (Quat<S>, [[S; 3]; MAX_NODES])
+    where
+        S: Embed<3, R> + Embed<6, R> + Embed<9, R>,
+    {
+        let m = self.nodes.len();
+        let zero = S::cst(0.0);
+        let mut psi = [[zero; 3]; MAX_NODES];
+        match self.order() {
+            1 => {
+                let mut qs = [Quat {
+                    w: S::cst(1.0),
+                    v: [zero; 3],
+                }; MAX_NODES];
+                for i in 0..m {
+                    qs[i] = seed_node::<S, R>(&q[i], i);
+                }
+                self.local_rotations(&qs)
+            }
+            2 => {
+                // Lambda_r = Lambda_2 (the midside node): node 2 alone; psi_2 = 0
+                let q2 = seed_node::<<S as Embed<3, R>>::Small, 3>(&q[2], 0);
+                let qr = embed_quat::<S, 3, R>(&q2, &[6, 7, 8]);
+                for k in 0..2 {
+                    let mut qs = [Quat::from_unit(&q[0]); MAX_NODES];
+                    qs[k] = seed_node::<<S as Embed<6, R>>::Small, 6>(&q[k], 0);
+                    qs[2] = seed_node(&q[2], 1);
+                    let p = log_quat(&qs[2].conj().mul(&qs[k]));
+                    psi[k] = embed_vec::<S, 6, R>(&p, &node_map([k, 2]));
+                }
+                (qr, psi)
+            }
+            _ => {
+                // Lambda_r from nodes 2 and 3; psi_2, psi_3 over those, psi_0, psi_1 over
+                // their own node as well
+                let mut qs = [Quat::from_unit(&q[0]); MAX_NODES];
+                qs[2] = seed_node::<<S as Embed<6, R>>::Small, 6>(&q[2], 0);
+                qs[3] = seed_node(&q[3], 1);
+                let qr6 = self.reference_rotation(&qs);
+                let pair = node_map([2, 3]);
+                let qrc = qr6.conj();
+                for k in 2..4 {
+                    psi[k] = embed_vec::<S, 6, R>(&log_quat(&qrc.mul(&qs[k])), &pair);
+                }
+                for k in 0..2 {
+                    let mut qs = [Quat::from_unit(&q[0]); MAX_NODES];
+                    qs[k] = seed_node::<<S as Embed<9, R>>::Small, 9>(&q[k], 0);
+                    qs[2] = seed_node(&q[2], 1);
+                    qs[3] = seed_node(&q[3], 2);
+                    let qr = self.reference_rotation(&qs);
+                    let p = log_quat(&qr.conj().mul(&qs[k]));
+                    psi[k] = embed_vec::<S, 9, R>(&p, &node_map([k, 2, 3]));
+                }
+                (embed_quat::<S, 6, R>(&qr6, &pair), psi)
+            }
+        }
+    }
+
+    /// Reference rotation and the nodal rotation vectors relative to it.
+    fn local_rotations<S: Scalar>(
+        &self,
+        q: &[Quat<S>; MAX_NODES],
+    ) -> (Quat<S>, [[S; 3]; MAX_NODES]) {
+        let (i, j) = reference_pair(self.order());
+        let qr = self.reference_rotation(q);
         let zero = S::cst(0.0);
         let mut psi = [[zero; 3]; MAX_NODES];
         let qrc = qr.conj();
@@ -388,9 +485,9 @@ impl Rod3Element {
         let zero = S::cst(0.0);
         let (mut dphi, mut ps, mut dps) = ([zero; 3], [zero; 3], [zero; 3]);
         for k in 0..self.nodes.len() {
-            dphi = axpy(&dphi, S::cst(p.dn[k]), &x[k]);
-            ps = axpy(&ps, S::cst(p.n[k]), &psi[k]);
-            dps = axpy(&dps, S::cst(p.dn[k]), &psi[k]);
+            dphi = axpy_c(&dphi, p.dn[k], &x[k]);
+            ps = axpy_c(&ps, p.n[k], &psi[k]);
+            dps = axpy_c(&dps, p.dn[k], &psi[k]);
         }
         let lam = qr.mul(&exp_quat(&ps));
         (lam.rotate_inv(&dphi), tangent_apply(&ps, &dps))
@@ -428,8 +525,8 @@ impl Rod3Element {
         let zero = S::cst(0.0);
         let (mut pos, mut ps) = ([zero; 3], [zero; 3]);
         for k in 0..self.nodes.len() {
-            pos = axpy(&pos, S::cst(n[k]), &x[k]);
-            ps = axpy(&ps, S::cst(n[k]), &psi[k]);
+            pos = axpy_c(&pos, n[k], &x[k]);
+            ps = axpy_c(&ps, n[k], &psi[k]);
         }
         (pos, qr.mul(&exp_quat(&ps)))
     }
@@ -488,9 +585,9 @@ impl Rod3Element {
         ke: Option<&mut [f64]>,
     ) -> f64 {
         match self.nodes.len() {
-            2 => self.differentiate_rotations::<6>(x, q, fe, ke),
-            3 => self.differentiate_rotations::<9>(x, q, fe, ke),
-            _ => self.differentiate_rotations::<12>(x, q, fe, ke),
+            2 => self.differentiate_closed::<6>(x, q, fe, ke),
+            3 => self.differentiate_closed::<9>(x, q, fe, ke),
+            _ => self.differentiate_closed::<12>(x, q, fe, ke),
         }
     }
 
@@ -511,89 +608,122 @@ impl Rod3Element {
         }
     }
 
-    /// The energy's derivatives with only the nodal rotations seeded (`R = 3 (p + 1)`
-    /// variables, node `i`'s `dpsi` as variables `3 i .. 3 i + 3`) and the positions' in closed
-    /// form (module docs): the energy over `S`, and per node `k` the force `f_u,k`, its
-    /// derivatives in the rotations and the position-position blocks `K_uu,kl`.
-    fn rotation_seeded<S: Seeded<R>, const R: usize>(
+    /// The internal force in closed form (module docs, "The internal force in closed form") at
+    /// the element's reference rotation `qr`, local rotation vectors `psi` and the nodal
+    /// rotations `q` (element order), over a generic scalar; the positions `x` are constants.
+    /// Returns the force's position and rotation parts per node, the strain energy and the
+    /// position-position tangent blocks `K_uu,kl`.
+    #[allow(clippy::type_complexity)]
+    fn closed_form<S: Scalar>(
         &self,
         x: &[Vector3<f64>],
-        q: &[UnitQuaternion<f64>],
-    ) -> RotationSeeded<S, R> {
+        qr: &Quat<S>,
+        psi: &[[S; 3]; MAX_NODES],
+        q: &[Quat<S>; MAX_NODES],
+    ) -> ClosedForm<S> {
         let m = self.nodes.len();
-        debug_assert_eq!(R, 3 * m);
         let zero = S::cst(0.0);
-        let mut qs = [Quat {
-            w: S::cst(1.0),
-            v: [zero; 3],
-        }; MAX_NODES];
-        for i in 0..m {
-            let dpsi: [S; 3] = std::array::from_fn(|c| S::var(0.0, 3 * i + c));
-            qs[i] = exp_quat(&dpsi).mul(&Quat::from_unit(&q[i]));
-        }
-        let (qr, psi) = self.local_rotations(&qs);
-        let mut out = RotationSeeded {
-            energy: zero,
-            fu: [[0.0; 3]; MAX_NODES],
-            fu_psi: [[[0.0; R]; 3]; MAX_NODES],
+        let mut out = ClosedForm {
+            fu: [[zero; 3]; MAX_NODES],
+            fr: [[zero; 3]; MAX_NODES],
+            energy: 0.0,
             kuu: [[nalgebra::Matrix3::zeros(); MAX_NODES]; MAX_NODES],
         };
+        // per node, the force conjugate to the variation of psi_k; and to the spatial variation
+        // of the reference rotation
+        let mut gk = [[zero; 3]; MAX_NODES];
+        let mut g_ref = [zero; 3];
         for p in &self.points {
             let (mut dphi, mut ps, mut dps) = ([0.0; 3], [zero; 3], [zero; 3]);
             for k in 0..m {
                 dphi = axpy(&dphi, p.dn[k], &[x[k].x, x[k].y, x[k].z]);
-                ps = axpy(&ps, S::cst(p.n[k]), &psi[k]);
-                dps = axpy(&dps, S::cst(p.dn[k]), &psi[k]);
+                ps = axpy_c(&ps, p.n[k], &psi[k]);
+                dps = axpy_c(&dps, p.dn[k], &psi[k]);
             }
             let lam = qr.mul(&exp_quat(&ps));
-            let g = lam.rotate_inv(&dphi.map(S::cst));
+            let g = lam.rotate_inv_c(&dphi);
             let kap = tangent_apply(&ps, &dps);
             let cn = p.section.force_stiffness();
             let cm = p.section.moment_stiffness();
-            let mut sn = [Dual::<R>::cst(0.0); 3];
+            let mut nm = [zero; 3];
+            let mut mm = [zero; 3];
             for c in 0..3 {
                 let gc = g[c] - S::cst(p.gamma0[c]);
                 let kc = kap[c] - S::cst(p.kappa0[c]);
-                out.energy = out.energy
-                    + (gc * gc).scale(0.5 * cn[c] * p.ds)
-                    + (kc * kc).scale(0.5 * cm[c] * p.ds);
-                sn[c] = gc.to_dual().scale(cn[c] * p.ds);
+                out.energy +=
+                    0.5 * p.ds * (cn[c] * gc.val() * gc.val() + cm[c] * kc.val() * kc.val());
+                nm[c] = gc.scale(cn[c] * p.ds);
+                mm[c] = kc.scale(cm[c] * p.ds);
             }
-            // d e / d phi' = Lambda C_N (Gamma - Gamma_0) dS: the spatial force, with its
-            // derivatives in the rotations
-            let ld = Quat {
-                w: lam.w.to_dual(),
-                v: lam.v.map(|c| c.to_dual()),
-            };
-            let n = ld.rotate(&sn);
+            // n . d phi'
+            let n = lam.rotate(&nm);
+            for k in 0..m {
+                out.fu[k] = axpy_c(&out.fu[k], p.dn[k], &n);
+            }
             let lv = quat_val(&lam);
-            let cols: [[f64; 3]; 3] = std::array::from_fn(|c| {
-                let mut e = [0.0; 3];
-                e[c] = 1.0;
-                lv.rotate(&e)
-            });
             let mut a = nalgebra::Matrix3::zeros();
             for c in 0..3 {
-                let col = Vector3::from(cols[c]);
+                let mut e = [0.0; 3];
+                e[c] = 1.0;
+                let col = Vector3::from(lv.rotate(&e));
                 a += (cn[c] * p.ds) * col * col.transpose();
             }
             for k in 0..m {
-                for c in 0..3 {
-                    out.fu[k][c] += p.dn[k] * n[c].v;
-                    for r in 0..R {
-                        out.fu_psi[k][c][r] += p.dn[k] * n[c].g[r];
-                    }
-                }
                 for l in 0..m {
                     out.kuu[k][l] += (p.dn[k] * p.dn[l]) * a;
                 }
+            }
+            // W = T(ps) d ps: (N x g + M x k) . W + M . W'; the reference rotation's spin
+            // through Lambda (N x g)
+            let ng = cross(&nm, &g);
+            let mk = cross(&mm, &kap);
+            let c = [ng[0] + mk[0], ng[1] + mk[1], ng[2] + mk[2]];
+            let tc = tangent_t_apply(&ps, &c);
+            let y = tangent_derivative_apply(&ps, &dps, &mm);
+            let pp = [tc[0] + y[0], tc[1] + y[1], tc[2] + y[2]];
+            let qq = tangent_t_apply(&ps, &mm);
+            for k in 0..m {
+                gk[k] = axpy_c(&gk[k], p.n[k], &pp);
+                gk[k] = axpy_c(&gk[k], p.dn[k], &qq);
+            }
+            let lng = lam.rotate(&ng);
+            g_ref = [g_ref[0] + lng[0], g_ref[1] + lng[1], g_ref[2] + lng[2]];
+        }
+        // d psi_k = T(psi_k)^-T Lambda_r^T (eta_k - theta_r)
+        for k in 0..m {
+            let h = qr.rotate(&tangent_inv_apply(&psi[k], &gk[k]));
+            out.fr[k] = h;
+            g_ref = [g_ref[0] - h[0], g_ref[1] - h[1], g_ref[2] - h[2]];
+        }
+        // theta_r = eta_i + B (eta_j - eta_i), B = 1/2 Lambda_r T(phi/2) T(phi)^-T Lambda_i^T,
+        // phi = log(Lambda_i^T Lambda_j) (theta_r = eta_i for i = j)
+        let (i, j) = reference_pair(self.order());
+        if i == j {
+            out.fr[i] = [
+                out.fr[i][0] + g_ref[0],
+                out.fr[i][1] + g_ref[1],
+                out.fr[i][2] + g_ref[2],
+            ];
+        } else {
+            let phi = log_quat(&q[i].conj().mul(&q[j]));
+            let half = [phi[0].scale(0.5), phi[1].scale(0.5), phi[2].scale(0.5)];
+            let w = tangent_t_apply(&half, &qr.rotate_inv(&g_ref));
+            let w = tangent_inv_apply(&phi, &[w[0].scale(0.5), w[1].scale(0.5), w[2].scale(0.5)]);
+            let bt = q[i].rotate(&w);
+            for c in 0..3 {
+                out.fr[i][c] = out.fr[i][c] + g_ref[c] - bt[c];
+                out.fr[j][c] = out.fr[j][c] + bt[c];
             }
         }
         out
     }
 
-    /// The internal force and tangent from [`Self::rotation_seeded`] (module docs).
-    fn differentiate_rotations<const R: usize>(
+    /// The internal force of [`Self::closed_form`] and, if asked, its tangent: the force over
+    /// first-order duals in the `3 (p + 1)` rotation increments, applied multiplicatively (so
+    /// the rotation blocks are the tangent under the multiplicative update directly), with the
+    /// position-rotation blocks from the position force's duals and their transposes and the
+    /// position-position blocks in closed form (module docs).
+    fn differentiate_closed<const R: usize>(
         &self,
         x: &[Vector3<f64>],
         q: &[UnitQuaternion<f64>],
@@ -603,28 +733,47 @@ impl Rod3Element {
         let m = self.nodes.len();
         let nd = NODE_DOFS * m;
         let Some(k) = ke else {
-            let t = self.rotation_seeded::<Dual<R>, R>(x, q);
-            t.force_into(m, fe);
-            return t.energy.v;
+            let (_, qs) = self.nodal::<f64>(x, q);
+            let (qr, psi) = self.local_rotations(&qs);
+            let c = self.closed_form::<f64>(x, &qr, &psi, &qs);
+            for i in 0..m {
+                for a in 0..3 {
+                    fe[NODE_DOFS * i + a] = c.fu[i][a];
+                    fe[NODE_DOFS * i + 3 + a] = c.fr[i][a];
+                }
+            }
+            return c.energy;
         };
-        let t = self.rotation_seeded::<Jet<R>, R>(x, q);
-        t.force_into(m, fe);
+        let (qr, psi) = self.seeded_local_rotations::<Dual<R>, R>(q);
+        let mut qs = [Quat {
+            w: Dual::<R>::cst(1.0),
+            v: [Dual::cst(0.0); 3],
+        }; MAX_NODES];
+        let (pi, pj) = reference_pair(self.order());
+        if pi != pj {
+            qs[pi] = seed_node::<Dual<R>, R>(&q[pi], pi);
+            qs[pj] = seed_node::<Dual<R>, R>(&q[pj], pj);
+        }
+        let c = self.closed_form::<Dual<R>>(x, &qr, &psi, &qs);
         for i in 0..m {
+            for a in 0..3 {
+                fe[NODE_DOFS * i + a] = c.fu[i][a].v;
+                fe[NODE_DOFS * i + 3 + a] = c.fr[i][a].v;
+            }
             for j in 0..m {
                 for a in 0..3 {
                     for b in 0..3 {
                         let (ua, ra) = (NODE_DOFS * i + a, NODE_DOFS * i + 3 + a);
                         let (ub, rb) = (NODE_DOFS * j + b, NODE_DOFS * j + 3 + b);
-                        k[ua * nd + ub] = t.kuu[i][j][(a, b)];
-                        k[ua * nd + rb] = t.fu_psi[i][a][3 * j + b];
-                        k[rb * nd + ua] = t.fu_psi[i][a][3 * j + b];
-                        k[ra * nd + rb] = t.energy.hessian(3 * i + a, 3 * j + b);
+                        k[ua * nd + ub] = c.kuu[i][j][(a, b)];
+                        k[ua * nd + rb] = c.fu[i][a].g[3 * j + b];
+                        k[rb * nd + ua] = c.fu[i][a].g[3 * j + b];
+                        k[ra * nd + rb] = c.fr[i][a].g[3 * j + b];
                     }
                 }
             }
         }
-        multiplicative_correction(fe, m, k);
-        t.energy.v
+        c.energy
     }
 
     fn differentiate<const N: usize>(
@@ -713,7 +862,7 @@ impl Rod3Element {
             .map(|p| {
                 let mut ps = [S::cst(0.0); 3];
                 for k in 0..m {
-                    ps = axpy(&ps, S::cst(p.n[k]), &psi[k]);
+                    ps = axpy_c(&ps, p.n[k], &psi[k]);
                 }
                 qr.mul(&exp_quat(&ps))
             })
@@ -1032,24 +1181,41 @@ impl Rod3Element {
     }
 }
 
-/// The derivatives of [`Rod3Element::rotation_seeded`]: the energy over the rotation-seeded
-/// scalar, and per node the position force, its rotation derivatives and the position blocks.
-struct RotationSeeded<S, const R: usize> {
-    energy: S,
-    fu: [[f64; 3]; MAX_NODES],
-    fu_psi: [[[f64; R]; 3]; MAX_NODES],
+/// [`Rod3Element::closed_form`]'s result.
+struct ClosedForm<S> {
+    fu: [[S; 3]; MAX_NODES],
+    fr: [[S; 3]; MAX_NODES],
+    energy: f64,
     kuu: [[nalgebra::Matrix3<f64>; MAX_NODES]; MAX_NODES],
 }
 
-impl<S: Seeded<R>, const R: usize> RotationSeeded<S, R> {
-    /// The internal force of the element's `m` nodes into `fe` (element dof order).
-    fn force_into(&self, m: usize, fe: &mut [f64]) {
-        for i in 0..m {
-            for c in 0..3 {
-                fe[NODE_DOFS * i + c] = self.fu[i][c];
-                fe[NODE_DOFS * i + 3 + c] = self.energy.grad()[3 * i + c];
-            }
-        }
+/// The rotation `exp(hat(dpsi)) q` of a node whose spatial increment `dpsi` is seeded as the
+/// variables `3 slot .. 3 slot + 3` of `T`.
+fn seed_node<T: Seeded<M>, const M: usize>(q: &UnitQuaternion<f64>, slot: usize) -> Quat<T> {
+    let dpsi: [T; 3] = std::array::from_fn(|c| T::var(0.0, 3 * slot + c));
+    exp_quat(&dpsi).mul(&Quat::from_unit(q))
+}
+
+/// The variables of nodes `nodes` (three each, in turn) among an element's rotation variables.
+fn node_map<const K: usize, const M: usize>(nodes: [usize; K]) -> [usize; M] {
+    debug_assert_eq!(M, 3 * K);
+    std::array::from_fn(|a| 3 * nodes[a / 3] + a % 3)
+}
+
+fn embed_vec<S: Embed<M, R>, const M: usize, const R: usize>(
+    v: &[S::Small; 3],
+    map: &[usize; M],
+) -> [S; 3] {
+    std::array::from_fn(|c| S::embed(&v[c], map))
+}
+
+fn embed_quat<S: Embed<M, R>, const M: usize, const R: usize>(
+    q: &Quat<S::Small>,
+    map: &[usize; M],
+) -> Quat<S> {
+    Quat {
+        w: S::embed(&q.w, map),
+        v: embed_vec::<S, M, R>(&q.v, map),
     }
 }
 

@@ -316,6 +316,47 @@ impl<const N: usize> Seeded<N> for Jet<N> {
     }
 }
 
+/// A number over `N` variables built from one over `M <= N` of them: `embed(s, map)` is `s` with
+/// its variable `a` as variable `map[a]` (distinct entries), all other derivatives zero. A
+/// function that depends on a few of the variables is evaluated over those alone and embedded:
+/// the same numbers to the bit as its evaluation over all `N` (every derivative is the same
+/// sum of the same products; the others are sums of exact zeros), for `(M/N)^2` of a [`Jet`]'s
+/// work.
+pub trait Embed<const M: usize, const N: usize>: Seeded<N> {
+    /// The number over the `M` variables.
+    type Small: Seeded<M>;
+    /// `s` over the `N` variables (type docs).
+    fn embed(s: &Self::Small, map: &[usize; M]) -> Self;
+}
+
+impl<const M: usize, const N: usize> Embed<M, N> for Jet<N> {
+    type Small = Jet<M>;
+    #[inline]
+    fn embed(s: &Jet<M>, map: &[usize; M]) -> Self {
+        let mut r = Self::cst(s.v);
+        for a in 0..M {
+            r.g[map[a]] = s.g[a];
+            for b in a..M {
+                let (i, k) = (map[a].min(map[b]), map[a].max(map[b]));
+                r.h[i][k] = s.h[a][b];
+            }
+        }
+        r
+    }
+}
+
+impl<const M: usize, const N: usize> Embed<M, N> for Dual<N> {
+    type Small = Dual<M>;
+    #[inline]
+    fn embed(s: &Dual<M>, map: &[usize; M]) -> Self {
+        let mut r = Self::cst(s.v);
+        for a in 0..M {
+            r.g[map[a]] = s.g[a];
+        }
+        r
+    }
+}
+
 /// Value and gradient with respect to `N` variables: a [`Jet`] without its Hessian, the same
 /// gradient to the bit (module docs).
 #[derive(Debug, Clone, Copy)]

@@ -2,8 +2,8 @@
 //! objective, path-independent interpolation of rotations of Crisfield and Jelenic (1999).
 //!
 //! - [`rotation`]: exponential and logarithmic maps, the tangent operator and its inverse;
-//! - [`jet`]: second-order forward differentiation, which gives the element's internal force and
-//!   consistent tangent from its discrete energy;
+//! - [`jet`]: forward differentiation: first-order duals for the element's tangent and
+//!   second-order jets for the reference derivatives of its energy;
 //! - [`section`]: the six resultant stiffnesses (EA, kGA2, kGA3, GJ, EI2, EI3) and the inertias of
 //!   rectangular and circular sections, with the St-Venant torsion constant;
 //! - [`element`]: the element of order 1-3 (formulation in its docs);
@@ -24,10 +24,12 @@
 //! `tests/rod3d_dynamics.rs`, the adhesion line load in `tests/rod3d_adhesion.rs`.
 //!
 //! # Cost
-//! The tangent from second-order forward differentiation costs O(n^2) per arithmetic operation
-//! for n = 6 (p + 1) element dofs: measured ~40 us (order 1), ~150 us (order 2), ~750 us
-//! (order 3) per element force and tangent in the optimised test profile. Enough for the
-//! statics here; a hand-written tangent would be one to two orders of magnitude cheaper.
+//! The element's internal force is written in closed form and its tangent taken by first-order
+//! dual numbers over the `3 (p + 1)` rotation increments ([`element`] module docs); the
+//! second-order forward differentiation of the energy ([`jet`]) is kept as the reference it is
+//! tested against. On the 3-D seta (68 quadratic elements, 822 dofs) one pull-off at 0.1 m/s
+//! took 58 s with the second-order jets before 2026-12-25 and takes 13-15 s since
+//! (`figures/accuracy/benchmarks.md`, "The 3-D seta").
 
 pub mod adhesion;
 pub mod dynamics;

@@ -60,6 +60,27 @@ pub fn axpy<S: Scalar>(a: &[S; 3], c: S, b: &[S; 3]) -> [S; 3] {
     [a[0] + c * b[0], a[1] + c * b[1], a[2] + c * b[2]]
 }
 
+/// `a + c b` for a constant `c`: [`axpy`] with `S::cst(c)` to the bit (a product with a
+/// constant adds only exact zeros to `c b`'s derivatives), for a fraction of a jet product.
+#[inline]
+pub fn axpy_c<S: Scalar>(a: &[S; 3], c: f64, b: &[S; 3]) -> [S; 3] {
+    [
+        a[0] + b[0].scale(c),
+        a[1] + b[1].scale(c),
+        a[2] + b[2].scale(c),
+    ]
+}
+
+/// `a x b` for a constant `b`: [`cross`] with `b` as constants, to the bit (as [`axpy_c`]).
+#[inline]
+pub fn cross_c<S: Scalar>(a: &[S; 3], b: &[f64; 3]) -> [S; 3] {
+    [
+        a[1].scale(b[2]) - a[2].scale(b[1]),
+        a[2].scale(b[0]) - a[0].scale(b[2]),
+        a[0].scale(b[1]) - a[1].scale(b[0]),
+    ]
+}
+
 impl<S: Scalar> Quat<S> {
     /// The quaternion of an `f64` unit quaternion.
     pub fn from_unit(q: &UnitQuaternion<f64>) -> Self {
@@ -109,6 +130,21 @@ impl<S: Scalar> Quat<S> {
     #[inline]
     pub fn rotate_inv(&self, a: &[S; 3]) -> [S; 3] {
         self.conj().rotate(a)
+    }
+
+    /// `Lambda^T a` of a constant `a`: [`Self::rotate_inv`] of `a` as constants, to the bit
+    /// (as [`axpy_c`]).
+    #[inline]
+    pub fn rotate_inv_c(&self, a: &[f64; 3]) -> [S; 3] {
+        let q = self.conj();
+        let t = cross_c(&q.v, a);
+        let t2 = [t[0].scale(2.0), t[1].scale(2.0), t[2].scale(2.0)];
+        let u = cross(&q.v, &t2);
+        [
+            S::cst(a[0]) + q.w * t2[0] + u[0],
+            S::cst(a[1]) + q.w * t2[1] + u[1],
+            S::cst(a[2]) + q.w * t2[2] + u[2],
+        ]
     }
 }
 
@@ -165,10 +201,10 @@ pub fn log_quat<S: Scalar>(q: &Quat<S>) -> [S; 3] {
     [f * q.v[0], f * q.v[1], f * q.v[2]]
 }
 
-/// `T(psi) a` (see the module docs).
-pub fn tangent_apply<S: Scalar>(psi: &[S; 3], a: &[S; 3]) -> [S; 3] {
-    let t2 = dot(psi, psi);
-    let (ca, cb) = if t2.val() < SERIES {
+/// The coefficients `((1 - cos theta)/theta^2, (theta - sin theta)/theta^3)` of the tangent
+/// operator at `theta^2 = t2` (module docs).
+fn tangent_coefficients<S: Scalar>(t2: S) -> (S, S) {
+    if t2.val() < SERIES {
         let ca = S::cst(0.5)
             + t2 * (S::cst(-1.0 / 24.0) + t2 * (S::cst(1.0 / 720.0) + t2.scale(-1.0 / 40320.0)));
         let cb = S::cst(1.0 / 6.0)
@@ -177,7 +213,13 @@ pub fn tangent_apply<S: Scalar>(psi: &[S; 3], a: &[S; 3]) -> [S; 3] {
     } else {
         let t = t2.sqrt();
         ((S::cst(1.0) - t.cos()) / t2, (t - t.sin()) / (t2 * t))
-    };
+    }
+}
+
+/// `T(psi) a` (see the module docs).
+pub fn tangent_apply<S: Scalar>(psi: &[S; 3], a: &[S; 3]) -> [S; 3] {
+    let t2 = dot(psi, psi);
+    let (ca, cb) = tangent_coefficients(t2);
     let pa = cross(psi, a);
     let ppa = cross(psi, &pa);
     [
@@ -185,6 +227,83 @@ pub fn tangent_apply<S: Scalar>(psi: &[S; 3], a: &[S; 3]) -> [S; 3] {
         a[1] - ca * pa[1] + cb * ppa[1],
         a[2] - ca * pa[2] + cb * ppa[2],
     ]
+}
+
+/// `T(psi)^T a` (the spatial spin's operator, module docs).
+pub fn tangent_t_apply<S: Scalar>(psi: &[S; 3], a: &[S; 3]) -> [S; 3] {
+    tangent_apply(&[-psi[0], -psi[1], -psi[2]], a)
+}
+
+/// `T(psi)^-1 a` (module docs).
+pub fn tangent_inv_apply<S: Scalar>(psi: &[S; 3], a: &[S; 3]) -> [S; 3] {
+    let t2 = dot(psi, psi);
+    let c = if t2.val() < SERIES {
+        S::cst(1.0 / 12.0)
+            + t2 * (S::cst(1.0 / 720.0) + t2 * (S::cst(1.0 / 30240.0) + t2.scale(1.0 / 1209600.0)))
+    } else {
+        let h = t2.sqrt().scale(0.5);
+        (S::cst(1.0) - h * h.cos() / h.sin()) / t2
+    };
+    let pa = cross(psi, a);
+    let ppa = cross(psi, &pa);
+    [
+        a[0] + pa[0].scale(0.5) + c * ppa[0],
+        a[1] + pa[1].scale(0.5) + c * ppa[1],
+        a[2] + pa[2].scale(0.5) + c * ppa[2],
+    ]
+}
+
+/// Below this `theta^2` the derivatives of the tangent operator's coefficients are taken from
+/// their Taylor series (truncation < 1e-19 relative; above it the closed forms lose at most
+/// ~1e-13 to cancellation).
+const SERIES_D: f64 = 1e-2;
+
+/// `(D T(psi)[d])^T m`: the transpose of the derivative of the tangent operator in the direction
+/// `d`, applied to `m`, that the variation of the curvature `T(psi) psi'` needs
+/// ([`super::element`] module docs: `m . D T(psi)[psi'] dpsi` is linear in `dpsi`, and this is
+/// its gradient). With `T v = v - a psi x v + b psi x (psi x v)`, `a = (1 - cos theta)/theta^2`,
+/// `b = (theta - sin theta)/theta^3`, `a1 = a'(theta)/theta`, `b1 = b'(theta)/theta` and
+/// `D T[d] v = -a1 (psi.d) psi x v - a d x v + b1 (psi.d) psi x (psi x v) + b (d x (psi x v) +
+/// psi x (d x v))`:
+///
+/// ```text
+/// result = -a1 (psi.d) (m x psi) - a (m x d) + b1 (psi.d) ((m.psi) psi - theta^2 m)
+///          + b ((m.psi) d + (m.d) psi - 2 (psi.d) m)
+/// ```
+pub fn tangent_derivative_apply<S: Scalar>(psi: &[S; 3], d: &[S; 3], m: &[S; 3]) -> [S; 3] {
+    let t2 = dot(psi, psi);
+    let (ca, cb) = tangent_coefficients(t2);
+    let (a1, b1) = if t2.val() < SERIES_D {
+        let a1 = S::cst(-1.0 / 12.0)
+            + t2 * (S::cst(1.0 / 180.0)
+                + t2 * (S::cst(-1.0 / 6720.0)
+                    + t2 * (S::cst(1.0 / 453600.0) + t2.scale(-1.0 / 47900160.0))));
+        let b1 = S::cst(-1.0 / 60.0)
+            + t2 * (S::cst(1.0 / 1260.0)
+                + t2 * (S::cst(-1.0 / 60480.0)
+                    + t2 * (S::cst(1.0 / 4989600.0) + t2.scale(-1.0 / 622702080.0))));
+        (a1, b1)
+    } else {
+        let t = t2.sqrt();
+        let (s, c) = (t.sin(), t.cos());
+        let one_c = S::cst(1.0) - c;
+        let q = t2 * t2;
+        (
+            (t * s - one_c.scale(2.0)) / q,
+            (one_c - (t - s).scale(3.0) / t) / q,
+        )
+    };
+    let mp = cross(m, psi);
+    let md = cross(m, d);
+    let pd = dot(psi, d);
+    let pm = dot(psi, m);
+    let dm = dot(d, m);
+    let ka = a1 * pd;
+    let kb = b1 * pd;
+    std::array::from_fn(|c| {
+        cb * (d[c] * pm + psi[c] * dm - (pd * m[c]).scale(2.0)) - ka * mp[c] - ca * md[c]
+            + kb * (pm * psi[c] - t2 * m[c])
+    })
 }
 
 /// `hat(a)`: the skew matrix with `hat(a) b = a x b`.

@@ -45,6 +45,26 @@ pub trait Tangent3 {
     fn add(&mut self, i: usize, j: usize, v: f64);
     /// Add the dense block `ke` (row-major, `dofs.len()` squared) at the global `dofs`.
     fn add_block(&mut self, dofs: &[usize], ke: &[f64]);
+    /// The identity of the sparse pattern the target stores its values on ([`crate::model::Pattern::id`];
+    /// `None`: dense), for callers that cache value positions on it.
+    fn pattern_id(&self) -> Option<u64> {
+        None
+    }
+    /// Add `v` at value position `k` of the target's pattern (only for a target whose
+    /// [`Self::pattern_id`] is the pattern the position was found on).
+    fn add_at(&mut self, _k: usize, _v: f64) {
+        unreachable!("value positions on a dense tangent")
+    }
+    /// The value position of entry `(i, j)` on the target's sparse pattern (`None`: dense, or
+    /// not in the pattern).
+    fn position(&self, _i: usize, _j: usize) -> Option<usize> {
+        None
+    }
+    /// Add the dense block `ke` (row-major) at value positions `positions` of the target's
+    /// pattern (as [`Self::add_at`]).
+    fn add_block_at(&mut self, _positions: &[usize], _ke: &[f64]) {
+        unreachable!("value positions on a dense tangent")
+    }
 }
 
 impl Tangent3 for DMatrix<f64> {
@@ -68,6 +88,27 @@ impl Tangent3 for MatrixSink<'_> {
     fn add_block(&mut self, dofs: &[usize], ke: &[f64]) {
         MatrixSink::add_block(self, dofs, ke);
     }
+    fn pattern_id(&self) -> Option<u64> {
+        Some(MatrixSink::pattern_id(self))
+    }
+    fn add_at(&mut self, k: usize, v: f64) {
+        MatrixSink::add_at(self, k, v);
+    }
+    fn position(&self, i: usize, j: usize) -> Option<usize> {
+        MatrixSink::position(self, i, j)
+    }
+    fn add_block_at(&mut self, positions: &[usize], ke: &[f64]) {
+        MatrixSink::add_block_at(self, positions, ke);
+    }
+}
+
+/// Are `dofs` the dofs of element `e` ([`element_dofs`])?
+fn same_nodes(e: &Rod3Element, dofs: &[usize]) -> bool {
+    dofs.len() == NODE_DOFS * e.nodes().len()
+        && e.nodes()
+            .iter()
+            .enumerate()
+            .all(|(a, &node)| dofs[NODE_DOFS * a] == NODE_DOFS * node)
 }
 
 /// The global dofs of an element, node by node.
@@ -135,6 +176,9 @@ impl Rod3State {
     }
 }
 
+/// An element's dofs and their value positions on a sparse pattern (row-major).
+type ElementPositions = (Vec<usize>, Vec<usize>);
+
 /// Elements, reference configuration, supports and loads of a 3-D rod.
 #[derive(Debug, Clone)]
 pub struct Rod3Model {
@@ -148,6 +192,10 @@ pub struct Rod3Model {
     pub loads: Vec<Load3>,
     /// Adhesion of some elements to a rigid flat, if any.
     pub adhesion: Option<Adhesion3>,
+    /// Per element, its dofs and their value positions on the sparse pattern of the first
+    /// sparse tangent it was assembled into (that pattern's id first): the element blocks
+    /// scatter without a search ([`Rod3Model::assemble`]).
+    block_positions: std::sync::OnceLock<(u64, Vec<ElementPositions>)>,
 }
 
 /// The adhesion line load on some elements of a [`Rod3Model`].
@@ -232,6 +280,7 @@ impl Rod3Model {
             fixed: vec![false; NODE_DOFS * n],
             loads: Vec::new(),
             adhesion: None,
+            block_positions: std::sync::OnceLock::new(),
         })
     }
 
@@ -462,16 +511,42 @@ impl Rod3Model {
     ) {
         let mut fe = [0.0; MAX_DOFS];
         let mut ke = vec![0.0; MAX_DOFS * MAX_DOFS];
-        for e in &self.elements {
+        // the element blocks' value positions on a sparse target's pattern (the same single
+        // `+=` per entry as `add_block`'s merge, so the same values to the bit)
+        let cached = k.as_deref().and_then(|kk| {
+            let id = kk.pattern_id()?;
+            let (cid, blocks) = self.block_positions.get_or_init(|| {
+                let blocks = self
+                    .elements
+                    .iter()
+                    .map(|e| {
+                        let dofs = element_dofs(e);
+                        let pos = dofs
+                            .iter()
+                            .flat_map(|&i| dofs.iter().map(move |&j| (i, j)))
+                            .map(|(i, j)| kk.position(i, j).expect("an element coupling"))
+                            .collect();
+                        (dofs, pos)
+                    })
+                    .collect();
+                (id, blocks)
+            });
+            (*cid == id && blocks.len() == self.elements.len()).then_some(blocks)
+        });
+        for (ie, e) in self.elements.iter().enumerate() {
             let (x, q) = gather(e, s);
             let n = e.n_dofs();
             e.internal_force(&x, &q, &mut fe[..n], k.as_ref().map(|_| &mut ke[..n * n]));
-            scatter(
-                e,
-                &fe[..n],
-                k.as_deref_mut().map(|kk| (kk, &ke[..n * n])),
-                r,
-            );
+            match (cached, k.as_deref_mut()) {
+                (Some(blocks), Some(kk)) if same_nodes(e, &blocks[ie].0) => {
+                    let (dofs, pos) = &blocks[ie];
+                    for (a, &da) in dofs.iter().enumerate() {
+                        r[da] += fe[a];
+                    }
+                    kk.add_block_at(pos, &ke[..n * n]);
+                }
+                (_, kk) => scatter(e, &fe[..n], kk.map(|kk| (kk, &ke[..n * n])), r),
+            }
         }
         if self.add_adhesion(s, r, k.as_deref_mut()).is_err() {
             // the section touches the substrate: Newton reports it (`equilibrate`)

@@ -1,7 +1,7 @@
 //! Regenerate every figure: runs each figure command of this crate in turn, as
 //! `cargo run --release -p reproduce --bin NAME` (so each is built and up to date). The
 //! work-precision study (`accuracy`, ~2 min for its spatula part and ~1 min for the planar seta's; `--seta3d` adds the
-//! 3-D seta's convergence, ~9 min), the geometry identifications (`identify`, ~1.5 min, whose result the
+//! 3-D seta's convergence, ~4 min), the geometry identifications (`identify`, ~1.5 min, whose result the
 //! library's `TAPE_NECK` holds; `fig5 --identify`, ~2.5 min, whose result
 //! `reproduce::seta3d::IDENTIFIED_INCLINATION_DEG` holds) and the snap-resolution study (`snap`,
 //! ~2-3 min) are not part of it: run them on their own.
