@@ -535,6 +535,37 @@ mod tests {
         }
     }
 
+    /// [`Embed`]: a function of two of four variables evaluated over those two and embedded is
+    /// its evaluation over all four, value, gradient and Hessian, to the bit, for jets and duals,
+    /// with the map in and out of order. Tolerance: exact (the embedding docs).
+    #[test]
+    fn embedded_evaluation_is_the_full_one_to_the_bit() {
+        fn f<S: Scalar>(x: [S; 2]) -> S {
+            let r2 = x[0] * x[0] + x[1] * x[1] + S::cst(0.3);
+            (r2.sqrt() * x[0].sin() - x[1].cos()) / (x[1] * x[1] + S::cst(1.0)) + x[0].atan()
+        }
+        let x0 = [0.4, -0.7];
+        for map in [[1usize, 3], [3, 0]] {
+            let small = f::<Jet<2>>([Jet::var(x0[0], 0), Jet::var(x0[1], 1)]);
+            let e: Jet<4> = Embed::embed(&small, &map);
+            let full = f::<Jet<4>>([Jet::var(x0[0], map[0]), Jet::var(x0[1], map[1])]);
+            assert_eq!(e.v.to_bits(), full.v.to_bits());
+            for i in 0..4 {
+                assert_eq!(e.g[i].to_bits(), full.g[i].to_bits(), "g[{i}]");
+                for k in 0..4 {
+                    assert_eq!(e.hessian(i, k), full.hessian(i, k), "h[{i}][{k}]");
+                }
+            }
+            let small = f::<Dual<2>>([Dual::var(x0[0], 0), Dual::var(x0[1], 1)]);
+            let e: Dual<4> = Embed::embed(&small, &map);
+            let full = f::<Dual<4>>([Dual::var(x0[0], map[0]), Dual::var(x0[1], map[1])]);
+            assert_eq!(e.v.to_bits(), full.v.to_bits());
+            for i in 0..4 {
+                assert_eq!(e.g[i].to_bits(), full.g[i].to_bits(), "dual g[{i}]");
+            }
+        }
+    }
+
     /// A [`Dual`]'s value and gradient are a [`Jet`]'s to the bit, on a function using every
     /// operation (the residual-only path relies on it). Tolerance: exact.
     #[test]

@@ -414,4 +414,46 @@ mod tests {
             );
         }
     }
+
+    /// The generic operators of the element's closed-form force: `T^T a`, `T^-1 a` against the
+    /// matrices of [`tangent`] and [`tangent_inv`] (1e-14 relative), and `(D T(psi)[d])^T m`
+    /// against central differences `m . (T(psi + h d) - T(psi - h d)) v / (2 h)` for three
+    /// directions `v` (step 1e-6, error ~1e-11; tolerance 1e-8 of `|m| |d| |v|`), at every sample,
+    /// through the series branches near zero and the closed forms above them.
+    #[test]
+    fn generic_operators_match_the_matrices_and_differences() {
+        let a = [0.3, -1.1, 0.7];
+        let (d, m) = (Vector3::new(-0.4, 0.9, 0.25), Vector3::new(1.3, 0.2, -0.8));
+        let arr = |v: &Vector3<f64>| [v.x, v.y, v.z];
+        let h = 1e-6;
+        for psi in samples() {
+            let p = arr(&psi);
+            let av = Vector3::from(a);
+            let tt = Vector3::from(tangent_t_apply(&p, &a));
+            let ti = Vector3::from(tangent_inv_apply(&p, &a));
+            assert!(
+                (tt - tangent(&psi).transpose() * av).norm() < 1e-14 * av.norm(),
+                "{psi:?}"
+            );
+            assert!(
+                (ti - tangent_inv(&psi) * av).norm()
+                    < 1e-14 * av.norm() * (1.0 + psi.norm_squared()),
+                "{psi:?}"
+            );
+            let z = Vector3::from(tangent_derivative_apply(&p, &arr(&d), &arr(&m)));
+            for v in [
+                Vector3::x(),
+                Vector3::new(0.2, -0.6, 0.5),
+                Vector3::new(-1.0, 0.3, 0.9),
+            ] {
+                let dt = (tangent(&(psi + h * d)) - tangent(&(psi - h * d))) / (2.0 * h);
+                let fd = m.dot(&(dt * v));
+                let err = (z.dot(&v) - fd).abs();
+                assert!(
+                    err < 1e-8 * m.norm() * d.norm() * v.norm(),
+                    "psi {psi:?}: {err:e}"
+                );
+            }
+        }
+    }
 }
