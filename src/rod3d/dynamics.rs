@@ -157,7 +157,7 @@
 //!   meshed twice as finely at 10 nm steps the residual's round-off floor lies at 1-1.6
 //!   tolerances, and iterations that wander there converge by luck or by their increment; the
 //!   test without the floor gave up on them, and that run took 7971 steps instead of 4165. The
-//!   cycling at a release lies 1e4-1e7 tolerances up.
+//!   cycling at a release lies 1e4-1e8 tolerances up.
 //!
 //! # Prescribed motions, extra effects, reactions ([`Extras3`])
 //! A prescribed dof (a fixed translational dof, [`Prescribed3`]) takes its initial value plus
