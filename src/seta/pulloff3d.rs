@@ -403,9 +403,14 @@ fn run_seta3(
         stiffness_damping: StiffnessDamping::ReferenceTangent,
         max_iterations: settings.max_iterations,
         rel_tol: settings.rel_tol,
-        // the tips' force scale: once every tip has let go, the forces of the ringing seta fall
-        // towards the residual's round-off (1e-16 N) and a purely relative test cannot pass
-        force_floor: seta.group_size * law.peak(1.0, 200).0,
+        // the tips' force scale, the most all tips can carry: once every tip has let go, the
+        // forces of the ringing seta fall towards the residual's round-off and a purely relative
+        // test cannot pass. One tip's peak (the floor until 2026-12-25) put the tolerance at
+        // 5.5e-16 N, below that round-off (6-9e-16 N measured at 0.5 m/s after the last
+        // release), where 524 attempts ran all their iterations and failed: 12,318 iterations
+        // beside 16,467 in accepted steps, 67 s. With all 16 tips' peak (8.8e-15 N): 1336 beside
+        // 4286, 17 s, P_max and u_jump the same to 2e-9 (measured with 10 tips' peak).
+        force_floor: seta.tip_nodes.len() as f64 * seta.group_size * law.peak(1.0, 200).0,
         event_time_tol: settings
             .event_displacement_tol
             .map(|tol| tol / settings.velocity),
