@@ -348,11 +348,6 @@ impl<'a> MatrixSink<'a> {
         self.pattern.id
     }
 
-    /// The value position of entry `(i, j)` on the sink's pattern ([`Pattern::position`]).
-    pub fn position(&self, i: usize, j: usize) -> Option<usize> {
-        self.pattern.position(i, j)
-    }
-
     /// Add a dense element block `ke` (row-major) at value positions `positions` from
     /// [`BlockPositions`] (or [`Pattern::block_positions`] of this sink's pattern). Every entry
     /// receives the same single `+= scale * v` as in [`Self::add_block`], so the two give the same

@@ -1228,7 +1228,8 @@ impl<'m> Rod3Dynamics<'m> {
                 if !rfree.is_finite() {
                     return Err(non_finite(it));
                 }
-                if rfree <= self.settings.rel_tol * scale.max(fscale) {
+                let tol = self.settings.rel_tol * scale.max(fscale);
+                if rfree <= tol {
                     return Ok((s1, rates, it, r));
                 }
                 if rfree < best {
@@ -1236,7 +1237,6 @@ impl<'m> Rod3Dynamics<'m> {
                 } else {
                     since += 1;
                 }
-                let tol = self.settings.rel_tol * scale.max(fscale);
                 let stalled = self
                     .settings
                     .stall_iterations

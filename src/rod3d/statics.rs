@@ -34,7 +34,7 @@
 use super::adhesion::{AdhesiveSection, LineLoad3};
 use super::element::{Rod3Element, MAX_DOFS, NODE_DOFS};
 use super::rotation::{exp_map, skew};
-use crate::model::MatrixSink;
+use crate::model::{BlockPositions, CachedBlocks, MatrixSink};
 use crate::{Error, Result};
 use nalgebra::{DMatrix, DVector, UnitQuaternion, Vector3};
 
@@ -55,9 +55,14 @@ pub trait Tangent3 {
     fn add_at(&mut self, _k: usize, _v: f64) {
         unreachable!("value positions on a dense tangent")
     }
-    /// The value position of entry `(i, j)` on the target's sparse pattern (`None`: dense, or
-    /// not in the pattern).
-    fn position(&self, _i: usize, _j: usize) -> Option<usize> {
+    /// The element blocks `blocks()` lists, with their value positions on the target's sparse
+    /// pattern, from `cache` ([`BlockPositions::get`]; `None`: dense, or the cache holds another
+    /// pattern's).
+    fn cached_blocks<'c>(
+        &self,
+        _cache: &'c BlockPositions,
+        _blocks: &dyn Fn() -> Vec<Vec<usize>>,
+    ) -> Option<CachedBlocks<'c>> {
         None
     }
     /// Add the dense block `ke` (row-major) at value positions `positions` of the target's
@@ -94,21 +99,16 @@ impl Tangent3 for MatrixSink<'_> {
     fn add_at(&mut self, k: usize, v: f64) {
         MatrixSink::add_at(self, k, v);
     }
-    fn position(&self, i: usize, j: usize) -> Option<usize> {
-        MatrixSink::position(self, i, j)
+    fn cached_blocks<'c>(
+        &self,
+        cache: &'c BlockPositions,
+        blocks: &dyn Fn() -> Vec<Vec<usize>>,
+    ) -> Option<CachedBlocks<'c>> {
+        cache.get(self, blocks)
     }
     fn add_block_at(&mut self, positions: &[usize], ke: &[f64]) {
         MatrixSink::add_block_at(self, positions, ke);
     }
-}
-
-/// Are `dofs` the dofs of element `e` ([`element_dofs`])?
-fn same_nodes(e: &Rod3Element, dofs: &[usize]) -> bool {
-    dofs.len() == NODE_DOFS * e.nodes().len()
-        && e.nodes()
-            .iter()
-            .enumerate()
-            .all(|(a, &node)| dofs[NODE_DOFS * a] == NODE_DOFS * node)
 }
 
 /// The global dofs of an element, node by node.
@@ -176,9 +176,6 @@ impl Rod3State {
     }
 }
 
-/// An element's dofs and their value positions on a sparse pattern (row-major).
-type ElementPositions = (Vec<usize>, Vec<usize>);
-
 /// Elements, reference configuration, supports and loads of a 3-D rod.
 #[derive(Debug, Clone)]
 pub struct Rod3Model {
@@ -192,10 +189,9 @@ pub struct Rod3Model {
     pub loads: Vec<Load3>,
     /// Adhesion of some elements to a rigid flat, if any.
     pub adhesion: Option<Adhesion3>,
-    /// Per element, its dofs and their value positions on the sparse pattern of the first
-    /// sparse tangent it was assembled into (that pattern's id first): the element blocks
-    /// scatter without a search ([`Rod3Model::assemble`]).
-    block_positions: std::sync::OnceLock<(u64, Vec<ElementPositions>)>,
+    /// The element blocks' value positions on the sparse pattern of the first sparse tangent
+    /// they were assembled into: they scatter without a search ([`Rod3Model::assemble`]).
+    block_positions: BlockPositions,
 }
 
 /// The adhesion line load on some elements of a [`Rod3Model`].
@@ -280,7 +276,7 @@ impl Rod3Model {
             fixed: vec![false; NODE_DOFS * n],
             loads: Vec::new(),
             adhesion: None,
-            block_positions: std::sync::OnceLock::new(),
+            block_positions: BlockPositions::default(),
         })
     }
 
@@ -514,32 +510,20 @@ impl Rod3Model {
         // the element blocks' value positions on a sparse target's pattern (the same single
         // `+=` per entry as `add_block`'s merge, so the same values to the bit)
         let cached = k.as_deref().and_then(|kk| {
-            let id = kk.pattern_id()?;
-            let (cid, blocks) = self.block_positions.get_or_init(|| {
-                let blocks = self
-                    .elements
-                    .iter()
-                    .map(|e| {
-                        let dofs = element_dofs(e);
-                        let pos = dofs
-                            .iter()
-                            .flat_map(|&i| dofs.iter().map(move |&j| (i, j)))
-                            .map(|(i, j)| kk.position(i, j).expect("an element coupling"))
-                            .collect();
-                        (dofs, pos)
-                    })
-                    .collect();
-                (id, blocks)
-            });
-            (*cid == id && blocks.len() == self.elements.len()).then_some(blocks)
+            kk.cached_blocks(&self.block_positions, &|| {
+                self.elements.iter().map(element_dofs).collect()
+            })
         });
         for (ie, e) in self.elements.iter().enumerate() {
             let (x, q) = gather(e, s);
             let n = e.n_dofs();
             e.internal_force(&x, &q, &mut fe[..n], k.as_ref().map(|_| &mut ke[..n * n]));
-            match (cached, k.as_deref_mut()) {
-                (Some(blocks), Some(kk)) if same_nodes(e, &blocks[ie].0) => {
-                    let (dofs, pos) = &blocks[ie];
+            let dofs = element_dofs(e);
+            match (
+                cached.and_then(|c| c.positions(ie, &dofs)),
+                k.as_deref_mut(),
+            ) {
+                (Some(pos), Some(kk)) => {
                     for (a, &da) in dofs.iter().enumerate() {
                         r[da] += fe[a];
                     }
